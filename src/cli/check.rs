@@ -1,0 +1,259 @@
+//! `dmp check`: validate scenes and summarise them.
+
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use crate::model::{BondStyle, Distribution, FixStyle, Model, PairStyle, Selection, SwitchTrigger};
+use crate::syntax::ast::Compare;
+use crate::units::Dimension;
+
+/// Check every file; exit 2 if any could not be read, else 1 if any has
+/// errors, else 0.
+pub fn run(files: &[PathBuf], set: &[String], quiet: bool) -> ExitCode {
+    let mut worst = 0u8;
+    for f in files {
+        let src = match super::load(f, set) {
+            Ok(s) => s,
+            Err(code) => {
+                worst = worst.max(if code == ExitCode::from(2) { 2 } else { 1 });
+                continue;
+            }
+        };
+        match src.nominal() {
+            Ok(m) => {
+                if !quiet {
+                    print!("{}", summary(&f.display().to_string(), &m));
+                }
+            }
+            Err(diags) => {
+                super::report(&src, &diags);
+                worst = worst.max(1);
+            }
+        }
+    }
+    ExitCode::from(worst)
+}
+
+fn count_line<'a>(items: impl Iterator<Item = &'a str>) -> String {
+    let mut counts: BTreeMap<&str, usize> = BTreeMap::new();
+    for i in items {
+        *counts.entry(i).or_default() += 1;
+    }
+    if counts.is_empty() {
+        return "none".into();
+    }
+    counts
+        .iter()
+        .map(|(k, v)| format!("{k} {v}"))
+        .collect::<Vec<_>>()
+        .join(" · ")
+}
+
+/// A value with the unit its dimension is usually written in.
+pub fn si(x: f64, d: Dimension) -> String {
+    crate::units::format_quantity(x, d)
+}
+
+/// The summary `dmp check` prints for a valid scene.
+pub fn summary(file: &str, m: &Model) -> String {
+    let mut s = String::new();
+    let sc = &m.scene;
+    let _ = writeln!(
+        s,
+        "{file}: ok: scene `{}`, {}-D, {} particles, {} steps of {}",
+        sc.name,
+        sc.dimension,
+        m.particles.len(),
+        sc.steps,
+        si(sc.timestep, Dimension::TIME)
+    );
+    // Types in declaration order, with their counts.
+    let mut per_type = vec![0usize; m.types.len()];
+    for &k in &m.particles.kind {
+        per_type[k as usize] += 1;
+    }
+    let types = m
+        .types
+        .iter()
+        .zip(&per_type)
+        .map(|(t, n)| format!("{} {n}{}", t.name, if t.frozen { " (frozen)" } else { "" }))
+        .collect::<Vec<_>>()
+        .join(" · ");
+    let _ = writeln!(s, "  particles  {types}");
+    let _ = writeln!(
+        s,
+        "  bonds      {}",
+        count_line(m.bonds.iter().map(|b| match b.style {
+            BondStyle::Rigid { .. } => "rigid",
+            BondStyle::Harmonic { .. } => "harmonic",
+        }))
+    );
+    let _ = writeln!(
+        s,
+        "  angles     {}",
+        count_line(m.angles.iter().map(|_| "harmonic"))
+    );
+    for p in &m.pairs {
+        let n = m.particles.len();
+        let side = |x: &Selection| match x {
+            Selection::All => "all".to_string(),
+            Selection::Members(v) if v.len() == n => "all".into(),
+            Selection::Members(v) => format!("{} particles", v.len()),
+        };
+        let what = match p.style {
+            PairStyle::Soft { a, rc } => format!(
+                "soft A {} rc {}",
+                si(a, Dimension::ENERGY),
+                si(rc, Dimension::LENGTH)
+            ),
+            PairStyle::LennardJones { epsilon, sigma, rc } => format!(
+                "lj epsilon {} sigma {} rc {}",
+                si(epsilon, Dimension::ENERGY),
+                si(sigma, Dimension::LENGTH),
+                si(rc, Dimension::LENGTH)
+            ),
+        };
+        let _ = writeln!(
+            s,
+            "  kernel     {}: {what}, between {} and {}{}",
+            m.interactions[p.interaction as usize].name,
+            side(&p.a),
+            side(&p.b),
+            if p.exclude.bonded {
+                ", bonded pairs excluded"
+            } else {
+                ""
+            }
+        );
+    }
+    let _ = writeln!(
+        s,
+        "  fixes      {}",
+        count_line(m.fixes.iter().map(|f| match f.style {
+            FixStyle::Tether { .. } => "tether",
+            FixStyle::Drag { .. } => "drag",
+            FixStyle::Force { .. } => "force",
+            FixStyle::Accel { .. } => "accel",
+            FixStyle::Freeze => "freeze",
+        }))
+    );
+    for x in &m.sensors {
+        let frames = match x.frames {
+            Some(f) => format!("{f} frames"),
+            None => "until the end".into(),
+        };
+        let _ = writeln!(
+            s,
+            "  sensor     {}: {} of {} particles, {} channels, {frames} every {} from {}{}",
+            x.name,
+            match &x.quantity {
+                crate::model::SensorQuantity::Property(p) => p.clone(),
+                q => format!("{q:?}")
+                    .to_lowercase()
+                    .replace("tetherforce", "tether_force")
+                    .replace("kineticenergy", "kinetic_energy"),
+            },
+            x.of.len(),
+            x.channels,
+            si(x.every, Dimension::TIME),
+            si(x.start, Dimension::TIME),
+            x.size().map_or(String::new(), |n| format!(" ({n} values)")),
+        );
+    }
+    for n in &m.networks {
+        let acts = n
+            .layers
+            .iter()
+            .skip(1)
+            .map(|l| format!("{:?}", l.activation).to_lowercase())
+            .collect::<Vec<_>>()
+            .join(", ");
+        let input = n.layers[0]
+            .from
+            .map_or("?".into(), |i| m.sensors[i as usize].name.clone());
+        let _ = writeln!(
+            s,
+            "  network    {}: {} ({acts}), input {input}",
+            n.name,
+            n.shape()
+        );
+    }
+    for w in &m.switches {
+        let names = w
+            .targets
+            .iter()
+            .map(|&t| m.interactions[t as usize].name.clone())
+            .collect::<Vec<_>>()
+            .join(", ");
+        let when = match &w.trigger {
+            SwitchTrigger::At { time, step } => {
+                format!("at {} (step {step})", si(*time, Dimension::TIME))
+            }
+            SwitchTrigger::When {
+                network,
+                layer,
+                neuron,
+                compare,
+                threshold,
+            } => {
+                let net = &m.networks[*network as usize];
+                let op = match compare {
+                    Compare::Less => "<",
+                    Compare::LessEq => "<=",
+                    Compare::Greater => ">",
+                    Compare::GreaterEq => ">=",
+                };
+                format!(
+                    "when {}.{}[{neuron}] {op} {threshold}",
+                    net.name, net.layers[*layer as usize].name
+                )
+            }
+        };
+        let _ = writeln!(
+            s,
+            "  switch     {} {names} {when}",
+            if w.on { "on" } else { "off" }
+        );
+    }
+    for e in &m.experiments {
+        let pops = e
+            .populations
+            .iter()
+            .map(|p| p.name.as_str())
+            .collect::<Vec<_>>()
+            .join(", ");
+        let _ = writeln!(
+            s,
+            "  experiment {}: {} runs ({} train, {} validate), populations [{pops}], target {}, batch {}, {} epochs",
+            e.name, e.runs, e.train, e.validate, e.target, e.training.batch, e.training.epochs
+        );
+    }
+    for p in &m.parameters {
+        let value = match p.value.as_slice() {
+            [x] => si(*x, p.dimension),
+            v => format!("{v:?} {}", p.dimension.unit()),
+        };
+        let dist = match p.distribution {
+            Some(Distribution::Uniform { lo, hi }) => {
+                format!(
+                    "  uniform({}, {})",
+                    si(lo, p.dimension),
+                    si(hi, p.dimension)
+                )
+            }
+            Some(Distribution::Normal { mean, sd }) => {
+                format!(
+                    "  normal({}, {})",
+                    si(mean, p.dimension),
+                    si(sd, p.dimension)
+                )
+            }
+            None if p.random => "  random".into(),
+            None => String::new(),
+        };
+        let _ = writeln!(s, "  param      {} = {value}{dist}", p.name);
+    }
+    s
+}

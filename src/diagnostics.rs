@@ -1,0 +1,369 @@
+//! Diagnostics: what went wrong, where, and how to fix it.
+//!
+//! Every problem found in a scene becomes a [`Diagnostic`] with a namespaced
+//! [`Code`], a primary span, a message, a label and usually a help line. A
+//! [`Sources`] set owns the text of every file read, so a diagnostic can be
+//! rendered by miette with its source line, or printed as one plain line
+//! `file:line:col: error[code]: message` for tests and CI logs.
+
+use std::fmt;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use miette::{LabeledSpan, NamedSource, SourceCode};
+
+use crate::syntax::{FileId, Span};
+
+/// The class of a diagnostic. Its [`Code::as_str`] is stable and is what the
+/// bad-scene corpus asserts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[allow(missing_docs)]
+pub enum Code {
+    Syntax,
+    NestingTooDeep,
+    ImportMissing,
+    ImportCycle,
+    NameUnknown,
+    NameDuplicate,
+    NameReserved,
+    UnitMismatch,
+    UnitPower,
+    ValueRange,
+    ValueKind,
+    ValueNonFinite,
+    PropertyUnknown,
+    PropertyMissing,
+    PropertyDuplicate,
+    PropertyConflict,
+    PropertyArity,
+    ParamCycle,
+    RandomMisplaced,
+    ComponentParamMissing,
+    ComponentParamUnknown,
+    ComponentRecursion,
+    SelectorNotOne,
+    GroupEmpty,
+    ShapeMismatch,
+    SceneMissing,
+    Limit,
+}
+
+impl Code {
+    /// The namespaced code, e.g. `dmp::unit::mismatch`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Code::Syntax => "dmp::syntax",
+            Code::NestingTooDeep => "dmp::syntax::nesting",
+            Code::ImportMissing => "dmp::import::missing",
+            Code::ImportCycle => "dmp::import::cycle",
+            Code::NameUnknown => "dmp::name::unknown",
+            Code::NameDuplicate => "dmp::name::duplicate",
+            Code::NameReserved => "dmp::name::reserved",
+            Code::UnitMismatch => "dmp::unit::mismatch",
+            Code::UnitPower => "dmp::unit::power",
+            Code::ValueRange => "dmp::value::range",
+            Code::ValueKind => "dmp::value::kind",
+            Code::ValueNonFinite => "dmp::value::nonfinite",
+            Code::PropertyUnknown => "dmp::property::unknown",
+            Code::PropertyMissing => "dmp::property::missing",
+            Code::PropertyDuplicate => "dmp::property::duplicate",
+            Code::PropertyConflict => "dmp::property::conflict",
+            Code::PropertyArity => "dmp::property::arity",
+            Code::ParamCycle => "dmp::param::cycle",
+            Code::RandomMisplaced => "dmp::random::misplaced",
+            Code::ComponentParamMissing => "dmp::component::missing",
+            Code::ComponentParamUnknown => "dmp::component::unknown",
+            Code::ComponentRecursion => "dmp::component::recursion",
+            Code::SelectorNotOne => "dmp::selector::count",
+            Code::GroupEmpty => "dmp::group::empty",
+            Code::ShapeMismatch => "dmp::shape::mismatch",
+            Code::SceneMissing => "dmp::scene::missing",
+            Code::Limit => "dmp::limit",
+        }
+    }
+}
+
+impl fmt::Display for Code {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// One problem in a scene.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Diagnostic {
+    /// Its class.
+    pub code: Code,
+    /// One sentence: what is wrong.
+    pub message: String,
+    /// Where.
+    pub span: Span,
+    /// Short text under the span.
+    pub label: String,
+    /// How to fix it.
+    pub help: Option<String>,
+    /// Secondary locations (rendered when they lie in the same file).
+    pub notes: Vec<(Span, String)>,
+}
+
+impl Diagnostic {
+    /// A diagnostic whose label repeats nothing but points at the span.
+    pub fn new(code: Code, span: Span, message: impl Into<String>) -> Diagnostic {
+        Diagnostic {
+            code,
+            message: message.into(),
+            span,
+            label: String::new(),
+            help: None,
+            notes: Vec::new(),
+        }
+    }
+
+    /// Set the label under the span.
+    pub fn label(mut self, label: impl Into<String>) -> Diagnostic {
+        self.label = label.into();
+        self
+    }
+
+    /// Set the help line.
+    pub fn help(mut self, help: impl Into<String>) -> Diagnostic {
+        self.help = Some(help.into());
+        self
+    }
+
+    /// Add a secondary location.
+    pub fn note(mut self, span: Span, text: impl Into<String>) -> Diagnostic {
+        self.notes.push((span, text.into()));
+        self
+    }
+}
+
+/// One source file.
+#[derive(Debug, Clone)]
+pub struct SourceFile {
+    /// Canonical path, used to detect import cycles.
+    pub path: PathBuf,
+    /// Name shown in reports (the path as given or as imported).
+    pub name: String,
+    /// The text.
+    pub text: Arc<str>,
+}
+
+/// Every file read while loading a scene.
+#[derive(Debug, Clone, Default)]
+pub struct Sources {
+    files: Vec<SourceFile>,
+}
+
+impl Sources {
+    /// An empty set.
+    pub fn new() -> Sources {
+        Sources::default()
+    }
+
+    /// Add a file and return its id.
+    pub fn add(&mut self, path: PathBuf, name: String, text: impl Into<Arc<str>>) -> FileId {
+        self.files.push(SourceFile {
+            path,
+            name,
+            text: text.into(),
+        });
+        FileId((self.files.len() - 1) as u32)
+    }
+
+    /// The file with this id.
+    pub fn get(&self, id: FileId) -> &SourceFile {
+        &self.files[id.0 as usize]
+    }
+
+    /// The id of an already loaded file.
+    pub fn find(&self, path: &Path) -> Option<FileId> {
+        self.files
+            .iter()
+            .position(|f| f.path == path)
+            .map(|i| FileId(i as u32))
+    }
+
+    /// All files, in the order they were read.
+    pub fn files(&self) -> &[SourceFile] {
+        &self.files
+    }
+
+    /// 1-based line and column (in characters) of a byte offset.
+    pub fn line_col(&self, file: FileId, offset: u32) -> (usize, usize) {
+        let text = &self.get(file).text;
+        let offset = (offset as usize).min(text.len());
+        let before = &text[..floor_char_boundary(text, offset)];
+        let line = before.matches('\n').count() + 1;
+        let col = before
+            .rfind('\n')
+            .map_or(before, |nl| &before[nl + 1..])
+            .chars()
+            .count()
+            + 1;
+        (line, col)
+    }
+
+    /// `file:line:col: error[code]: message`, one line, for logs and tests.
+    pub fn plain(&self, d: &Diagnostic) -> String {
+        let (line, col) = self.line_col(d.span.file, d.span.start);
+        format!(
+            "{}:{}:{}: error[{}]: {}",
+            self.get(d.span.file).name,
+            line,
+            col,
+            d.code,
+            d.message
+        )
+    }
+
+    /// A miette report for `d`.
+    pub fn report(&self, d: &Diagnostic) -> Rendered {
+        let file = self.get(d.span.file);
+        Rendered {
+            diagnostic: d.clone(),
+            source: NamedSource::new(file.name.clone(), file.text.clone()),
+        }
+    }
+
+    /// Render all diagnostics with miette's graphical handler. `color` chooses
+    /// ANSI colours; without them the output is stable and is what the corpus
+    /// snapshots hold.
+    pub fn render(&self, diagnostics: &[Diagnostic], color: bool) -> String {
+        let theme = if color {
+            miette::GraphicalTheme::unicode()
+        } else {
+            miette::GraphicalTheme::unicode_nocolor()
+        };
+        let handler = miette::GraphicalReportHandler::new_themed(theme).with_width(100);
+        let mut out = String::new();
+        for d in diagnostics {
+            let r = self.report(d);
+            // Writing into a String cannot fail.
+            let _ = handler.render_report(&mut out, &r);
+        }
+        out
+    }
+}
+
+fn floor_char_boundary(s: &str, mut i: usize) -> usize {
+    while i > 0 && !s.is_char_boundary(i) {
+        i -= 1;
+    }
+    i
+}
+
+/// A diagnostic bound to its source text, ready for miette.
+#[derive(Debug)]
+pub struct Rendered {
+    diagnostic: Diagnostic,
+    source: NamedSource<Arc<str>>,
+}
+
+impl fmt::Display for Rendered {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.diagnostic.message)
+    }
+}
+
+impl std::error::Error for Rendered {}
+
+impl miette::Diagnostic for Rendered {
+    fn code<'a>(&'a self) -> Option<Box<dyn fmt::Display + 'a>> {
+        Some(Box::new(self.diagnostic.code))
+    }
+
+    fn help<'a>(&'a self) -> Option<Box<dyn fmt::Display + 'a>> {
+        self.diagnostic
+            .help
+            .as_ref()
+            .map(|h| Box::new(h.as_str()) as Box<dyn fmt::Display>)
+    }
+
+    fn source_code(&self) -> Option<&dyn SourceCode> {
+        Some(&self.source)
+    }
+
+    fn labels(&self) -> Option<Box<dyn Iterator<Item = LabeledSpan> + '_>> {
+        let d = &self.diagnostic;
+        let primary = LabeledSpan::new_primary_with_span(
+            (!d.label.is_empty()).then(|| d.label.clone()),
+            (d.span.start as usize, d.span.len()),
+        );
+        let notes = d
+            .notes
+            .iter()
+            .filter(|(s, _)| s.file == d.span.file)
+            .map(|(s, t)| LabeledSpan::new_with_span(Some(t.clone()), (s.start as usize, s.len())));
+        Some(Box::new(std::iter::once(primary).chain(notes)))
+    }
+}
+
+/// Collects diagnostics while a pass goes on, so that all independent errors
+/// of a file are reported together.
+#[derive(Debug, Default)]
+pub struct Sink {
+    diagnostics: Vec<Diagnostic>,
+}
+
+impl Sink {
+    /// Record a diagnostic.
+    pub fn push(&mut self, d: Diagnostic) {
+        // The same problem reached twice (e.g. through two instances of one
+        // component) is reported once.
+        if !self
+            .diagnostics
+            .iter()
+            .any(|o| o.span == d.span && o.code == d.code && o.message == d.message)
+        {
+            self.diagnostics.push(d);
+        }
+    }
+
+    /// Whether anything was recorded.
+    pub fn is_empty(&self) -> bool {
+        self.diagnostics.is_empty()
+    }
+
+    /// Number recorded.
+    pub fn len(&self) -> usize {
+        self.diagnostics.len()
+    }
+
+    /// Take everything recorded, sorted by file and position.
+    pub fn into_sorted(mut self) -> Vec<Diagnostic> {
+        self.diagnostics
+            .sort_by_key(|d| (d.span.file.0, d.span.start, d.span.end));
+        self.diagnostics
+    }
+}
+
+/// The closest candidate to `name` by edit distance, if close enough to be a
+/// plausible typo.
+pub fn suggest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
+    let mut best: Option<(f64, &str)> = None;
+    for c in candidates {
+        if c == name {
+            continue;
+        }
+        let score = strsim::jaro_winkler(name, c);
+        let close = strsim::levenshtein(&name.to_lowercase(), &c.to_lowercase())
+            <= (name.chars().count().max(2) / 3).max(1);
+        if (score > 0.8 || close) && best.is_none_or(|(b, _)| score > b) {
+            best = Some((score, c));
+        }
+    }
+    best.map(|(_, c)| c)
+}
+
+/// `did you mean `x`?` or a fallback text.
+pub fn did_you_mean<'a>(
+    name: &str,
+    candidates: impl IntoIterator<Item = &'a str> + Clone,
+    fallback: impl FnOnce() -> String,
+) -> String {
+    match suggest(name, candidates) {
+        Some(s) => format!("did you mean `{s}`?"),
+        None => fallback(),
+    }
+}

@@ -1,0 +1,5 @@
+//! The `dmp` command.
+
+fn main() -> std::process::ExitCode {
+    dmp::cli::main()
+}

@@ -1,0 +1,742 @@
+//! The builder: AST of all files → [`Model`] for one realization.
+//!
+//! It runs in two passes. The first walks the statements, evaluates
+//! parameters on demand, instances components and loops and generates every
+//! particle and group. Statements that refer to groups (bonds, kernels,
+//! fixes, sensors, networks, switches, experiments) are kept with their scope
+//! and resolved in the second pass ([`super::resolve`]), once every particle
+//! exists, so that the order of statements never matters.
+
+use std::collections::HashMap;
+use std::rc::Rc;
+
+use crate::diagnostics::{did_you_mean, Code, Diagnostic, Sink, Sources};
+use crate::syntax::ast::{self, Expr, Ident, Item, Stmt};
+use crate::syntax::Span;
+use crate::units::Dimension;
+
+use super::geometry::Transform;
+use super::groups::{GroupTree, Key};
+use super::params::Params;
+use super::types::*;
+use super::value::Value;
+
+/// At most this many particles in one scene.
+pub const MAX_PARTICLES: usize = 10_000_000;
+/// At most this many loop iterations and placements in one scene.
+pub const MAX_ITERATIONS: usize = 1_000_000;
+/// Deepest nesting of component placements.
+pub const MAX_DEPTH: usize = 32;
+
+/// A lexical frame: local bindings, the instance path and the transform.
+#[derive(Debug)]
+pub(super) struct Frame {
+    pub vars: HashMap<String, Value>,
+    pub parent: Option<Scope>,
+    pub prefix: Vec<Key>,
+    pub transform: Transform,
+    /// Components being placed, innermost last (for recursion errors).
+    pub placing: Vec<String>,
+}
+
+pub(super) type Scope = Rc<Frame>;
+
+/// A statement kept for the second pass with the scope it appeared in.
+pub(super) struct Deferred<'a> {
+    pub stmt: &'a Stmt,
+    pub scope: Scope,
+}
+
+pub(super) struct Builder<'a> {
+    pub sources: &'a Sources,
+    pub sink: Sink,
+    pub dim: usize,
+    pub params: Params<'a>,
+    pub types: Vec<ParticleType>,
+    pub type_index: HashMap<String, u32>,
+    pub type_spans: Vec<Span>,
+    pub components: HashMap<String, &'a ast::Component>,
+    pub particles: Particles,
+    pub groups: GroupTree,
+    pub deferred: Vec<Deferred<'a>>,
+    pub iterations: usize,
+    /// Paths of the interactions, parallel to `model.interactions`.
+    pub interaction_keys: Vec<Vec<Key>>,
+    /// Groups made by `ring`: `along` them closes the loop.
+    pub rings: std::collections::HashSet<Vec<Key>>,
+    pub model: Model,
+}
+
+impl<'a> Builder<'a> {
+    pub fn new(sources: &'a Sources, realization: Realization) -> Builder<'a> {
+        Builder {
+            sources,
+            sink: Sink::default(),
+            dim: 2,
+            params: Params::new(realization.clone()),
+            types: vec![],
+            type_index: HashMap::new(),
+            type_spans: vec![],
+            components: HashMap::new(),
+            particles: Particles::default(),
+            groups: GroupTree::new(),
+            deferred: vec![],
+            iterations: 0,
+            interaction_keys: vec![],
+            rings: Default::default(),
+            model: Model {
+                scene: Scene {
+                    name: String::new(),
+                    dimension: 2,
+                    axes: vec![],
+                    timestep: 0.0,
+                    steps: 0,
+                    integrator: Integrator::Verlet,
+                    output: String::new(),
+                    trajectory_every: None,
+                    skin: 0.0,
+                    seed: 0,
+                    hash: String::new(),
+                },
+                realization,
+                parameters: vec![],
+                types: vec![],
+                particles: Particles::default(),
+                groups: vec![],
+                interactions: vec![],
+                bonds: vec![],
+                angles: vec![],
+                pairs: vec![],
+                fixes: vec![],
+                sensors: vec![],
+                networks: vec![],
+                switches: vec![],
+                experiments: vec![],
+            },
+        }
+    }
+
+    pub fn error(&mut self, d: Diagnostic) {
+        self.sink.push(d);
+    }
+
+    pub fn global_scope() -> Scope {
+        Rc::new(Frame {
+            vars: HashMap::new(),
+            parent: None,
+            prefix: vec![],
+            transform: Transform::identity(),
+            placing: vec![],
+        })
+    }
+
+    /// Build everything from the items of all files (imports already
+    /// expanded, in load order).
+    pub fn build(
+        mut self,
+        items: &[&'a Item],
+        overrides: &'a [(Ident, Expr)],
+    ) -> Result<Model, Vec<Diagnostic>> {
+        // Declarations first: names are global and order-free.
+        let mut scene: Option<&'a ast::Named> = None;
+        for item in items {
+            match item {
+                Item::Param(b) => self.declare_param(b),
+                Item::Component(c) => {
+                    if let Some(prev) = self.components.get(&c.name.name) {
+                        let prev = prev.name.span;
+                        self.error(duplicate("component", &c.name, prev));
+                    } else {
+                        self.components.insert(c.name.name.clone(), c);
+                    }
+                }
+                Item::Scene(s) => {
+                    if let Some(prev) = scene {
+                        self.error(duplicate("scene", &s.name, prev.name.span));
+                    } else {
+                        scene = Some(s);
+                    }
+                }
+                _ => {}
+            }
+        }
+        self.apply_overrides(items, overrides);
+
+        let global = Self::global_scope();
+        match scene {
+            Some(s) => self.scene(s, &global),
+            None => {
+                let span = Span::default();
+                self.error(
+                    Diagnostic::new(Code::SceneMissing, span, "no `scene` block in this scene")
+                        .label("the scene starts here")
+                        .help("add `scene NAME { dimension 2; timestep 1 us; steps 1000 }`"),
+                );
+            }
+        }
+        for item in items {
+            if let Item::Type(t) = item {
+                self.declare_type(t, &global);
+            }
+        }
+
+        // First pass: geometry.
+        let stmts: Vec<&'a Stmt> = items
+            .iter()
+            .filter_map(|i| match i {
+                Item::Stmt(s) => Some(s),
+                _ => None,
+            })
+            .collect();
+        self.walk(&stmts, &global);
+
+        // Second pass: everything that refers to groups.
+        self.resolve_all();
+
+        // Parameters nobody used are still checked and reported.
+        self.evaluate_unused_params();
+        let parameters = self.params.finish(self.sources);
+
+        if !self.sink.is_empty() {
+            return Err(self.sink.into_sorted());
+        }
+        let mut model = self.model;
+        model.parameters = parameters;
+        model.types = self.types;
+        model.particles = self.particles;
+        model.groups = self
+            .groups
+            .nodes()
+            .map(|n| Group {
+                path: super::groups::PathDisplay(&n.path).to_string(),
+                members: n.members.clone(),
+            })
+            .collect();
+        Ok(model)
+    }
+
+    fn declare_param(&mut self, b: &'a ast::Binding) {
+        if let Err(prev) = self.params.declare(&b.name, &b.value) {
+            self.error(duplicate("parameter", &b.name, prev));
+        }
+    }
+
+    fn apply_overrides(&mut self, items: &[&'a Item], overrides: &'a [(Ident, Expr)]) {
+        // A population's assignments replace parameter definitions.
+        if let Some(pop) = self.model.realization.population.clone() {
+            let mut found = false;
+            for item in items {
+                let Item::Stmt(Stmt::Experiment(e)) = item else {
+                    continue;
+                };
+                for entry in &e.body.entries {
+                    let ast::Entry::Block(b) = entry else {
+                        continue;
+                    };
+                    if b.kind.name != "population" || b.name.as_ref().map(|n| &n.name) != Some(&pop)
+                    {
+                        continue;
+                    }
+                    found = true;
+                    for entry in &b.body.entries {
+                        if let ast::Entry::Assign(a) = entry {
+                            if let Err(d) = self.params.replace(&a.name, &a.value) {
+                                self.error(d);
+                            }
+                        }
+                    }
+                }
+            }
+            if !found {
+                self.error(Diagnostic::new(
+                    Code::NameUnknown,
+                    Span::default(),
+                    format!("no experiment declares a population `{pop}`"),
+                ));
+            }
+        }
+        for (name, value) in overrides {
+            if let Err(d) = self.params.replace(name, value) {
+                self.error(d);
+            }
+        }
+    }
+
+    /// Walk statements: `let` bindings first (in order), then the rest.
+    pub fn walk(&mut self, stmts: &[&'a Stmt], scope: &Scope) {
+        let mut vars = HashMap::new();
+        let has_lets = stmts.iter().any(|s| matches!(s, Stmt::Let(_)));
+        let scope = if has_lets {
+            let frame = Rc::new(Frame {
+                vars: HashMap::new(),
+                parent: Some(scope.clone()),
+                prefix: scope.prefix.clone(),
+                transform: scope.transform,
+                placing: scope.placing.clone(),
+            });
+            let mut current = frame;
+            for s in stmts {
+                if let Stmt::Let(b) = s {
+                    if vars.contains_key(&b.name.name) {
+                        self.error(
+                            Diagnostic::new(
+                                Code::NameDuplicate,
+                                b.name.span,
+                                format!("`{}` is bound twice in this block", b.name.name),
+                            )
+                            .label("bound again here")
+                            .help("give the second binding another name"),
+                        );
+                        continue;
+                    }
+                    if let Some(v) = self.eval(&b.value, &current) {
+                        vars.insert(b.name.name.clone(), v);
+                        current = Rc::new(Frame {
+                            vars: vars.clone(),
+                            parent: Some(scope.clone()),
+                            prefix: scope.prefix.clone(),
+                            transform: scope.transform,
+                            placing: scope.placing.clone(),
+                        });
+                    } else {
+                        // Poison the name so that uses do not report it as unknown.
+                        vars.insert(b.name.name.clone(), Value::Str(POISON.into()));
+                    }
+                }
+            }
+            Rc::new(Frame {
+                vars,
+                parent: Some(scope.clone()),
+                prefix: scope.prefix.clone(),
+                transform: scope.transform,
+                placing: scope.placing.clone(),
+            })
+        } else {
+            scope.clone()
+        };
+        for s in stmts {
+            self.stmt(s, &scope);
+        }
+    }
+
+    fn stmt(&mut self, s: &'a Stmt, scope: &Scope) {
+        match s {
+            Stmt::Let(_) => {}
+            Stmt::Place(p) => self.place(p, scope),
+            Stmt::For(f) => self.for_loop(f, scope),
+            Stmt::Group(g) => match &g.content {
+                ast::GroupContent::Body(body) => {
+                    let mut prefix = scope.prefix.clone();
+                    prefix.push(Key::Name(g.name.name.clone()));
+                    if self.groups.exists(&prefix) {
+                        self.error(duplicate_group(&g.name, &prefix));
+                    }
+                    self.groups.ensure(&prefix);
+                    let inner = child(scope, prefix, scope.transform);
+                    let body: Vec<&Stmt> = body.iter().collect();
+                    self.walk(&body, &inner);
+                }
+                ast::GroupContent::Select(_) => self.defer(s, scope),
+            },
+            Stmt::Generator(g) => self.generator(g, scope),
+            _ => self.defer(s, scope),
+        }
+    }
+
+    fn defer(&mut self, stmt: &'a Stmt, scope: &Scope) {
+        self.deferred.push(Deferred {
+            stmt,
+            scope: scope.clone(),
+        });
+    }
+
+    fn place(&mut self, p: &'a ast::Place, scope: &Scope) {
+        let Some(comp) = self.components.get(&p.component.name).copied() else {
+            let names: Vec<&str> = self.components.keys().map(|s| s.as_str()).collect();
+            let help = did_you_mean(&p.component.name, names.iter().copied(), || {
+                "declare it with `component NAME(params) { … }`".into()
+            });
+            self.error(
+                Diagnostic::new(
+                    Code::NameUnknown,
+                    p.component.span,
+                    format!("unknown component `{}`", p.component.name),
+                )
+                .label("not declared")
+                .help(help),
+            );
+            return;
+        };
+        if scope.placing.len() >= MAX_DEPTH || scope.placing.contains(&comp.name.name) {
+            self.error(
+                Diagnostic::new(
+                    Code::ComponentRecursion,
+                    p.span,
+                    format!(
+                        "component `{}` places itself (through {})",
+                        comp.name.name,
+                        scope.placing.join(" → ")
+                    ),
+                )
+                .label("placed again here")
+                .help("a component cannot contain itself; place the parts side by side"),
+            );
+            return;
+        }
+        if !self.count_iteration(p.span) {
+            return;
+        }
+        let Some(instance) = self.instance_path(&p.instance, scope) else {
+            return;
+        };
+        let mut prefix = scope.prefix.clone();
+        prefix.extend(instance);
+        if self.groups.exists(&prefix) {
+            self.error(duplicate_group(
+                &Ident {
+                    name: super::groups::PathDisplay(&prefix).to_string(),
+                    span: p.instance.span,
+                },
+                &prefix,
+            ));
+            return;
+        }
+        self.groups.ensure(&prefix);
+
+        // Arguments are evaluated where the placement stands.
+        let Some(vars) = self.bind_args(comp, p, scope) else {
+            return;
+        };
+
+        let mut local = Transform::identity();
+        for t in &p.transforms {
+            let Some(step) = self.transform(t, scope) else {
+                return;
+            };
+            local = step.after(&local);
+        }
+        let transform = scope.transform.after(&local);
+        let mut placing = scope.placing.clone();
+        placing.push(comp.name.name.clone());
+        let frame = Rc::new(Frame {
+            vars,
+            parent: None,
+            prefix,
+            transform,
+            placing,
+        });
+        let body: Vec<&Stmt> = comp.body.iter().collect();
+        self.walk(&body, &frame);
+    }
+
+    fn bind_args(
+        &mut self,
+        comp: &'a ast::Component,
+        p: &'a ast::Place,
+        scope: &Scope,
+    ) -> Option<HashMap<String, Value>> {
+        let mut given: HashMap<String, (&Expr, Span)> = HashMap::new();
+        let mut ok = true;
+        for (i, a) in p.args.iter().enumerate() {
+            let name = match &a.name {
+                Some(n) => {
+                    if !comp.params.iter().any(|cp| cp.name.name == n.name) {
+                        let help = did_you_mean(
+                            &n.name,
+                            comp.params.iter().map(|cp| cp.name.name.as_str()),
+                            || format!("`{}` takes {}", comp.name.name, param_list(comp)),
+                        );
+                        self.error(
+                            Diagnostic::new(
+                                Code::ComponentParamUnknown,
+                                n.span,
+                                format!(
+                                    "component `{}` has no parameter `{}`",
+                                    comp.name.name, n.name
+                                ),
+                            )
+                            .label("unknown parameter")
+                            .help(help)
+                            .note(comp.name.span, "declared here"),
+                        );
+                        ok = false;
+                        continue;
+                    }
+                    n.name.clone()
+                }
+                None => match comp.params.get(i) {
+                    Some(cp) => cp.name.name.clone(),
+                    None => {
+                        self.error(
+                            Diagnostic::new(
+                                Code::ComponentParamUnknown,
+                                a.value.span,
+                                format!(
+                                    "component `{}` takes {} argument(s), but this is argument {}",
+                                    comp.name.name,
+                                    comp.params.len(),
+                                    i + 1
+                                ),
+                            )
+                            .label("one too many")
+                            .help(format!(
+                                "`{}` takes {}",
+                                comp.name.name,
+                                param_list(comp)
+                            )),
+                        );
+                        ok = false;
+                        continue;
+                    }
+                },
+            };
+            if given
+                .insert(name.clone(), (&a.value, a.value.span))
+                .is_some()
+            {
+                self.error(
+                    Diagnostic::new(
+                        Code::ComponentParamUnknown,
+                        a.value.span,
+                        format!("parameter `{name}` is given twice"),
+                    )
+                    .label("given again here"),
+                );
+                ok = false;
+            }
+        }
+        let mut vars = HashMap::new();
+        for cp in &comp.params {
+            let value = match (given.get(&cp.name.name), &cp.default) {
+                (Some((e, _)), _) => self.eval(e, scope),
+                (None, Some(d)) => {
+                    // Defaults see the parameters bound before them.
+                    let frame = Rc::new(Frame {
+                        vars: vars.clone(),
+                        parent: None,
+                        prefix: vec![],
+                        transform: Transform::identity(),
+                        placing: vec![],
+                    });
+                    self.eval(d, &frame)
+                }
+                (None, None) => {
+                    self.error(
+                        Diagnostic::new(
+                            Code::ComponentParamMissing,
+                            p.component.span.to(p.instance.span),
+                            format!(
+                                "component `{}` needs a value for `{}`",
+                                comp.name.name, cp.name.name
+                            ),
+                        )
+                        .label(format!("`{}` not given", cp.name.name))
+                        .help(format!(
+                            "pass it as `{}({} = …)`",
+                            comp.name.name, cp.name.name
+                        ))
+                        .note(cp.name.span, "declared without a default here"),
+                    );
+                    ok = false;
+                    continue;
+                }
+            };
+            match value {
+                Some(v) => {
+                    vars.insert(cp.name.name.clone(), v);
+                }
+                None => ok = false,
+            }
+        }
+        ok.then_some(vars)
+    }
+
+    fn transform(&mut self, t: &'a ast::Transform, scope: &Scope) -> Option<Transform> {
+        match t {
+            ast::Transform::Translate(e) => {
+                let v = self.eval_vector(e, Dimension::LENGTH, scope)?;
+                Some(Transform::translation(v))
+            }
+            ast::Transform::Rotate { angle, axis, span } => {
+                let a = self.eval_scalar(angle, Dimension::NONE, scope)?;
+                let axis = match axis {
+                    Some(ax) if self.dim == 3 => self.eval_vector(ax, Dimension::NONE, scope)?,
+                    Some(ax) => {
+                        self.error(
+                            Diagnostic::new(Code::ValueKind, ax.span, "a 2-D rotation has no axis")
+                                .label("not used in 2-D")
+                                .help("remove `about …`: 2-D rotations turn about z"),
+                        );
+                        return None;
+                    }
+                    None => [0.0, 0.0, 1.0],
+                };
+                match Transform::rotation(a, axis) {
+                    Some(r) => Some(r),
+                    None => {
+                        self.error(
+                            Diagnostic::new(Code::ValueRange, *span, "the rotation axis is zero")
+                                .label("zero axis")
+                                .help("give a non-zero axis, e.g. `about (0, 0, 1)`"),
+                        );
+                        None
+                    }
+                }
+            }
+            ast::Transform::Mirror { axis, span } => {
+                if *axis >= self.dim {
+                    self.error(
+                        Diagnostic::new(Code::ValueRange, *span, "a 2-D scene has no z axis")
+                            .label("z in 2-D")
+                            .help("mirror x or y"),
+                    );
+                    return None;
+                }
+                Some(Transform::mirror(*axis))
+            }
+        }
+    }
+
+    fn for_loop(&mut self, f: &'a ast::ForLoop, scope: &Scope) {
+        let (Some(a), Some(b)) = (
+            self.eval_integer(&f.start, scope),
+            self.eval_integer(&f.end, scope),
+        ) else {
+            return;
+        };
+        let body: Vec<&Stmt> = f.body.iter().collect();
+        for i in a..b {
+            if !self.count_iteration(f.span) {
+                return;
+            }
+            let mut vars = HashMap::new();
+            vars.insert(f.var.name.clone(), Value::number(i as f64));
+            let frame = Rc::new(Frame {
+                vars,
+                parent: Some(scope.clone()),
+                prefix: scope.prefix.clone(),
+                transform: scope.transform,
+                placing: scope.placing.clone(),
+            });
+            self.walk(&body, &frame);
+        }
+    }
+
+    fn count_iteration(&mut self, span: Span) -> bool {
+        self.iterations += 1;
+        if self.iterations > MAX_ITERATIONS {
+            if self.iterations == MAX_ITERATIONS + 1 {
+                self.error(
+                    Diagnostic::new(
+                        Code::Limit,
+                        span,
+                        format!("more than {MAX_ITERATIONS} loop iterations and placements"),
+                    )
+                    .label("the limit is passed here")
+                    .help("check the loop bounds"),
+                );
+            }
+            return false;
+        }
+        true
+    }
+
+    /// Evaluate an instance path such as `cilia.up[i]` into keys.
+    pub fn instance_path(&mut self, p: &'a ast::Path, scope: &Scope) -> Option<Vec<Key>> {
+        let mut keys = vec![Key::Name(p.head.name.clone())];
+        for s in &p.segments {
+            match s {
+                ast::Segment::Field(n) => keys.push(Key::Name(n.name.clone())),
+                ast::Segment::Index(e) => keys.push(Key::Index(self.eval_integer(e, scope)?)),
+                ast::Segment::AnyField(sp) | ast::Segment::AnyIndex(sp) => {
+                    self.error(
+                        Diagnostic::new(Code::ValueKind, *sp, "an instance name cannot hold `*`")
+                            .label("wildcard")
+                            .help("name the instance, e.g. `as up[i]`"),
+                    );
+                    return None;
+                }
+            }
+        }
+        Some(keys)
+    }
+
+    /// Add particles of one type at scene positions to the group at `path`.
+    pub fn add_particles(
+        &mut self,
+        path: &[Key],
+        kind: u32,
+        positions: &[[f64; 3]],
+        velocity: [f64; 3],
+    ) -> Vec<u32> {
+        let first = self.particles.len() as u32;
+        let ids: Vec<u32> = (first..first + positions.len() as u32).collect();
+        self.particles.position.extend_from_slice(positions);
+        self.particles
+            .velocity
+            .extend(std::iter::repeat_n(velocity, positions.len()));
+        self.particles
+            .kind
+            .extend(std::iter::repeat_n(kind, positions.len()));
+        let defaults = self.types[kind as usize].properties.clone();
+        for col in &mut self.particles.properties {
+            let v = defaults
+                .iter()
+                .find(|p| p.name == col.name)
+                .map_or(f64::NAN, |p| p.default);
+            col.values.extend(std::iter::repeat_n(v, positions.len()));
+        }
+        self.groups.add(path, &ids, true);
+        ids
+    }
+}
+
+/// Value a failed `let` leaves behind so that its uses stay quiet.
+pub(super) const POISON: &str = "\u{0}poison";
+
+pub(super) fn child(scope: &Scope, prefix: Vec<Key>, transform: Transform) -> Scope {
+    Rc::new(Frame {
+        vars: HashMap::new(),
+        parent: Some(scope.clone()),
+        prefix,
+        transform,
+        placing: scope.placing.clone(),
+    })
+}
+
+fn param_list(c: &ast::Component) -> String {
+    if c.params.is_empty() {
+        return "no parameters".into();
+    }
+    c.params
+        .iter()
+        .map(|p| format!("`{}`", p.name.name))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+pub(super) fn duplicate(what: &str, name: &Ident, prev: Span) -> Diagnostic {
+    Diagnostic::new(
+        Code::NameDuplicate,
+        name.span,
+        format!("{what} `{}` is defined twice", name.name),
+    )
+    .label("defined again here")
+    .help(format!(
+        "rename one of them; names of a {what} must be unique"
+    ))
+    .note(prev, "first defined here")
+}
+
+fn duplicate_group(name: &Ident, path: &[Key]) -> Diagnostic {
+    Diagnostic::new(
+        Code::NameDuplicate,
+        name.span,
+        format!(
+            "group `{}` is defined twice",
+            super::groups::PathDisplay(path)
+        ),
+    )
+    .label("defined again here")
+    .help("give each group, generator and instance its own name")
+}

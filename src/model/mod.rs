@@ -1,0 +1,234 @@
+//! The typed model and its builder.
+//!
+//! [`load`] reads a scene file and everything it imports into a
+//! [`SceneSource`]; [`SceneSource::build`] turns it into a [`Model`] for one
+//! [`Realization`]. Building is cheap, so an ensemble builds one model per
+//! run from the same source.
+
+mod build;
+mod eval;
+mod geometry;
+mod groups;
+mod params;
+mod props;
+mod resolve;
+mod scene;
+mod select;
+mod types;
+mod value;
+
+use std::path::{Path, PathBuf};
+
+use crate::diagnostics::{Code, Diagnostic, Sources};
+use crate::syntax::{self, ast, FileId, Span};
+
+pub use geometry::Transform;
+pub use params::fnv1a;
+pub use types::*;
+pub use value::Value;
+
+/// A scene's parsed files, ready to build.
+#[derive(Debug, Clone)]
+pub struct SceneSource {
+    /// Text of every file read.
+    pub sources: Sources,
+    /// Parsed files, parallel to `sources`.
+    files: Vec<Option<ast::File>>,
+    /// File ids in the order their items are taken: each import before the
+    /// file that imports it, every file once.
+    order: Vec<FileId>,
+    /// `--set NAME=VALUE` overrides, parsed.
+    overrides: Vec<(ast::Ident, ast::Expr)>,
+}
+
+/// Why a scene could not be loaded.
+#[derive(Debug)]
+pub enum LoadError {
+    /// The top-level file could not be read (an I/O error, exit code 2).
+    Io(PathBuf, std::io::Error),
+    /// The scene has errors; they are reported against `SceneSource::sources`.
+    Invalid(Box<SceneSource>, Vec<Diagnostic>),
+}
+
+/// Read a scene file and its imports.
+pub fn load(path: &Path) -> Result<SceneSource, LoadError> {
+    let text = std::fs::read_to_string(path).map_err(|e| LoadError::Io(path.to_path_buf(), e))?;
+    let mut src = SceneSource {
+        sources: Sources::new(),
+        files: vec![],
+        order: vec![],
+        overrides: vec![],
+    };
+    let canonical = path.canonicalize().unwrap_or_else(|_| path.to_path_buf());
+    let id = src.sources.add(canonical, path.display().to_string(), text);
+    src.files.push(None);
+    let mut errors = Vec::new();
+    src.read(id, &mut vec![id], &mut errors);
+    if errors.is_empty() {
+        Ok(src)
+    } else {
+        Err(LoadError::Invalid(Box::new(src), errors))
+    }
+}
+
+/// Parse a scene from text (for tests and the library API); imports are
+/// resolved relative to the working directory.
+pub fn load_str(
+    name: &str,
+    text: &str,
+) -> Result<SceneSource, Box<(SceneSource, Vec<Diagnostic>)>> {
+    let mut src = SceneSource {
+        sources: Sources::new(),
+        files: vec![],
+        order: vec![],
+        overrides: vec![],
+    };
+    let id = src.sources.add(PathBuf::from(name), name.to_string(), text);
+    src.files.push(None);
+    let mut errors = Vec::new();
+    src.read(id, &mut vec![id], &mut errors);
+    if errors.is_empty() {
+        Ok(src)
+    } else {
+        Err(Box::new((src, errors)))
+    }
+}
+
+impl SceneSource {
+    fn read(&mut self, id: FileId, stack: &mut Vec<FileId>, errors: &mut Vec<Diagnostic>) {
+        let text = self.sources.get(id).text.clone();
+        let file = match syntax::parse(&text, id) {
+            Ok(f) => f,
+            Err(d) => {
+                errors.push(d);
+                return;
+            }
+        };
+        let dir = self
+            .sources
+            .get(id)
+            .path
+            .parent()
+            .map(Path::to_path_buf)
+            .unwrap_or_default();
+        for item in &file.items {
+            let ast::Item::Import(imp) = item else {
+                continue;
+            };
+            let target = dir.join(&imp.path);
+            let canonical = target.canonicalize().unwrap_or_else(|_| target.clone());
+            if let Some(existing) = self.sources.find(&canonical) {
+                if stack.contains(&existing) {
+                    let chain: Vec<String> = stack
+                        .iter()
+                        .map(|f| self.sources.get(*f).name.clone())
+                        .chain(std::iter::once(imp.path.clone()))
+                        .collect();
+                    errors.push(
+                        Diagnostic::new(
+                            Code::ImportCycle,
+                            imp.span,
+                            format!("circular import: {}", chain.join(" → ")),
+                        )
+                        .label("imports a file that is already being imported")
+                        .help("move what both files need into a third file that both import"),
+                    );
+                }
+                // Already read: its items are taken once.
+                continue;
+            }
+            let text = match std::fs::read_to_string(&target) {
+                Ok(t) => t,
+                Err(e) => {
+                    errors.push(
+                        Diagnostic::new(
+                            Code::ImportMissing,
+                            imp.span,
+                            format!("cannot read `{}`: {e}", imp.path),
+                        )
+                        .label("imported here")
+                        .help(format!(
+                            "the path is relative to this file's folder ({})",
+                            dir.display()
+                        )),
+                    );
+                    continue;
+                }
+            };
+            let name = self.sources.get(id).name.clone();
+            let shown = Path::new(&name)
+                .parent()
+                .map(|p| p.join(&imp.path).display().to_string())
+                .unwrap_or_else(|| imp.path.clone());
+            let child = self.sources.add(canonical, shown, text);
+            self.files.push(None);
+            stack.push(child);
+            self.read(child, stack, errors);
+            stack.pop();
+        }
+        self.files[id.0 as usize] = Some(file);
+        self.order.push(id);
+    }
+
+    /// Override parameters: `(name, expression text)` pairs, as `--set` gives
+    /// them. Each text is parsed as an expression.
+    pub fn set_overrides(&mut self, sets: &[(String, String)]) -> Result<(), Vec<Diagnostic>> {
+        let mut errors = Vec::new();
+        self.overrides.clear();
+        for (name, value) in sets {
+            let label = format!("--set {name}");
+            let id = self
+                .sources
+                .add(PathBuf::from(&label), label.clone(), value.clone());
+            self.files.push(None);
+            match syntax::parse_expr(value, id) {
+                Ok(expr) => self.overrides.push((
+                    ast::Ident {
+                        name: name.clone(),
+                        span: Span::new(id, 0, value.len()),
+                    },
+                    expr,
+                )),
+                Err(d) => errors.push(d),
+            }
+        }
+        if errors.is_empty() {
+            Ok(())
+        } else {
+            Err(errors)
+        }
+    }
+
+    /// A hash of every file's text, in load order.
+    pub fn hash(&self) -> String {
+        let mut bytes = Vec::new();
+        for id in &self.order {
+            bytes.extend_from_slice(self.sources.get(*id).text.as_bytes());
+            bytes.push(0);
+        }
+        for (n, e) in &self.overrides {
+            bytes.extend_from_slice(n.name.as_bytes());
+            bytes.extend_from_slice(format!("{e:?}").as_bytes());
+        }
+        format!("{:016x}", fnv1a(&bytes))
+    }
+
+    /// Build the model of one realization.
+    pub fn build(&self, realization: &Realization) -> Result<Model, Vec<Diagnostic>> {
+        let items: Vec<&ast::Item> = self
+            .order
+            .iter()
+            .filter_map(|id| self.files[id.0 as usize].as_ref())
+            .flat_map(|f| f.items.iter())
+            .collect();
+        let b = build::Builder::new(&self.sources, realization.clone());
+        let mut model = b.build(&items, &self.overrides)?;
+        model.scene.hash = self.hash();
+        Ok(model)
+    }
+
+    /// The nominal model: every distribution at its mean.
+    pub fn nominal(&self) -> Result<Model, Vec<Diagnostic>> {
+        self.build(&Realization::default())
+    }
+}

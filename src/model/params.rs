@@ -1,0 +1,256 @@
+//! Top-level parameters: declaration, overrides, lazy evaluation in
+//! dependency order, and sampling of distributions per run.
+//!
+//! Each parameter draws from its own random stream, seeded from the scene
+//! seed, the run index and the parameter's name, so a value depends on
+//! nothing else: adding a parameter never changes another's draw.
+
+use rand::{RngCore, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use crate::diagnostics::{did_you_mean, Code, Diagnostic, Sources};
+use crate::syntax::ast::{Expr, Ident};
+use crate::syntax::Span;
+
+use super::build::Builder;
+use super::types::{Distribution, Parameter, Realization};
+use super::value::Value;
+
+#[derive(Debug, Clone)]
+enum State {
+    Pending,
+    Evaluating,
+    Done(Value),
+    Failed,
+}
+
+#[derive(Debug)]
+struct Slot<'a> {
+    name: Ident,
+    expr: &'a Expr,
+    overridden: bool,
+    state: State,
+    random: bool,
+    distribution: Option<Distribution>,
+}
+
+/// The random stream of one parameter's evaluation.
+#[derive(Debug)]
+pub(super) struct Draws {
+    rng: ChaCha8Rng,
+    /// Nominal builds take each distribution's mean.
+    nominal: bool,
+    /// Whether a distribution was drawn.
+    pub random: bool,
+    /// The distribution, when the whole expression is one.
+    pub top: Option<Distribution>,
+}
+
+impl Draws {
+    fn unit(&mut self) -> f64 {
+        // 53 random bits → [0, 1).
+        (self.rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+    }
+
+    /// A draw from `d` (its mean in a nominal build).
+    pub fn sample(&mut self, d: Distribution) -> f64 {
+        self.random = true;
+        match d {
+            Distribution::Uniform { lo, hi } if self.nominal => 0.5 * (lo + hi),
+            Distribution::Normal { mean, .. } if self.nominal => mean,
+            Distribution::Uniform { lo, hi } => lo + (hi - lo) * self.unit(),
+            Distribution::Normal { mean, sd } => {
+                // Box–Muller; 1 − u keeps the logarithm finite.
+                let u1 = 1.0 - self.unit();
+                let u2 = self.unit();
+                mean + sd * (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+            }
+        }
+    }
+}
+
+/// FNV-1a, 64-bit: a hash whose value never changes between builds.
+pub fn fnv1a(bytes: &[u8]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in bytes {
+        h ^= *b as u64;
+        h = h.wrapping_mul(0x0100_0000_01b3);
+    }
+    h
+}
+
+fn stream_seed(seed: u64, run: u64, name: &str) -> u64 {
+    let mut bytes = seed.to_le_bytes().to_vec();
+    bytes.extend_from_slice(&run.to_le_bytes());
+    bytes.extend_from_slice(name.as_bytes());
+    fnv1a(&bytes)
+}
+
+/// The parameter table.
+#[derive(Debug)]
+pub(super) struct Params<'a> {
+    slots: Vec<Slot<'a>>,
+    realization: Realization,
+    /// The seed in force (the realization's, or the scene's).
+    pub seed: u64,
+    /// Streams of the parameters being evaluated, innermost last.
+    pub stack: Vec<Draws>,
+}
+
+impl<'a> Params<'a> {
+    pub fn new(realization: Realization) -> Params<'a> {
+        Params {
+            slots: vec![],
+            seed: realization.seed.unwrap_or(0),
+            realization,
+            stack: vec![],
+        }
+    }
+
+    fn index(&self, name: &str) -> Option<usize> {
+        self.slots.iter().position(|s| s.name.name == name)
+    }
+
+    /// Declare a parameter; on a duplicate, returns the first one's span.
+    pub fn declare(&mut self, name: &Ident, expr: &'a Expr) -> Result<(), Span> {
+        if let Some(i) = self.index(&name.name) {
+            return Err(self.slots[i].name.span);
+        }
+        self.slots.push(Slot {
+            name: name.clone(),
+            expr,
+            overridden: false,
+            state: State::Pending,
+            random: false,
+            distribution: None,
+        });
+        Ok(())
+    }
+
+    /// Replace a parameter's definition (`--set` or a population).
+    pub fn replace(&mut self, name: &Ident, expr: &'a Expr) -> Result<(), Diagnostic> {
+        match self.index(&name.name) {
+            Some(i) => {
+                self.slots[i].expr = expr;
+                self.slots[i].overridden = true;
+                Ok(())
+            }
+            None => {
+                let help = did_you_mean(&name.name, self.names(), || {
+                    "only parameters declared with `param` can be set".into()
+                });
+                Err(Diagnostic::new(
+                    Code::NameUnknown,
+                    name.span,
+                    format!("unknown parameter `{}`", name.name),
+                )
+                .label("not a parameter")
+                .help(help))
+            }
+        }
+    }
+
+    /// Names of all parameters.
+    pub fn names(&self) -> impl Iterator<Item = &str> + Clone {
+        self.slots.iter().map(|s| s.name.name.as_str())
+    }
+
+    /// Whether `name` is a parameter.
+    pub fn contains(&self, name: &str) -> bool {
+        self.index(name).is_some()
+    }
+
+    /// The parameters with their values, in declaration order.
+    pub fn finish(&self, sources: &Sources) -> Vec<Parameter> {
+        self.slots
+            .iter()
+            .filter_map(|s| match &s.state {
+                State::Done(v) => Some(Parameter {
+                    name: s.name.name.clone(),
+                    dimension: v.dimension().unwrap_or_default(),
+                    value: v.numbers(),
+                    source: source_text(sources, s.expr.span),
+                    distribution: s.distribution,
+                    random: s.random,
+                    overridden: s.overridden,
+                }),
+                _ => None,
+            })
+            .collect()
+    }
+}
+
+impl<'a> Builder<'a> {
+    /// The value of a parameter, evaluating it (and what it depends on) on
+    /// first use. `None` after reporting an error.
+    pub(super) fn param(&mut self, name: &Ident) -> Option<Value> {
+        let i = self.params.index(&name.name)?;
+        match self.params.slots[i].state.clone() {
+            State::Done(v) => return Some(v),
+            State::Failed => return None,
+            State::Evaluating => {
+                let def = self.params.slots[i].name.span;
+                self.error(
+                    Diagnostic::new(
+                        Code::ParamCycle,
+                        name.span,
+                        format!("parameter `{}` depends on itself", name.name),
+                    )
+                    .label("used here while it is being defined")
+                    .help("break the cycle: one of the parameters must not use the other")
+                    .note(def, "defined here"),
+                );
+                self.params.slots[i].state = State::Failed;
+                return None;
+            }
+            State::Pending => {}
+        }
+        self.params.slots[i].state = State::Evaluating;
+        let r = &self.params.realization;
+        let nominal = r.run_index.is_none();
+        let seed = stream_seed(self.params.seed, r.run_index.unwrap_or(0), &name.name);
+        self.params.stack.push(Draws {
+            rng: ChaCha8Rng::seed_from_u64(seed),
+            nominal,
+            random: false,
+            top: None,
+        });
+        let expr = self.params.slots[i].expr;
+        let global = Self::global_scope();
+        let v = self.eval(expr, &global);
+        let draws = self.params.stack.pop().expect("pushed above");
+        let slot = &mut self.params.slots[i];
+        // A cycle found below may have failed this slot already.
+        if matches!(slot.state, State::Failed) {
+            return None;
+        }
+        slot.random = draws.random;
+        slot.distribution = draws.top;
+        match v {
+            Some(v) => {
+                slot.state = State::Done(v.clone());
+                Some(v)
+            }
+            None => {
+                slot.state = State::Failed;
+                None
+            }
+        }
+    }
+
+    /// Evaluate the parameters nothing referred to, so their errors show.
+    pub(super) fn evaluate_unused_params(&mut self) {
+        let names: Vec<Ident> = self.params.slots.iter().map(|s| s.name.clone()).collect();
+        for n in names {
+            self.param(&n);
+        }
+    }
+}
+
+/// The text a span covers.
+pub(super) fn source_text(sources: &Sources, span: Span) -> String {
+    let text = &sources.get(span.file).text;
+    text.get(span.start as usize..span.end as usize)
+        .unwrap_or_default()
+        .to_string()
+}

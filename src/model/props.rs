@@ -1,0 +1,417 @@
+//! Reading the entries of a block against what the block accepts.
+//!
+//! A [`Props`] hands out each key once and remembers every key asked for;
+//! whatever is left at [`Props::finish`] is unknown and gets a "did you
+//! mean" among the keys the block does accept.
+
+use crate::diagnostics::{did_you_mean, Code, Diagnostic};
+use crate::syntax::ast::{Arg, Binding, Block, Body, Entry, Expr, ExprKind, Property};
+use crate::units::Dimension;
+
+use super::build::{Builder, Scope};
+
+/// The entries of one block being read.
+pub(super) struct Props<'a> {
+    body: &'a Body,
+    used: Vec<bool>,
+    known: Vec<&'static str>,
+    /// What the block is, for messages (`ring`, `scene`, …).
+    pub what: String,
+}
+
+impl<'a> Props<'a> {
+    pub fn new(body: &'a Body, what: impl Into<String>) -> Props<'a> {
+        Props {
+            body,
+            used: vec![false; body.entries.len()],
+            known: vec![],
+            what: what.into(),
+        }
+    }
+
+    /// The property `key`, if present. A second one is an error.
+    pub fn get(&mut self, b: &mut Builder, key: &'static str) -> Option<&'a Property> {
+        self.known.push(key);
+        let mut found: Option<&'a Property> = None;
+        for (i, e) in self.body.entries.iter().enumerate() {
+            if let Entry::Property(p) = e {
+                if p.key.name == key {
+                    self.used[i] = true;
+                    if let Some(first) = found {
+                        b.error(
+                            Diagnostic::new(
+                                Code::PropertyDuplicate,
+                                p.key.span,
+                                format!("`{key}` is given twice in this {}", self.what),
+                            )
+                            .label("given again here")
+                            .help("keep one of them")
+                            .note(first.key.span, "first given here"),
+                        );
+                    } else {
+                        found = Some(p);
+                    }
+                }
+            }
+        }
+        found
+    }
+
+    /// The property `key`, reporting it missing when absent.
+    pub fn require(
+        &mut self,
+        b: &mut Builder,
+        key: &'static str,
+        example: &str,
+    ) -> Option<&'a Property> {
+        let p = self.get(b, key);
+        if p.is_none() {
+            b.error(
+                Diagnostic::new(
+                    Code::PropertyMissing,
+                    self.head(),
+                    format!("this {} needs `{key}`", self.what),
+                )
+                .label(format!("no `{key}`"))
+                .help(format!("add `{key} {example}`")),
+            );
+        }
+        p
+    }
+
+    /// Where to point when something is missing: the opening of the body.
+    pub fn head(&self) -> crate::syntax::Span {
+        let s = self.body.span;
+        crate::syntax::Span {
+            end: s.start + 1.min(s.len() as u32),
+            ..s
+        }
+    }
+
+    /// All `name = expr` entries.
+    pub fn assignments(&mut self) -> Vec<&'a Binding> {
+        let mut out = vec![];
+        for (i, e) in self.body.entries.iter().enumerate() {
+            if let Entry::Assign(a) = e {
+                self.used[i] = true;
+                out.push(a);
+            }
+        }
+        out
+    }
+
+    /// All nested blocks of this kind.
+    pub fn blocks(&mut self, kind: &'static str) -> Vec<&'a Block> {
+        self.known.push(kind);
+        let mut out = vec![];
+        for (i, e) in self.body.entries.iter().enumerate() {
+            if let Entry::Block(bl) = e {
+                if bl.kind.name == kind {
+                    self.used[i] = true;
+                    out.push(bl);
+                }
+            }
+        }
+        out
+    }
+
+    /// Report every entry nobody asked for.
+    pub fn finish(self, b: &mut Builder) {
+        for (i, e) in self.body.entries.iter().enumerate() {
+            if self.used[i] {
+                continue;
+            }
+            let (key, span) = match e {
+                Entry::Property(p) => (&p.key.name, p.key.span),
+                Entry::Block(bl) => (&bl.kind.name, bl.kind.span),
+                Entry::Assign(a) => {
+                    b.error(
+                        Diagnostic::new(
+                            Code::PropertyUnknown,
+                            a.name.span,
+                            format!("a {} takes no `name = value` entries", self.what),
+                        )
+                        .label("not accepted here")
+                        .help(format!(
+                            "the {} takes {}",
+                            self.what,
+                            list(&self.known)
+                        )),
+                    );
+                    continue;
+                }
+            };
+            let help = did_you_mean(key, self.known.iter().copied(), || {
+                format!("the {} takes {}", self.what, list(&self.known))
+            });
+            b.error(
+                Diagnostic::new(
+                    Code::PropertyUnknown,
+                    span,
+                    format!("unknown property `{key}` in this {}", self.what),
+                )
+                .label("unknown")
+                .help(help),
+            );
+        }
+    }
+}
+
+fn list(keys: &[&str]) -> String {
+    let mut k: Vec<&str> = keys.to_vec();
+    k.sort();
+    k.dedup();
+    if k.is_empty() {
+        return "nothing".into();
+    }
+    k.iter()
+        .map(|s| format!("`{s}`"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+impl<'a> Builder<'a> {
+    /// The single argument of a property.
+    pub(super) fn one_arg<'p>(&mut self, p: &'p Property) -> Option<&'p Expr> {
+        match p.args.as_slice() {
+            [Arg::Expr(e)] => Some(e),
+            [Arg::Range(_, _, s)] => {
+                self.error(
+                    Diagnostic::new(
+                        Code::ValueKind,
+                        *s,
+                        format!("`{}` takes a value, not a range", p.key.name),
+                    )
+                    .label("a range"),
+                );
+                None
+            }
+            args => {
+                self.error(
+                    Diagnostic::new(
+                        Code::PropertyArity,
+                        p.span,
+                        format!("`{}` takes one value, found {}", p.key.name, args.len()),
+                    )
+                    .label("wrong number of values")
+                    .help("give one value; separate properties with a newline or `;`"),
+                );
+                None
+            }
+        }
+    }
+
+    /// A scalar property of a dimension.
+    pub(super) fn prop_scalar(
+        &mut self,
+        p: &Property,
+        dim: Dimension,
+        scope: &Scope,
+    ) -> Option<f64> {
+        let e = self.one_arg(p)?;
+        self.eval_scalar(e, dim, scope)
+    }
+
+    /// A scalar property that must be > 0 (`strict`) or ≥ 0.
+    pub(super) fn prop_positive(
+        &mut self,
+        p: &Property,
+        dim: Dimension,
+        strict: bool,
+        scope: &Scope,
+    ) -> Option<f64> {
+        let x = self.prop_scalar(p, dim, scope)?;
+        let bad = if strict { x <= 0.0 } else { x < 0.0 };
+        if bad {
+            let e = self.one_arg(p)?;
+            self.error(
+                Diagnostic::new(
+                    Code::ValueRange,
+                    e.span,
+                    format!(
+                        "`{}` must be {}, found {}",
+                        p.key.name,
+                        if strict { "positive" } else { "non-negative" },
+                        show(x, dim)
+                    ),
+                )
+                .label(if strict { "not positive" } else { "negative" })
+                .help(format!(
+                    "give `{}` a value {} 0",
+                    p.key.name,
+                    if strict { ">" } else { "≥" }
+                )),
+            );
+            return None;
+        }
+        Some(x)
+    }
+
+    /// A vector property.
+    pub(super) fn prop_vector(
+        &mut self,
+        p: &Property,
+        dim: Dimension,
+        scope: &Scope,
+    ) -> Option<[f64; 3]> {
+        let e = self.one_arg(p)?;
+        self.eval_vector(e, dim, scope)
+    }
+
+    /// A whole-number property in `[min, max]`.
+    pub(super) fn prop_count(
+        &mut self,
+        p: &Property,
+        min: i64,
+        max: i64,
+        scope: &Scope,
+    ) -> Option<i64> {
+        let e = self.one_arg(p)?;
+        let n = self.eval_integer(e, scope)?;
+        if n < min || n > max {
+            let msg = if n < min {
+                format!("`{}` must be at least {min}, found {n}", p.key.name)
+            } else {
+                format!("`{}` must be at most {max}, found {n}", p.key.name)
+            };
+            self.error(
+                Diagnostic::new(
+                    if n > max {
+                        Code::Limit
+                    } else {
+                        Code::ValueRange
+                    },
+                    e.span,
+                    msg,
+                )
+                .label("out of range"),
+            );
+            return None;
+        }
+        Some(n)
+    }
+
+    /// A keyword property: a bare word out of `choices`.
+    pub(super) fn prop_keyword(
+        &mut self,
+        p: &Property,
+        choices: &[&'static str],
+    ) -> Option<&'static str> {
+        let e = self.one_arg(p)?;
+        self.keyword(e, &p.key.name, choices)
+    }
+
+    /// A bare word out of `choices`.
+    pub(super) fn keyword(
+        &mut self,
+        e: &Expr,
+        what: &str,
+        choices: &[&'static str],
+    ) -> Option<&'static str> {
+        let word = match &e.kind {
+            ExprKind::Path(path) => path.as_name().map(|n| n.name.as_str()),
+            _ => None,
+        };
+        let options = choices
+            .iter()
+            .map(|c| format!("`{c}`"))
+            .collect::<Vec<_>>()
+            .join(", ");
+        match word {
+            Some(w) => match choices.iter().find(|c| **c == w) {
+                Some(c) => Some(c),
+                None => {
+                    let help = did_you_mean(w, choices.iter().copied(), || {
+                        format!("`{what}` is one of {options}")
+                    });
+                    self.error(
+                        Diagnostic::new(Code::NameUnknown, e.span, format!("unknown {what} `{w}`"))
+                            .label(format!("not a {what}"))
+                            .help(help),
+                    );
+                    None
+                }
+            },
+            None => {
+                self.error(
+                    Diagnostic::new(
+                        Code::ValueKind,
+                        e.span,
+                        format!("`{what}` takes a word: one of {options}"),
+                    )
+                    .label("not a word"),
+                );
+                None
+            }
+        }
+    }
+
+    /// A flag: no argument (true) or a boolean.
+    pub(super) fn prop_flag(&mut self, p: &Property, scope: &Scope) -> Option<bool> {
+        if p.args.is_empty() {
+            return Some(true);
+        }
+        let e = self.one_arg(p)?;
+        match self.eval(e, scope)? {
+            super::value::Value::Bool(b) => Some(b),
+            other => {
+                self.error(
+                    Diagnostic::new(
+                        Code::ValueKind,
+                        e.span,
+                        format!(
+                            "`{}` takes `true` or `false`, found {}",
+                            p.key.name,
+                            other.describe()
+                        ),
+                    )
+                    .label("not a boolean"),
+                );
+                None
+            }
+        }
+    }
+
+    /// A string property.
+    pub(super) fn prop_string(&mut self, p: &Property, scope: &Scope) -> Option<String> {
+        let e = self.one_arg(p)?;
+        match self.eval(e, scope)? {
+            super::value::Value::Str(s) => Some(s),
+            other => {
+                self.error(
+                    Diagnostic::new(
+                        Code::ValueKind,
+                        e.span,
+                        format!(
+                            "`{}` takes a string, found {}",
+                            p.key.name,
+                            other.describe()
+                        ),
+                    )
+                    .label("not a string")
+                    .help("write it in double quotes"),
+                );
+                None
+            }
+        }
+    }
+
+    /// Report two properties that exclude each other.
+    pub(super) fn conflict(&mut self, a: &Property, b: &Property) {
+        self.error(
+            Diagnostic::new(
+                Code::PropertyConflict,
+                b.key.span,
+                format!("`{}` and `{}` cannot both be given", a.key.name, b.key.name),
+            )
+            .label("conflicts")
+            .help(format!("keep `{}` or `{}`", a.key.name, b.key.name))
+            .note(a.key.span, "the other one"),
+        );
+    }
+}
+
+/// A value with its unit, for messages.
+pub(super) fn show(x: f64, dim: Dimension) -> String {
+    crate::units::format_quantity(x, dim)
+}

@@ -1,0 +1,698 @@
+//! The scene block, particle types and geometry generators.
+
+use crate::diagnostics::{did_you_mean, Code, Diagnostic};
+use crate::syntax::ast::{self, Arg, Property};
+use crate::units::Dimension;
+
+use super::build::{Builder, Scope, MAX_PARTICLES};
+use super::geometry::{self, Lattice};
+use super::groups::Key;
+use super::props::Props;
+use super::types::*;
+
+impl<'a> Builder<'a> {
+    pub(super) fn scene(&mut self, s: &'a ast::Named, scope: &Scope) {
+        let mut p = Props::new(&s.body, "scene");
+        let scene = &mut self.model.scene;
+        scene.name = s.name.name.clone();
+        // The seed comes first: parameters drawn while reading the rest use it.
+        if let Some(s) = p.get(self, "seed") {
+            if let Some(n) = self.prop_count(s, 0, i64::MAX, scope) {
+                self.model.scene.seed = n as u64;
+            }
+        }
+        self.params.seed = self.model.realization.seed.unwrap_or(self.model.scene.seed);
+        let dim = match p.require(self, "dimension", "2") {
+            Some(d) => self.prop_count(d, 2, 3, scope).unwrap_or(2) as usize,
+            None => 2,
+        };
+        self.dim = dim;
+        self.model.scene.dimension = dim;
+
+        let mut axes = Vec::new();
+        for (i, key) in ["x", "y", "z"].into_iter().enumerate().take(dim) {
+            let axis = match p.get(self, key) {
+                Some(prop) => self.axis(prop, scope),
+                None => None,
+            };
+            axes.push(axis.unwrap_or(Axis {
+                lo: f64::NEG_INFINITY,
+                hi: f64::INFINITY,
+                boundary: Boundary::Open,
+            }));
+            let _ = i;
+        }
+        if dim == 2 {
+            if let Some(z) = p.get(self, "z") {
+                self.error(
+                    Diagnostic::new(Code::ValueKind, z.key.span, "a 2-D scene has no z axis")
+                        .label("z in 2-D")
+                        .help("remove it, or set `dimension 3`"),
+                );
+            }
+        }
+        self.model.scene.axes = axes;
+
+        let dt = p
+            .require(self, "timestep", "1 us")
+            .and_then(|t| self.prop_positive(t, Dimension::TIME, true, scope));
+        let duration = p.get(self, "duration");
+        let steps = p.get(self, "steps");
+        let n_steps = match (duration, steps) {
+            (Some(d), Some(s)) => {
+                self.conflict(d, s);
+                None
+            }
+            (Some(d), None) => {
+                let t = self.prop_positive(d, Dimension::TIME, true, scope);
+                match (t, dt) {
+                    (Some(t), Some(dt)) => Some((t / dt).round().max(1.0) as u64),
+                    _ => None,
+                }
+            }
+            (None, Some(s)) => self.prop_count(s, 0, i64::MAX, scope).map(|n| n as u64),
+            (None, None) => Some(0),
+        };
+        self.model.scene.timestep = dt.unwrap_or(1.0);
+        self.model.scene.steps = n_steps.unwrap_or(0);
+
+        self.model.scene.integrator = match p.get(self, "integrator") {
+            Some(i) => match self.prop_keyword(i, &["verlet", "overdamped"]) {
+                Some("overdamped") => Integrator::Overdamped,
+                _ => Integrator::Verlet,
+            },
+            None => Integrator::Verlet,
+        };
+        self.model.scene.output = match p.get(self, "output") {
+            Some(o) => self.prop_string(o, scope).unwrap_or_default(),
+            None => format!("out/{}", s.name.name),
+        };
+        self.model.scene.trajectory_every = match p.get(self, "trajectory") {
+            Some(t) => {
+                let every = self.prop_positive(t, Dimension::TIME, true, scope);
+                every.map(|e| (e / self.model.scene.timestep).round().max(1.0) as u64)
+            }
+            None => None,
+        };
+        self.model.scene.skin = match p.get(self, "skin") {
+            Some(k) => self
+                .prop_positive(k, Dimension::LENGTH, true, scope)
+                .unwrap_or(0.0),
+            None => 0.0,
+        };
+        p.finish(self);
+    }
+
+    /// `x -10 um .. 270 um, periodic`.
+    fn axis(&mut self, prop: &'a Property, scope: &Scope) -> Option<Axis> {
+        let (range, boundary) = match prop.args.as_slice() {
+            [Arg::Range(a, b, s)] => ((a, b, *s), None),
+            [Arg::Range(a, b, s), Arg::Expr(k)] => ((a, b, *s), Some(k)),
+            _ => {
+                self.error(
+                    Diagnostic::new(
+                        Code::PropertyArity,
+                        prop.span,
+                        format!("`{}` takes a range and a boundary", prop.key.name),
+                    )
+                    .label("expected `lo .. hi, boundary`")
+                    .help(format!(
+                        "write `{} 0 um .. 100 um, periodic`",
+                        prop.key.name
+                    )),
+                );
+                return None;
+            }
+        };
+        let lo = self.eval_scalar(range.0, Dimension::LENGTH, scope);
+        let hi = self.eval_scalar(range.1, Dimension::LENGTH, scope);
+        let boundary = match boundary {
+            Some(k) => match self.keyword(k, "boundary", &["periodic", "reflect", "open"])? {
+                "periodic" => Boundary::Periodic,
+                "reflect" => Boundary::Reflect,
+                _ => Boundary::Open,
+            },
+            None => Boundary::Open,
+        };
+        let (lo, hi) = (lo?, hi?);
+        if hi <= lo {
+            self.error(
+                Diagnostic::new(
+                    Code::ValueRange,
+                    range.2,
+                    format!("the {} range is empty", prop.key.name),
+                )
+                .label("upper bound not above lower")
+                .help("write the lower bound first"),
+            );
+            return None;
+        }
+        Some(Axis { lo, hi, boundary })
+    }
+
+    pub(super) fn declare_type(&mut self, t: &'a ast::TypeDecl, scope: &Scope) {
+        if let Some(&i) = self.type_index.get(&t.name.name) {
+            let prev = self.type_spans[i as usize];
+            self.error(super::build::duplicate("type", &t.name, prev));
+            return;
+        }
+        let mut p = Props::new(&t.body, format!("type `{}`", t.name.name));
+        let neuron = p
+            .get(self, "neuron")
+            .and_then(|f| self.prop_flag(f, scope))
+            .unwrap_or(false);
+        let mass = match p.get(self, "mass") {
+            Some(m) => self
+                .prop_positive(m, Dimension::MASS, true, scope)
+                .unwrap_or(1.0),
+            None if neuron => 0.0,
+            None => {
+                self.error(
+                    Diagnostic::new(
+                        Code::PropertyMissing,
+                        t.name.span,
+                        format!("type `{}` needs a `mass`", t.name.name),
+                    )
+                    .label("no mass")
+                    .help("add `mass 1e-11 kg` to the type (or `neuron` for a neuron type)"),
+                );
+                1.0
+            }
+        };
+        let radius = p
+            .get(self, "radius")
+            .and_then(|r| self.prop_positive(r, Dimension::LENGTH, false, scope))
+            .unwrap_or(0.0);
+        let frozen = p
+            .get(self, "frozen")
+            .and_then(|f| self.prop_flag(f, scope))
+            .unwrap_or(false);
+        let mut properties = Vec::new();
+        for a in p.assignments() {
+            if properties
+                .iter()
+                .any(|q: &PropertyDecl| q.name == a.name.name)
+            {
+                self.error(
+                    Diagnostic::new(
+                        Code::PropertyDuplicate,
+                        a.name.span,
+                        format!("property `{}` is declared twice", a.name.name),
+                    )
+                    .label("declared again"),
+                );
+                continue;
+            }
+            if let Some((v, d)) = self.eval_any_scalar(&a.value, scope) {
+                properties.push(PropertyDecl {
+                    name: a.name.name.clone(),
+                    dimension: d,
+                    default: v,
+                });
+            }
+        }
+        p.finish(self);
+        // Every property any type carries gets a column.
+        for q in &properties {
+            match self.particles.properties.iter().find(|c| c.name == q.name) {
+                Some(c) if c.dimension != q.dimension => {
+                    let span = t.name.span;
+                    let (cd, qd) = (c.dimension, q.dimension);
+                    self.error(super::eval::mismatch(
+                        span,
+                        cd,
+                        qd,
+                        &format!("property `{}` has one dimension in every type", q.name),
+                    ));
+                }
+                Some(_) => {}
+                None => self.particles.properties.push(PropertyColumn {
+                    name: q.name.clone(),
+                    dimension: q.dimension,
+                    values: vec![],
+                }),
+            }
+        }
+        self.type_index
+            .insert(t.name.name.clone(), self.types.len() as u32);
+        self.type_spans.push(t.name.span);
+        self.types.push(ParticleType {
+            name: t.name.name.clone(),
+            mass,
+            radius,
+            frozen,
+            neuron,
+            properties,
+        });
+    }
+
+    /// Resolve a `type NAME` property.
+    pub(super) fn prop_type(&mut self, p: &Property) -> Option<u32> {
+        let e = self.one_arg(p)?;
+        let name = match &e.kind {
+            ast::ExprKind::Path(path) => path.as_name(),
+            _ => None,
+        };
+        let Some(name) = name else {
+            self.error(
+                Diagnostic::new(
+                    Code::ValueKind,
+                    e.span,
+                    "`type` takes the name of a particle type",
+                )
+                .label("not a type name"),
+            );
+            return None;
+        };
+        match self.type_index.get(&name.name) {
+            Some(&i) => Some(i),
+            None => {
+                let names: Vec<&str> = self.type_index.keys().map(|s| s.as_str()).collect();
+                let help = did_you_mean(&name.name, names.iter().copied(), || {
+                    "declare it with `type NAME { mass … }`".into()
+                });
+                self.error(
+                    Diagnostic::new(
+                        Code::NameUnknown,
+                        name.span,
+                        format!("unknown particle type `{}`", name.name),
+                    )
+                    .label("no such type")
+                    .help(help),
+                );
+                None
+            }
+        }
+    }
+
+    pub(super) fn generator(&mut self, g: &'a ast::Generator, scope: &Scope) {
+        let kind = g.kind.name.as_str();
+        let mut p = Props::new(&g.body, kind);
+        let mut path = scope.prefix.clone();
+        path.push(Key::Name(g.name.name.clone()));
+        if self.groups.exists(&path) {
+            self.error(
+                Diagnostic::new(
+                    Code::NameDuplicate,
+                    g.name.span,
+                    format!(
+                        "group `{}` is defined twice",
+                        super::groups::PathDisplay(&path)
+                    ),
+                )
+                .label("defined again here")
+                .help("give each generator its own name"),
+            );
+            p.finish(self);
+            return;
+        }
+        let ty = p
+            .require(self, "type", "NAME")
+            .and_then(|t| self.prop_type(t));
+        let velocity = match p.get(self, "velocity") {
+            Some(v) => self.prop_vector(v, Dimension::VELOCITY, scope),
+            None => Some([0.0; 3]),
+        };
+        let points = match kind {
+            "particle" => p
+                .require(self, "at", "(0 um, 0 um)")
+                .and_then(|a| self.prop_vector(a, Dimension::LENGTH, scope))
+                .map(|a| vec![a]),
+            "line" => self.gen_line(&mut p, scope),
+            "polyline" => self.gen_polyline(&mut p, scope),
+            "ring" => self.gen_ring(&mut p, scope),
+            "rect" | "disk" => self.gen_fill(&mut p, kind, scope),
+            _ => unreachable!("the grammar admits only known generators"),
+        };
+        let overrides: Vec<_> = p.assignments();
+        p.finish(self);
+        let (Some(ty), Some(points), Some(velocity)) = (ty, points, velocity) else {
+            return;
+        };
+        if points.is_empty() {
+            self.error(
+                Diagnostic::new(
+                    Code::GroupEmpty,
+                    g.name.span,
+                    format!("`{}` makes no particles", g.name.name),
+                )
+                .label("empty")
+                .help("check its count, spacing or size"),
+            );
+            return;
+        }
+        if self.particles.len() + points.len() > MAX_PARTICLES {
+            self.error(
+                Diagnostic::new(
+                    Code::Limit,
+                    g.span,
+                    format!("the scene would hold more than {MAX_PARTICLES} particles"),
+                )
+                .label("too many particles")
+                .help("use a larger spacing or a smaller count"),
+            );
+            return;
+        }
+        let world: Vec<[f64; 3]> = points.iter().map(|&q| scope.transform.point(q)).collect();
+        let vel = scope.transform.direction(velocity);
+        let ids = self.add_particles(&path, ty, &world, vel);
+        if kind == "ring" {
+            self.rings.insert(path.clone());
+        }
+        for a in overrides {
+            let Some((v, d)) = self.eval_any_scalar(&a.value, scope) else {
+                continue;
+            };
+            let carried = self.types[ty as usize]
+                .properties
+                .iter()
+                .find(|q| q.name == a.name.name)
+                .map(|q| q.dimension);
+            match carried {
+                None => {
+                    let tname = self.types[ty as usize].name.clone();
+                    self.error(
+                        Diagnostic::new(
+                            Code::NameUnknown,
+                            a.name.span,
+                            format!("type `{tname}` carries no property `{}`", a.name.name),
+                        )
+                        .label("not carried")
+                        .help(format!(
+                            "declare it in the type: `type {tname} {{ {} = … }}`",
+                            a.name.name
+                        )),
+                    );
+                }
+                Some(dim) if dim != d => {
+                    self.error(super::eval::mismatch(a.value.span, dim, d, ""))
+                }
+                Some(_) => {
+                    if let Some(col) = self
+                        .particles
+                        .properties
+                        .iter_mut()
+                        .find(|c| c.name == a.name.name)
+                    {
+                        for &i in &ids {
+                            col.values[i as usize] = v;
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    fn count_or_spacing(
+        &mut self,
+        p: &mut Props<'a>,
+        length: Option<f64>,
+        scope: &Scope,
+    ) -> Option<(Option<usize>, Option<f64>)> {
+        let count = p.get(self, "count");
+        let spacing = p.get(self, "spacing");
+        match (count, spacing) {
+            (Some(c), Some(s)) if length.is_some() => {
+                self.conflict(c, s);
+                None
+            }
+            (c, s) => {
+                let c = match c {
+                    Some(c) => Some(self.prop_count(c, 1, MAX_PARTICLES as i64, scope)? as usize),
+                    None => None,
+                };
+                let s = match s {
+                    Some(s) => Some(self.prop_positive(s, Dimension::LENGTH, true, scope)?),
+                    None => None,
+                };
+                if c.is_none() && s.is_none() {
+                    self.error(
+                        Diagnostic::new(
+                            Code::PropertyMissing,
+                            p.head(),
+                            format!("this {} needs `count` or `spacing`", p.what),
+                        )
+                        .label("how many particles?")
+                        .help("add `count 10` or `spacing 2 um`"),
+                    );
+                    return None;
+                }
+                Some((c, s))
+            }
+        }
+    }
+
+    fn limit_count(&mut self, n: f64, p: &Props<'a>) -> Option<usize> {
+        if !(n <= MAX_PARTICLES as f64) {
+            self.error(
+                Diagnostic::new(
+                    Code::Limit,
+                    p.head(),
+                    format!(
+                        "this {} would make more than {MAX_PARTICLES} particles",
+                        p.what
+                    ),
+                )
+                .label("too many particles")
+                .help("use a larger spacing"),
+            );
+            return None;
+        }
+        Some(n as usize)
+    }
+
+    fn gen_line(&mut self, p: &mut Props<'a>, scope: &Scope) -> Option<Vec<[f64; 3]>> {
+        let from = p
+            .require(self, "from", "(0 um, 0 um)")
+            .and_then(|f| self.prop_vector(f, Dimension::LENGTH, scope));
+        let to = p.get(self, "to");
+        let dir = p.get(self, "direction");
+        match (to, dir) {
+            (Some(t), Some(d)) => {
+                self.conflict(t, d);
+                None
+            }
+            (Some(t), None) => {
+                let to = self.prop_vector(t, Dimension::LENGTH, scope);
+                let from = from?;
+                let to = to?;
+                let len = geometry::distance(from, to);
+                let (count, spacing) = self.count_or_spacing(p, Some(len), scope)?;
+                match (count, spacing) {
+                    (Some(n), _) => Some(geometry::line_between(from, to, n)),
+                    (None, Some(s)) => {
+                        let n = self.limit_count(geometry::count_for_spacing(len, s), p)?;
+                        let dir = if len > 0.0 {
+                            [
+                                (to[0] - from[0]) / len,
+                                (to[1] - from[1]) / len,
+                                (to[2] - from[2]) / len,
+                            ]
+                        } else {
+                            [0.0; 3]
+                        };
+                        Some(geometry::line_along(from, dir, s, n))
+                    }
+                    (None, None) => None,
+                }
+            }
+            (None, Some(d)) => {
+                let dir = self.prop_vector(d, Dimension::NONE, scope);
+                let (count, spacing) = self.count_or_spacing(p, None, scope)?;
+                let (from, dir) = (from?, dir?);
+                let norm = (dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]).sqrt();
+                if norm == 0.0 {
+                    self.error(
+                        Diagnostic::new(Code::ValueRange, d.span, "the direction is zero")
+                            .label("zero vector"),
+                    );
+                    return None;
+                }
+                let unit = [dir[0] / norm, dir[1] / norm, dir[2] / norm];
+                let (Some(n), Some(s)) = (count, spacing) else {
+                    self.error(
+                        Diagnostic::new(Code::PropertyMissing, p.head(), "a line with a `direction` needs both `count` and `spacing`")
+                            .label("incomplete line")
+                            .help("add `count 14` and `spacing 2 um`, or give `to` instead of `direction`"),
+                    );
+                    return None;
+                };
+                Some(geometry::line_along(from, unit, s, n))
+            }
+            (None, None) => {
+                self.error(
+                    Diagnostic::new(
+                        Code::PropertyMissing,
+                        p.head(),
+                        "a line needs `to` or `direction`",
+                    )
+                    .label("where does it go?")
+                    .help("add `to (10 um, 0 um)` or `direction (1, 0)`"),
+                );
+                None
+            }
+        }
+    }
+
+    fn gen_polyline(&mut self, p: &mut Props<'a>, scope: &Scope) -> Option<Vec<[f64; 3]>> {
+        let points = p.require(self, "points", "(0 um, 0 um), (10 um, 0 um)");
+        let spacing = p
+            .require(self, "spacing", "1 um")
+            .and_then(|s| self.prop_positive(s, Dimension::LENGTH, true, scope));
+        let closed = p
+            .get(self, "closed")
+            .and_then(|c| self.prop_flag(c, scope))
+            .unwrap_or(false);
+        let points = points?;
+        let mut verts = Vec::new();
+        for a in &points.args {
+            match a {
+                Arg::Expr(e) => verts.push(self.eval_vector(e, Dimension::LENGTH, scope)?),
+                Arg::Range(_, _, s) => {
+                    self.error(
+                        Diagnostic::new(Code::ValueKind, *s, "`points` takes vectors, not a range")
+                            .label("a range"),
+                    );
+                    return None;
+                }
+            }
+        }
+        if verts.len() < 2 {
+            self.error(
+                Diagnostic::new(
+                    Code::PropertyArity,
+                    points.span,
+                    "a polyline needs at least two points",
+                )
+                .label("one point")
+                .help("list the vertices separated by commas"),
+            );
+            return None;
+        }
+        let spacing = spacing?;
+        let total: f64 = verts
+            .windows(2)
+            .map(|w| geometry::distance(w[0], w[1]))
+            .sum();
+        self.limit_count(total / spacing + 2.0, p)?;
+        Some(geometry::polyline(&verts, spacing, closed))
+    }
+
+    fn gen_ring(&mut self, p: &mut Props<'a>, scope: &Scope) -> Option<Vec<[f64; 3]>> {
+        let center = match p.get(self, "center") {
+            Some(c) => self.prop_vector(c, Dimension::LENGTH, scope),
+            None => Some([0.0; 3]),
+        };
+        let radius = self.radius_or_diameter(p, scope);
+        let phase = match p.get(self, "phase") {
+            Some(a) => self.prop_scalar(a, Dimension::NONE, scope),
+            None => Some(0.0),
+        };
+        let (count, spacing) = self.count_or_spacing(p, Some(0.0), scope)?;
+        let (center, r, phase) = (center?, radius?, phase?);
+        let n = match (count, spacing) {
+            (Some(n), _) => n,
+            (None, Some(s)) => self.limit_count((std::f64::consts::TAU * r / s).round(), p)?,
+            (None, None) => return None,
+        };
+        if n < 3 {
+            self.error(
+                Diagnostic::new(
+                    Code::ValueRange,
+                    p.head(),
+                    format!("a ring needs at least 3 particles, this one has {n}"),
+                )
+                .label("too few")
+                .help("raise `count` or lower `spacing`"),
+            );
+            return None;
+        }
+        Some(geometry::ring(center, r, n, phase))
+    }
+
+    fn radius_or_diameter(&mut self, p: &mut Props<'a>, scope: &Scope) -> Option<f64> {
+        let r = p.get(self, "radius");
+        let d = p.get(self, "diameter");
+        match (r, d) {
+            (Some(r), Some(d)) => {
+                self.conflict(r, d);
+                None
+            }
+            (Some(r), None) => self.prop_positive(r, Dimension::LENGTH, true, scope),
+            (None, Some(d)) => self
+                .prop_positive(d, Dimension::LENGTH, true, scope)
+                .map(|d| d / 2.0),
+            (None, None) => {
+                self.error(
+                    Diagnostic::new(
+                        Code::PropertyMissing,
+                        p.head(),
+                        format!("this {} needs `diameter` or `radius`", p.what),
+                    )
+                    .label("how large?")
+                    .help("add `diameter 30 um`"),
+                );
+                None
+            }
+        }
+    }
+
+    fn gen_fill(&mut self, p: &mut Props<'a>, kind: &str, scope: &Scope) -> Option<Vec<[f64; 3]>> {
+        let spacing = p
+            .require(self, "spacing", "1 um")
+            .and_then(|s| self.prop_positive(s, Dimension::LENGTH, true, scope));
+        let lattice = match p.get(self, "lattice") {
+            Some(l) => match self.prop_keyword(l, &["square", "hex"])? {
+                "hex" if self.dim == 3 => {
+                    self.error(
+                        Diagnostic::new(Code::ValueKind, l.span, "the hex lattice is 2-D only")
+                            .label("hex in 3-D")
+                            .help("use `lattice square`"),
+                    );
+                    return None;
+                }
+                "hex" => Lattice::Hex,
+                _ => Lattice::Square,
+            },
+            None => Lattice::Square,
+        };
+        let dim = self.dim;
+        if kind == "rect" {
+            let from = p
+                .require(self, "from", "(0 um, 0 um)")
+                .and_then(|f| self.prop_vector(f, Dimension::LENGTH, scope));
+            let to = p
+                .require(self, "to", "(10 um, 10 um)")
+                .and_then(|t| self.prop_vector(t, Dimension::LENGTH, scope));
+            let (from, to, s) = (from?, to?, spacing?);
+            let lo = [from[0].min(to[0]), from[1].min(to[1]), from[2].min(to[2])];
+            let hi = [from[0].max(to[0]), from[1].max(to[1]), from[2].max(to[2])];
+            let pts = geometry::fill(lo, hi, s, lattice, dim, MAX_PARTICLES, |_| true);
+            self.filled(pts, p)
+        } else {
+            let center = match p.get(self, "center") {
+                Some(c) => self.prop_vector(c, Dimension::LENGTH, scope),
+                None => Some([0.0; 3]),
+            };
+            let r = self.radius_or_diameter(p, scope);
+            let (c, r, s) = (center?, r?, spacing?);
+            let lo = [c[0] - r, c[1] - r, if dim == 3 { c[2] - r } else { c[2] }];
+            let hi = [c[0] + r, c[1] + r, if dim == 3 { c[2] + r } else { c[2] }];
+            let tol = 1e-9 * s;
+            let pts = geometry::fill(lo, hi, s, lattice, dim, MAX_PARTICLES, |q| {
+                geometry::distance(q, c) <= r + tol
+            });
+            self.filled(pts, p)
+        }
+    }
+
+    fn filled(&mut self, pts: Option<Vec<[f64; 3]>>, p: &Props<'a>) -> Option<Vec<[f64; 3]>> {
+        match pts {
+            Some(v) => Some(v),
+            None => {
+                self.limit_count(f64::INFINITY, p);
+                None
+            }
+        }
+    }
+}

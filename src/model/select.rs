@@ -1,0 +1,285 @@
+//! Selections: which particles a group path, `type(…)`, `nearest(…)` or a
+//! union `a + b − c` stands for.
+
+use crate::diagnostics::{did_you_mean, Code, Diagnostic};
+use crate::syntax::ast::{self, BinOp, Expr, ExprKind};
+use crate::units::Dimension;
+
+use super::build::{Builder, Scope};
+use super::geometry::distance;
+use super::groups::{Key, PatKey, PathDisplay};
+
+impl<'a> Builder<'a> {
+    /// The particles an expression selects, in order, without repeats.
+    pub(super) fn select(&mut self, e: &Expr, scope: &Scope) -> Option<Vec<u32>> {
+        match &e.kind {
+            ExprKind::Path(p) if p.as_name().is_some_and(|n| n.name == "all") => {
+                Some((0..self.particles.len() as u32).collect())
+            }
+            ExprKind::Path(p) => self.select_path(p, scope),
+            ExprKind::Call { name, args } if name.name == "type" => {
+                let [arg] = args.as_slice() else {
+                    self.error(
+                        Diagnostic::new(
+                            Code::PropertyArity,
+                            e.span,
+                            "`type(…)` takes one type name",
+                        )
+                        .label("here"),
+                    );
+                    return None;
+                };
+                let ExprKind::Path(tp) = &arg.value.kind else {
+                    self.error(
+                        Diagnostic::new(
+                            Code::ValueKind,
+                            arg.value.span,
+                            "`type(…)` takes a type name",
+                        )
+                        .label("not a name"),
+                    );
+                    return None;
+                };
+                let Some(n) = tp.as_name() else {
+                    self.error(
+                        Diagnostic::new(
+                            Code::ValueKind,
+                            arg.value.span,
+                            "`type(…)` takes a type name",
+                        )
+                        .label("not a name"),
+                    );
+                    return None;
+                };
+                let Some(&t) = self.type_index.get(&n.name) else {
+                    let names: Vec<&str> = self.type_index.keys().map(|s| s.as_str()).collect();
+                    let help = did_you_mean(&n.name, names.iter().copied(), || {
+                        "declare it with `type NAME { … }`".into()
+                    });
+                    self.error(
+                        Diagnostic::new(
+                            Code::NameUnknown,
+                            n.span,
+                            format!("unknown particle type `{}`", n.name),
+                        )
+                        .label("no such type")
+                        .help(help),
+                    );
+                    return None;
+                };
+                Some(
+                    self.particles
+                        .kind
+                        .iter()
+                        .enumerate()
+                        .filter(|(_, &k)| k == t)
+                        .map(|(i, _)| i as u32)
+                        .collect(),
+                )
+            }
+            ExprKind::Call { name, args } if name.name == "nearest" => {
+                let [group, point] = args.as_slice() else {
+                    self.error(
+                        Diagnostic::new(
+                            Code::PropertyArity,
+                            e.span,
+                            "`nearest(group, point)` takes two arguments",
+                        )
+                        .label("here")
+                        .help("write `nearest(walls, (0 um, -1 um))`"),
+                    );
+                    return None;
+                };
+                let members = self.select(&group.value, scope);
+                let local = self.eval_vector(&point.value, Dimension::LENGTH, scope)?;
+                let members = members?;
+                let target = scope.transform.point(local);
+                let best = members.iter().copied().min_by(|&a, &b| {
+                    let da = distance(self.particles.position[a as usize], target);
+                    let db = distance(self.particles.position[b as usize], target);
+                    da.total_cmp(&db)
+                });
+                match best {
+                    Some(b) => Some(vec![b]),
+                    None => {
+                        self.error(empty(
+                            group.value.span,
+                            "the group searched by `nearest` is empty",
+                        ));
+                        None
+                    }
+                }
+            }
+            ExprKind::Binary {
+                op: op @ (BinOp::Add | BinOp::Sub),
+                lhs,
+                rhs,
+            } => {
+                let a = self.select(lhs, scope);
+                let b = self.select(rhs, scope)?;
+                let mut a = a?;
+                if *op == BinOp::Add {
+                    for x in b {
+                        if !a.contains(&x) {
+                            a.push(x);
+                        }
+                    }
+                } else {
+                    a.retain(|x| !b.contains(x));
+                }
+                Some(a)
+            }
+            _ => {
+                self.error(
+                    Diagnostic::new(
+                        Code::ValueKind,
+                        e.span,
+                        "expected particles: a group, `all`, `type(…)` or `nearest(…)`",
+                    )
+                    .label("not a selection")
+                    .help("name a generator, an instance or a group, e.g. `cilia.*.root`"),
+                );
+                None
+            }
+        }
+    }
+
+    /// Exactly one particle.
+    pub(super) fn select_one(&mut self, e: &Expr, scope: &Scope) -> Option<u32> {
+        let s = self.select(e, scope)?;
+        match s.as_slice() {
+            [one] => Some(*one),
+            many => {
+                self.error(
+                    Diagnostic::new(
+                        Code::SelectorNotOne,
+                        e.span,
+                        format!("expected one particle, but this selects {}", many.len()),
+                    )
+                    .label(format!("{} particles", many.len()))
+                    .help(
+                        "pick one with an index (`stem[0]`, `stem[-1]`) or `nearest(group, point)`",
+                    ),
+                );
+                None
+            }
+        }
+    }
+
+    fn select_path(&mut self, p: &ast::Path, scope: &Scope) -> Option<Vec<u32>> {
+        let mut pat = vec![PatKey::Name(p.head.name.clone())];
+        for s in &p.segments {
+            pat.push(match s {
+                ast::Segment::Field(n) => PatKey::Name(n.name.clone()),
+                ast::Segment::AnyField(_) => PatKey::AnyName,
+                ast::Segment::Index(e) => PatKey::Index(self.eval_integer(e, scope)?),
+                ast::Segment::AnyIndex(_) => PatKey::AnyIndex,
+            });
+        }
+        if let Some(m) = self.select_pattern(&pat, scope) {
+            return Some(m);
+        }
+        // `stem[3]`, `stem[-1]`: a particle of a generated group.
+        if let Some(PatKey::Index(i)) = pat.last() {
+            if let Some(m) = self.select_pattern(&pat[..pat.len() - 1], scope) {
+                let n = m.len() as i64;
+                let k = if *i < 0 { n + i } else { *i };
+                if (0..n).contains(&k) {
+                    return Some(vec![m[k as usize]]);
+                }
+                self.error(
+                    Diagnostic::new(
+                        Code::ValueRange,
+                        p.span,
+                        format!("index {i} is out of range: the group holds {n} particles"),
+                    )
+                    .label("no such particle")
+                    .help(format!(
+                        "use an index from 0 to {} (or -1 for the last)",
+                        n - 1
+                    )),
+                );
+                return None;
+            }
+        }
+        let mut names = self.groups.child_names(&scope.prefix);
+        names.extend(self.groups.child_names(&[]));
+        let help = did_you_mean(&p.head.name, names.iter().map(|s| s.as_str()), || {
+            "name a generator, an instance, a `group`, `all`, `type(…)` or `nearest(…)`".into()
+        });
+        let shown = pattern_text(&pat);
+        self.error(
+            Diagnostic::new(
+                Code::NameUnknown,
+                p.span,
+                format!("no group matches `{shown}`"),
+            )
+            .label("unknown group")
+            .help(help),
+        );
+        None
+    }
+
+    /// Members of the nodes a pattern matches, looked up inside the current
+    /// instance first, then from the top.
+    fn select_pattern(&mut self, pat: &[PatKey], scope: &Scope) -> Option<Vec<u32>> {
+        let mut candidates = vec![];
+        if !scope.prefix.is_empty() {
+            let mut rel: Vec<PatKey> = scope.prefix.iter().map(key_pattern).collect();
+            rel.extend_from_slice(pat);
+            candidates.push(rel);
+        }
+        candidates.push(pat.to_vec());
+        for c in candidates {
+            let nodes = self.groups.select(&c);
+            if !nodes.is_empty() {
+                let mut out: Vec<u32> = Vec::new();
+                let mut seen = std::collections::HashSet::new();
+                for n in nodes {
+                    for &m in &n.members {
+                        if seen.insert(m) {
+                            out.push(m);
+                        }
+                    }
+                }
+                return Some(out);
+            }
+        }
+        None
+    }
+}
+
+fn key_pattern(k: &Key) -> PatKey {
+    match k {
+        Key::Name(n) => PatKey::Name(n.clone()),
+        Key::Index(i) => PatKey::Index(*i),
+    }
+}
+
+fn pattern_text(p: &[PatKey]) -> String {
+    let mut s = String::new();
+    for (i, k) in p.iter().enumerate() {
+        match k {
+            PatKey::Name(n) if i == 0 => s.push_str(n),
+            PatKey::Name(n) => {
+                s.push('.');
+                s.push_str(n)
+            }
+            PatKey::AnyName => s.push_str(".*"),
+            PatKey::Index(j) => s.push_str(&format!("[{j}]")),
+            PatKey::AnyIndex => s.push_str("[*]"),
+        }
+    }
+    s
+}
+
+pub(super) fn empty(span: crate::syntax::Span, msg: &str) -> Diagnostic {
+    Diagnostic::new(Code::GroupEmpty, span, msg.to_string())
+        .label("no particles")
+        .help("check the group's name, or that its generator makes particles")
+}
+
+#[allow(dead_code)]
+fn show_path(p: &[Key]) -> String {
+    PathDisplay(p).to_string()
+}

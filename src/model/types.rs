@@ -1,0 +1,678 @@
+//! The typed model: one concrete realization of a scene.
+//!
+//! Every quantity is an `f64` in SI base units; every name is resolved into
+//! an index; every component is instanced. A model is built for one
+//! [`Realization`] (seed, run index, population): the random parameters are
+//! sampled there and kept in [`Parameter`] with their distribution, so the
+//! next run of the same scene is built from the same source with another run
+//! index.
+
+use serde::{Deserialize, Serialize};
+
+use crate::syntax::ast::Compare;
+use crate::units::Dimension;
+
+/// A scene built for one run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Model {
+    /// Scene-wide settings.
+    pub scene: Scene,
+    /// Which run this model is.
+    pub realization: Realization,
+    /// Every top-level parameter, in declaration order.
+    pub parameters: Vec<Parameter>,
+    /// Particle types, indexed by `Particles::kind`.
+    pub types: Vec<ParticleType>,
+    /// All particles, structure of arrays.
+    pub particles: Particles,
+    /// Named groups (generators, instances, `group` statements), by path.
+    pub groups: Vec<Group>,
+    /// Every bond/angle/pair/fix statement instance; switches act on these.
+    pub interactions: Vec<Interaction>,
+    /// Two-body bonded interactions.
+    pub bonds: Vec<Bond>,
+    /// Three-body angle springs.
+    pub angles: Vec<Angle>,
+    /// Non-bonded pair kernels found by neighbour search.
+    pub pairs: Vec<PairKernel>,
+    /// One-body fixes.
+    pub fixes: Vec<Fix>,
+    /// Recorders of per-particle or per-group quantities.
+    pub sensors: Vec<Sensor>,
+    /// Neural networks.
+    pub networks: Vec<Network>,
+    /// Rules that switch interactions on or off.
+    pub switches: Vec<SwitchRule>,
+    /// Ensemble experiments.
+    pub experiments: Vec<Experiment>,
+}
+
+/// Scene-wide settings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Scene {
+    /// Scene name.
+    pub name: String,
+    /// 2 or 3.
+    pub dimension: usize,
+    /// One per dimension: x, y[, z].
+    pub axes: Vec<Axis>,
+    /// Time step, s (> 0).
+    pub timestep: f64,
+    /// Number of steps to run.
+    pub steps: u64,
+    /// Integrator.
+    pub integrator: Integrator,
+    /// Where outputs go, relative to the working directory.
+    pub output: String,
+    /// Trajectory frame interval in steps (`None`: no trajectory).
+    pub trajectory_every: Option<u64>,
+    /// Verlet skin for neighbour lists, m (> 0).
+    pub skin: f64,
+    /// Default seed of the scene.
+    pub seed: u64,
+    /// Hex FNV-1a hash of every source file's text, in load order.
+    pub hash: String,
+}
+
+/// One axis of the box.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Axis {
+    /// Lower bound, m.
+    pub lo: f64,
+    /// Upper bound, m (> lo).
+    pub hi: f64,
+    /// What happens at the bounds.
+    pub boundary: Boundary,
+}
+
+/// Boundary condition on one axis.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Boundary {
+    /// Wraps around.
+    Periodic,
+    /// Particles reflect at the bounds.
+    Reflect,
+    /// Nothing happens; particles may leave (and the run stops if they do).
+    Open,
+}
+
+/// Time integrator.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Integrator {
+    /// Velocity Verlet.
+    Verlet,
+    /// Inertia-free: v = F / γ.
+    Overdamped,
+}
+
+/// Which run a model was built for.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub struct Realization {
+    /// Seed; `None` takes the scene's `seed`.
+    pub seed: Option<u64>,
+    /// Run index; `None` builds the nominal model (every distribution at its
+    /// mean), which is what `dmp check` shows.
+    pub run_index: Option<u64>,
+    /// Population of an experiment whose overrides apply, if any.
+    pub population: Option<String>,
+}
+
+/// A top-level parameter and its value in this realization.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Parameter {
+    /// Name.
+    pub name: String,
+    /// Dimension of the value.
+    pub dimension: Dimension,
+    /// Value in SI (one entry for a scalar, 2 or 3 for a vector).
+    pub value: Vec<f64>,
+    /// The defining expression as written.
+    pub source: String,
+    /// The distribution, when the parameter is drawn directly from one.
+    pub distribution: Option<Distribution>,
+    /// Whether any distribution enters the value.
+    pub random: bool,
+    /// Set by `--set` or a population override.
+    pub overridden: bool,
+}
+
+/// A distribution with its bounds evaluated in SI.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Distribution {
+    /// Uniform on `[lo, hi]`.
+    Uniform {
+        /// Lower bound.
+        lo: f64,
+        /// Upper bound.
+        hi: f64,
+    },
+    /// Normal with mean and standard deviation.
+    Normal {
+        /// Mean.
+        mean: f64,
+        /// Standard deviation (≥ 0).
+        sd: f64,
+    },
+}
+
+/// A particle type.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ParticleType {
+    /// Name.
+    pub name: String,
+    /// Mass, kg (> 0).
+    pub mass: f64,
+    /// Radius, m (≥ 0; used for output and contact models).
+    pub radius: f64,
+    /// Frozen particles never move.
+    pub frozen: bool,
+    /// A pure neuron: carries an activation and no position.
+    pub neuron: bool,
+    /// Extra per-particle properties this type carries, with defaults.
+    pub properties: Vec<PropertyDecl>,
+}
+
+/// A declared per-particle property.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PropertyDecl {
+    /// Name (`temperature`, `activation`, …).
+    pub name: String,
+    /// Dimension.
+    pub dimension: Dimension,
+    /// Initial value in SI.
+    pub default: f64,
+}
+
+/// All particles, structure of arrays. Index `i` is the same particle in
+/// every column.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+pub struct Particles {
+    /// Positions, m; z is 0 in 2-D.
+    pub position: Vec<[f64; 3]>,
+    /// Initial velocities, m/s.
+    pub velocity: Vec<[f64; 3]>,
+    /// Type index into `Model::types`.
+    pub kind: Vec<u32>,
+    /// Extra properties (one column per property name that any type carries).
+    pub properties: Vec<PropertyColumn>,
+}
+
+impl Particles {
+    /// Number of particles.
+    pub fn len(&self) -> usize {
+        self.position.len()
+    }
+
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.position.is_empty()
+    }
+}
+
+/// One extra per-particle property.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PropertyColumn {
+    /// Property name.
+    pub name: String,
+    /// Dimension.
+    pub dimension: Dimension,
+    /// Value per particle in SI; NaN where the particle's type does not carry it.
+    pub values: Vec<f64>,
+}
+
+/// A named set of particles, in generation order.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Group {
+    /// Full path, e.g. `cilia.up[3].root`.
+    pub path: String,
+    /// Particle indices.
+    pub members: Vec<u32>,
+}
+
+/// What kind of statement an interaction came from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum InteractionKind {
+    /// `bond`.
+    Bond,
+    /// `angle`.
+    Angle,
+    /// `pair`.
+    Pair,
+    /// `fix`.
+    Fix,
+}
+
+/// One instance of an interaction statement: the unit a switch turns on or off.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Interaction {
+    /// Full path of its name (`gates.upper.hinge`), or a generated one
+    /// (`cilia.up[0].bond@12`) for an unnamed statement.
+    pub name: String,
+    /// Statement kind.
+    pub kind: InteractionKind,
+    /// Style (`rigid`, `harmonic`, `soft`, `tether`, …).
+    pub style: String,
+    /// Whether it acts from the start.
+    pub active: bool,
+}
+
+/// A bond between particles `i` and `j`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Bond {
+    /// First particle.
+    pub i: u32,
+    /// Second particle.
+    pub j: u32,
+    /// Index into `Model::interactions`.
+    pub interaction: u32,
+    /// Potential or constraint.
+    pub style: BondStyle,
+}
+
+/// Bond styles.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "style", rename_all = "snake_case")]
+pub enum BondStyle {
+    /// U = ½ k (r − r0)²; k in N/m, r0 in m.
+    Harmonic {
+        /// Stiffness, N/m (> 0).
+        k: f64,
+        /// Rest length, m (> 0).
+        r0: f64,
+    },
+    /// A constraint |r| = r0, m (> 0).
+    Rigid {
+        /// Length, m.
+        r0: f64,
+    },
+}
+
+/// A harmonic angle spring U = ½ k (θ − θ0)² at the middle particle `j`
+/// of `i–j–l` (eq. 1 of the paper).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Angle {
+    /// First outer particle.
+    pub i: u32,
+    /// Vertex.
+    pub j: u32,
+    /// Second outer particle.
+    pub l: u32,
+    /// Index into `Model::interactions`.
+    pub interaction: u32,
+    /// Stiffness, J per rad² (> 0).
+    pub k: f64,
+    /// Rest angle, rad in [0, π].
+    pub theta0: f64,
+}
+
+/// A set of particles: everyone, or listed members.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Selection {
+    /// Every particle.
+    All,
+    /// These particles, in this order.
+    Members(Vec<u32>),
+}
+
+impl Selection {
+    /// Number of particles selected, out of `total`.
+    pub fn len(&self, total: usize) -> usize {
+        match self {
+            Selection::All => total,
+            Selection::Members(m) => m.len(),
+        }
+    }
+}
+
+/// A pair kernel between two selections.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PairKernel {
+    /// Index into `Model::interactions`.
+    pub interaction: u32,
+    /// One side.
+    pub a: Selection,
+    /// Other side (pairs with one particle in each, in either order).
+    pub b: Selection,
+    /// The potential.
+    pub style: PairStyle,
+    /// Pairs skipped.
+    pub exclude: Exclusion,
+}
+
+/// Pair potentials. Each states its energy; the force is its gradient.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "style", rename_all = "snake_case")]
+pub enum PairStyle {
+    /// E = A (1 + cos(π r / rc)) for r < rc (eq. 3).
+    Soft {
+        /// Energy constant, J (> 0).
+        a: f64,
+        /// Cutoff, m (> 0).
+        rc: f64,
+    },
+    /// E = 4ε((σ/r)¹² − (σ/r)⁶) for r < rc, shifted to 0 at rc.
+    LennardJones {
+        /// Well depth, J (> 0).
+        epsilon: f64,
+        /// Length scale, m (> 0).
+        sigma: f64,
+        /// Cutoff, m (> 0).
+        rc: f64,
+    },
+}
+
+impl PairStyle {
+    /// Interaction range, m.
+    pub fn cutoff(&self) -> f64 {
+        match *self {
+            PairStyle::Soft { rc, .. } | PairStyle::LennardJones { rc, .. } => rc,
+        }
+    }
+}
+
+/// Which pairs a kernel skips.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub struct Exclusion {
+    /// Particles joined by a bond.
+    pub bonded: bool,
+    /// Outer particles of an angle (1–3 neighbours).
+    pub angles: bool,
+}
+
+/// A one-body fix on a selection.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Fix {
+    /// Index into `Model::interactions`.
+    pub interaction: u32,
+    /// Particles it acts on.
+    pub on: Selection,
+    /// What it does.
+    pub style: FixStyle,
+}
+
+/// Fix styles.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "style", rename_all = "snake_case")]
+pub enum FixStyle {
+    /// F = −k (r − r_initial) on each particle (eq. 4); k in N/m.
+    Tether {
+        /// Stiffness, N/m (> 0).
+        k: f64,
+    },
+    /// F = −γ (v − u) on each particle; γ in kg/s, flow velocity u in m/s.
+    Drag {
+        /// Per-particle damping, kg/s (> 0).
+        gamma: f64,
+        /// Velocity of the surrounding liquid, m/s.
+        flow: [f64; 3],
+    },
+    /// Constant force on each particle, N.
+    Force {
+        /// Force vector.
+        force: [f64; 3],
+    },
+    /// Constant acceleration (F = m a) on each particle, m/s².
+    Accel {
+        /// Acceleration vector.
+        accel: [f64; 3],
+    },
+    /// The particles never move.
+    Freeze,
+}
+
+/// What a sensor reads.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SensorQuantity {
+    /// Position, m.
+    Position,
+    /// Velocity, m/s.
+    Velocity,
+    /// Total force, N.
+    Force,
+    /// Force of the tether fixes acting on the particle, N.
+    TetherForce,
+    /// Kinetic energy, J.
+    KineticEnergy,
+    /// A declared per-particle property.
+    Property(String),
+}
+
+/// Which part of a vector quantity is recorded.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SensorComponent {
+    /// x
+    X,
+    /// y
+    Y,
+    /// z
+    Z,
+    /// Euclidean norm.
+    Magnitude,
+    /// Every component (D channels per particle).
+    All,
+}
+
+/// How a sensor combines its particles.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Reduce {
+    /// One channel per particle.
+    None,
+    /// Sum over the particles.
+    Sum,
+    /// Mean over the particles (a centroid for positions).
+    Mean,
+}
+
+/// A recorder.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Sensor {
+    /// Signal name.
+    pub name: String,
+    /// Quantity read.
+    pub quantity: SensorQuantity,
+    /// Component of vector quantities.
+    pub component: SensorComponent,
+    /// Combination over the particles.
+    pub reduce: Reduce,
+    /// Particles read, in channel order.
+    pub of: Vec<u32>,
+    /// Time of the first frame, s.
+    pub start: f64,
+    /// Interval between frames, s (> 0).
+    pub every: f64,
+    /// Interval in steps (≥ 1).
+    pub every_steps: u64,
+    /// Number of frames; `None` records until the run ends.
+    pub frames: Option<u64>,
+    /// Values per frame.
+    pub channels: usize,
+    /// Dimension of the recorded values.
+    pub dimension: Dimension,
+}
+
+impl Sensor {
+    /// Total number of values (channels × frames), when the frames are bounded.
+    pub fn size(&self) -> Option<usize> {
+        self.frames.map(|f| f as usize * self.channels)
+    }
+}
+
+/// Neuron activation functions.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Activation {
+    /// 1 / (1 + e^−x)
+    Logistic,
+    /// tanh x
+    Tanh,
+    /// max(0, x)
+    Relu,
+    /// x
+    Linear,
+}
+
+/// A layer of neurons.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Layer {
+    /// Layer name.
+    pub name: String,
+    /// Number of neurons (≥ 1).
+    pub size: usize,
+    /// Activation (ignored for an input layer).
+    pub activation: Activation,
+    /// For the input layer: index of the sensor whose frames feed it.
+    pub from: Option<u32>,
+}
+
+/// Input or target normalisation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Normalize {
+    /// Raw values.
+    None,
+    /// (x − min) / (max − min) over the training set (eq. 5, eq. 6).
+    MinMax,
+}
+
+/// A fully connected feed-forward network whose first layer reads a sensor.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Network {
+    /// Network name.
+    pub name: String,
+    /// Layers, input first.
+    pub layers: Vec<Layer>,
+    /// Input normalisation.
+    pub normalize: Normalize,
+}
+
+impl Network {
+    /// `165-3-1`.
+    pub fn shape(&self) -> String {
+        self.layers
+            .iter()
+            .map(|l| l.size.to_string())
+            .collect::<Vec<_>>()
+            .join("-")
+    }
+}
+
+/// When a switch fires.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum SwitchTrigger {
+    /// At a time.
+    At {
+        /// Time, s.
+        time: f64,
+        /// The step at which it takes effect.
+        step: u64,
+    },
+    /// When a network output crosses a threshold (evaluated when the network
+    /// fires).
+    When {
+        /// Network index.
+        network: u32,
+        /// Layer index.
+        layer: u32,
+        /// Neuron index in the layer.
+        neuron: u32,
+        /// Comparison `output cmp threshold`.
+        compare: Compare,
+        /// Threshold.
+        threshold: f64,
+    },
+}
+
+/// Switch interactions on or off.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SwitchRule {
+    /// Interactions affected.
+    pub targets: Vec<u32>,
+    /// `true` switches on.
+    pub on: bool,
+    /// When.
+    pub trigger: SwitchTrigger,
+}
+
+/// Optimisers.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Optimizer {
+    /// Mini-batch gradient descent with momentum.
+    Sgd {
+        /// Momentum in [0, 1).
+        momentum: f64,
+    },
+    /// Adam.
+    Adam {
+        /// First-moment decay.
+        beta1: f64,
+        /// Second-moment decay.
+        beta2: f64,
+    },
+}
+
+/// Loss functions.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Loss {
+    /// Mean squared error.
+    Mse,
+    /// Binary cross-entropy.
+    CrossEntropy,
+}
+
+/// Training settings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Training {
+    /// Mini-batch size (≥ 1).
+    pub batch: usize,
+    /// Epochs (≥ 1).
+    pub epochs: usize,
+    /// Optimiser.
+    pub optimizer: Optimizer,
+    /// Learning rate (> 0).
+    pub learning_rate: f64,
+    /// Loss.
+    pub loss: Loss,
+}
+
+/// One population of an experiment: parameter definitions replaced for its runs.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Population {
+    /// Name (the classification label).
+    pub name: String,
+    /// `(parameter, expression)` pairs as written.
+    pub overrides: Vec<(String, String)>,
+}
+
+/// An ensemble experiment.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Experiment {
+    /// Name.
+    pub name: String,
+    /// Total simulations.
+    pub runs: usize,
+    /// Runs used for training.
+    pub train: usize,
+    /// Runs used for validation.
+    pub validate: usize,
+    /// Populations; run `i` belongs to population `i mod len`.
+    pub populations: Vec<Population>,
+    /// Parameter the network learns.
+    pub target: String,
+    /// Target normalisation (eq. 6).
+    pub target_normalize: Normalize,
+    /// Network index.
+    pub network: u32,
+    /// Training settings.
+    pub training: Training,
+}

@@ -1,0 +1,444 @@
+//! The abstract syntax tree of a `.dmp` file. Every node has a [`Span`].
+
+use super::Span;
+
+/// A name as written, with where it was written.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Ident {
+    /// The name.
+    pub name: String,
+    /// Where it stands.
+    pub span: Span,
+}
+
+/// One parsed file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct File {
+    /// Top-level items in source order (their order carries no meaning).
+    pub items: Vec<Item>,
+}
+
+/// A top-level item.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Item {
+    /// `import "path"`.
+    Import(Import),
+    /// `scene name { … }`.
+    Scene(Named),
+    /// `param name = expr`.
+    Param(Binding),
+    /// `type name { … }`.
+    Type(TypeDecl),
+    /// `component name(params) { … }`.
+    Component(Component),
+    /// A statement at the top level.
+    Stmt(Stmt),
+}
+
+/// `import "path"`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Import {
+    /// The path as written, relative to the importing file.
+    pub path: String,
+    /// Span of the path string.
+    pub span: Span,
+}
+
+/// A named entry block such as `scene s { … }` or `sensor f { … }`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Named {
+    /// Its name.
+    pub name: Ident,
+    /// Its entries.
+    pub body: Body,
+    /// The whole statement.
+    pub span: Span,
+}
+
+/// `name = expr` (param, let, or an assignment entry).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Binding {
+    /// The bound name.
+    pub name: Ident,
+    /// The bound expression.
+    pub value: Expr,
+    /// The whole binding.
+    pub span: Span,
+}
+
+/// `type name { … }`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TypeDecl {
+    /// Type name.
+    pub name: Ident,
+    /// Its properties (empty when the body is omitted).
+    pub body: Body,
+    /// The whole declaration.
+    pub span: Span,
+}
+
+/// `component name(a, b = default) { statements }`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Component {
+    /// Component name.
+    pub name: Ident,
+    /// Formal parameters in order.
+    pub params: Vec<ComponentParam>,
+    /// Body statements.
+    pub body: Vec<Stmt>,
+    /// The whole declaration.
+    pub span: Span,
+}
+
+/// A formal parameter of a component.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ComponentParam {
+    /// Its name.
+    pub name: Ident,
+    /// Its default value, if any.
+    pub default: Option<Expr>,
+}
+
+/// A statement: something that may stand at the top level or inside a
+/// component, group or loop body.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Stmt {
+    /// `let name = expr`.
+    Let(Binding),
+    /// `place comp(args) as path transforms…`.
+    Place(Place),
+    /// `for i in a..b { … }`.
+    For(ForLoop),
+    /// `group name { … }` or `group name = selection`.
+    Group(GroupStmt),
+    /// `line name { … }`, `ring name { … }`, ….
+    Generator(Generator),
+    /// `bond …`, `angle …`, `pair …`, `fix …`.
+    Interaction(Interaction),
+    /// `sensor name { … }`.
+    Sensor(Named),
+    /// `network name { … }`.
+    Network(Named),
+    /// `switch path on|off at t` or `… when cond`.
+    Switch(Switch),
+    /// `experiment name { … }`.
+    Experiment(Named),
+}
+
+/// `place comp(args) as path transforms…`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Place {
+    /// The component placed.
+    pub component: Ident,
+    /// Actual arguments.
+    pub args: Vec<CallArg>,
+    /// Instance path (`cilia.up[i]`).
+    pub instance: Path,
+    /// Transforms applied left to right to the component's coordinates.
+    pub transforms: Vec<Transform>,
+    /// The whole statement.
+    pub span: Span,
+}
+
+/// A placement transform.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Transform {
+    /// `at v` or `translate v`: add a vector.
+    Translate(Expr),
+    /// `rotate angle [about axis]`: rotate about the origin.
+    Rotate {
+        /// The angle.
+        angle: Expr,
+        /// The axis (3-D only).
+        axis: Option<Expr>,
+        /// Span of the clause.
+        span: Span,
+    },
+    /// `mirror x|y|z`: negate that coordinate.
+    Mirror {
+        /// 0, 1 or 2.
+        axis: usize,
+        /// Span of the clause.
+        span: Span,
+    },
+}
+
+/// `for var in start..end { … }` (end excluded).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ForLoop {
+    /// Loop variable.
+    pub var: Ident,
+    /// First value.
+    pub start: Expr,
+    /// One past the last value.
+    pub end: Expr,
+    /// Body statements.
+    pub body: Vec<Stmt>,
+    /// The whole loop.
+    pub span: Span,
+}
+
+/// `group name { … }` or `group name = selection`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GroupStmt {
+    /// Group name.
+    pub name: Ident,
+    /// Namespace body or selection.
+    pub content: GroupContent,
+    /// The whole statement.
+    pub span: Span,
+}
+
+/// What a group statement holds.
+#[derive(Debug, Clone, PartialEq)]
+pub enum GroupContent {
+    /// Statements whose particles join the group.
+    Body(Vec<Stmt>),
+    /// A selection expression (`a + b - c`).
+    Select(Expr),
+}
+
+/// `kind name { … }` for a geometry generator.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Generator {
+    /// `particle`, `line`, `polyline`, `ring`, `rect` or `disk`.
+    pub kind: Ident,
+    /// The generated group's name.
+    pub name: Ident,
+    /// Its properties.
+    pub body: Body,
+    /// The whole statement.
+    pub span: Span,
+}
+
+/// `bond|angle|pair|fix style [name] [clause] [{ … }]`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Interaction {
+    /// `bond`, `angle`, `pair` or `fix`.
+    pub kind: Ident,
+    /// Style (`rigid`, `harmonic`, `soft`, `tether`, …).
+    pub style: Ident,
+    /// Optional name (used by switches and reports).
+    pub name: Option<Ident>,
+    /// Properties; an inline `along`/`between`/`on` clause is stored as the
+    /// first property.
+    pub body: Body,
+    /// The whole statement.
+    pub span: Span,
+}
+
+/// `switch target on|off at t` / `when lhs cmp rhs`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Switch {
+    /// The interaction(s) switched.
+    pub target: Path,
+    /// `true` for `on`.
+    pub on: bool,
+    /// When.
+    pub trigger: Trigger,
+    /// The whole statement.
+    pub span: Span,
+}
+
+/// When a switch fires.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Trigger {
+    /// At a time.
+    At(Expr),
+    /// When a comparison becomes true.
+    When {
+        /// Left side.
+        lhs: Expr,
+        /// Comparison operator.
+        cmp: Compare,
+        /// Right side.
+        rhs: Expr,
+    },
+}
+
+/// A comparison operator.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum Compare {
+    /// `<`
+    Less,
+    /// `<=`
+    LessEq,
+    /// `>`
+    Greater,
+    /// `>=`
+    GreaterEq,
+}
+
+/// The entries of an entry block.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Body {
+    /// Entries in source order.
+    pub entries: Vec<Entry>,
+    /// The braces and everything between (or the statement head when the
+    /// body was omitted).
+    pub span: Span,
+}
+
+/// One entry of a body.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Entry {
+    /// `key arg, arg`.
+    Property(Property),
+    /// `name = expr`.
+    Assign(Binding),
+    /// `key [name] { … }`.
+    Block(Block),
+}
+
+/// `key arg, arg`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Property {
+    /// The key.
+    pub key: Ident,
+    /// Its arguments (possibly none: a flag).
+    pub args: Vec<Arg>,
+    /// The whole entry.
+    pub span: Span,
+}
+
+/// A property argument.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Arg {
+    /// An expression.
+    Expr(Expr),
+    /// `a .. b`.
+    Range(Expr, Expr, Span),
+}
+
+impl Arg {
+    /// Where the argument stands.
+    pub fn span(&self) -> Span {
+        match self {
+            Arg::Expr(e) => e.span,
+            Arg::Range(_, _, s) => *s,
+        }
+    }
+}
+
+/// A nested block entry `key [name] { … }`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Block {
+    /// The key (`layer`, `population`, `training`).
+    pub kind: Ident,
+    /// Optional name.
+    pub name: Option<Ident>,
+    /// Its entries.
+    pub body: Body,
+    /// The whole entry.
+    pub span: Span,
+}
+
+/// An expression.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Expr {
+    /// What it is.
+    pub kind: ExprKind,
+    /// Where it stands.
+    pub span: Span,
+}
+
+/// Expression forms.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ExprKind {
+    /// A number with an optional unit (`2 um`, `10%`).
+    Number {
+        /// The number as written.
+        value: f64,
+        /// The unit text and its span.
+        unit: Option<(String, Span)>,
+    },
+    /// `true` or `false`.
+    Bool(bool),
+    /// A string literal.
+    Str(String),
+    /// A name or group path.
+    Path(Path),
+    /// `f(args)`.
+    Call {
+        /// Function name.
+        name: Ident,
+        /// Arguments.
+        args: Vec<CallArg>,
+    },
+    /// `(a, b[, c])`.
+    Vector(Vec<Expr>),
+    /// `-a`.
+    Neg(Box<Expr>),
+    /// `a op b`.
+    Binary {
+        /// Operator.
+        op: BinOp,
+        /// Left operand.
+        lhs: Box<Expr>,
+        /// Right operand.
+        rhs: Box<Expr>,
+    },
+    /// `a +- b`: uniform in `[a − b, a + b]`; with `b` a percentage,
+    /// relative to `a`.
+    PlusMinus {
+        /// Centre.
+        center: Box<Expr>,
+        /// Half-width.
+        spread: Box<Expr>,
+    },
+}
+
+/// A binary operator.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BinOp {
+    /// `+`
+    Add,
+    /// `-`
+    Sub,
+    /// `*`
+    Mul,
+    /// `/`
+    Div,
+    /// `^`
+    Pow,
+}
+
+/// A call argument, positional or `name = expr`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CallArg {
+    /// The keyword, for a named argument.
+    pub name: Option<Ident>,
+    /// The value.
+    pub value: Expr,
+}
+
+/// A dotted, indexed path: `cilia.up[3].root`, `cilia.*.root`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Path {
+    /// First name.
+    pub head: Ident,
+    /// Further segments.
+    pub segments: Vec<Segment>,
+    /// The whole path.
+    pub span: Span,
+}
+
+impl Path {
+    /// The path if it is a single plain name.
+    pub fn as_name(&self) -> Option<&Ident> {
+        self.segments.is_empty().then_some(&self.head)
+    }
+}
+
+/// One segment after the head of a [`Path`].
+#[derive(Debug, Clone, PartialEq)]
+pub enum Segment {
+    /// `.name`
+    Field(Ident),
+    /// `.*`
+    AnyField(Span),
+    /// `[expr]`
+    Index(Expr),
+    /// `[*]`
+    AnyIndex(Span),
+}

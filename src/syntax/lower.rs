@@ -1,0 +1,647 @@
+//! pest pairs → AST, and pest errors → diagnostics.
+
+use pest::iterators::{Pair, Pairs};
+use pest::pratt_parser::{Assoc, Op, PrattParser};
+use pest::Parser;
+
+use super::ast::*;
+use super::{DmpParser, FileId, Span};
+use crate::diagnostics::{Code, Diagnostic};
+
+use super::Rule;
+
+/// Deepest bracket nesting accepted. pest parses recursively; a limit keeps a
+/// pathological input from exhausting the stack.
+pub const MAX_NESTING: usize = 64;
+
+/// Parse one file's text. On a syntax error, returns the diagnostic.
+pub fn parse(text: &str, file: FileId) -> Result<File, Diagnostic> {
+    check_nesting(text, file)?;
+    let mut pairs = DmpParser::parse(Rule::file, text).map_err(|e| syntax_error(e, file))?;
+    let root = pairs.next().expect("the file rule always yields one pair");
+    let lower = Lower { file };
+    let items = root
+        .into_inner()
+        .filter(|p| p.as_rule() != Rule::EOI)
+        .map(|p| lower.item(p))
+        .collect();
+    Ok(File { items })
+}
+
+/// Parse a lone expression (a `--set` value).
+pub fn parse_expr(text: &str, file: FileId) -> Result<Expr, Diagnostic> {
+    check_nesting(text, file)?;
+    let mut pairs = DmpParser::parse(Rule::expr_only, text).map_err(|e| syntax_error(e, file))?;
+    let root = pairs
+        .next()
+        .expect("the expr_only rule always yields one pair");
+    let e = root
+        .into_inner()
+        .next()
+        .expect("expr_only holds an expression");
+    Ok(Lower { file }.expr(e))
+}
+
+fn check_nesting(text: &str, file: FileId) -> Result<(), Diagnostic> {
+    let mut depth = 0usize;
+    let mut in_string = false;
+    let mut chars = text.char_indices().peekable();
+    while let Some((i, c)) = chars.next() {
+        match c {
+            '"' => in_string = !in_string,
+            '/' if !in_string && chars.peek().is_some_and(|&(_, n)| n == '/') => {
+                // Skip a line comment.
+                for (_, n) in chars.by_ref() {
+                    if n == '\n' {
+                        break;
+                    }
+                }
+            }
+            '(' | '[' | '{' if !in_string => {
+                depth += 1;
+                if depth > MAX_NESTING {
+                    return Err(Diagnostic::new(
+                        Code::NestingTooDeep,
+                        Span::new(file, i, i + 1),
+                        format!("brackets nest more than {MAX_NESTING} deep"),
+                    )
+                    .label("too deep")
+                    .help("split the expression with `let` bindings or parameters"));
+                }
+            }
+            ')' | ']' | '}' if !in_string => depth = depth.saturating_sub(1),
+            _ => {}
+        }
+    }
+    Ok(())
+}
+
+/// Plain-English names for the grammar's rules, used in "expected …" lists.
+fn rule_name(rule: Rule) -> Option<&'static str> {
+    use Rule::*;
+    Some(match rule {
+        EOI => "end of file",
+        name | word | path => "a name",
+        number | quantity => "a number",
+        unit | unit_atom | unit_factor => "a unit such as `um` or `N/m`",
+        expr | vector | paren | call | boolean => "an expression",
+        string => "a string in double quotes",
+        body | stmt_body => "`{`",
+        property | assignment | block => "a property such as `mass 1 ng`",
+        arg | range => "a value",
+        add | sub | mul | div | pow | plusminus => "an operator",
+        call_arg => "an argument",
+        comp_param => "a parameter name",
+        at | translate | rotate | mirror => "a transform (`at`, `rotate`, `mirror`)",
+        axis => "an axis (`x`, `y` or `z`)",
+        clause | clause_kind => "`along`, `between` or `on`",
+        switch_state => "`on` or `off`",
+        switch_at | switch_when => "`at` or `when`",
+        compare => "a comparison (`<`, `<=`, `>`, `>=`)",
+        generator_kind => "a generator (`particle`, `line`, `ring`, …)",
+        interaction_kind => "`bond`, `angle`, `pair` or `fix`",
+        kw_as => "`as`",
+        kw_in => "`in`",
+        _ => return None,
+    })
+}
+
+fn syntax_error(e: pest::error::Error<Rule>, file: FileId) -> Diagnostic {
+    use pest::error::{ErrorVariant, InputLocation};
+    let (start, end) = match e.location {
+        InputLocation::Pos(p) => (p, p),
+        InputLocation::Span((a, b)) => (a, b),
+    };
+    let (message, label) = match &e.variant {
+        ErrorVariant::ParsingError {
+            positives,
+            negatives,
+        } => {
+            let mut expected: Vec<&str> = positives.iter().filter_map(|r| rule_name(*r)).collect();
+            expected.sort();
+            expected.dedup();
+            let mut unexpected: Vec<&str> =
+                negatives.iter().filter_map(|r| rule_name(*r)).collect();
+            unexpected.dedup();
+            let msg = if !expected.is_empty() {
+                format!("expected {}", join_or(&expected))
+            } else if !unexpected.is_empty() {
+                format!("unexpected {}", join_or(&unexpected))
+            } else {
+                "unexpected input".to_string()
+            };
+            (msg, "here".to_string())
+        }
+        ErrorVariant::CustomError { message } => (message.clone(), "here".to_string()),
+    };
+    let found = e
+        .line()
+        .get(e.line_col_col().saturating_sub(1)..)
+        .and_then(|rest| rest.split_whitespace().next())
+        .map(|t| t.chars().take(20).collect::<String>());
+    let message = match found {
+        Some(t) if !t.is_empty() => format!("{message}, found `{t}`"),
+        _ => message,
+    };
+    let width = if end > start { end } else { start + 1 };
+    Diagnostic::new(Code::Syntax, Span::new(file, start, width), message)
+        .label(label)
+        .help("see the language reference in grammar/README.md")
+}
+
+trait LineCol {
+    fn line_col_col(&self) -> usize;
+}
+
+impl LineCol for pest::error::Error<Rule> {
+    fn line_col_col(&self) -> usize {
+        match self.line_col {
+            pest::error::LineColLocation::Pos((_, c)) => c,
+            pest::error::LineColLocation::Span((_, c), _) => c,
+        }
+    }
+}
+
+fn join_or(items: &[&str]) -> String {
+    match items {
+        [] => String::new(),
+        [a] => a.to_string(),
+        [init @ .., last] => format!("{} or {}", init.join(", "), last),
+    }
+}
+
+struct Lower {
+    file: FileId,
+}
+
+/// Keyword tokens carry no information once the rule that holds them matched.
+fn is_keyword(rule: Rule) -> bool {
+    use Rule::*;
+    matches!(
+        rule,
+        kw_import
+            | kw_scene
+            | kw_param
+            | kw_type
+            | kw_component
+            | kw_let
+            | kw_place
+            | kw_as
+            | kw_for
+            | kw_in
+            | kw_group
+            | kw_switch
+            | kw_sensor
+            | kw_network
+            | kw_experiment
+            | kw_at
+            | kw_translate
+            | kw_rotate
+            | kw_about
+            | kw_mirror
+            | kw_when
+    )
+}
+
+fn inner(p: Pair<'_, Rule>) -> impl Iterator<Item = Pair<'_, Rule>> {
+    p.into_inner().filter(|p| !is_keyword(p.as_rule()))
+}
+
+impl Lower {
+    fn span(&self, p: &Pair<'_, Rule>) -> Span {
+        let s = p.as_span();
+        Span::new(self.file, s.start(), s.end())
+    }
+
+    fn ident(&self, p: Pair<'_, Rule>) -> Ident {
+        Ident {
+            name: p.as_str().to_string(),
+            span: self.span(&p),
+        }
+    }
+
+    fn item(&self, p: Pair<'_, Rule>) -> Item {
+        let span = self.span(&p);
+        match p.as_rule() {
+            Rule::import => {
+                let s = inner(p).next().expect("import has a string");
+                let sp = self.span(&s);
+                Item::Import(Import {
+                    path: unescape(s.into_inner().next().map_or("", |i| i.as_str())),
+                    span: sp,
+                })
+            }
+            Rule::scene => Item::Scene(self.named(p)),
+            Rule::param => Item::Param(self.binding(p)),
+            Rule::type_decl => {
+                let mut it = inner(p);
+                let name = self.ident(it.next().expect("type has a name"));
+                let body = it.next().map(|b| self.body(b)).unwrap_or(Body {
+                    entries: vec![],
+                    span: name.span,
+                });
+                Item::Type(TypeDecl { name, body, span })
+            }
+            Rule::component => {
+                let mut it = inner(p);
+                let name = self.ident(it.next().expect("component has a name"));
+                let params = it
+                    .next()
+                    .expect("component has parameters")
+                    .into_inner()
+                    .map(|cp| {
+                        let mut c = cp.into_inner();
+                        ComponentParam {
+                            name: self.ident(c.next().expect("parameter has a name")),
+                            default: c.next().map(|e| self.expr(e)),
+                        }
+                    })
+                    .collect();
+                let body = self.stmts(it.next().expect("component has a body"));
+                Item::Component(Component {
+                    name,
+                    params,
+                    body,
+                    span,
+                })
+            }
+            _ => Item::Stmt(self.stmt(p)),
+        }
+    }
+
+    fn named(&self, p: Pair<'_, Rule>) -> Named {
+        let span = self.span(&p);
+        let mut it = inner(p);
+        let name = self.ident(it.next().expect("block has a name"));
+        let body = self.body(it.next().expect("block has a body"));
+        Named { name, body, span }
+    }
+
+    fn binding(&self, p: Pair<'_, Rule>) -> Binding {
+        let span = self.span(&p);
+        let mut it = inner(p);
+        let name = self.ident(it.next().expect("binding has a name"));
+        let value = self.expr(it.next().expect("binding has a value"));
+        Binding { name, value, span }
+    }
+
+    fn stmts(&self, p: Pair<'_, Rule>) -> Vec<Stmt> {
+        p.into_inner().map(|s| self.stmt(s)).collect()
+    }
+
+    fn stmt(&self, p: Pair<'_, Rule>) -> Stmt {
+        let span = self.span(&p);
+        match p.as_rule() {
+            Rule::let_stmt => Stmt::Let(self.binding(p)),
+            Rule::place => {
+                let mut it = inner(p);
+                let component = self.ident(it.next().expect("place names a component"));
+                let args = self.call_args(it.next().expect("place has arguments"));
+                let instance = self.path(it.next().expect("place has an instance path"));
+                let transforms = it.map(|t| self.transform(t)).collect();
+                Stmt::Place(Place {
+                    component,
+                    args,
+                    instance,
+                    transforms,
+                    span,
+                })
+            }
+            Rule::for_loop => {
+                let mut it = inner(p);
+                let var = self.ident(it.next().expect("for has a variable"));
+                let start = self.expr(it.next().expect("for has a start"));
+                let end = self.expr(it.next().expect("for has an end"));
+                let body = self.stmts(it.next().expect("for has a body"));
+                Stmt::For(ForLoop {
+                    var,
+                    start,
+                    end,
+                    body,
+                    span,
+                })
+            }
+            Rule::group => {
+                let mut it = inner(p);
+                let name = self.ident(it.next().expect("group has a name"));
+                let c = it.next().expect("group has content");
+                let content = if c.as_rule() == Rule::stmt_body {
+                    GroupContent::Body(self.stmts(c))
+                } else {
+                    GroupContent::Select(self.expr(c))
+                };
+                Stmt::Group(GroupStmt {
+                    name,
+                    content,
+                    span,
+                })
+            }
+            Rule::generator => {
+                let mut it = inner(p);
+                let kind = self.ident(it.next().expect("generator has a kind"));
+                let name = self.ident(it.next().expect("generator has a name"));
+                let body = self.body(it.next().expect("generator has a body"));
+                Stmt::Generator(Generator {
+                    kind,
+                    name,
+                    body,
+                    span,
+                })
+            }
+            Rule::interaction => {
+                let mut kind = None;
+                let mut style = None;
+                let mut name = None;
+                let mut entries = Vec::new();
+                let mut body_span = None;
+                for c in inner(p) {
+                    match c.as_rule() {
+                        Rule::interaction_kind => kind = Some(self.ident(c)),
+                        Rule::word => style = Some(self.ident(c)),
+                        Rule::name => name = Some(self.ident(c)),
+                        Rule::clause => {
+                            let cspan = self.span(&c);
+                            let mut ci = c.into_inner();
+                            let key = self.ident(ci.next().expect("clause has a keyword"));
+                            let args = ci.map(|a| self.arg(a)).collect();
+                            entries.push(Entry::Property(Property {
+                                key,
+                                args,
+                                span: cspan,
+                            }));
+                        }
+                        Rule::body => {
+                            let b = self.body(c);
+                            body_span = Some(b.span);
+                            entries.extend(b.entries);
+                        }
+                        _ => {}
+                    }
+                }
+                let kind = kind.expect("interaction has a kind");
+                let style = style.expect("interaction has a style");
+                let body = Body {
+                    entries,
+                    span: body_span.unwrap_or(span),
+                };
+                Stmt::Interaction(Interaction {
+                    kind,
+                    style,
+                    name,
+                    body,
+                    span,
+                })
+            }
+            Rule::sensor => Stmt::Sensor(self.named(p)),
+            Rule::network => Stmt::Network(self.named(p)),
+            Rule::experiment => Stmt::Experiment(self.named(p)),
+            Rule::switch => {
+                let mut it = inner(p);
+                let target = self.path(it.next().expect("switch has a target"));
+                let on = it.next().expect("switch has a state").as_str() == "on";
+                let t = it.next().expect("switch has a trigger");
+                let trigger = match t.as_rule() {
+                    Rule::switch_at => {
+                        Trigger::At(self.expr(inner(t).next().expect("`at` has a time")))
+                    }
+                    _ => {
+                        let mut w = inner(t);
+                        let lhs = self.expr(w.next().expect("condition has a left side"));
+                        let cmp = match w.next().expect("condition has an operator").as_str() {
+                            "<" => Compare::Less,
+                            "<=" => Compare::LessEq,
+                            ">" => Compare::Greater,
+                            _ => Compare::GreaterEq,
+                        };
+                        let rhs = self.expr(w.next().expect("condition has a right side"));
+                        Trigger::When { lhs, cmp, rhs }
+                    }
+                };
+                Stmt::Switch(Switch {
+                    target,
+                    on,
+                    trigger,
+                    span,
+                })
+            }
+            r => unreachable!("rule {r:?} is not a statement"),
+        }
+    }
+
+    fn transform(&self, p: Pair<'_, Rule>) -> Transform {
+        let span = self.span(&p);
+        let rule = p.as_rule();
+        let mut it = inner(p);
+        match rule {
+            Rule::at | Rule::translate => {
+                Transform::Translate(self.expr(it.next().expect("translation has a vector")))
+            }
+            Rule::rotate => Transform::Rotate {
+                angle: self.expr(it.next().expect("rotation has an angle")),
+                axis: it.next().map(|a| self.expr(a)),
+                span,
+            },
+            _ => {
+                let axis = match it.next().expect("mirror has an axis").as_str() {
+                    "x" => 0,
+                    "y" => 1,
+                    _ => 2,
+                };
+                Transform::Mirror { axis, span }
+            }
+        }
+    }
+
+    fn body(&self, p: Pair<'_, Rule>) -> Body {
+        let span = self.span(&p);
+        let entries = p.into_inner().map(|e| self.entry(e)).collect();
+        Body { entries, span }
+    }
+
+    fn entry(&self, p: Pair<'_, Rule>) -> Entry {
+        let span = self.span(&p);
+        match p.as_rule() {
+            Rule::block => {
+                let mut kind = None;
+                let mut name = None;
+                let mut body = None;
+                for c in p.into_inner() {
+                    match c.as_rule() {
+                        Rule::word => kind = Some(self.ident(c)),
+                        Rule::name => name = Some(self.ident(c)),
+                        _ => body = Some(self.body(c)),
+                    }
+                }
+                Entry::Block(Block {
+                    kind: kind.expect("block has a kind"),
+                    name,
+                    body: body.expect("block has a body"),
+                    span,
+                })
+            }
+            Rule::assignment => Entry::Assign(self.binding(p)),
+            _ => {
+                let mut it = p.into_inner();
+                let key = self.ident(it.next().expect("property has a key"));
+                let args = it.map(|a| self.arg(a)).collect();
+                Entry::Property(Property { key, args, span })
+            }
+        }
+    }
+
+    fn arg(&self, p: Pair<'_, Rule>) -> Arg {
+        let c = p.into_inner().next().expect("arg has content");
+        if c.as_rule() == Rule::range {
+            let span = self.span(&c);
+            let mut it = c.into_inner();
+            let a = self.expr(it.next().expect("range has a start"));
+            let b = self.expr(it.next().expect("range has an end"));
+            Arg::Range(a, b, span)
+        } else {
+            Arg::Expr(self.expr(c))
+        }
+    }
+
+    fn call_args(&self, p: Pair<'_, Rule>) -> Vec<CallArg> {
+        p.into_inner().map(|a| self.call_arg(a)).collect()
+    }
+
+    fn call_arg(&self, p: Pair<'_, Rule>) -> CallArg {
+        let mut name = None;
+        let mut value = None;
+        for c in p.into_inner() {
+            match c.as_rule() {
+                Rule::name => name = Some(self.ident(c)),
+                _ => value = Some(self.expr(c)),
+            }
+        }
+        CallArg {
+            name,
+            value: value.expect("argument has a value"),
+        }
+    }
+
+    fn path(&self, p: Pair<'_, Rule>) -> Path {
+        let span = self.span(&p);
+        let mut it = p.into_inner();
+        let head = self.ident(it.next().expect("path has a head"));
+        let segments = it
+            .map(|s| {
+                let sspan = self.span(&s);
+                let rule = s.as_rule();
+                let c = s.into_inner().next().expect("segment has content");
+                match (rule, c.as_rule()) {
+                    (Rule::path_field, Rule::star) => Segment::AnyField(sspan),
+                    (Rule::path_field, _) => Segment::Field(self.ident(c)),
+                    (_, Rule::star) => Segment::AnyIndex(sspan),
+                    _ => Segment::Index(self.expr(c)),
+                }
+            })
+            .collect();
+        Path {
+            head,
+            segments,
+            span,
+        }
+    }
+
+    fn expr(&self, p: Pair<'_, Rule>) -> Expr {
+        debug_assert_eq!(p.as_rule(), Rule::expr);
+        let pratt = pratt();
+        self.pratt(p.into_inner(), &pratt)
+    }
+
+    fn pratt(&self, pairs: Pairs<'_, Rule>, pratt: &PrattParser<Rule>) -> Expr {
+        pratt
+            .map_primary(|p| self.primary(p))
+            .map_prefix(|op, rhs| Expr {
+                span: self.span(&op).to(rhs.span),
+                kind: ExprKind::Neg(Box::new(rhs)),
+            })
+            .map_infix(|lhs, op, rhs| {
+                let span = lhs.span.to(rhs.span);
+                let kind = match op.as_rule() {
+                    Rule::plusminus => ExprKind::PlusMinus {
+                        center: Box::new(lhs),
+                        spread: Box::new(rhs),
+                    },
+                    r => ExprKind::Binary {
+                        op: match r {
+                            Rule::add => BinOp::Add,
+                            Rule::sub => BinOp::Sub,
+                            Rule::mul => BinOp::Mul,
+                            Rule::div => BinOp::Div,
+                            _ => BinOp::Pow,
+                        },
+                        lhs: Box::new(lhs),
+                        rhs: Box::new(rhs),
+                    },
+                };
+                Expr { kind, span }
+            })
+            .parse(pairs)
+    }
+
+    fn primary(&self, p: Pair<'_, Rule>) -> Expr {
+        let span = self.span(&p);
+        let kind = match p.as_rule() {
+            Rule::quantity => {
+                let mut it = p.into_inner();
+                let n = it.next().expect("quantity has a number");
+                // The grammar only admits digit strings that f64 parses.
+                let value: f64 = n.as_str().parse().unwrap_or(f64::NAN);
+                let unit = it.next().map(|u| (u.as_str().to_string(), self.span(&u)));
+                ExprKind::Number { value, unit }
+            }
+            Rule::boolean => ExprKind::Bool(p.as_str() == "true"),
+            Rule::string => {
+                ExprKind::Str(unescape(p.into_inner().next().map_or("", |i| i.as_str())))
+            }
+            Rule::call => {
+                let mut it = p.into_inner();
+                let name = self.ident(it.next().expect("call has a name"));
+                let args = it.map(|a| self.call_arg(a)).collect();
+                ExprKind::Call { name, args }
+            }
+            Rule::path => ExprKind::Path(self.path(p)),
+            Rule::vector => ExprKind::Vector(p.into_inner().map(|e| self.expr(e)).collect()),
+            Rule::paren => {
+                return self.expr(
+                    p.into_inner()
+                        .next()
+                        .expect("parenthesis holds an expression"),
+                )
+            }
+            Rule::expr => return self.expr(p),
+            r => unreachable!("rule {r:?} is not a primary"),
+        };
+        Expr { kind, span }
+    }
+}
+
+fn pratt() -> PrattParser<Rule> {
+    PrattParser::new()
+        .op(Op::infix(Rule::plusminus, Assoc::Left))
+        .op(Op::infix(Rule::add, Assoc::Left) | Op::infix(Rule::sub, Assoc::Left))
+        .op(Op::infix(Rule::mul, Assoc::Left) | Op::infix(Rule::div, Assoc::Left))
+        .op(Op::prefix(Rule::neg))
+        .op(Op::infix(Rule::pow, Assoc::Right))
+}
+
+fn unescape(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    let mut chars = s.chars();
+    while let Some(c) = chars.next() {
+        if c == '\\' {
+            match chars.next() {
+                Some('n') => out.push('\n'),
+                Some('t') => out.push('\t'),
+                Some(o) => out.push(o),
+                None => {}
+            }
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}

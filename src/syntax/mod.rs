@@ -1,0 +1,22 @@
+//! Source text → abstract syntax tree.
+//!
+//! [`parse`] runs the pest grammar in `grammar/dmp.pest` and lowers its pairs into
+//! the AST of [`ast`], in which every node carries a [`Span`]. Nothing here knows
+//! about units, names or the physics: that is the job of [`crate::model`].
+
+pub mod ast;
+mod lower;
+mod span;
+
+pub use lower::{parse, parse_expr, MAX_NESTING};
+pub use span::{FileId, Span};
+
+pub(crate) use generated::{DmpParser, Rule};
+
+#[allow(missing_docs)]
+mod generated {
+    /// The pest parser generated from `grammar/dmp.pest`.
+    #[derive(pest_derive::Parser)]
+    #[grammar = "../grammar/dmp.pest"]
+    pub struct DmpParser;
+}
