@@ -347,8 +347,16 @@ pub fn suggest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) ->
             continue;
         }
         let score = strsim::jaro_winkler(name, c);
-        let close = strsim::levenshtein(&name.to_lowercase(), &c.to_lowercase())
-            <= (name.chars().count().max(2) / 3).max(1);
+        // One- and two-letter names are too short for edit distance to mean
+        // a typo, except for a change of case.
+        let len = name.chars().count();
+        let distance = strsim::levenshtein(&name.to_lowercase(), &c.to_lowercase());
+        let close = if len < 3 {
+            distance == 0
+        } else {
+            distance <= (len / 3).max(1)
+        };
+        let score = if len < 3 && !close { 0.0 } else { score };
         if (score > 0.8 || close) && best.is_none_or(|(b, _)| score > b) {
             best = Some((score, c));
         }

@@ -221,7 +221,14 @@ pub fn summary(file: &str, m: &Model) -> String {
         let pops = e
             .populations
             .iter()
-            .map(|p| p.name.as_str())
+            .map(|p| {
+                let sets: Vec<String> = p
+                    .overrides
+                    .iter()
+                    .map(|(n, v)| format!("{n} = {v}"))
+                    .collect();
+                format!("{} ({})", p.name, sets.join(", "))
+            })
             .collect::<Vec<_>>()
             .join(", ");
         let _ = writeln!(

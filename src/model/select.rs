@@ -179,27 +179,31 @@ impl<'a> Builder<'a> {
         if let Some(m) = self.select_pattern(&pat, scope) {
             return Some(m);
         }
-        // `stem[3]`, `stem[-1]`: a particle of a generated group.
+        // `stem[3]`, `stem[-1]`: a particle of each generated group matched.
         if let Some(PatKey::Index(i)) = pat.last() {
-            if let Some(m) = self.select_pattern(&pat[..pat.len() - 1], scope) {
-                let n = m.len() as i64;
-                let k = if *i < 0 { n + i } else { *i };
-                if (0..n).contains(&k) {
-                    return Some(vec![m[k as usize]]);
+            if let Some(groups) = self.select_nodes(&pat[..pat.len() - 1], scope) {
+                let mut out = Vec::new();
+                for m in groups {
+                    let n = m.len() as i64;
+                    let k = if *i < 0 { n + i } else { *i };
+                    if !(0..n).contains(&k) {
+                        self.error(
+                            Diagnostic::new(
+                                Code::ValueRange,
+                                p.span,
+                                format!("index {i} is out of range: the group holds {n} particles"),
+                            )
+                            .label("no such particle")
+                            .help(format!(
+                                "use an index from 0 to {} (or -1 for the last)",
+                                n - 1
+                            )),
+                        );
+                        return None;
+                    }
+                    out.push(m[k as usize]);
                 }
-                self.error(
-                    Diagnostic::new(
-                        Code::ValueRange,
-                        p.span,
-                        format!("index {i} is out of range: the group holds {n} particles"),
-                    )
-                    .label("no such particle")
-                    .help(format!(
-                        "use an index from 0 to {} (or -1 for the last)",
-                        n - 1
-                    )),
-                );
-                return None;
+                return Some(out);
             }
         }
         let mut names = self.groups.child_names(&scope.prefix);
@@ -220,9 +224,26 @@ impl<'a> Builder<'a> {
         None
     }
 
-    /// Members of the nodes a pattern matches, looked up inside the current
-    /// instance first, then from the top.
+    /// Members of the nodes a pattern matches (see [`Self::select_nodes`]),
+    /// concatenated without repeats.
     fn select_pattern(&mut self, pat: &[PatKey], scope: &Scope) -> Option<Vec<u32>> {
+        let groups = self.select_nodes(pat, scope)?;
+        let mut out: Vec<u32> = Vec::new();
+        let mut seen = std::collections::HashSet::new();
+        for m in groups {
+            for x in m {
+                if seen.insert(x) {
+                    out.push(x);
+                }
+            }
+        }
+        Some(out)
+    }
+
+    /// Members of each node a pattern matches, looked up inside the current
+    /// instance first, then from the top. Nested matches (a node and its
+    /// ancestor) are both returned; callers dedupe.
+    fn select_nodes(&mut self, pat: &[PatKey], scope: &Scope) -> Option<Vec<Vec<u32>>> {
         let mut candidates = vec![];
         if !scope.prefix.is_empty() {
             let mut rel: Vec<PatKey> = scope.prefix.iter().map(key_pattern).collect();
@@ -233,16 +254,7 @@ impl<'a> Builder<'a> {
         for c in candidates {
             let nodes = self.groups.select(&c);
             if !nodes.is_empty() {
-                let mut out: Vec<u32> = Vec::new();
-                let mut seen = std::collections::HashSet::new();
-                for n in nodes {
-                    for &m in &n.members {
-                        if seen.insert(m) {
-                            out.push(m);
-                        }
-                    }
-                }
-                return Some(out);
+                return Some(nodes.into_iter().map(|n| n.members.clone()).collect());
             }
         }
         None

@@ -120,6 +120,11 @@ fn syntax_error(e: pest::error::Error<Rule>, file: FileId) -> Diagnostic {
             let mut expected: Vec<&str> = positives.iter().filter_map(|r| rule_name(*r)).collect();
             expected.sort();
             expected.dedup();
+            // "an expression" covers the names, numbers and strings it starts with.
+            if expected.contains(&"an expression") {
+                expected
+                    .retain(|e| !matches!(*e, "a name" | "a number" | "a string in double quotes"));
+            }
             let mut unexpected: Vec<&str> =
                 negatives.iter().filter_map(|r| rule_name(*r)).collect();
             unexpected.dedup();
@@ -140,6 +145,9 @@ fn syntax_error(e: pest::error::Error<Rule>, file: FileId) -> Diagnostic {
         .and_then(|rest| rest.split_whitespace().next())
         .map(|t| t.chars().take(20).collect::<String>());
     let message = match found {
+        Some(t) if t.starts_with('␊') || t.starts_with('␍') => {
+            format!("{message}, found the end of the line")
+        }
         Some(t) if !t.is_empty() => format!("{message}, found `{t}`"),
         _ => message,
     };
