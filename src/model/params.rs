@@ -28,6 +28,8 @@ enum State {
 struct Slot<'a> {
     name: Ident,
     expr: &'a Expr,
+    /// The definition in the scene, when `expr` overrides it.
+    original: &'a Expr,
     overridden: bool,
     state: State,
     random: bool,
@@ -119,6 +121,7 @@ impl<'a> Params<'a> {
         self.slots.push(Slot {
             name: name.clone(),
             expr,
+            original: expr,
             overridden: false,
             state: State::Pending,
             random: false,
@@ -226,6 +229,33 @@ impl<'a> Builder<'a> {
         }
         slot.random = draws.random;
         slot.distribution = draws.top;
+        let (overridden, original) = (slot.overridden, slot.original);
+        let v = match v {
+            // An override keeps the dimension of the scene's definition.
+            Some(v) if overridden => {
+                self.params.stack.push(Draws {
+                    rng: ChaCha8Rng::seed_from_u64(seed),
+                    nominal: true,
+                    random: false,
+                    top: None,
+                });
+                let o = self.eval(original, &global);
+                self.params.stack.pop();
+                match o.and_then(|o| o.dimension()) {
+                    Some(d) if v.dimension() != Some(d) => {
+                        let found = v.dimension().unwrap_or_default();
+                        self.error(
+                            super::eval::mismatch(expr.span, d, found, "")
+                                .note(original.span, "the parameter's definition"),
+                        );
+                        None
+                    }
+                    _ => Some(v),
+                }
+            }
+            v => v,
+        };
+        let slot = &mut self.params.slots[i];
         match v {
             Some(v) => {
                 slot.state = State::Done(v.clone());

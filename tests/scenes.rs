@@ -1,0 +1,172 @@
+//! Every shipped scene is valid, and the sorter's model is the device the
+//! paper describes.
+
+use dmp::model::{self, BondStyle, FixStyle, Model, PairStyle, Realization, SceneSource};
+
+fn load(path: &str) -> SceneSource {
+    match model::load(std::path::Path::new(path)) {
+        Ok(s) => s,
+        Err(model::LoadError::Invalid(src, d)) => panic!("{path}:\n{}", src.sources.render(&d, false)),
+        Err(model::LoadError::Io(p, e)) => panic!("{}: {e}", p.display()),
+    }
+}
+
+fn build(src: &SceneSource, r: &Realization) -> Model {
+    src.build(r).unwrap_or_else(|d| panic!("{}", src.sources.render(&d, false)))
+}
+
+fn run(i: u64) -> Realization {
+    Realization { seed: None, run_index: Some(i), population: None }
+}
+
+fn close(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-9 * a.abs().max(b.abs()).max(1e-300)
+}
+
+#[test]
+fn every_shipped_scene_builds_nominally_and_for_sampled_runs() {
+    let mut n = 0;
+    for entry in std::fs::read_dir("scenes").unwrap() {
+        let p = entry.unwrap().path();
+        if p.extension().is_some_and(|e| e == "dmp") {
+            let src = load(p.to_str().unwrap());
+            let m = build(&src, &Realization::default());
+            assert!(!m.particles.is_empty(), "{} has no particles", p.display());
+            for i in 0..3 {
+                build(&src, &run(i));
+            }
+            n += 1;
+        }
+    }
+    assert!(n >= 5, "expected at least 5 shipped scenes, found {n}");
+}
+
+fn count(m: &Model, ty: &str) -> usize {
+    let t = m.types.iter().position(|t| t.name == ty).unwrap() as u32;
+    m.particles.kind.iter().filter(|&&k| k == t).count()
+}
+
+fn group<'a>(m: &'a Model, path: &str) -> &'a [u32] {
+    &m.groups.iter().find(|g| g.path == path).unwrap_or_else(|| panic!("no group {path}")).members
+}
+
+fn param(m: &Model, name: &str) -> f64 {
+    m.parameters.iter().find(|p| p.name == name).unwrap().value[0]
+}
+
+#[test]
+fn sorter_has_the_papers_particles_and_cilia() {
+    let m = build(&load("scenes/sorter_case1.dmp"), &Realization::default());
+    // Paper: 776 / 154 / 44 / 47 / 48; the scene states why roots and gates differ.
+    assert_eq!(count(&m, "wall"), 760);
+    assert_eq!(count(&m, "cilium"), 154);
+    assert_eq!(count(&m, "membrane"), 44);
+    assert_eq!(count(&m, "root"), 11);
+    assert_eq!(count(&m, "gate"), 22);
+    assert!(m.types.iter().find(|t| t.name == "wall").unwrap().frozen);
+
+    // 6 cilia up, 5 down, 20 um apart along each wall, roots 2 um off the wall.
+    let root = |path: &str| {
+        let g = group(&m, path);
+        assert_eq!(g.len(), 1, "{path} is one particle");
+        m.particles.position[g[0] as usize]
+    };
+    let tip = |path: &str| {
+        let g = group(&m, path);
+        assert_eq!(g.len(), 14, "{path} has 14 particles");
+        m.particles.position[*g.last().unwrap() as usize]
+    };
+    for i in 0..6 {
+        let r = root(&format!("cilia.up[{i}].root"));
+        assert!(close(r[0], 20e-6 + 20e-6 * i as f64) && close(r[1], 48e-6), "up[{i}] root at {r:?}");
+        let t = tip(&format!("cilia.up[{i}].stem"));
+        assert!(close(t[0], r[0]) && close(t[1], 20e-6), "up[{i}] hangs down to y = 20 um: {t:?}");
+    }
+    for i in 0..5 {
+        let r = root(&format!("cilia.down[{i}].root"));
+        assert!(close(r[0], 30e-6 + 20e-6 * i as f64) && close(r[1], 2e-6), "down[{i}] root at {r:?}");
+        let t = tip(&format!("cilia.down[{i}].stem"));
+        assert!(close(t[1], 30e-6), "down[{i}] rises to y = 30 um: {t:?}");
+    }
+    assert!(m.groups.iter().all(|g| g.path != "cilia.up[6]"));
+
+    // Parameter values, in SI.
+    assert!(close(param(&m, "cilium_k"), 2.5e-14));
+    assert!(close(param(&m, "k_cell"), 2e-15));
+    assert!(close(param(&m, "d_cell"), 30e-6));
+    assert!(close(m.scene.timestep, 1e-6));
+    let tethers: Vec<f64> = m
+        .fixes
+        .iter()
+        .filter_map(|f| match f.style {
+            FixStyle::Tether { k } => Some(k),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(tethers.len(), 11);
+    assert!(tethers.iter().all(|&k| close(k, 0.01)));
+    match m.pairs[0].style {
+        PairStyle::Soft { a, rc } => assert!(close(a, 5e-15) && close(rc, 2e-6)),
+        other => panic!("expected the soft repulsion, found {other:?}"),
+    }
+    // Every cilium angle has the paper's stiffness and a straight rest angle.
+    let clamp: Vec<_> = m
+        .angles
+        .iter()
+        .filter(|a| m.interactions[a.interaction as usize].name.ends_with(".clamp"))
+        .collect();
+    assert_eq!(clamp.len(), 11 * 14);
+    assert!(clamp.iter().all(|a| close(a.k, 2.5e-14) && close(a.theta0, std::f64::consts::PI)));
+    // Bonds are rigid, and the cilium ones are 2 um.
+    assert!(m.bonds.iter().all(|b| matches!(b.style, BondStyle::Rigid { .. })));
+
+    // 11 roots × 15 frames feed the 165-3-1 network; the hinges are switchable.
+    let s = &m.sensors[0];
+    assert_eq!((s.channels, s.frames, s.size()), (11, Some(15), Some(165)));
+    assert_eq!(m.networks[0].shape(), "165-3-1");
+    let hinges: Vec<&str> = m.switches.iter().flat_map(|w| w.targets.iter().map(|&t| m.interactions[t as usize].name.as_str())).collect();
+    assert_eq!(hinges, ["gates.upper.hinge", "gates.lower.hinge"]);
+    let e = &m.experiments[0];
+    assert_eq!((e.runs, e.train, e.validate), (300, 150, 150));
+}
+
+#[test]
+fn sorter_runs_sample_their_parameters_reproducibly() {
+    let src = load("scenes/sorter_case1.dmp");
+    let a = build(&src, &run(4));
+    let b = build(&src, &run(4));
+    let c = build(&src, &run(5));
+    assert_eq!(a, b, "the same run index gives the same model");
+    assert_ne!(param(&a, "d_cell"), param(&c, "d_cell"));
+    for m in [&a, &c] {
+        let d = param(m, "d_cell");
+        assert!((27e-6..=33e-6).contains(&d));
+        let y = param(m, "y_cell");
+        assert!(y >= d / 2.0 + 2e-6 - 1e-12 && y <= 50e-6 - d / 2.0 - 2e-6 + 1e-12);
+        // The membrane keeps 44 particles; its bonds follow the diameter.
+        let BondStyle::Rigid { r0 } = m.bonds.iter().find(|b| m.interactions[b.interaction as usize].name.starts_with("cell.")).unwrap().style else {
+            panic!("membrane bonds are rigid")
+        };
+        assert!(close(r0, d * (std::f64::consts::PI / 44.0).sin()));
+    }
+    // A population's overrides apply to its runs.
+    let rigid = build(&src, &Realization { seed: None, run_index: Some(4), population: Some("rigid".into()) });
+    let k = param(&rigid, "k_cell");
+    assert!((18e-15..=22e-15).contains(&k), "rigid k = {k}");
+    // Another seed gives other draws.
+    let other = build(&src, &Realization { seed: Some(99), run_index: Some(4), population: None });
+    assert_ne!(param(&other, "d_cell"), param(&a, "d_cell"));
+}
+
+#[test]
+fn set_overrides_a_parameter_with_dimension_checking() {
+    let mut src = load("scenes/sorter_case2.dmp");
+    src.set_overrides(&[("d_cell".into(), "28 um".into())]).unwrap();
+    let m = build(&src, &Realization::default());
+    assert!(close(param(&m, "d_cell"), 28e-6));
+    src.set_overrides(&[("d_cell".into(), "28 s".into())]).unwrap();
+    let err = src.build(&Realization::default()).unwrap_err();
+    assert_eq!(err.len(), 1, "one error, at the override: {err:?}");
+    assert_eq!(err[0].code.as_str(), "dmp::unit::mismatch");
+    assert_eq!(src.sources.get(err[0].span.file).name, "--set d_cell");
+}
