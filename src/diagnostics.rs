@@ -43,6 +43,7 @@ pub enum Code {
     ComponentRecursion,
     SelectorNotOne,
     GroupEmpty,
+    GroupCycle,
     ShapeMismatch,
     SceneMissing,
     Limit,
@@ -76,6 +77,7 @@ impl Code {
             Code::ComponentRecursion => "dmp::component::recursion",
             Code::SelectorNotOne => "dmp::selector::count",
             Code::GroupEmpty => "dmp::group::empty",
+            Code::GroupCycle => "dmp::group::cycle",
             Code::ShapeMismatch => "dmp::shape::mismatch",
             Code::SceneMissing => "dmp::scene::missing",
             Code::Limit => "dmp::limit",
@@ -341,24 +343,25 @@ impl Sink {
 /// The closest candidate to `name` by edit distance, if close enough to be a
 /// plausible typo.
 pub fn suggest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
-    let mut best: Option<(f64, &str)> = None;
+    // Edit distance only: a typo changes a few characters; names that merely
+    // share a prefix (`k_wall`, `k_cell`) are not typos of each other.
+    let lower = name.to_lowercase();
+    let len = name.chars().count();
+    let allowed = if len < 3 {
+        0
+    } else {
+        (len.div_ceil(3)).clamp(1, 3)
+    };
+    let mut best: Option<(usize, &str)> = None;
     for c in candidates {
         if c == name {
             continue;
         }
-        let score = strsim::jaro_winkler(name, c);
-        // One- and two-letter names are too short for edit distance to mean
-        // a typo, except for a change of case.
-        let len = name.chars().count();
-        let distance = strsim::levenshtein(&name.to_lowercase(), &c.to_lowercase());
-        let close = if len < 3 {
-            distance == 0
-        } else {
-            distance <= (len / 3).max(1)
-        };
-        let score = if len < 3 && !close { 0.0 } else { score };
-        if (score > 0.8 || close) && best.is_none_or(|(b, _)| score > b) {
-            best = Some((score, c));
+        // A difference of case alone (distance 0 here) is always a plausible typo.
+        // Optimal string alignment: a swap of two letters is one edit.
+        let d = strsim::osa_distance(&lower, &c.to_lowercase());
+        if d <= allowed && best.is_none_or(|(b, _)| d < b) {
+            best = Some((d, c));
         }
     }
     best.map(|(_, c)| c)

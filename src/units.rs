@@ -47,7 +47,7 @@ impl Dimension {
 
 impl Dimension {
     /// Product of two dimensions; `None` when an exponent overflows.
-    pub fn mul(self, o: Dimension) -> Option<Dimension> {
+    pub fn times(self, o: Dimension) -> Option<Dimension> {
         let mut r = [0i8; 6];
         for (i, v) in r.iter_mut().enumerate() {
             *v = self.0[i].checked_add(o.0[i])?;
@@ -56,8 +56,8 @@ impl Dimension {
     }
 
     /// Quotient of two dimensions; `None` when an exponent overflows.
-    pub fn div(self, o: Dimension) -> Option<Dimension> {
-        self.mul(o.powi(-1)?)
+    pub fn per(self, o: Dimension) -> Option<Dimension> {
+        self.times(o.powi(-1)?)
     }
 
     /// Integer power; `None` when an exponent overflows.
@@ -348,7 +348,7 @@ pub fn parse_unit(text: &str) -> Result<Unit, String> {
         let overflow = || format!("the exponent in `{piece}` is too large");
         factor *= u.factor.powi(exp);
         dim = dim
-            .mul(u.dim.powi(exp).ok_or_else(overflow)?)
+            .times(u.dim.powi(exp).ok_or_else(overflow)?)
             .ok_or_else(overflow)?;
         let mut chars = tail.chars();
         match chars.next() {

@@ -30,8 +30,12 @@ fn expectations(text: &str) -> Vec<Expect> {
         .filter_map(|l| l.trim().strip_prefix("// expect:"))
         .map(|rest| {
             let rest = rest.trim();
-            let (code, rest) = rest.split_once(" @ ").expect("expect line: CODE @ L:C \"message\"");
-            let (pos, msg) = rest.split_once(' ').expect("expect line: CODE @ L:C \"message\"");
+            let (code, rest) = rest
+                .split_once(" @ ")
+                .expect("expect line: CODE @ L:C \"message\"");
+            let (pos, msg) = rest
+                .split_once(' ')
+                .expect("expect line: CODE @ L:C \"message\"");
             let (line, col) = pos.split_once(':').expect("position is LINE:COL");
             Expect {
                 code: code.trim().to_string(),
@@ -68,7 +72,11 @@ fn bad_files() -> Vec<PathBuf> {
 #[test]
 fn every_bad_scene_reports_what_it_expects() {
     let files = bad_files();
-    assert!(files.len() >= 40, "the corpus holds {} scenes; it should hold at least 40", files.len());
+    assert!(
+        files.len() >= 40,
+        "the corpus holds {} scenes; it should hold at least 40",
+        files.len()
+    );
     let bless = std::env::var_os("DMP_BLESS").is_some();
     let mut failures = Vec::new();
     let mut codes = std::collections::BTreeSet::new();
@@ -84,13 +92,21 @@ fn every_bad_scene_reports_what_it_expects() {
             .iter()
             .map(|d| {
                 let (line, col) = sources.line_col(d.span.file, d.span.start);
-                Expect { code: d.code.as_str().to_string(), line, col, message: d.message.clone() }
+                Expect {
+                    code: d.code.as_str().to_string(),
+                    line,
+                    col,
+                    message: d.message.clone(),
+                }
             })
             .collect();
         codes.extend(got.iter().map(|g| g.code.clone()));
         let matches = got.len() == expected.len()
             && got.iter().zip(&expected).all(|(g, e)| {
-                g.code == e.code && g.line == e.line && g.col == e.col && g.message.contains(&e.message)
+                g.code == e.code
+                    && g.line == e.line
+                    && g.col == e.col
+                    && g.message.contains(&e.message)
             });
         if !matches {
             let shown: Vec<String> = diags.iter().map(|d| sources.plain(d)).collect();
@@ -119,8 +135,19 @@ fn every_bad_scene_reports_what_it_expects() {
             )),
         }
     }
-    assert!(failures.is_empty(), "{} of {} bad scenes failed:\n{}", failures.len(), files.len(), failures.join("\n"));
-    eprintln!("{} bad scenes, {} diagnostic classes: {:?}", files.len(), codes.len(), codes);
+    assert!(
+        failures.is_empty(),
+        "{} of {} bad scenes failed:\n{}",
+        failures.len(),
+        files.len(),
+        failures.join("\n")
+    );
+    eprintln!(
+        "{} bad scenes, {} diagnostic classes: {:?}",
+        files.len(),
+        codes.len(),
+        codes
+    );
 }
 
 #[test]
@@ -146,6 +173,10 @@ fn every_diagnostic_class_has_a_bad_scene() {
             seen.insert(e.code);
         }
     }
-    let missing: Vec<&str> = required.iter().copied().filter(|c| !seen.contains(*c)).collect();
+    let missing: Vec<&str> = required
+        .iter()
+        .copied()
+        .filter(|c| !seen.contains(*c))
+        .collect();
     assert!(missing.is_empty(), "no bad scene expects {missing:?}");
 }

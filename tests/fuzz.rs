@@ -8,20 +8,121 @@ fn check(name: &str, text: &str) {
     // Either outcome is fine; a panic fails the property.
     if let Ok(src) = dmp::model::load_str(name, text) {
         let _ = src.nominal();
-        let _ = src.build(&dmp::model::Realization { seed: Some(1), run_index: Some(0), population: None });
+        let _ = src.build(&dmp::model::Realization {
+            seed: Some(1),
+            run_index: Some(0),
+            population: None,
+        });
         let _ = src.hash();
     }
 }
 
 const TOKENS: &[&str] = &[
-    "scene", "s", "{", "}", "(", ")", "[", "]", ",", ";", "\n", "=", "..", ".", "*", "+", "-", "/", "^", "+-",
-    "%", "param", "type", "component", "place", "as", "at", "rotate", "mirror", "y", "for", "i", "in", "group",
-    "line", "ring", "rect", "disk", "particle", "polyline", "bond", "angle", "pair", "fix", "sensor", "network",
-    "layer", "switch", "off", "on", "when", "experiment", "population", "training", "import", "\"x.dmp\"", "let",
-    "along", "between", "dimension", "2", "3", "timestep", "1", "us", "um", "0", "-1", "1e400", "N/m", "kg",
-    "mass", "count", "spacing", "from", "to", "direction", "diameter", "k", "theta0", "A", "rc", "exclude",
-    "bonded", "record", "of", "every", "frames", "size", "activation", "logistic", "uniform(", "normal(",
-    "sqrt(", "nearest(", "type(", "all", "x", "stem[0]", "c.*.r", "true", "frozen", "steps", "duration", "1 s",
+    "scene",
+    "s",
+    "{",
+    "}",
+    "(",
+    ")",
+    "[",
+    "]",
+    ",",
+    ";",
+    "\n",
+    "=",
+    "..",
+    ".",
+    "*",
+    "+",
+    "-",
+    "/",
+    "^",
+    "+-",
+    "%",
+    "param",
+    "type",
+    "component",
+    "place",
+    "as",
+    "at",
+    "rotate",
+    "mirror",
+    "y",
+    "for",
+    "i",
+    "in",
+    "group",
+    "line",
+    "ring",
+    "rect",
+    "disk",
+    "particle",
+    "polyline",
+    "bond",
+    "angle",
+    "pair",
+    "fix",
+    "sensor",
+    "network",
+    "layer",
+    "switch",
+    "off",
+    "on",
+    "when",
+    "experiment",
+    "population",
+    "training",
+    "import",
+    "\"x.dmp\"",
+    "let",
+    "along",
+    "between",
+    "dimension",
+    "2",
+    "3",
+    "timestep",
+    "1",
+    "us",
+    "um",
+    "0",
+    "-1",
+    "1e400",
+    "N/m",
+    "kg",
+    "mass",
+    "count",
+    "spacing",
+    "from",
+    "to",
+    "direction",
+    "diameter",
+    "k",
+    "theta0",
+    "A",
+    "rc",
+    "exclude",
+    "bonded",
+    "record",
+    "of",
+    "every",
+    "frames",
+    "size",
+    "activation",
+    "logistic",
+    "uniform(",
+    "normal(",
+    "sqrt(",
+    "nearest(",
+    "type(",
+    "all",
+    "x",
+    "stem[0]",
+    "c.*.r",
+    "true",
+    "frozen",
+    "steps",
+    "duration",
+    "1 s",
 ];
 
 fn scenes() -> Vec<(String, String)> {
@@ -29,7 +130,10 @@ fn scenes() -> Vec<(String, String)> {
     for entry in std::fs::read_dir("scenes").unwrap() {
         let p = entry.unwrap().path();
         if p.extension().is_some_and(|e| e == "dmp") {
-            out.push((p.display().to_string(), std::fs::read_to_string(&p).unwrap()));
+            out.push((
+                p.display().to_string(),
+                std::fs::read_to_string(&p).unwrap(),
+            ));
         }
     }
     out.sort();
@@ -63,7 +167,9 @@ fn apply(text: &str, edits: &[Edit]) -> String {
             }
             Edit::Insert(at, tok) => {
                 let at = (at % n).min(b.len());
-                let t: Vec<char> = format!(" {} ", TOKENS[tok % TOKENS.len()]).chars().collect();
+                let t: Vec<char> = format!(" {} ", TOKENS[tok % TOKENS.len()])
+                    .chars()
+                    .collect();
                 b.splice(at..at, t);
             }
             Edit::Swap(a, c) => {
@@ -110,7 +216,13 @@ proptest! {
 
 #[test]
 fn deep_nesting_is_an_error_not_a_crash() {
-    let text = format!("scene s {{ dimension 2; timestep 1 us }}\nparam x = {}1{}", "(".repeat(100_000), ")".repeat(100_000));
-    let err = dmp::model::load_str("deep.dmp", &text).err().expect("rejected");
+    let text = format!(
+        "scene s {{ dimension 2; timestep 1 us }}\nparam x = {}1{}",
+        "(".repeat(100_000),
+        ")".repeat(100_000)
+    );
+    let Err(err) = dmp::model::load_str("deep.dmp", &text) else {
+        panic!("a 100 000-deep expression was accepted")
+    };
     assert_eq!(err.1[0].code.as_str(), "dmp::syntax::nesting");
 }

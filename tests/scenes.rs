@@ -6,17 +6,24 @@ use dmp::model::{self, BondStyle, FixStyle, Model, PairStyle, Realization, Scene
 fn load(path: &str) -> SceneSource {
     match model::load(std::path::Path::new(path)) {
         Ok(s) => s,
-        Err(model::LoadError::Invalid(src, d)) => panic!("{path}:\n{}", src.sources.render(&d, false)),
+        Err(model::LoadError::Invalid(src, d)) => {
+            panic!("{path}:\n{}", src.sources.render(&d, false))
+        }
         Err(model::LoadError::Io(p, e)) => panic!("{}: {e}", p.display()),
     }
 }
 
 fn build(src: &SceneSource, r: &Realization) -> Model {
-    src.build(r).unwrap_or_else(|d| panic!("{}", src.sources.render(&d, false)))
+    src.build(r)
+        .unwrap_or_else(|d| panic!("{}", src.sources.render(&d, false)))
 }
 
 fn run(i: u64) -> Realization {
-    Realization { seed: None, run_index: Some(i), population: None }
+    Realization {
+        seed: None,
+        run_index: Some(i),
+        population: None,
+    }
 }
 
 fn close(a: f64, b: f64) -> bool {
@@ -47,7 +54,11 @@ fn count(m: &Model, ty: &str) -> usize {
 }
 
 fn group<'a>(m: &'a Model, path: &str) -> &'a [u32] {
-    &m.groups.iter().find(|g| g.path == path).unwrap_or_else(|| panic!("no group {path}")).members
+    &m.groups
+        .iter()
+        .find(|g| g.path == path)
+        .unwrap_or_else(|| panic!("no group {path}"))
+        .members
 }
 
 fn param(m: &Model, name: &str) -> f64 {
@@ -78,13 +89,22 @@ fn sorter_has_the_papers_particles_and_cilia() {
     };
     for i in 0..6 {
         let r = root(&format!("cilia.up[{i}].root"));
-        assert!(close(r[0], 20e-6 + 20e-6 * i as f64) && close(r[1], 48e-6), "up[{i}] root at {r:?}");
+        assert!(
+            close(r[0], 20e-6 + 20e-6 * i as f64) && close(r[1], 48e-6),
+            "up[{i}] root at {r:?}"
+        );
         let t = tip(&format!("cilia.up[{i}].stem"));
-        assert!(close(t[0], r[0]) && close(t[1], 20e-6), "up[{i}] hangs down to y = 20 um: {t:?}");
+        assert!(
+            close(t[0], r[0]) && close(t[1], 20e-6),
+            "up[{i}] hangs down to y = 20 um: {t:?}"
+        );
     }
     for i in 0..5 {
         let r = root(&format!("cilia.down[{i}].root"));
-        assert!(close(r[0], 30e-6 + 20e-6 * i as f64) && close(r[1], 2e-6), "down[{i}] root at {r:?}");
+        assert!(
+            close(r[0], 30e-6 + 20e-6 * i as f64) && close(r[1], 2e-6),
+            "down[{i}] root at {r:?}"
+        );
         let t = tip(&format!("cilia.down[{i}].stem"));
         assert!(close(t[1], 30e-6), "down[{i}] rises to y = 30 um: {t:?}");
     }
@@ -113,18 +133,35 @@ fn sorter_has_the_papers_particles_and_cilia() {
     let clamp: Vec<_> = m
         .angles
         .iter()
-        .filter(|a| m.interactions[a.interaction as usize].name.ends_with(".clamp"))
+        .filter(|a| {
+            m.interactions[a.interaction as usize]
+                .name
+                .ends_with(".clamp")
+        })
         .collect();
     assert_eq!(clamp.len(), 11 * 14);
-    assert!(clamp.iter().all(|a| close(a.k, 2.5e-14) && close(a.theta0, std::f64::consts::PI)));
+    assert!(clamp
+        .iter()
+        .all(|a| close(a.k, 2.5e-14) && close(a.theta0, std::f64::consts::PI)));
     // Bonds are rigid, and the cilium ones are 2 um.
-    assert!(m.bonds.iter().all(|b| matches!(b.style, BondStyle::Rigid { .. })));
+    assert!(m
+        .bonds
+        .iter()
+        .all(|b| matches!(b.style, BondStyle::Rigid { .. })));
 
     // 11 roots × 15 frames feed the 165-3-1 network; the hinges are switchable.
     let s = &m.sensors[0];
     assert_eq!((s.channels, s.frames, s.size()), (11, Some(15), Some(165)));
     assert_eq!(m.networks[0].shape(), "165-3-1");
-    let hinges: Vec<&str> = m.switches.iter().flat_map(|w| w.targets.iter().map(|&t| m.interactions[t as usize].name.as_str())).collect();
+    let hinges: Vec<&str> = m
+        .switches
+        .iter()
+        .flat_map(|w| {
+            w.targets
+                .iter()
+                .map(|&t| m.interactions[t as usize].name.as_str())
+        })
+        .collect();
     assert_eq!(hinges, ["gates.upper.hinge", "gates.lower.hinge"]);
     let e = &m.experiments[0];
     assert_eq!((e.runs, e.train, e.validate), (300, 150, 150));
@@ -144,29 +181,90 @@ fn sorter_runs_sample_their_parameters_reproducibly() {
         let y = param(m, "y_cell");
         assert!(y >= d / 2.0 + 2e-6 - 1e-12 && y <= 50e-6 - d / 2.0 - 2e-6 + 1e-12);
         // The membrane keeps 44 particles; its bonds follow the diameter.
-        let BondStyle::Rigid { r0 } = m.bonds.iter().find(|b| m.interactions[b.interaction as usize].name.starts_with("cell.")).unwrap().style else {
+        let BondStyle::Rigid { r0 } = m
+            .bonds
+            .iter()
+            .find(|b| {
+                m.interactions[b.interaction as usize]
+                    .name
+                    .starts_with("cell.")
+            })
+            .unwrap()
+            .style
+        else {
             panic!("membrane bonds are rigid")
         };
         assert!(close(r0, d * (std::f64::consts::PI / 44.0).sin()));
     }
     // A population's overrides apply to its runs.
-    let rigid = build(&src, &Realization { seed: None, run_index: Some(4), population: Some("rigid".into()) });
+    let rigid = build(
+        &src,
+        &Realization {
+            seed: None,
+            run_index: Some(4),
+            population: Some("rigid".into()),
+        },
+    );
     let k = param(&rigid, "k_cell");
     assert!((18e-15..=22e-15).contains(&k), "rigid k = {k}");
     // Another seed gives other draws.
-    let other = build(&src, &Realization { seed: Some(99), run_index: Some(4), population: None });
+    let other = build(
+        &src,
+        &Realization {
+            seed: Some(99),
+            run_index: Some(4),
+            population: None,
+        },
+    );
     assert_ne!(param(&other, "d_cell"), param(&a, "d_cell"));
 }
 
 #[test]
 fn set_overrides_a_parameter_with_dimension_checking() {
     let mut src = load("scenes/sorter_case2.dmp");
-    src.set_overrides(&[("d_cell".into(), "28 um".into())]).unwrap();
+    src.set_overrides(&[("d_cell".into(), "28 um".into())])
+        .unwrap();
     let m = build(&src, &Realization::default());
     assert!(close(param(&m, "d_cell"), 28e-6));
-    src.set_overrides(&[("d_cell".into(), "28 s".into())]).unwrap();
+    src.set_overrides(&[("d_cell".into(), "28 s".into())])
+        .unwrap();
     let err = src.build(&Realization::default()).unwrap_err();
     assert_eq!(err.len(), 1, "one error, at the override: {err:?}");
     assert_eq!(err[0].code.as_str(), "dmp::unit::mismatch");
     assert_eq!(src.sources.get(err[0].span.file).name, "--set d_cell");
+}
+
+#[test]
+fn order_of_statements_does_not_matter() {
+    // A selection used before it is declared, a switch and a network inside
+    // a component found by their local names.
+    let text = r#"
+scene s {
+  dimension 2
+  timestep 1 us
+  steps 10
+}
+group early = late
+group late = dev.p
+type bead { mass 1e-11 kg }
+component device() {
+  particle p { at (0 um, 0 um); type bead }
+  fix tether spring { on p; k 0.01 N/m }
+  sensor f { record tether_force; of p; every 1 us; frames 2 }
+  network net { layer input { from f }; layer out { size 1 } }
+  switch spring off when net.out < 0.5
+}
+place device() as dev at (1 um, 1 um)
+switch dev.spring on when dev.net.out >= 0.5
+"#;
+    let src = dmp::model::load_str("order.dmp", text)
+        .unwrap_or_else(|e| panic!("{}", e.0.sources.render(&e.1, false)));
+    let m = build(&src, &Realization::default());
+    assert_eq!(group(&m, "early"), group(&m, "dev.p"));
+    assert_eq!(m.switches.len(), 2);
+    for w in &m.switches {
+        assert_eq!(m.interactions[w.targets[0] as usize].name, "dev.spring");
+    }
+    assert_eq!(m.networks[0].name, "dev.net");
+    assert_eq!(m.networks[0].shape(), "2-1");
 }

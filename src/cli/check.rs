@@ -239,6 +239,7 @@ pub fn summary(file: &str, m: &Model) -> String {
     }
     for p in &m.parameters {
         let value = match p.value.as_slice() {
+            [] => p.source.clone(),
             [x] => si(*x, p.dimension),
             v => format!("{v:?} {}", p.dimension.unit()),
         };

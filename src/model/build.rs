@@ -41,6 +41,16 @@ pub(super) struct Frame {
 
 pub(super) type Scope = Rc<Frame>;
 
+/// A `group x = selection` statement, resolved on first use.
+pub(super) struct Alias<'a> {
+    pub path: Vec<Key>,
+    pub expr: &'a Expr,
+    pub scope: Scope,
+    pub name: Span,
+    /// 0 pending, 1 being resolved, 2 done.
+    pub state: u8,
+}
+
 /// A statement kept for the second pass with the scope it appeared in.
 pub(super) struct Deferred<'a> {
     pub stmt: &'a Stmt,
@@ -59,9 +69,15 @@ pub(super) struct Builder<'a> {
     pub particles: Particles,
     pub groups: GroupTree,
     pub deferred: Vec<Deferred<'a>>,
+    pub aliases: Vec<Alias<'a>>,
     pub iterations: usize,
     /// Paths of the interactions, parallel to `model.interactions`.
     pub interaction_keys: Vec<Vec<Key>>,
+    /// The same, for duplicate checks.
+    pub interaction_set: std::collections::HashSet<Vec<Key>>,
+    /// Name spans of the networks and experiments built, parallel to the model's lists.
+    pub network_spans: Vec<Span>,
+    pub experiment_spans: Vec<Span>,
     /// Groups made by `ring`: `along` them closes the loop.
     pub rings: std::collections::HashSet<Vec<Key>>,
     pub model: Model,
@@ -81,8 +97,12 @@ impl<'a> Builder<'a> {
             particles: Particles::default(),
             groups: GroupTree::new(),
             deferred: vec![],
+            aliases: vec![],
             iterations: 0,
             interaction_keys: vec![],
+            interaction_set: Default::default(),
+            network_spans: vec![],
+            experiment_spans: vec![],
             rings: Default::default(),
             model: Model {
                 scene: Scene {
@@ -120,6 +140,23 @@ impl<'a> Builder<'a> {
         self.sink.push(d);
     }
 
+    /// `all` always means every particle, so no group may take that name.
+    pub fn reserved_group_name(&mut self, name: &Ident) -> bool {
+        if name.name != "all" {
+            return false;
+        }
+        self.error(
+            Diagnostic::new(
+                Code::NameReserved,
+                name.span,
+                "`all` is reserved: it selects every particle",
+            )
+            .label("reserved name")
+            .help("give the group another name"),
+        );
+        true
+    }
+
     pub fn global_scope() -> Scope {
         Rc::new(Frame {
             vars: HashMap::new(),
@@ -152,7 +189,21 @@ impl<'a> Builder<'a> {
                 }
                 Item::Scene(s) => {
                     if let Some(prev) = scene {
-                        self.error(duplicate("scene", &s.name, prev.name.span));
+                        self.error(
+                            Diagnostic::new(
+                                Code::NameDuplicate,
+                                s.name.span,
+                                format!(
+                                    "a scene has one `scene` block, but `{}` is a second one",
+                                    s.name.name
+                                ),
+                            )
+                            .label("second scene block")
+                            .help(
+                                "keep one `scene` block; an imported file should not have its own",
+                            )
+                            .note(prev.name.span, "the first one"),
+                        );
                     } else {
                         scene = Some(s);
                     }
@@ -216,6 +267,21 @@ impl<'a> Builder<'a> {
     }
 
     fn declare_param(&mut self, b: &'a ast::Binding) {
+        if super::eval::CONSTANTS
+            .iter()
+            .any(|(c, _, _)| *c == b.name.name)
+        {
+            self.error(
+                Diagnostic::new(
+                    Code::NameReserved,
+                    b.name.span,
+                    format!("`{}` is a built-in constant", b.name.name),
+                )
+                .label("reserved name")
+                .help("give the parameter another name"),
+            );
+            return;
+        }
         if let Err(prev) = self.params.declare(&b.name, &b.value) {
             self.error(duplicate("parameter", &b.name, prev));
         }
@@ -324,6 +390,7 @@ impl<'a> Builder<'a> {
             Stmt::Let(_) => {}
             Stmt::Place(p) => self.place(p, scope),
             Stmt::For(f) => self.for_loop(f, scope),
+            Stmt::Group(g) if self.reserved_group_name(&g.name) => {}
             Stmt::Group(g) => match &g.content {
                 ast::GroupContent::Body(body) => {
                     let mut prefix = scope.prefix.clone();
@@ -383,7 +450,7 @@ impl<'a> Builder<'a> {
             );
             return;
         }
-        if !self.count_iteration(p.span) {
+        if !self.count_iteration(p.span) || self.reserved_group_name(&p.instance.head) {
             return;
         }
         let Some(instance) = self.instance_path(&p.instance, scope) else {
@@ -586,7 +653,7 @@ impl<'a> Builder<'a> {
             ast::Transform::Mirror { axis, span } => {
                 if *axis >= self.dim {
                     self.error(
-                        Diagnostic::new(Code::ValueRange, *span, "a 2-D scene has no z axis")
+                        Diagnostic::new(Code::ValueKind, *span, "a 2-D scene has no z axis")
                             .label("z in 2-D")
                             .help("mirror x or y"),
                     );

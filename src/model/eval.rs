@@ -15,8 +15,11 @@ const FUNCTIONS: &[&str] = &[
     "round", "atan2", "norm", "uniform", "normal",
 ];
 
-/// Constants visible everywhere.
-const CONSTANTS: &[(&str, f64)] = &[("pi", std::f64::consts::PI), ("k_B", 1.380_649e-23)];
+/// Constants visible everywhere, with their dimensions.
+pub(super) const CONSTANTS: &[(&str, f64, Dimension)] = &[
+    ("pi", std::f64::consts::PI, Dimension::NONE),
+    ("k_B", 1.380_649e-23, Dimension::HEAT_CAPACITY),
+];
 
 impl<'a> Builder<'a> {
     /// Evaluate an expression; `None` after reporting why not.
@@ -181,6 +184,14 @@ impl<'a> Builder<'a> {
                 self.error(Diagnostic::new(Code::ValueKind, span, msg).label("here"));
                 None
             }
+            Err(OpError::Exponent(msg)) => {
+                self.error(
+                    Diagnostic::new(Code::UnitPower, span, msg)
+                        .label("here")
+                        .help("write the exponent as a plain number, e.g. `x^2`"),
+                );
+                None
+            }
             Err(OpError::Power(msg)) => {
                 self.error(
                     Diagnostic::new(Code::UnitPower, span, msg)
@@ -202,11 +213,13 @@ impl<'a> Builder<'a> {
             );
             return None;
         };
-        if whole && !top.random {
-            top.top = Some(d);
+        // The parameter *is* this distribution only when it is its whole
+        // definition (`2 * uniform(…)` is random, but not uniform(…) itself).
+        top.top = if whole && span == top.root {
+            Some(d)
         } else {
-            top.top = None;
-        }
+            None
+        };
         Some(top.sample(d))
     }
 
@@ -224,8 +237,8 @@ impl<'a> Builder<'a> {
         if self.params.contains(&n.name) {
             return self.param(n);
         }
-        if let Some((_, v)) = CONSTANTS.iter().find(|(c, _)| *c == n.name) {
-            return Some(Value::number(*v));
+        if let Some((_, v, d)) = CONSTANTS.iter().find(|(c, _, _)| *c == n.name) {
+            return Some(Value::Scalar(*v, *d));
         }
         let mut names: Vec<String> = self.params.names().map(String::from).collect();
         let mut frame = Some(scope);
@@ -233,10 +246,14 @@ impl<'a> Builder<'a> {
             names.extend(f.vars.keys().cloned());
             frame = f.parent.as_ref();
         }
-        names.extend(CONSTANTS.iter().map(|(c, _)| c.to_string()));
-        let help = did_you_mean(&n.name, names.iter().map(|s| s.as_str()), || {
-            "declare it with `param` at the top level, or `let` in this block".into()
-        });
+        names.extend(CONSTANTS.iter().map(|(c, _, _)| c.to_string()));
+        let help = if parse_unit(&n.name).is_ok() {
+            format!("`{}` is a unit; write a unit right after its number without spaces, e.g. `10 N/{}`", n.name, n.name)
+        } else {
+            did_you_mean(&n.name, names.iter().map(|s| s.as_str()), || {
+                "declare it with `param` at the top level, or `let` in this block".into()
+            })
+        };
         self.error(
             Diagnostic::new(
                 Code::NameUnknown,
@@ -384,9 +401,24 @@ impl<'a> Builder<'a> {
                 }
             }
             "abs" => scalar(x.abs(), dx),
-            "floor" => scalar(x.floor(), dx),
-            "ceil" => scalar(x.ceil(), dx),
-            "round" => scalar(x.round(), dx),
+            "floor" | "ceil" | "round" => {
+                // Rounding depends on the unit a value is written in, so it
+                // takes plain numbers: `floor(w / 2 um)`.
+                if !dx.is_none() {
+                    self.error(
+                        mismatch(xs[0].1, Dimension::NONE, dx, &format!("`{f}` takes a plain number; divide by a unit first, e.g. `{f}(w / 1 um)`")),
+                    );
+                    return None;
+                }
+                scalar(
+                    match f {
+                        "floor" => x.floor(),
+                        "ceil" => x.ceil(),
+                        _ => x.round(),
+                    },
+                    dx,
+                )
+            }
             "sin" | "cos" | "tan" | "exp" | "ln" | "log10" => {
                 dimensionless(self, 0)?;
                 let v = match f {

@@ -207,7 +207,8 @@ pub fn fill(
     } else {
         1.0
     };
-    if !(nx * ny * nz <= limit as f64) {
+    // NaN counts (from infinite extents) are refused too.
+    if (nx * ny * nz).is_nan() || nx * ny * nz > limit as f64 {
         return None;
     }
     let mut pts = Vec::new();

@@ -140,17 +140,16 @@ impl SceneSource {
             let text = match std::fs::read_to_string(&target) {
                 Ok(t) => t,
                 Err(e) => {
+                    let why = match e.kind() {
+                        std::io::ErrorKind::NotFound => "no such file".to_string(),
+                        std::io::ErrorKind::PermissionDenied => "permission denied".to_string(),
+                        std::io::ErrorKind::InvalidData => "it is not UTF-8 text".to_string(),
+                        _ => e.to_string(),
+                    };
                     errors.push(
-                        Diagnostic::new(
-                            Code::ImportMissing,
-                            imp.span,
-                            format!("cannot read `{}`: {e}", imp.path),
-                        )
-                        .label("imported here")
-                        .help(format!(
-                            "the path is relative to this file's folder ({})",
-                            dir.display()
-                        )),
+                        Diagnostic::new(Code::ImportMissing, imp.span, format!("cannot read `{}`: {why}", imp.path))
+                            .label("imported here")
+                            .help("an import's path is relative to the folder of the file that imports it"),
                     );
                     continue;
                 }

@@ -46,6 +46,8 @@ pub(super) struct Draws {
     pub random: bool,
     /// The distribution, when the whole expression is one.
     pub top: Option<Distribution>,
+    /// Span of the whole definition.
+    pub root: Span,
 }
 
 impl Draws {
@@ -212,13 +214,14 @@ impl<'a> Builder<'a> {
         let r = &self.params.realization;
         let nominal = r.run_index.is_none();
         let seed = stream_seed(self.params.seed, r.run_index.unwrap_or(0), &name.name);
+        let expr = self.params.slots[i].expr;
         self.params.stack.push(Draws {
             rng: ChaCha8Rng::seed_from_u64(seed),
             nominal,
             random: false,
             top: None,
+            root: expr.span,
         });
-        let expr = self.params.slots[i].expr;
         let global = Self::global_scope();
         let v = self.eval(expr, &global);
         let draws = self.params.stack.pop().expect("pushed above");
@@ -238,6 +241,7 @@ impl<'a> Builder<'a> {
                     nominal: true,
                     random: false,
                     top: None,
+                    root: original.span,
                 });
                 let o = self.eval(original, &global);
                 self.params.stack.pop();
@@ -264,6 +268,35 @@ impl<'a> Builder<'a> {
             None => {
                 slot.state = State::Failed;
                 None
+            }
+        }
+    }
+
+    /// Check a population's replacement for a parameter: it must evaluate,
+    /// and keep the dimension of the parameter's definition.
+    pub(super) fn check_override(&mut self, name: &Ident, expr: &Expr) {
+        let Some(current) = self.param(name) else {
+            return;
+        };
+        self.params.stack.push(Draws {
+            rng: ChaCha8Rng::seed_from_u64(0),
+            nominal: true,
+            random: false,
+            top: None,
+            root: expr.span,
+        });
+        let global = Self::global_scope();
+        let v = self.eval(expr, &global);
+        self.params.stack.pop();
+        if let (Some(v), Some(d)) = (v, current.dimension()) {
+            if v.dimension() != Some(d) {
+                let found = v.dimension().unwrap_or_default();
+                self.error(super::eval::mismatch(
+                    expr.span,
+                    d,
+                    found,
+                    &format!("`{}` is {d}", name.name),
+                ));
             }
         }
     }

@@ -10,28 +10,122 @@ use crate::units::Dimension;
 
 use super::build::{Builder, Scope};
 
+/// The keys each kind of block accepts: the schema of the language beyond
+/// its grammar. `"="` admits `name = value` entries.
+pub(super) mod keys {
+    pub const SCENE: &[&str] = &[
+        "dimension",
+        "x",
+        "y",
+        "z",
+        "timestep",
+        "duration",
+        "steps",
+        "seed",
+        "integrator",
+        "output",
+        "trajectory",
+        "skin",
+        "max_stretch",
+    ];
+    pub const TYPE: &[&str] = &["mass", "radius", "frozen", "neuron", "="];
+    pub const PARTICLE: &[&str] = &["type", "velocity", "at", "="];
+    pub const LINE: &[&str] = &[
+        "type",
+        "velocity",
+        "from",
+        "to",
+        "direction",
+        "count",
+        "spacing",
+        "=",
+    ];
+    pub const POLYLINE: &[&str] = &["type", "velocity", "points", "spacing", "closed", "="];
+    pub const RING: &[&str] = &[
+        "type", "velocity", "center", "radius", "diameter", "phase", "count", "spacing", "=",
+    ];
+    pub const RECT: &[&str] = &["type", "velocity", "spacing", "lattice", "from", "to", "="];
+    pub const DISK: &[&str] = &[
+        "type", "velocity", "spacing", "lattice", "center", "radius", "diameter", "=",
+    ];
+    pub const BOND_RIGID: &[&str] = &["active", "along", "between", "closed", "length"];
+    pub const BOND_HARMONIC: &[&str] = &["active", "along", "between", "closed", "length", "k"];
+    pub const ANGLE: &[&str] = &["active", "along", "between", "closed", "k", "theta0"];
+    pub const PAIR_SOFT: &[&str] = &["active", "between", "exclude", "A", "rc"];
+    pub const PAIR_LJ: &[&str] = &["active", "between", "exclude", "epsilon", "sigma", "rc"];
+    pub const FIX_TETHER: &[&str] = &["active", "on", "k"];
+    pub const FIX_DRAG: &[&str] = &["active", "on", "gamma", "flow"];
+    pub const FIX_STOKES: &[&str] = &["active", "on", "mu", "diameter", "flow"];
+    pub const FIX_FORCE: &[&str] = &["active", "on", "force"];
+    pub const FIX_ACCEL: &[&str] = &["active", "on", "accel"];
+    pub const FIX_FREEZE: &[&str] = &["active", "on"];
+    pub const SENSOR: &[&str] = &[
+        "record",
+        "of",
+        "every",
+        "frames",
+        "start",
+        "component",
+        "reduce",
+    ];
+    pub const NETWORK: &[&str] = &["normalize", "layer"];
+    pub const LAYER: &[&str] = &["from", "size", "activation"];
+    pub const EXPERIMENT: &[&str] = &[
+        "runs",
+        "train",
+        "validate",
+        "target",
+        "normalize",
+        "network",
+        "population",
+        "training",
+    ];
+    pub const POPULATION: &[&str] = &["="];
+    pub const TRAINING: &[&str] = &[
+        "batch",
+        "epochs",
+        "learning_rate",
+        "momentum",
+        "optimizer",
+        "loss",
+    ];
+}
+
 /// The entries of one block being read.
 pub(super) struct Props<'a> {
     body: &'a Body,
     used: Vec<bool>,
-    known: Vec<&'static str>,
+    known: &'static [&'static str],
     /// What the block is, for messages (`ring`, `scene`, …).
     pub what: String,
 }
 
 impl<'a> Props<'a> {
-    pub fn new(body: &'a Body, what: impl Into<String>) -> Props<'a> {
+    /// Read `body`, a block that accepts the keys `known` (see [`keys`]).
+    pub fn new(
+        body: &'a Body,
+        what: impl Into<String>,
+        known: &'static [&'static str],
+    ) -> Props<'a> {
         Props {
             body,
             used: vec![false; body.entries.len()],
-            known: vec![],
+            known,
             what: what.into(),
         }
     }
 
+    /// Stop reading without judging the entries (after an error that makes
+    /// the rest meaningless, such as an unknown style).
+    pub fn abandon(self) {}
+
     /// The property `key`, if present. A second one is an error.
     pub fn get(&mut self, b: &mut Builder, key: &'static str) -> Option<&'a Property> {
-        self.known.push(key);
+        debug_assert!(
+            self.known.contains(&key),
+            "`{key}` is read but not listed for {}",
+            self.what
+        );
         let mut found: Option<&'a Property> = None;
         for (i, e) in self.body.entries.iter().enumerate() {
             if let Entry::Property(p) = e {
@@ -102,7 +196,7 @@ impl<'a> Props<'a> {
 
     /// All nested blocks of this kind.
     pub fn blocks(&mut self, kind: &'static str) -> Vec<&'a Block> {
-        self.known.push(kind);
+        debug_assert!(self.known.contains(&kind));
         let mut out = vec![];
         for (i, e) in self.body.entries.iter().enumerate() {
             if let Entry::Block(bl) = e {
@@ -115,13 +209,19 @@ impl<'a> Props<'a> {
         out
     }
 
-    /// Report every entry nobody asked for.
+    /// Report every entry the block does not accept. Entries the block
+    /// accepts but that were not read (because reading stopped at an error)
+    /// are not reported again.
     pub fn finish(self, b: &mut Builder) {
+        let keys: Vec<&str> = self.known.iter().copied().filter(|k| *k != "=").collect();
         for (i, e) in self.body.entries.iter().enumerate() {
             if self.used[i] {
                 continue;
             }
             let (key, span) = match e {
+                Entry::Property(p) if self.known.contains(&p.key.name.as_str()) => continue,
+                Entry::Block(bl) if self.known.contains(&bl.kind.name.as_str()) => continue,
+                Entry::Assign(_) if self.known.contains(&"=") => continue,
                 Entry::Property(p) => (&p.key.name, p.key.span),
                 Entry::Block(bl) => (&bl.kind.name, bl.kind.span),
                 Entry::Assign(a) => {
@@ -135,14 +235,14 @@ impl<'a> Props<'a> {
                         .help(format!(
                             "the {} takes {}",
                             self.what,
-                            list(&self.known)
+                            list(&keys)
                         )),
                     );
                     continue;
                 }
             };
-            let help = did_you_mean(key, self.known.iter().copied(), || {
-                format!("the {} takes {}", self.what, list(&self.known))
+            let help = did_you_mean(key, keys.iter().copied(), || {
+                format!("the {} takes {}", self.what, list(&keys))
             });
             b.error(
                 Diagnostic::new(
@@ -274,17 +374,20 @@ impl<'a> Builder<'a> {
             } else {
                 format!("`{}` must be at most {max}, found {n}", p.key.name)
             };
+            // A large upper bound is a resource limit; a small one, the range
+            // of meaningful values.
+            let code = if n > max && max >= 1_000_000 {
+                Code::Limit
+            } else {
+                Code::ValueRange
+            };
             self.error(
-                Diagnostic::new(
-                    if n > max {
-                        Code::Limit
-                    } else {
-                        Code::ValueRange
-                    },
-                    e.span,
-                    msg,
-                )
-                .label("out of range"),
+                Diagnostic::new(code, e.span, msg)
+                    .label("out of range")
+                    .help(format!(
+                        "give `{}` a whole number from {min} to {max}",
+                        p.key.name
+                    )),
             );
             return None;
         }
@@ -317,16 +420,17 @@ impl<'a> Builder<'a> {
             .map(|c| format!("`{c}`"))
             .collect::<Vec<_>>()
             .join(", ");
+        let noun = noun(what);
         match word {
             Some(w) => match choices.iter().find(|c| **c == w) {
                 Some(c) => Some(c),
                 None => {
                     let help = did_you_mean(w, choices.iter().copied(), || {
-                        format!("`{what}` is one of {options}")
+                        format!("the {noun} is one of {options}")
                     });
                     self.error(
-                        Diagnostic::new(Code::NameUnknown, e.span, format!("unknown {what} `{w}`"))
-                            .label(format!("not a {what}"))
+                        Diagnostic::new(Code::NameUnknown, e.span, format!("unknown {noun} `{w}`"))
+                            .label(format!("not {} {noun}", article(noun)))
                             .help(help),
                     );
                     None
@@ -339,7 +443,8 @@ impl<'a> Builder<'a> {
                         e.span,
                         format!("`{what}` takes a word: one of {options}"),
                     )
-                    .label("not a word"),
+                    .label("not a word")
+                    .help(format!("write one of {options}")),
                 );
                 None
             }
@@ -408,6 +513,26 @@ impl<'a> Builder<'a> {
             .help(format!("keep `{}` or `{}`", a.key.name, b.key.name))
             .note(a.key.span, "the other one"),
         );
+    }
+}
+
+/// The noun for the value of a keyword property, for messages.
+fn noun(key: &str) -> &str {
+    match key {
+        "normalize" => "normalisation",
+        "reduce" => "reduction",
+        "component" => "sensor component",
+        "exclude" => "exclusion",
+        k => k,
+    }
+}
+
+/// `a` or `an`.
+fn article(noun: &str) -> &'static str {
+    if noun.starts_with(['a', 'e', 'i', 'o', 'u']) {
+        "an"
+    } else {
+        "a"
     }
 }
 

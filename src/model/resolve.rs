@@ -7,7 +7,7 @@ use crate::units::Dimension;
 
 use super::build::{Builder, Scope};
 use super::groups::{matches, Key, PatKey, PathDisplay};
-use super::props::Props;
+use super::props::{keys, Props};
 use super::select::empty;
 use super::types::*;
 
@@ -23,7 +23,12 @@ impl<'a> Builder<'a> {
             |s| matches!(s, Stmt::Switch(_)),
             |s| matches!(s, Stmt::Experiment(_)),
         ];
-        for wanted in order {
+        for (n, wanted) in order.into_iter().enumerate() {
+            if n == 1 {
+                for k in 0..self.aliases.len() {
+                    self.resolve_alias(k);
+                }
+            }
             for d in deferred.iter().filter(|d| wanted(d.stmt)) {
                 let scope = d.scope.clone();
                 match d.stmt {
@@ -39,13 +44,18 @@ impl<'a> Builder<'a> {
         }
     }
 
+    /// Register a `group x = …` selection; it is resolved when first used
+    /// or at the end of the alias pass, whichever comes first.
     fn alias(&mut self, g: &'a ast::GroupStmt, scope: &Scope) {
         let ast::GroupContent::Select(e) = &g.content else {
             return;
         };
+        if self.reserved_group_name(&g.name) {
+            return;
+        }
         let mut path = scope.prefix.clone();
         path.push(Key::Name(g.name.name.clone()));
-        if self.groups.exists(&path) {
+        if self.groups.exists(&path) || self.aliases.iter().any(|a| a.path == path) {
             self.error(
                 Diagnostic::new(
                     Code::NameDuplicate,
@@ -57,9 +67,47 @@ impl<'a> Builder<'a> {
             );
             return;
         }
-        if let Some(m) = self.select(e, scope) {
-            self.groups.define(&path, m);
+        self.aliases.push(super::build::Alias {
+            path,
+            expr: e,
+            scope: scope.clone(),
+            name: g.name.span,
+            state: 0,
+        });
+    }
+
+    /// Resolve alias `k` (and, through `select`, any alias it uses).
+    pub(super) fn resolve_alias(&mut self, k: usize) {
+        match self.aliases[k].state {
+            1 => {
+                let a = &self.aliases[k];
+                let d = Diagnostic::new(
+                    Code::GroupCycle,
+                    a.name,
+                    format!("group `{}` is defined through itself", PathDisplay(&a.path)),
+                )
+                .label("its selection uses it")
+                .help("a selection cannot contain itself");
+                self.aliases[k].state = 2;
+                self.error(d);
+                return;
+            }
+            2 => return,
+            _ => {}
         }
+        self.aliases[k].state = 1;
+        let (expr, scope, path) = (
+            self.aliases[k].expr,
+            self.aliases[k].scope.clone(),
+            self.aliases[k].path.clone(),
+        );
+        let members = self.select(expr, &scope);
+        if self.aliases[k].state == 1 {
+            if let Some(m) = members {
+                self.groups.define(&path, m);
+            }
+        }
+        self.aliases[k].state = 2;
     }
 
     fn name_of(
@@ -76,10 +124,14 @@ impl<'a> Builder<'a> {
                 (PathDisplay(&keys).to_string(), keys)
             }
             None => {
+                // `@` cannot be written in a path, so switches never match
+                // an unnamed interaction.
                 let (line, _) = self.sources.line_col(span.file, span.start);
                 let base = PathDisplay(&keys).to_string();
                 let sep = if base.is_empty() { "" } else { "." };
-                (format!("{base}{sep}{kind}@{line}"), keys)
+                let label = format!("{kind}@{line}");
+                keys.push(Key::Name(label.clone()));
+                (format!("{base}{sep}{label}"), keys)
             }
         }
     }
@@ -92,8 +144,11 @@ impl<'a> Builder<'a> {
         active: bool,
     ) -> Option<u32> {
         let (name, keys) = self.name_of(scope, i.name.as_ref(), &i.kind.name, i.span);
-        if i.name.is_some() && self.interaction_keys.contains(&keys) {
-            let n = i.name.as_ref().expect("checked above");
+        if let Some(n) = i
+            .name
+            .as_ref()
+            .filter(|_| self.interaction_set.contains(&keys))
+        {
             self.error(
                 Diagnostic::new(
                     Code::NameDuplicate,
@@ -105,6 +160,7 @@ impl<'a> Builder<'a> {
             );
             return None;
         }
+        self.interaction_set.insert(keys.clone());
         self.interaction_keys.push(keys);
         self.model.interactions.push(Interaction {
             name,
@@ -237,7 +293,29 @@ impl<'a> Builder<'a> {
     }
 
     fn interaction(&mut self, i: &'a ast::Interaction, scope: &Scope) {
-        let mut p = Props::new(&i.body, format!("{} {}", i.kind.name, i.style.name));
+        let schema = match (i.kind.name.as_str(), i.style.name.as_str()) {
+            ("bond", "rigid") => keys::BOND_RIGID,
+            ("bond", "harmonic") => keys::BOND_HARMONIC,
+            ("angle", "harmonic") => keys::ANGLE,
+            ("pair", "soft") => keys::PAIR_SOFT,
+            ("pair", "lj") => keys::PAIR_LJ,
+            ("fix", "tether") => keys::FIX_TETHER,
+            ("fix", "drag") => keys::FIX_DRAG,
+            ("fix", "stokes") => keys::FIX_STOKES,
+            ("fix", "force") => keys::FIX_FORCE,
+            ("fix", "accel") => keys::FIX_ACCEL,
+            ("fix", "freeze") => keys::FIX_FREEZE,
+            (kind, _) => {
+                let styles: &[&str] = match kind {
+                    "bond" => &["rigid", "harmonic"],
+                    "angle" => &["harmonic"],
+                    "pair" => &["soft", "lj"],
+                    _ => &["tether", "drag", "stokes", "force", "accel", "freeze"],
+                };
+                return self.style_error(i, styles);
+            }
+        };
+        let mut p = Props::new(&i.body, format!("{} {}", i.kind.name, i.style.name), schema);
         let active = p
             .get(self, "active")
             .and_then(|a| self.prop_flag(a, scope))
@@ -252,11 +330,7 @@ impl<'a> Builder<'a> {
     }
 
     fn bond(&mut self, i: &'a ast::Interaction, p: &mut Props<'a>, scope: &Scope, active: bool) {
-        let harmonic = match i.style.name.as_str() {
-            "harmonic" => true,
-            "rigid" => false,
-            _ => return self.style_error(i, &["rigid", "harmonic"]),
-        };
+        let harmonic = i.style.name == "harmonic";
         let k = if harmonic {
             p.require(self, "k", "0.2 N/m")
                 .and_then(|k| self.prop_positive(k, Dimension::STIFFNESS, true, scope))
@@ -362,9 +436,6 @@ impl<'a> Builder<'a> {
     }
 
     fn angle(&mut self, i: &'a ast::Interaction, p: &mut Props<'a>, scope: &Scope, active: bool) {
-        if i.style.name != "harmonic" {
-            return self.style_error(i, &["harmonic"]);
-        }
         let k = p
             .require(self, "k", "2.5e-14 J")
             .and_then(|k| self.prop_positive(k, Dimension::ENERGY, true, scope));
@@ -430,7 +501,7 @@ impl<'a> Builder<'a> {
                     _ => None,
                 }
             }
-            "lj" => {
+            _ => {
                 let eps = p
                     .require(self, "epsilon", "1e-21 J")
                     .and_then(|a| self.prop_positive(a, Dimension::ENERGY, true, scope));
@@ -448,7 +519,6 @@ impl<'a> Builder<'a> {
                     _ => None,
                 }
             }
-            _ => return self.style_error(i, &["soft", "lj"]),
         };
         let mut exclude = Exclusion::default();
         if let Some(x) = p.get(self, "exclude") {
@@ -512,9 +582,11 @@ impl<'a> Builder<'a> {
     }
 
     fn fix(&mut self, i: &'a ast::Interaction, p: &mut Props<'a>, scope: &Scope, active: bool) {
+        // A set: naming a particle twice does not apply the fix twice.
         let on = p
             .require(self, "on", "GROUP")
-            .and_then(|o| self.chain(o, scope));
+            .and_then(|o| self.chain(o, scope))
+            .map(dedupe);
         let style = match i.style.name.as_str() {
             "tether" => p
                 .require(self, "k", "0.01 N/m")
@@ -562,11 +634,8 @@ impl<'a> Builder<'a> {
                 .map(|a| FixStyle::Accel {
                     accel: scope.transform.direction(a),
                 }),
-            "freeze" => Some(FixStyle::Freeze),
-            _ => {
-                return self
-                    .style_error(i, &["tether", "drag", "stokes", "force", "accel", "freeze"])
-            }
+            // The schema admitted only the styles above and `freeze`.
+            _ => Some(FixStyle::Freeze),
         };
         let (Some(on), Some(style)) = (on, style) else {
             return;
@@ -591,7 +660,7 @@ impl<'a> Builder<'a> {
     }
 
     fn sensor(&mut self, s: &'a ast::Named, scope: &Scope) {
-        let mut p = Props::new(&s.body, "sensor");
+        let mut p = Props::new(&s.body, "sensor", keys::SENSOR);
         let quantity = p.require(self, "record", "tether_force").and_then(|q| {
             let e = self.one_arg(q)?;
             let word = match &e.kind {
@@ -636,7 +705,8 @@ impl<'a> Builder<'a> {
         });
         let of = p
             .require(self, "of", "GROUP")
-            .and_then(|o| self.chain(o, scope));
+            .and_then(|o| self.chain(o, scope))
+            .map(dedupe);
         let every = p
             .require(self, "every", "10 ms")
             .and_then(|e| self.prop_positive(e, Dimension::TIME, true, scope));
@@ -726,6 +796,25 @@ impl<'a> Builder<'a> {
         let channels = per * if reduce == Reduce::None { of.len() } else { 1 };
         let dt = self.model.scene.timestep;
         let every_steps = (every / dt).round().max(1.0) as u64;
+        // What is recorded: a whole number of steps.
+        let every = every_steps as f64 * dt;
+        if let SensorQuantity::Property(name) = &quantity {
+            let carries = |t: &ParticleType| t.properties.iter().any(|q| &q.name == name);
+            if let Some(&i) = of
+                .iter()
+                .find(|&&i| !carries(&self.types[self.particles.kind[i as usize] as usize]))
+            {
+                let tname = self.types[self.particles.kind[i as usize] as usize]
+                    .name
+                    .clone();
+                self.error(
+                    Diagnostic::new(Code::ValueKind, s.name.span, format!("sensor `{}` reads `{name}`, which type `{tname}` does not carry", s.name.name))
+                        .label("some particles lack the property")
+                        .help(format!("declare `{name} = …` in type `{tname}`, or read only particles that carry it")),
+                );
+                return;
+            }
+        }
         let dimension = match &quantity {
             SensorQuantity::Position => Dimension::LENGTH,
             SensorQuantity::Velocity => Dimension::VELOCITY,
@@ -767,13 +856,14 @@ impl<'a> Builder<'a> {
     }
 
     fn network(&mut self, n: &'a ast::Named, scope: &Scope) {
-        let mut p = Props::new(&n.body, "network");
+        let mut p = Props::new(&n.body, "network", keys::NETWORK);
+        // Inputs are min–max normalised (eq. 5) unless the scene says not.
         let normalize = match p.get(self, "normalize") {
             Some(x) => match self.prop_keyword(x, &["minmax", "none"]) {
-                Some("minmax") => Normalize::MinMax,
-                _ => Normalize::None,
+                Some("none") => Normalize::None,
+                _ => Normalize::MinMax,
             },
-            None => Normalize::None,
+            None => Normalize::MinMax,
         };
         let blocks = p.blocks("layer");
         p.finish(self);
@@ -792,7 +882,7 @@ impl<'a> Builder<'a> {
         let mut layers: Vec<Layer> = Vec::new();
         let mut ok = true;
         for (idx, b) in blocks.iter().enumerate() {
-            let mut lp = Props::new(&b.body, "layer");
+            let mut lp = Props::new(&b.body, "layer", keys::LAYER);
             let name = match &b.name {
                 Some(nm) => nm.name.clone(),
                 None => format!("layer{idx}"),
@@ -829,7 +919,7 @@ impl<'a> Builder<'a> {
                 None => Some(None),
             };
             let sensor = match (idx, from) {
-                (0, Some(f)) => self.sensor_ref(f),
+                (0, Some(f)) => self.sensor_ref(f, scope),
                 (0, None) => {
                     self.error(
                         Diagnostic::new(
@@ -927,9 +1017,16 @@ impl<'a> Builder<'a> {
         }
         let (name, _) = self.name_of(scope, Some(&n.name), "network", n.span);
         if self.model.networks.iter().any(|x| x.name == name) {
-            self.error(super::build::duplicate("network", &n.name, n.name.span));
+            let prev = self.network_spans[self
+                .model
+                .networks
+                .iter()
+                .position(|x| x.name == name)
+                .expect("found above")];
+            self.error(super::build::duplicate("network", &n.name, prev));
             return;
         }
+        self.network_spans.push(n.name.span);
         self.model.networks.push(Network {
             name,
             layers,
@@ -937,7 +1034,7 @@ impl<'a> Builder<'a> {
         });
     }
 
-    fn sensor_ref(&mut self, f: &ast::Property) -> Option<u32> {
+    fn sensor_ref(&mut self, f: &ast::Property, scope: &Scope) -> Option<u32> {
         let e = self.one_arg(f)?;
         let name = match &e.kind {
             ExprKind::Path(p) => Some(super::params::source_text(self.sources, p.span)),
@@ -950,7 +1047,14 @@ impl<'a> Builder<'a> {
             );
             return None;
         };
-        match self.model.sensors.iter().position(|s| s.name == name) {
+        let local = qualified(scope, &name);
+        let found = self
+            .model
+            .sensors
+            .iter()
+            .position(|s| s.name == local)
+            .or_else(|| self.model.sensors.iter().position(|s| s.name == name));
+        match found {
             Some(i) => Some(i as u32),
             None => {
                 let names: Vec<&str> = self.model.sensors.iter().map(|s| s.name.as_str()).collect();
@@ -984,13 +1088,33 @@ impl<'a> Builder<'a> {
                 ast::Segment::AnyIndex(_) => PatKey::AnyIndex,
             });
         }
-        let targets: Vec<u32> = self
-            .interaction_keys
+        // Inside the current instance first, then from the top.
+        let mut candidates = Vec::new();
+        if !scope.prefix.is_empty() {
+            let mut rel: Vec<PatKey> = scope
+                .prefix
+                .iter()
+                .map(|k| match k {
+                    Key::Name(n) => PatKey::Name(n.clone()),
+                    Key::Index(i) => PatKey::Index(*i),
+                })
+                .collect();
+            rel.extend_from_slice(&pat);
+            candidates.push(rel);
+        }
+        candidates.push(pat);
+        let targets: Vec<u32> = candidates
             .iter()
-            .enumerate()
-            .filter(|(_, k)| matches(&pat, k))
-            .map(|(i, _)| i as u32)
-            .collect();
+            .map(|pat| {
+                self.interaction_keys
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, k)| matches(pat, k))
+                    .map(|(i, _)| i as u32)
+                    .collect::<Vec<u32>>()
+            })
+            .find(|t| !t.is_empty())
+            .unwrap_or_default();
         if targets.is_empty() {
             let names: Vec<&str> = self
                 .model
@@ -1072,31 +1196,49 @@ impl<'a> Builder<'a> {
         let ExprKind::Path(p) = &e.kind else {
             return bad(self);
         };
-        let (layer, index) = match p.segments.as_slice() {
-            [ast::Segment::Field(l)] => (l, None),
-            [ast::Segment::Field(l), ast::Segment::Index(i)] => (l, Some(i)),
+        // `a.b.net.layer[i]`: the last name is the layer, everything before
+        // it the network's path.
+        let (layer, index, net_segments) = match p.segments.as_slice() {
+            [rest @ .., ast::Segment::Field(l)] => (l, None, rest),
+            [rest @ .., ast::Segment::Field(l), ast::Segment::Index(i)] => (l, Some(i), rest),
             _ => return bad(self),
         };
-        let Some(net) = self
+        let mut net_name = p.head.name.clone();
+        for seg in net_segments {
+            match seg {
+                ast::Segment::Field(n) => {
+                    net_name.push('.');
+                    net_name.push_str(&n.name);
+                }
+                ast::Segment::Index(i) => {
+                    let k = self.eval_integer(i, scope)?;
+                    net_name.push_str(&format!("[{k}]"));
+                }
+                _ => return bad(self),
+            }
+        }
+        let local = qualified(scope, &net_name);
+        let found = self
             .model
             .networks
             .iter()
-            .position(|n| n.name == p.head.name)
-        else {
+            .position(|n| n.name == local)
+            .or_else(|| self.model.networks.iter().position(|n| n.name == net_name));
+        let Some(net) = found else {
             let names: Vec<&str> = self
                 .model
                 .networks
                 .iter()
                 .map(|n| n.name.as_str())
                 .collect();
-            let help = did_you_mean(&p.head.name, names.iter().copied(), || {
+            let help = did_you_mean(&net_name, names.iter().copied(), || {
                 "declare it with `network NAME { … }`".into()
             });
             self.error(
                 Diagnostic::new(
                     Code::NameUnknown,
                     p.head.span,
-                    format!("unknown network `{}`", p.head.name),
+                    format!("unknown network `{net_name}`"),
                 )
                 .label("no such network")
                 .help(help),
@@ -1158,7 +1300,7 @@ impl<'a> Builder<'a> {
     }
 
     fn experiment(&mut self, x: &'a ast::Named, scope: &Scope) {
-        let mut p = Props::new(&x.body, "experiment");
+        let mut p = Props::new(&x.body, "experiment", keys::EXPERIMENT);
         let runs = p
             .require(self, "runs", "300")
             .and_then(|r| self.prop_count(r, 1, 10_000_000, scope));
@@ -1263,7 +1405,7 @@ impl<'a> Builder<'a> {
                 );
                 continue;
             };
-            let mut bp = Props::new(&b.body, "population");
+            let mut bp = Props::new(&b.body, "population", keys::POPULATION);
             let mut overrides = Vec::new();
             for a in bp.assignments() {
                 if !self.params.contains(&a.name.name) {
@@ -1281,18 +1423,46 @@ impl<'a> Builder<'a> {
                     );
                     continue;
                 }
+                // Checked here, nominally, so `dmp check` catches what a run
+                // of this population would trip on.
+                self.check_override(&a.name, &a.value);
                 overrides.push((
                     a.name.name.clone(),
                     super::params::source_text(self.sources, a.value.span),
                 ));
             }
             bp.finish(self);
+            if populations.iter().any(|q: &Population| q.name == name.name) {
+                self.error(
+                    Diagnostic::new(
+                        Code::NameDuplicate,
+                        name.span,
+                        format!("population `{}` is defined twice", name.name),
+                    )
+                    .label("defined again here")
+                    .help("give each population its own name"),
+                );
+                continue;
+            }
             populations.push(Population {
                 name: name.name.clone(),
                 overrides,
             });
         }
-        let training = match p.blocks("training").as_slice() {
+        let blocks = p.blocks("training");
+        if let Some(extra) = blocks.get(1) {
+            self.error(
+                Diagnostic::new(
+                    Code::PropertyDuplicate,
+                    extra.kind.span,
+                    "an experiment has one `training` block",
+                )
+                .label("a second `training` block")
+                .help("merge the two blocks")
+                .note(blocks[0].kind.span, "the first one"),
+            );
+        }
+        let training = match blocks.as_slice() {
             [] => Some(Training {
                 batch: 100,
                 epochs: 1000,
@@ -1323,6 +1493,17 @@ impl<'a> Builder<'a> {
             );
             return;
         }
+        if let Some(prev) = self
+            .model
+            .experiments
+            .iter()
+            .position(|e| e.name == x.name.name)
+        {
+            let prev = self.experiment_spans[prev];
+            self.error(super::build::duplicate("experiment", &x.name, prev));
+            return;
+        }
+        self.experiment_spans.push(x.name.span);
         self.model.experiments.push(Experiment {
             name: x.name.name.clone(),
             runs: runs as usize,
@@ -1337,7 +1518,7 @@ impl<'a> Builder<'a> {
     }
 
     fn training(&mut self, t: &'a ast::Block, scope: &Scope) -> Option<Training> {
-        let mut p = Props::new(&t.body, "training");
+        let mut p = Props::new(&t.body, "training", keys::TRAINING);
         let batch = match p.get(self, "batch") {
             Some(b) => self.prop_count(b, 1, 1_000_000, scope),
             None => Some(100),
@@ -1350,13 +1531,41 @@ impl<'a> Builder<'a> {
             Some(l) => self.prop_positive(l, Dimension::NONE, true, scope),
             None => Some(0.01),
         };
-        let momentum = match p.get(self, "momentum") {
-            Some(m) => self.prop_scalar(m, Dimension::NONE, scope),
+        let momentum_prop = p.get(self, "momentum");
+        let momentum = match momentum_prop {
+            Some(m) => match self.prop_scalar(m, Dimension::NONE, scope) {
+                Some(x) if !(0.0..1.0).contains(&x) => {
+                    self.error(
+                        Diagnostic::new(
+                            Code::ValueRange,
+                            m.span,
+                            format!("`momentum` must lie in [0, 1), found {x}"),
+                        )
+                        .label("out of range")
+                        .help("typical values are 0.9 or 0.99"),
+                    );
+                    None
+                }
+                x => x,
+            },
             None => Some(0.0),
         };
         let optimizer = match p.get(self, "optimizer") {
             Some(o) => match self.prop_keyword(o, &["sgd", "adam"]) {
                 Some("sgd") => momentum.map(|m| Optimizer::Sgd { momentum: m }),
+                Some(_) if momentum_prop.is_some() => {
+                    let m = momentum_prop.expect("checked");
+                    self.error(
+                        Diagnostic::new(
+                            Code::PropertyConflict,
+                            m.key.span,
+                            "`momentum` applies to `optimizer sgd` only",
+                        )
+                        .label("not used by adam")
+                        .help("remove it, or use `optimizer sgd`"),
+                    );
+                    None
+                }
                 Some(_) => Some(Optimizer::Adam {
                     beta1: 0.9,
                     beta2: 0.999,
@@ -1384,6 +1593,21 @@ impl<'a> Builder<'a> {
             learning_rate: lr?,
             loss: loss?,
         })
+    }
+}
+
+/// The particles in order, each once.
+fn dedupe(v: Vec<u32>) -> Vec<u32> {
+    let mut seen = std::collections::HashSet::new();
+    v.into_iter().filter(|x| seen.insert(*x)).collect()
+}
+
+/// `name` as written inside the current instance (`cell.name`).
+fn qualified(scope: &Scope, name: &str) -> String {
+    if scope.prefix.is_empty() {
+        name.to_string()
+    } else {
+        format!("{}.{name}", PathDisplay(&scope.prefix))
     }
 }
 

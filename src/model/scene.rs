@@ -5,14 +5,17 @@ use crate::syntax::ast::{self, Arg, Property};
 use crate::units::Dimension;
 
 use super::build::{Builder, Scope, MAX_PARTICLES};
+
+/// At most this many time steps in one run.
+pub const MAX_STEPS: u64 = 1_000_000_000_000;
 use super::geometry::{self, Lattice};
 use super::groups::Key;
-use super::props::Props;
+use super::props::{keys, Props};
 use super::types::*;
 
 impl<'a> Builder<'a> {
     pub(super) fn scene(&mut self, s: &'a ast::Named, scope: &Scope) {
-        let mut p = Props::new(&s.body, "scene");
+        let mut p = Props::new(&s.body, "scene", keys::SCENE);
         let scene = &mut self.model.scene;
         scene.name = s.name.name.clone();
         // The seed comes first: parameters drawn while reading the rest use it.
@@ -66,12 +69,46 @@ impl<'a> Builder<'a> {
             (Some(d), None) => {
                 let t = self.prop_positive(d, Dimension::TIME, true, scope);
                 match (t, dt) {
-                    (Some(t), Some(dt)) => Some((t / dt).round().max(1.0) as u64),
+                    (Some(t), Some(dt)) => {
+                        let n = (t / dt).round().max(1.0);
+                        if n > MAX_STEPS as f64 {
+                            self.error(
+                                Diagnostic::new(
+                                    Code::Limit,
+                                    d.span,
+                                    format!(
+                                        "the run would take {n:e} steps, more than {MAX_STEPS:e}"
+                                    ),
+                                )
+                                .label("too many steps")
+                                .help("shorten the duration or lengthen the time step"),
+                            );
+                            None
+                        } else {
+                            Some(n as u64)
+                        }
+                    }
                     _ => None,
                 }
             }
             (None, Some(s)) => self.prop_count(s, 0, i64::MAX, scope).map(|n| n as u64),
             (None, None) => Some(0),
+        };
+        let n_steps = match n_steps {
+            Some(n) if n > MAX_STEPS => {
+                let at = duration.or(steps).map_or(p.head(), |q| q.span);
+                self.error(
+                    Diagnostic::new(
+                        Code::Limit,
+                        at,
+                        format!("the run would take {n} steps, more than {MAX_STEPS}"),
+                    )
+                    .label("too many steps")
+                    .help("shorten the duration or lengthen the time step"),
+                );
+                None
+            }
+            n => n,
         };
         self.model.scene.timestep = dt.unwrap_or(1.0);
         self.model.scene.steps = n_steps.unwrap_or(0);
@@ -156,7 +193,7 @@ impl<'a> Builder<'a> {
             self.error(super::build::duplicate("type", &t.name, prev));
             return;
         }
-        let mut p = Props::new(&t.body, format!("type `{}`", t.name.name));
+        let mut p = Props::new(&t.body, format!("type `{}`", t.name.name), keys::TYPE);
         let neuron = p
             .get(self, "neuron")
             .and_then(|f| self.prop_flag(f, scope))
@@ -287,7 +324,19 @@ impl<'a> Builder<'a> {
 
     pub(super) fn generator(&mut self, g: &'a ast::Generator, scope: &Scope) {
         let kind = g.kind.name.as_str();
-        let mut p = Props::new(&g.body, kind);
+        let schema = match kind {
+            "particle" => keys::PARTICLE,
+            "line" => keys::LINE,
+            "polyline" => keys::POLYLINE,
+            "ring" => keys::RING,
+            "rect" => keys::RECT,
+            _ => keys::DISK,
+        };
+        let mut p = Props::new(&g.body, kind, schema);
+        if self.reserved_group_name(&g.name) {
+            p.abandon();
+            return;
+        }
         let mut path = scope.prefix.clone();
         path.push(Key::Name(g.name.name.clone()));
         if self.groups.exists(&path) {
@@ -301,9 +350,9 @@ impl<'a> Builder<'a> {
                     ),
                 )
                 .label("defined again here")
-                .help("give each generator its own name"),
+                .help("give each generator its own name; inside a `for`, make it part of a component placed `as name[i]`"),
             );
-            p.finish(self);
+            p.abandon();
             return;
         }
         let ty = p
@@ -443,7 +492,7 @@ impl<'a> Builder<'a> {
     }
 
     fn limit_count(&mut self, n: f64, p: &Props<'a>) -> Option<usize> {
-        if !(n <= MAX_PARTICLES as f64) {
+        if n.is_nan() || n > MAX_PARTICLES as f64 {
             self.error(
                 Diagnostic::new(
                     Code::Limit,

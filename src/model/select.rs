@@ -206,6 +206,12 @@ impl<'a> Builder<'a> {
                 return Some(out);
             }
         }
+        // A selection that failed has reported why already.
+        if self.aliases.iter().any(|a| {
+            a.state == 2 && !self.groups.exists(&a.path) && super::groups::matches(&pat, &a.path)
+        }) {
+            return None;
+        }
         let mut names = self.groups.child_names(&scope.prefix);
         names.extend(self.groups.child_names(&[]));
         let help = did_you_mean(&p.head.name, names.iter().map(|s| s.as_str()), || {
@@ -252,6 +258,16 @@ impl<'a> Builder<'a> {
         }
         candidates.push(pat.to_vec());
         for c in candidates {
+            // A selection declared further on is resolved now; one being
+            // resolved is resolved again, which reports the cycle.
+            let pending: Vec<usize> = (0..self.aliases.len())
+                .filter(|&k| {
+                    self.aliases[k].state < 2 && super::groups::matches(&c, &self.aliases[k].path)
+                })
+                .collect();
+            for k in pending {
+                self.resolve_alias(k);
+            }
             let nodes = self.groups.select(&c);
             if !nodes.is_empty() {
                 return Some(nodes.into_iter().map(|n| n.members.clone()).collect());

@@ -70,6 +70,8 @@ pub enum OpError {
     Kinds(String),
     /// A dimension exponent overflowed or a root was not exact.
     Power(String),
+    /// The exponent of `^` has a dimension.
+    Exponent(String),
 }
 
 /// `a + b` (`sign` = 1) or `a − b` (`sign` = −1).
@@ -111,7 +113,7 @@ fn same(a: Dimension, b: Dimension) -> Result<(), OpError> {
 /// `a * b` (`divide` = false) or `a / b`.
 pub fn mul(a: &Value, b: &Value, divide: bool) -> Result<Value, OpError> {
     let dim = |x: Dimension, y: Dimension| {
-        if divide { x.div(y) } else { x.mul(y) }
+        if divide { x.per(y) } else { x.times(y) }
             .ok_or_else(|| OpError::Power("a dimension exponent is too large".into()))
     };
     let op = |x: f64, y: f64| if divide { x / y } else { x * y };
@@ -151,7 +153,7 @@ pub fn pow(a: &Value, b: &Value) -> Result<Value, OpError> {
     let e = match b {
         Value::Scalar(e, d) if d.is_none() => *e,
         Value::Scalar(_, d) => {
-            return Err(OpError::Power(format!(
+            return Err(OpError::Exponent(format!(
                 "an exponent must be dimensionless, but this one is {d}"
             )))
         }
@@ -165,9 +167,14 @@ pub fn pow(a: &Value, b: &Value) -> Result<Value, OpError> {
     if dx.is_none() {
         return Ok(Value::number(x.powf(e)));
     }
-    if e.fract() != 0.0 || e.abs() > 64.0 {
+    if e.fract() != 0.0 {
         return Err(OpError::Power(format!(
             "a quantity of {dx} can only be raised to a whole power, not {e}"
+        )));
+    }
+    if e.abs() > 64.0 {
+        return Err(OpError::Power(format!(
+            "a quantity of {dx} can be raised to powers up to 64, not {e}"
         )));
     }
     let d = dx

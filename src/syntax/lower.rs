@@ -16,22 +16,19 @@ pub const MAX_NESTING: usize = 64;
 
 /// Parse one file's text. On a syntax error, returns the diagnostic.
 pub fn parse(text: &str, file: FileId) -> Result<File, Diagnostic> {
-    check_nesting(text, file)?;
-    let mut pairs = DmpParser::parse(Rule::file, text).map_err(|e| syntax_error(e, file))?;
+    check_brackets(text, file)?;
+    let mut pairs = DmpParser::parse(Rule::file, text).map_err(|e| syntax_error(e, text, file))?;
     let root = pairs.next().expect("the file rule always yields one pair");
     let lower = Lower { file };
-    let items = root
-        .into_inner()
-        .filter(|p| p.as_rule() != Rule::EOI)
-        .map(|p| lower.item(p))
-        .collect();
+    let items = inner(root).map(|p| lower.item(p)).collect();
     Ok(File { items })
 }
 
 /// Parse a lone expression (a `--set` value).
 pub fn parse_expr(text: &str, file: FileId) -> Result<Expr, Diagnostic> {
-    check_nesting(text, file)?;
-    let mut pairs = DmpParser::parse(Rule::expr_only, text).map_err(|e| syntax_error(e, file))?;
+    check_brackets(text, file)?;
+    let mut pairs =
+        DmpParser::parse(Rule::expr_only, text).map_err(|e| syntax_error(e, text, file))?;
     let root = pairs
         .next()
         .expect("the expr_only rule always yields one pair");
@@ -42,24 +39,77 @@ pub fn parse_expr(text: &str, file: FileId) -> Result<Expr, Diagnostic> {
     Ok(Lower { file }.expr(e))
 }
 
-fn check_nesting(text: &str, file: FileId) -> Result<(), Diagnostic> {
-    let mut depth = 0usize;
-    let mut in_string = false;
+/// Bracket balance, string termination and nesting depth, checked before
+/// pest runs: these errors read better named directly ("unclosed `{`") than
+/// as pest's "expected …" at the end of the file, and the depth limit keeps
+/// the recursive parser from exhausting the stack.
+fn check_brackets(text: &str, file: FileId) -> Result<(), Diagnostic> {
+    let mut stack: Vec<(char, usize)> = Vec::new();
     let mut chars = text.char_indices().peekable();
+    let close_of = |c: char| match c {
+        '(' => ')',
+        '[' => ']',
+        _ => '}',
+    };
     while let Some((i, c)) = chars.next() {
         match c {
-            '"' => in_string = !in_string,
-            '/' if !in_string && chars.peek().is_some_and(|&(_, n)| n == '/') => {
-                // Skip a line comment.
+            '"' => {
+                // A string ends at its closing quote; it cannot span lines.
+                let mut closed = false;
+                while let Some((_, n)) = chars.next() {
+                    match n {
+                        '\\' => {
+                            chars.next();
+                        }
+                        '"' => {
+                            closed = true;
+                            break;
+                        }
+                        '\n' => break,
+                        _ => {}
+                    }
+                }
+                if !closed {
+                    return Err(Diagnostic::new(
+                        Code::Syntax,
+                        Span::new(file, i, i + 1),
+                        "unterminated string",
+                    )
+                    .label("this string has no closing quote")
+                    .help("close it with `\"` on the same line"));
+                }
+            }
+            '/' if chars.peek().is_some_and(|&(_, n)| n == '/') => {
                 for (_, n) in chars.by_ref() {
                     if n == '\n' {
                         break;
                     }
                 }
             }
-            '(' | '[' | '{' if !in_string => {
-                depth += 1;
-                if depth > MAX_NESTING {
+            '/' if chars.peek().is_some_and(|&(_, n)| n == '*') => {
+                chars.next();
+                let mut prev = ' ';
+                let mut closed = false;
+                for (_, n) in chars.by_ref() {
+                    if prev == '*' && n == '/' {
+                        closed = true;
+                        break;
+                    }
+                    prev = n;
+                }
+                if !closed {
+                    return Err(Diagnostic::new(
+                        Code::Syntax,
+                        Span::new(file, i, i + 2),
+                        "unterminated comment",
+                    )
+                    .label("this comment has no closing `*/`")
+                    .help("close it with `*/`"));
+                }
+            }
+            '(' | '[' | '{' => {
+                stack.push((c, i));
+                if stack.len() > MAX_NESTING {
                     return Err(Diagnostic::new(
                         Code::NestingTooDeep,
                         Span::new(file, i, i + 1),
@@ -69,9 +119,42 @@ fn check_nesting(text: &str, file: FileId) -> Result<(), Diagnostic> {
                     .help("split the expression with `let` bindings or parameters"));
                 }
             }
-            ')' | ']' | '}' if !in_string => depth = depth.saturating_sub(1),
+            ')' | ']' | '}' => match stack.pop() {
+                Some((open, _)) if close_of(open) == c => {}
+                Some((open, at)) => {
+                    return Err(Diagnostic::new(
+                        Code::Syntax,
+                        Span::new(file, i, i + 1),
+                        format!("`{c}` does not close `{open}`"),
+                    )
+                    .label(format!("expected `{}`", close_of(open)))
+                    .note(Span::new(file, at, at + 1), "opened here")
+                    .help(format!(
+                        "close the `{open}` with `{}` first",
+                        close_of(open)
+                    )));
+                }
+                None => {
+                    return Err(Diagnostic::new(
+                        Code::Syntax,
+                        Span::new(file, i, i + 1),
+                        format!("unmatched `{c}`"),
+                    )
+                    .label("nothing to close")
+                    .help("remove it, or add the opening bracket it closes"));
+                }
+            },
             _ => {}
         }
+    }
+    if let Some((open, at)) = stack.pop() {
+        return Err(Diagnostic::new(
+            Code::Syntax,
+            Span::new(file, at, at + 1),
+            format!("unclosed `{open}`"),
+        )
+        .label("opened here and never closed")
+        .help(format!("add the closing `{}`", close_of(open))));
     }
     Ok(())
 }
@@ -81,6 +164,7 @@ fn rule_name(rule: Rule) -> Option<&'static str> {
     use Rule::*;
     Some(match rule {
         EOI => "end of file",
+        sep => "the end of the line",
         name | word | path => "a name",
         number | quantity => "a number",
         unit | unit_atom | unit_factor => "a unit such as `um` or `N/m`",
@@ -106,7 +190,7 @@ fn rule_name(rule: Rule) -> Option<&'static str> {
     })
 }
 
-fn syntax_error(e: pest::error::Error<Rule>, file: FileId) -> Diagnostic {
+fn syntax_error(e: pest::error::Error<Rule>, text: &str, file: FileId) -> Diagnostic {
     use pest::error::{ErrorVariant, InputLocation};
     let (start, end) = match e.location {
         InputLocation::Pos(p) => (p, p),
@@ -120,6 +204,10 @@ fn syntax_error(e: pest::error::Error<Rule>, file: FileId) -> Diagnostic {
             let mut expected: Vec<&str> = positives.iter().filter_map(|r| rule_name(*r)).collect();
             expected.sort();
             expected.dedup();
+            // The end of a line also ends the file.
+            if expected.contains(&"the end of the line") {
+                expected.retain(|e| *e != "end of file");
+            }
             // "an expression" covers the names, numbers and strings it starts with.
             if expected.contains(&"an expression") {
                 expected
@@ -139,38 +227,48 @@ fn syntax_error(e: pest::error::Error<Rule>, file: FileId) -> Diagnostic {
         }
         ErrorVariant::CustomError { message } => (message.clone(), "here".to_string()),
     };
-    let found = e
-        .line()
-        .get(e.line_col_col().saturating_sub(1)..)
-        .and_then(|rest| rest.split_whitespace().next())
-        .map(|t| t.chars().take(20).collect::<String>());
+    let found = text
+        .get(start..)
+        .map(|rest| rest.trim_start_matches([' ', '\t']))
+        .map(|rest| {
+            if rest.is_empty() {
+                "the end of the file".to_string()
+            } else if rest.starts_with(['\n', '\r']) {
+                "the end of the line".to_string()
+            } else {
+                let t: String = rest
+                    .split_whitespace()
+                    .next()
+                    .unwrap_or("")
+                    .chars()
+                    .take(20)
+                    .collect();
+                format!("`{t}`")
+            }
+        });
     let message = match found {
-        Some(t) if t.starts_with('␊') || t.starts_with('␍') => {
-            format!("{message}, found the end of the line")
-        }
-        Some(t) if !t.is_empty() => format!("{message}, found `{t}`"),
-        _ => message,
+        Some(t) => format!("{message}, found {t}"),
+        None => message,
     };
-    let width = if end > start { end } else { start + 1 };
+    // At least one character wide, ending on a character boundary.
+    let mut width = if end > start { end } else { start + 1 };
+    while width < text.len() && !text.is_char_boundary(width) {
+        width += 1;
+    }
+    let width = width.min(text.len().max(start));
     Diagnostic::new(Code::Syntax, Span::new(file, start, width), message)
         .label(label)
         .help("see the language reference in grammar/README.md")
 }
 
-trait LineCol {
-    fn line_col_col(&self) -> usize;
-}
-
-impl LineCol for pest::error::Error<Rule> {
-    fn line_col_col(&self) -> usize {
-        match self.line_col {
-            pest::error::LineColLocation::Pos((_, c)) => c,
-            pest::error::LineColLocation::Span((_, c), _) => c,
-        }
-    }
-}
-
 fn join_or(items: &[&str]) -> String {
+    // "the end of the line" reads best last.
+    let mut items: Vec<&str> = items.to_vec();
+    if let Some(k) = items.iter().position(|i| *i == "the end of the line") {
+        let e = items.remove(k);
+        items.push(e);
+    }
+    let items = items.as_slice();
     match items {
         [] => String::new(),
         [a] => a.to_string(),
@@ -208,6 +306,8 @@ fn is_keyword(rule: Rule) -> bool {
             | kw_about
             | kw_mirror
             | kw_when
+            | sep
+            | EOI
     )
 }
 
@@ -294,7 +394,7 @@ impl Lower {
     }
 
     fn stmts(&self, p: Pair<'_, Rule>) -> Vec<Stmt> {
-        p.into_inner().map(|s| self.stmt(s)).collect()
+        inner(p).map(|s| self.stmt(s)).collect()
     }
 
     fn stmt(&self, p: Pair<'_, Rule>) -> Stmt {
@@ -462,7 +562,7 @@ impl Lower {
 
     fn body(&self, p: Pair<'_, Rule>) -> Body {
         let span = self.span(&p);
-        let entries = p.into_inner().map(|e| self.entry(e)).collect();
+        let entries = inner(p).map(|e| self.entry(e)).collect();
         Body { entries, span }
     }
 
@@ -599,7 +699,12 @@ impl Lower {
                 // The grammar only admits digit strings that f64 parses.
                 let value: f64 = n.as_str().parse().unwrap_or(f64::NAN);
                 let unit = it.next().map(|u| (u.as_str().to_string(), self.span(&u)));
-                ExprKind::Number { value, unit }
+                // The rule's span includes the blank before an absent unit.
+                let end = unit.as_ref().map_or(self.span(&n).end, |(_, s)| s.end);
+                return Expr {
+                    kind: ExprKind::Number { value, unit },
+                    span: Span { end, ..span },
+                };
             }
             Rule::boolean => ExprKind::Bool(p.as_str() == "true"),
             Rule::string => {
@@ -614,11 +719,14 @@ impl Lower {
             Rule::path => ExprKind::Path(self.path(p)),
             Rule::vector => ExprKind::Vector(p.into_inner().map(|e| self.expr(e)).collect()),
             Rule::paren => {
-                return self.expr(
-                    p.into_inner()
-                        .next()
-                        .expect("parenthesis holds an expression"),
-                )
+                // The span takes in the parentheses.
+                let inner = p
+                    .into_inner()
+                    .next()
+                    .expect("parenthesis holds an expression");
+                let mut e = self.expr(inner);
+                e.span = span;
+                return e;
             }
             Rule::expr => return self.expr(p),
             r => unreachable!("rule {r:?} is not a primary"),

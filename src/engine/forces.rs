@@ -1,0 +1,403 @@
+//! Force evaluation: every interaction reads the particles it joins and adds
+//! to their force accumulators.
+//!
+//! Interactions are compiled once from the model into flat arrays (no names,
+//! no lookups in the time loop). Each carries the index of its model
+//! interaction, whose `active` flag a switch may flip during the run.
+
+use rayon::prelude::*;
+
+use crate::model::{BondStyle, FixStyle, Model, PairStyle, Selection};
+
+use super::geometry::Geometry;
+use super::kernels::{angle::harmonic_angle, bond::harmonic, lj, soft::soft, V3};
+use super::neighbors::{NeighborList, PairTopology, CHUNK};
+use super::state::State;
+
+/// A pair kernel ready to evaluate.
+#[derive(Debug, Clone, Copy)]
+pub struct PairTerm {
+    /// The potential.
+    pub style: PairStyle,
+    /// Energy shift at the cutoff (Lennard-Jones).
+    pub shift: f64,
+    /// Model interaction index.
+    pub interaction: u32,
+}
+
+impl PairTerm {
+    /// Energy and force factor at squared distance r2.
+    #[inline]
+    pub fn eval(&self, r2: f64) -> (f64, f64) {
+        match self.style {
+            PairStyle::Soft { a, rc } => soft(a, rc, r2),
+            PairStyle::LennardJones { epsilon, sigma, rc } => lj::lj(epsilon, sigma, rc, self.shift, r2),
+        }
+    }
+}
+
+/// A harmonic bond.
+#[derive(Debug, Clone, Copy)]
+pub struct BondTerm {
+    /// Ends.
+    pub i: u32,
+    /// Ends.
+    pub j: u32,
+    /// Stiffness, N/m.
+    pub k: f64,
+    /// Rest length, m.
+    pub r0: f64,
+    /// Model interaction index.
+    pub interaction: u32,
+}
+
+/// A harmonic angle.
+#[derive(Debug, Clone, Copy)]
+pub struct AngleTerm {
+    /// Outer, vertex, outer.
+    pub p: [u32; 3],
+    /// Stiffness, J.
+    pub k: f64,
+    /// Rest angle, rad.
+    pub theta0: f64,
+    /// Model interaction index.
+    pub interaction: u32,
+}
+
+/// A one-body fix over a list of particles.
+#[derive(Debug, Clone)]
+pub struct FixTerm {
+    /// Particles acted on.
+    pub on: Vec<u32>,
+    /// What it does.
+    pub style: FixStyle,
+    /// Model interaction index.
+    pub interaction: u32,
+}
+
+/// Potential energies by kind, J.
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
+pub struct Energies {
+    /// Kinetic energy of the mobile particles.
+    pub kinetic: f64,
+    /// Pair kernels.
+    pub pair: f64,
+    /// Harmonic bonds.
+    pub bond: f64,
+    /// Angle springs.
+    pub angle: f64,
+    /// Tethers.
+    pub tether: f64,
+}
+
+impl Energies {
+    /// Sum of the potential energies.
+    pub fn potential(&self) -> f64 {
+        self.pair + self.bond + self.angle + self.tether
+    }
+
+    /// Kinetic plus potential.
+    pub fn total(&self) -> f64 {
+        self.kinetic + self.potential()
+    }
+}
+
+/// All interactions of a run, compiled.
+#[derive(Debug, Clone)]
+pub struct Forces {
+    /// Pair kernels, bit k of a neighbour entry refers to `pairs[k]`.
+    pub pairs: Vec<PairTerm>,
+    /// Harmonic bonds.
+    pub bonds: Vec<BondTerm>,
+    /// Angles.
+    pub angles: Vec<AngleTerm>,
+    /// Fixes (freeze fixes are applied to the state instead).
+    pub fixes: Vec<FixTerm>,
+    /// Per-particle pair energies of the last evaluation (scratch).
+    pair_energy: Vec<f64>,
+    /// Particles each tether acts on (to clear `tether_force`).
+    tethered: Vec<u32>,
+}
+
+fn members(s: &Selection, n: usize) -> Vec<u32> {
+    match s {
+        Selection::All => (0..n as u32).collect(),
+        Selection::Members(m) => m.clone(),
+    }
+}
+
+impl Forces {
+    /// Compile a model's interactions. Returns the forces and the pair
+    /// topology the neighbour list needs.
+    pub fn new(model: &Model) -> Result<(Forces, PairTopology), String> {
+        let n = model.particles.len();
+        if model.pairs.len() > 16 {
+            return Err(format!(
+                "the scene has {} pair kernels; the engine handles at most 16 (merge kernels that share a style)",
+                model.pairs.len()
+            ));
+        }
+        let mut sides = vec![0u32; n];
+        let mut excl_bonded = 0u16;
+        let mut excl_angle = 0u16;
+        let mut pairs = Vec::new();
+        for (k, p) in model.pairs.iter().enumerate() {
+            for i in members(&p.a, n) {
+                sides[i as usize] |= 1 << (2 * k);
+            }
+            for i in members(&p.b, n) {
+                sides[i as usize] |= 1 << (2 * k + 1);
+            }
+            if p.exclude.bonded {
+                excl_bonded |= 1 << k;
+            }
+            if p.exclude.angles {
+                excl_angle |= 1 << k;
+            }
+            let shift = match p.style {
+                PairStyle::LennardJones { epsilon, sigma, rc } => lj::shift(epsilon, sigma, rc),
+                PairStyle::Soft { .. } => 0.0,
+            };
+            pairs.push(PairTerm { style: p.style, shift, interaction: p.interaction });
+        }
+        let mut bonded = vec![Vec::new(); n];
+        for b in &model.bonds {
+            bonded[b.i as usize].push(b.j);
+            bonded[b.j as usize].push(b.i);
+        }
+        let mut angle13 = vec![Vec::new(); n];
+        for a in &model.angles {
+            angle13[a.i as usize].push(a.l);
+            angle13[a.l as usize].push(a.i);
+        }
+        for v in bonded.iter_mut().chain(angle13.iter_mut()) {
+            v.sort_unstable();
+            v.dedup();
+        }
+        let topo = PairTopology {
+            sides,
+            bonded,
+            angle13,
+            excl_bonded,
+            excl_angle,
+            kernels: pairs.len(),
+        };
+        let bonds = model
+            .bonds
+            .iter()
+            .filter_map(|b| match b.style {
+                BondStyle::Harmonic { k, r0 } => Some(BondTerm { i: b.i, j: b.j, k, r0, interaction: b.interaction }),
+                BondStyle::Rigid { .. } => None,
+            })
+            .collect();
+        let angles = model
+            .angles
+            .iter()
+            .map(|a| AngleTerm { p: [a.i, a.j, a.l], k: a.k, theta0: a.theta0, interaction: a.interaction })
+            .collect();
+        let fixes: Vec<FixTerm> = model
+            .fixes
+            .iter()
+            .filter(|f| !matches!(f.style, FixStyle::Freeze))
+            .map(|f| FixTerm { on: members(&f.on, n), style: f.style, interaction: f.interaction })
+            .collect();
+        let mut tethered: Vec<u32> = fixes
+            .iter()
+            .filter(|f| matches!(f.style, FixStyle::Tether { .. }))
+            .flat_map(|f| f.on.iter().copied())
+            .collect();
+        tethered.sort_unstable();
+        tethered.dedup();
+        Ok((
+            Forces { pairs, bonds, angles, fixes, pair_energy: vec![0.0; n], tethered },
+            topo,
+        ))
+    }
+
+    /// The largest pair cutoff, m (0 without pair kernels).
+    pub fn max_cutoff(&self) -> f64 {
+        self.pairs.iter().map(|p| p.style.cutoff()).fold(0.0, f64::max)
+    }
+
+    /// Per-particle drag coefficient, kg/s, and the flow velocity it drags
+    /// towards (γ-weighted), from the active drag fixes.
+    pub fn drag(&self, n: usize, active: &[bool]) -> (Vec<f64>, Vec<V3>) {
+        let mut gamma = vec![0.0; n];
+        let mut flow = vec![[0.0; 3]; n];
+        for f in &self.fixes {
+            if let FixStyle::Drag { gamma: g, flow: u } = f.style {
+                if active[f.interaction as usize] {
+                    for &i in &f.on {
+                        let i = i as usize;
+                        gamma[i] += g;
+                        for c in 0..3 {
+                            flow[i][c] += g * u[c];
+                        }
+                    }
+                }
+            }
+        }
+        for i in 0..n {
+            if gamma[i] > 0.0 {
+                for c in 0..3 {
+                    flow[i][c] /= gamma[i];
+                }
+            }
+        }
+        (gamma, flow)
+    }
+
+    /// Compute every force on the mobile particles. `active[k]` says whether
+    /// model interaction k acts. Drag uses the velocities in `state.vel`;
+    /// `with_drag` = false leaves drag out (the overdamped integrator treats
+    /// it implicitly). Returns the potential energies (kinetic left 0).
+    pub fn compute(
+        &mut self,
+        state: &mut State,
+        nl: &NeighborList,
+        geom: &Geometry,
+        active: &[bool],
+        with_drag: bool,
+    ) -> Energies {
+        let mut e = Energies::default();
+        let State { pos, vel, force, mass, frozen, pos0, tether_force, .. } = state;
+        let (pos, frozen) = (&*pos, &*frozen);
+
+        // Pairs: each mobile particle sums its own row, in order.
+        let pairs = &self.pairs;
+        let mut pair_mask = 0u16;
+        for (k, p) in pairs.iter().enumerate() {
+            if active[p.interaction as usize] {
+                pair_mask |= 1 << k;
+            }
+        }
+        force
+            .par_chunks_mut(CHUNK)
+            .zip(self.pair_energy.par_chunks_mut(CHUNK))
+            .enumerate()
+            .for_each(|(chunk, (fc, ec))| {
+                for (k, (f, en)) in fc.iter_mut().zip(ec.iter_mut()).enumerate() {
+                    let i = chunk * CHUNK + k;
+                    *f = [0.0; 3];
+                    *en = 0.0;
+                    if frozen[i] {
+                        continue;
+                    }
+                    let xi = pos[i];
+                    let mut acc = [0.0; 3];
+                    let mut ei = 0.0;
+                    for nb in nl.row(i) {
+                        let mut mask = nb.kernels & pair_mask;
+                        if mask == 0 {
+                            continue;
+                        }
+                        let j = nb.j as usize;
+                        let d = geom.delta(xi, pos[j]);
+                        let r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+                        // A frozen partner has no row: count the whole pair here.
+                        let share = if frozen[j] { 1.0 } else { 0.5 };
+                        while mask != 0 {
+                            let k = mask.trailing_zeros() as usize;
+                            mask &= mask - 1;
+                            let (ep, fp) = pairs[k].eval(r2);
+                            acc[0] += fp * d[0];
+                            acc[1] += fp * d[1];
+                            acc[2] += fp * d[2];
+                            ei += share * ep;
+                        }
+                    }
+                    *f = acc;
+                    *en = ei;
+                }
+            });
+        // Fixed-order sum: the same on any number of threads.
+        e.pair = self.pair_energy.iter().sum();
+
+        let add = |force: &mut [V3], i: usize, f: V3| {
+            if !frozen[i] {
+                let t = &mut force[i];
+                t[0] += f[0];
+                t[1] += f[1];
+                t[2] += f[2];
+            }
+        };
+
+        for b in &self.bonds {
+            if !active[b.interaction as usize] {
+                continue;
+            }
+            let (i, j) = (b.i as usize, b.j as usize);
+            let d = geom.delta(pos[i], pos[j]);
+            let (en, f) = harmonic(b.k, b.r0, d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+            e.bond += en;
+            add(force, i, [f * d[0], f * d[1], f * d[2]]);
+            add(force, j, [-f * d[0], -f * d[1], -f * d[2]]);
+        }
+
+        for a in &self.angles {
+            if !active[a.interaction as usize] {
+                continue;
+            }
+            let [i, j, l] = a.p.map(|x| x as usize);
+            // Unwrap the outer particles around the vertex for periodic boxes.
+            let b = pos[j];
+            let pa = add3(b, geom.delta(pos[i], b));
+            let pc = add3(b, geom.delta(pos[l], b));
+            let (en, f) = harmonic_angle(a.k, a.theta0, pa, b, pc);
+            e.angle += en;
+            add(force, i, f[0]);
+            add(force, j, f[1]);
+            add(force, l, f[2]);
+        }
+
+        for &i in &self.tethered {
+            tether_force[i as usize] = [0.0; 3];
+        }
+        for fx in &self.fixes {
+            if !active[fx.interaction as usize] {
+                continue;
+            }
+            match fx.style {
+                FixStyle::Tether { k } => {
+                    for &i in &fx.on {
+                        let i = i as usize;
+                        let d = geom.delta(pos[i], pos0[i]);
+                        let f = [-k * d[0], -k * d[1], -k * d[2]];
+                        e.tether += 0.5 * k * (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+                        let t = &mut tether_force[i];
+                        t[0] += f[0];
+                        t[1] += f[1];
+                        t[2] += f[2];
+                        add(force, i, f);
+                    }
+                }
+                FixStyle::Drag { gamma, flow } if with_drag => {
+                    for &i in &fx.on {
+                        let i = i as usize;
+                        let v = vel[i];
+                        add(force, i, [-gamma * (v[0] - flow[0]), -gamma * (v[1] - flow[1]), -gamma * (v[2] - flow[2])]);
+                    }
+                }
+                FixStyle::Drag { .. } => {}
+                FixStyle::Force { force: f } => {
+                    for &i in &fx.on {
+                        add(force, i as usize, f);
+                    }
+                }
+                FixStyle::Accel { accel } => {
+                    for &i in &fx.on {
+                        let m = mass[i as usize];
+                        add(force, i as usize, [m * accel[0], m * accel[1], m * accel[2]]);
+                    }
+                }
+                FixStyle::Freeze => {}
+            }
+        }
+        e
+    }
+}
+
+#[inline]
+fn add3(a: V3, b: V3) -> V3 {
+    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
+}

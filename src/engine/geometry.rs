@@ -1,0 +1,205 @@
+//! The simulation box: minimum-image distances, periodic wrapping, reflecting
+//! walls, and the cell grid used by the neighbour search.
+
+use crate::model::{Boundary, Scene};
+
+use super::kernels::V3;
+
+/// The box of a run.
+#[derive(Debug, Clone)]
+pub struct Geometry {
+    /// 2 or 3.
+    pub dim: usize,
+    /// Lower corner, m (−∞ on unbounded axes).
+    pub lo: V3,
+    /// Upper corner, m.
+    pub hi: V3,
+    /// Axis is periodic.
+    pub periodic: [bool; 3],
+    /// Axis has reflecting walls.
+    pub reflect: [bool; 3],
+}
+
+impl Geometry {
+    /// The box a scene declares.
+    pub fn new(scene: &Scene) -> Geometry {
+        let mut g = Geometry {
+            dim: scene.dimension,
+            lo: [f64::NEG_INFINITY; 3],
+            hi: [f64::INFINITY; 3],
+            periodic: [false; 3],
+            reflect: [false; 3],
+        };
+        for (a, axis) in scene.axes.iter().enumerate() {
+            g.lo[a] = axis.lo;
+            g.hi[a] = axis.hi;
+            g.periodic[a] = axis.boundary == Boundary::Periodic;
+            g.reflect[a] = axis.boundary == Boundary::Reflect;
+        }
+        g
+    }
+
+    /// Length of a periodic axis.
+    #[inline]
+    fn len(&self, a: usize) -> f64 {
+        self.hi[a] - self.lo[a]
+    }
+
+    /// a − b, with the minimum image on periodic axes.
+    #[inline]
+    pub fn delta(&self, a: V3, b: V3) -> V3 {
+        let mut d = [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
+        for (k, dk) in d.iter_mut().enumerate() {
+            if self.periodic[k] {
+                let l = self.len(k);
+                *dk -= l * (*dk / l).round();
+            }
+        }
+        d
+    }
+
+    /// Bring a particle back into the box: wrap periodic axes, reflect at
+    /// reflecting walls (position mirrored, normal velocity reversed).
+    #[inline]
+    pub fn confine(&self, p: &mut V3, v: &mut V3) {
+        for k in 0..self.dim {
+            if self.periodic[k] {
+                let l = self.len(k);
+                if p[k] < self.lo[k] || p[k] >= self.hi[k] {
+                    p[k] -= l * ((p[k] - self.lo[k]) / l).floor();
+                    // Rounding can land exactly on hi.
+                    if p[k] >= self.hi[k] {
+                        p[k] = self.lo[k];
+                    }
+                }
+            } else if self.reflect[k] {
+                if p[k] < self.lo[k] {
+                    p[k] = 2.0 * self.lo[k] - p[k];
+                    v[k] = -v[k];
+                } else if p[k] > self.hi[k] {
+                    p[k] = 2.0 * self.hi[k] - p[k];
+                    v[k] = -v[k];
+                }
+            }
+        }
+    }
+
+    /// A cell grid covering the particles with cells at least `reach` wide.
+    pub fn grid(&self, pos: &[V3], reach: f64) -> Grid {
+        let mut lo = [0.0; 3];
+        let mut n = [1usize; 3];
+        let mut size = [1.0; 3];
+        let mut wrap = [false; 3];
+        for k in 0..self.dim {
+            let (a, b) = if self.periodic[k] {
+                (self.lo[k], self.hi[k])
+            } else {
+                let (mut a, mut b) = (f64::INFINITY, f64::NEG_INFINITY);
+                for p in pos {
+                    a = a.min(p[k]);
+                    b = b.max(p[k]);
+                }
+                if !a.is_finite() || !b.is_finite() {
+                    (0.0, reach)
+                } else {
+                    (a, b.max(a + reach) + 1e-12 * reach.max(b.abs()))
+                }
+            };
+            // Bounded so that a wide, sparse scene cannot ask for billions of cells.
+            let cells = ((b - a) / reach).floor().clamp(1.0, 1 << 20) as usize;
+            lo[k] = a;
+            n[k] = cells;
+            size[k] = (b - a) / cells as f64;
+            wrap[k] = self.periodic[k];
+        }
+        // Keep the total bounded by the particle count (empty cells cost a scan).
+        let total: usize = n.iter().product();
+        let cap = (4 * pos.len()).max(64);
+        if total > cap {
+            let shrink = (total as f64 / cap as f64).powf(1.0 / self.dim as f64);
+            for k in 0..self.dim {
+                let m = ((n[k] as f64 / shrink).floor() as usize).max(1);
+                size[k] *= n[k] as f64 / m as f64;
+                n[k] = m;
+            }
+        }
+        Grid { lo, size, n, wrap, dim: self.dim }
+    }
+}
+
+/// A regular grid of cells.
+#[derive(Debug, Clone, Copy)]
+pub struct Grid {
+    lo: V3,
+    size: V3,
+    n: [usize; 3],
+    wrap: [bool; 3],
+    dim: usize,
+}
+
+impl Grid {
+    /// Number of cells.
+    pub fn cells(&self) -> usize {
+        self.n[0] * self.n[1] * self.n[2]
+    }
+
+    fn coord(&self, p: V3) -> [usize; 3] {
+        let mut c = [0usize; 3];
+        for k in 0..self.dim {
+            let x = ((p[k] - self.lo[k]) / self.size[k]).floor();
+            c[k] = if x.is_finite() { (x.max(0.0) as usize).min(self.n[k] - 1) } else { 0 };
+        }
+        c
+    }
+
+    /// The cell holding a point (points outside are clamped to the edge).
+    #[inline]
+    pub fn cell(&self, p: V3) -> usize {
+        let c = self.coord(p);
+        (c[2] * self.n[1] + c[1]) * self.n[0] + c[0]
+    }
+
+    /// The distinct cells adjacent to `cell` (itself included), written to
+    /// `out`; returns how many.
+    pub fn neighbors(&self, cell: usize, out: &mut [usize; 27]) -> usize {
+        let c = [cell % self.n[0], (cell / self.n[0]) % self.n[1], cell / (self.n[0] * self.n[1])];
+        let mut m = 0;
+        let range = |k: usize| -> (i64, i64) {
+            if k < self.dim {
+                (-1, 1)
+            } else {
+                (0, 0)
+            }
+        };
+        let (z0, z1) = range(2);
+        let (y0, y1) = range(1);
+        for dz in z0..=z1 {
+            for dy in y0..=y1 {
+                for dx in -1i64..=1 {
+                    let mut idx = [0usize; 3];
+                    let mut ok = true;
+                    for (k, d) in [dx, dy, dz].into_iter().enumerate() {
+                        let x = c[k] as i64 + d;
+                        let n = self.n[k] as i64;
+                        idx[k] = if x >= 0 && x < n {
+                            x as usize
+                        } else if self.wrap[k] {
+                            x.rem_euclid(n) as usize
+                        } else {
+                            ok = false;
+                            0
+                        };
+                    }
+                    if ok {
+                        let id = (idx[2] * self.n[1] + idx[1]) * self.n[0] + idx[0];
+                        if !out[..m].contains(&id) {
+                            out[m] = id;
+                            m += 1;
+                        }
+                    }
+                }
+            }
+        }
+        m
+    }
+}

@@ -1,0 +1,218 @@
+//! Neighbour search: cell lists with a Verlet skin.
+//!
+//! The list is a full list (each mobile particle holds all its neighbours),
+//! so that every particle sums its own pair forces in a fixed order: the
+//! result does not depend on the number of threads. Frozen particles have
+//! no row (they need no force) and pairs of two frozen particles never enter.
+//! Each entry carries the bit mask of the pair kernels that apply to it, with
+//! excluded (bonded, 1–3) pairs already removed per kernel.
+//!
+//! The list is rebuilt only when some particle has moved more than half the
+//! skin since the last build, so every pair within the cutoff is in it.
+
+use rayon::prelude::*;
+
+use super::geometry::Geometry;
+use super::kernels::V3;
+
+/// One neighbour of a particle.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Neighbor {
+    /// The other particle.
+    pub j: u32,
+    /// Bit k set: pair kernel k acts on this pair.
+    pub kernels: u16,
+}
+
+/// What the list needs to know about the particles, fixed for a run.
+#[derive(Debug, Clone)]
+pub struct PairTopology {
+    /// Per particle: bit 2k = in side A of kernel k, bit 2k+1 = in side B.
+    pub sides: Vec<u32>,
+    /// Per particle, sorted: partners it must skip for kernels excluding
+    /// bonded pairs.
+    pub bonded: Vec<Vec<u32>>,
+    /// Per particle, sorted: 1–3 partners (outer particles of an angle).
+    pub angle13: Vec<Vec<u32>>,
+    /// Kernels that skip bonded pairs (bit mask).
+    pub excl_bonded: u16,
+    /// Kernels that skip 1–3 pairs (bit mask).
+    pub excl_angle: u16,
+    /// Number of kernels (≤ 16).
+    pub kernels: usize,
+}
+
+impl PairTopology {
+    /// Kernels acting between i and j, before exclusions.
+    #[inline]
+    fn mask(&self, i: usize, j: usize) -> u16 {
+        let (a, b) = (self.sides[i], self.sides[j]);
+        let mut m = 0u16;
+        for k in 0..self.kernels {
+            let (sa, sb) = (1u32 << (2 * k), 1u32 << (2 * k + 1));
+            if (a & sa != 0 && b & sb != 0) || (a & sb != 0 && b & sa != 0) {
+                m |= 1 << k;
+            }
+        }
+        m
+    }
+
+    fn exclusions(&self, i: usize, j: u32) -> u16 {
+        let mut drop = 0;
+        if self.excl_bonded != 0 && self.bonded[i].binary_search(&j).is_ok() {
+            drop |= self.excl_bonded;
+        }
+        if self.excl_angle != 0 && self.angle13[i].binary_search(&j).is_ok() {
+            drop |= self.excl_angle;
+        }
+        drop
+    }
+}
+
+/// A Verlet neighbour list built from cell lists.
+#[derive(Debug, Clone)]
+pub struct NeighborList {
+    /// Largest kernel cutoff, m.
+    pub cutoff: f64,
+    /// Verlet skin, m.
+    pub skin: f64,
+    /// Row offsets: neighbours of i are `entries[start[i]..start[i+1]]`.
+    pub start: Vec<usize>,
+    /// All rows, concatenated.
+    pub entries: Vec<Neighbor>,
+    /// Positions at the last build.
+    reference: Vec<V3>,
+    /// Number of builds so far.
+    pub builds: u64,
+    // Scratch kept between builds, so a rebuild allocates nothing once warm.
+    cell_of: Vec<u32>,
+    cell_start: Vec<u32>,
+    cell_items: Vec<u32>,
+    rows: Vec<Vec<Neighbor>>,
+    counts: Vec<usize>,
+}
+
+/// Particles per chunk of parallel work; fixed so that results never depend
+/// on the thread count.
+pub const CHUNK: usize = 512;
+
+impl NeighborList {
+    /// An empty list for `n` particles.
+    pub fn new(n: usize, cutoff: f64, skin: f64) -> NeighborList {
+        NeighborList {
+            cutoff,
+            skin,
+            start: vec![0; n + 1],
+            entries: Vec::new(),
+            reference: vec![[f64::INFINITY; 3]; n],
+            builds: 0,
+            cell_of: vec![0; n],
+            cell_start: Vec::new(),
+            cell_items: vec![0; n],
+            rows: Vec::new(),
+            counts: vec![0; n],
+        }
+    }
+
+    /// Whether some particle moved more than half the skin since the build.
+    pub fn stale(&self, pos: &[V3], geom: &Geometry) -> bool {
+        let limit = 0.25 * self.skin * self.skin;
+        pos.par_chunks(CHUNK)
+            .zip(self.reference.par_chunks(CHUNK))
+            .any(|(p, r)| {
+                p.iter().zip(r).any(|(a, b)| {
+                    let d = geom.delta(*a, *b);
+                    !(d[0] * d[0] + d[1] * d[1] + d[2] * d[2] <= limit)
+                })
+            })
+    }
+
+    /// Rebuild from positions. `frozen[i]`: i gets no row, and pairs of two
+    /// frozen particles are skipped.
+    pub fn build(&mut self, pos: &[V3], frozen: &[bool], topo: &PairTopology, geom: &Geometry) {
+        let n = pos.len();
+        self.builds += 1;
+        self.reference.copy_from_slice(pos);
+        if topo.kernels == 0 || n == 0 {
+            self.start.iter_mut().for_each(|s| *s = 0);
+            self.entries.clear();
+            return;
+        }
+        let reach = self.cutoff + self.skin;
+        let grid = geom.grid(pos, reach);
+        // Counting sort of particles into cells, in index order.
+        let ncells = grid.cells();
+        self.cell_start.clear();
+        self.cell_start.resize(ncells + 1, 0);
+        for (i, p) in pos.iter().enumerate() {
+            let c = grid.cell(*p);
+            self.cell_of[i] = c as u32;
+            self.cell_start[c + 1] += 1;
+        }
+        for c in 0..ncells {
+            self.cell_start[c + 1] += self.cell_start[c];
+        }
+        let mut fill = self.cell_start.clone();
+        for i in 0..n {
+            let c = self.cell_of[i] as usize;
+            self.cell_items[fill[c] as usize] = i as u32;
+            fill[c] += 1;
+        }
+
+        let chunks = n.div_ceil(CHUNK);
+        if self.rows.len() < chunks {
+            self.rows.resize_with(chunks, Vec::new);
+        }
+        let reach2 = reach * reach;
+        let (cell_start, cell_items, cell_of) = (&self.cell_start, &self.cell_items, &self.cell_of);
+        self.rows[..chunks]
+            .par_iter_mut()
+            .zip(self.counts.par_chunks_mut(CHUNK))
+            .enumerate()
+            .for_each(|(chunk, (row, counts))| {
+                row.clear();
+                let mut near = [0usize; 27];
+                for (k, count) in counts.iter_mut().enumerate() {
+                    let i = chunk * CHUNK + k;
+                    let before = row.len();
+                    if !frozen[i] && topo.sides[i] != 0 {
+                        let m = grid.neighbors(cell_of[i] as usize, &mut near);
+                        for &c in &near[..m] {
+                            for &j in &cell_items[cell_start[c] as usize..cell_start[c + 1] as usize] {
+                                let ju = j as usize;
+                                if ju == i || topo.sides[ju] == 0 {
+                                    continue;
+                                }
+                                let d = geom.delta(pos[i], pos[ju]);
+                                if d[0] * d[0] + d[1] * d[1] + d[2] * d[2] >= reach2 {
+                                    continue;
+                                }
+                                let mask = topo.mask(i, ju) & !topo.exclusions(i, j);
+                                if mask != 0 {
+                                    row.push(Neighbor { j, kernels: mask });
+                                }
+                            }
+                        }
+                        // Cells are visited in a fixed order, but sort so that
+                        // a row does not depend on the grid at all.
+                        row[before..].sort_unstable_by_key(|e| e.j);
+                    }
+                    *count = row.len() - before;
+                }
+            });
+        self.start[0] = 0;
+        for i in 0..n {
+            self.start[i + 1] = self.start[i] + self.counts[i];
+        }
+        self.entries.clear();
+        for row in &self.rows[..chunks] {
+            self.entries.extend_from_slice(row);
+        }
+    }
+
+    /// Neighbours of particle i.
+    #[inline]
+    pub fn row(&self, i: usize) -> &[Neighbor] {
+        &self.entries[self.start[i]..self.start[i + 1]]
+    }
+}

@@ -1,0 +1,163 @@
+//! Sensors: quantities recorded into named signals during a run.
+
+use crate::model::{Reduce, Sensor, SensorComponent, SensorQuantity};
+
+use super::kernels::V3;
+use super::state::State;
+
+/// The frames a sensor has recorded.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Signal {
+    /// Sensor name.
+    pub name: String,
+    /// Column labels, one per channel.
+    pub channels: Vec<String>,
+    /// Frame times, s.
+    pub times: Vec<f64>,
+    /// Values, frame-major: frame f, channel c at `f * channels + c`.
+    pub values: Vec<f64>,
+}
+
+impl Signal {
+    /// Number of frames recorded.
+    pub fn frames(&self) -> usize {
+        self.times.len()
+    }
+}
+
+/// A sensor and its recording.
+#[derive(Debug, Clone)]
+pub struct Recorder {
+    /// The sensor.
+    pub sensor: Sensor,
+    /// First step recorded.
+    pub first: u64,
+    /// Index of the property column for `record PROPERTY`.
+    pub column: Option<usize>,
+    /// The recording.
+    pub signal: Signal,
+}
+
+impl Recorder {
+    /// A recorder for a sensor of a run of `steps` steps of `dt`, preallocated
+    /// so that recording never allocates.
+    pub fn new(sensor: &Sensor, dim: usize, dt: f64, steps: u64, property_names: &[String]) -> Recorder {
+        let first = (sensor.start / dt).round() as u64;
+        let possible = if steps >= first { (steps - first) / sensor.every_steps + 1 } else { 0 };
+        let frames = sensor.frames.map_or(possible, |f| f.min(possible)) as usize;
+        let axes = ["x", "y", "z"];
+        let mut channels = Vec::with_capacity(sensor.channels);
+        let comps: Vec<&str> = match sensor.component {
+            SensorComponent::All => axes[..dim].to_vec(),
+            SensorComponent::X => vec!["x"],
+            SensorComponent::Y => vec!["y"],
+            SensorComponent::Z => vec!["z"],
+            SensorComponent::Magnitude => vec!["norm"],
+        };
+        let scalar = matches!(sensor.quantity, SensorQuantity::KineticEnergy | SensorQuantity::Property(_));
+        let who: Vec<String> = match sensor.reduce {
+            Reduce::None => sensor.of.iter().map(|i| format!("p{i}")).collect(),
+            Reduce::Sum => vec!["sum".into()],
+            Reduce::Mean => vec!["mean".into()],
+        };
+        for w in &who {
+            if scalar {
+                channels.push(w.clone());
+            } else {
+                for c in &comps {
+                    channels.push(format!("{w}.{c}"));
+                }
+            }
+        }
+        let column = match &sensor.quantity {
+            SensorQuantity::Property(p) => property_names.iter().position(|n| n == p),
+            _ => None,
+        };
+        Recorder {
+            sensor: sensor.clone(),
+            first,
+            column,
+            signal: Signal {
+                name: sensor.name.clone(),
+                channels,
+                times: Vec::with_capacity(frames),
+                values: Vec::with_capacity(frames * sensor.channels),
+            },
+        }
+    }
+
+    /// Whether step `n` is a frame of this sensor.
+    #[inline]
+    pub fn due(&self, n: u64) -> bool {
+        n >= self.first
+            && (n - self.first) % self.sensor.every_steps == 0
+            && self.sensor.frames.is_none_or(|f| (self.signal.times.len() as u64) < f)
+    }
+
+    /// Whether every frame has been recorded.
+    pub fn complete(&self) -> bool {
+        self.sensor.frames.is_some_and(|f| self.signal.times.len() as u64 >= f)
+    }
+
+    /// Record one frame.
+    pub fn record(&mut self, state: &State, time: f64, dim: usize) {
+        self.signal.times.push(time);
+        let s = &self.sensor;
+        let vector = |i: usize| -> V3 {
+            match s.quantity {
+                SensorQuantity::Position => state.pos[i],
+                SensorQuantity::Velocity => state.vel[i],
+                SensorQuantity::Force => state.force[i],
+                SensorQuantity::TetherForce => state.tether_force[i],
+                _ => [0.0; 3],
+            }
+        };
+        let scalar = |i: usize| -> f64 {
+            match s.quantity {
+                SensorQuantity::KineticEnergy => {
+                    let v = state.vel[i];
+                    0.5 * state.mass[i] * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
+                }
+                SensorQuantity::Property(_) => self.column.map_or(f64::NAN, |c| state.props[c][i]),
+                _ => 0.0,
+            }
+        };
+        let is_scalar = matches!(s.quantity, SensorQuantity::KineticEnergy | SensorQuantity::Property(_));
+        let comps = |v: V3, out: &mut Vec<f64>| match s.component {
+            SensorComponent::All => out.extend_from_slice(&v[..dim]),
+            SensorComponent::X => out.push(v[0]),
+            SensorComponent::Y => out.push(v[1]),
+            SensorComponent::Z => out.push(v[2]),
+            SensorComponent::Magnitude => out.push((v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()),
+        };
+        let out = &mut self.signal.values;
+        match s.reduce {
+            Reduce::None => {
+                for &i in &s.of {
+                    let i = i as usize;
+                    if is_scalar {
+                        out.push(scalar(i));
+                    } else {
+                        comps(vector(i), out);
+                    }
+                }
+            }
+            Reduce::Sum | Reduce::Mean => {
+                let div = if s.reduce == Reduce::Mean { s.of.len() as f64 } else { 1.0 };
+                if is_scalar {
+                    let total: f64 = s.of.iter().map(|&i| scalar(i as usize)).sum();
+                    out.push(total / div);
+                } else {
+                    let mut acc = [0.0; 3];
+                    for &i in &s.of {
+                        let v = vector(i as usize);
+                        for c in 0..3 {
+                            acc[c] += v[c];
+                        }
+                    }
+                    comps([acc[0] / div, acc[1] / div, acc[2] / div], out);
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,84 @@
+//! The particle state, structure of arrays, built from a model for one run.
+
+use crate::model::{FixStyle, Model, Selection};
+
+use super::kernels::V3;
+
+/// Per-particle arrays. Index `i` is the same particle everywhere and the
+/// same as in the model.
+#[derive(Debug, Clone)]
+pub struct State {
+    /// Positions, m.
+    pub pos: Vec<V3>,
+    /// Velocities, m/s.
+    pub vel: Vec<V3>,
+    /// Forces accumulated in the current evaluation, N.
+    pub force: Vec<V3>,
+    /// Mass, kg.
+    pub mass: Vec<f64>,
+    /// 1 / mass for mobile particles, 0 for frozen ones, 1/kg.
+    pub inv_mass: Vec<f64>,
+    /// Frozen particles never move.
+    pub frozen: Vec<bool>,
+    /// Positions at the start of the run (tether anchors), m.
+    pub pos0: Vec<V3>,
+    /// Force of the active tethers on each particle, N (read by sensors).
+    pub tether_force: Vec<V3>,
+    /// Extra per-particle properties, one column each (model order).
+    pub props: Vec<Vec<f64>>,
+}
+
+impl State {
+    /// The state at the start of a run of `model`.
+    pub fn new(model: &Model) -> State {
+        let n = model.particles.len();
+        let mut frozen: Vec<bool> = model
+            .particles
+            .kind
+            .iter()
+            .map(|&k| model.types[k as usize].frozen)
+            .collect();
+        for f in &model.fixes {
+            if matches!(f.style, FixStyle::Freeze) && model.interactions[f.interaction as usize].active {
+                match &f.on {
+                    Selection::All => frozen.iter_mut().for_each(|x| *x = true),
+                    Selection::Members(m) => m.iter().for_each(|&i| frozen[i as usize] = true),
+                }
+            }
+        }
+        let mass: Vec<f64> = model.particles.kind.iter().map(|&k| model.types[k as usize].mass).collect();
+        let inv_mass = mass
+            .iter()
+            .zip(&frozen)
+            .map(|(&m, &f)| if f || m <= 0.0 { 0.0 } else { 1.0 / m })
+            .collect();
+        let vel = model
+            .particles
+            .velocity
+            .iter()
+            .zip(&frozen)
+            .map(|(&v, &f)| if f { [0.0; 3] } else { v })
+            .collect();
+        State {
+            pos: model.particles.position.clone(),
+            vel,
+            force: vec![[0.0; 3]; n],
+            mass,
+            inv_mass,
+            frozen,
+            pos0: model.particles.position.clone(),
+            tether_force: vec![[0.0; 3]; n],
+            props: model.particles.properties.iter().map(|c| c.values.clone()).collect(),
+        }
+    }
+
+    /// Number of particles.
+    pub fn len(&self) -> usize {
+        self.pos.len()
+    }
+
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.pos.is_empty()
+    }
+}
