@@ -11,6 +11,7 @@
 
 pub mod cli;
 pub mod diagnostics;
+pub mod engine;
 pub mod model;
 pub mod syntax;
 pub mod units;

@@ -106,7 +106,7 @@ impl Geometry {
                 }
             };
             // Bounded so that a wide, sparse scene cannot ask for billions of cells.
-            let cells = ((b - a) / reach).floor().clamp(1.0, 1 << 20) as usize;
+            let cells = ((b - a) / reach).floor().clamp(1.0, 1048576.0) as usize;
             lo[k] = a;
             n[k] = cells;
             size[k] = (b - a) / cells as f64;

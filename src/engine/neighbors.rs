@@ -87,6 +87,7 @@ pub struct NeighborList {
     // Scratch kept between builds, so a rebuild allocates nothing once warm.
     cell_of: Vec<u32>,
     cell_start: Vec<u32>,
+    cell_fill: Vec<u32>,
     cell_items: Vec<u32>,
     rows: Vec<Vec<Neighbor>>,
     counts: Vec<usize>,
@@ -108,6 +109,7 @@ impl NeighborList {
             builds: 0,
             cell_of: vec![0; n],
             cell_start: Vec::new(),
+            cell_fill: Vec::new(),
             cell_items: vec![0; n],
             rows: Vec::new(),
             counts: vec![0; n],
@@ -152,11 +154,12 @@ impl NeighborList {
         for c in 0..ncells {
             self.cell_start[c + 1] += self.cell_start[c];
         }
-        let mut fill = self.cell_start.clone();
+        self.cell_fill.clear();
+        self.cell_fill.extend_from_slice(&self.cell_start);
         for i in 0..n {
             let c = self.cell_of[i] as usize;
-            self.cell_items[fill[c] as usize] = i as u32;
-            fill[c] += 1;
+            self.cell_items[self.cell_fill[c] as usize] = i as u32;
+            self.cell_fill[c] += 1;
         }
 
         let chunks = n.div_ceil(CHUNK);

@@ -115,6 +115,7 @@ impl<'a> Builder<'a> {
                     output: String::new(),
                     trajectory_every: None,
                     skin: 0.0,
+                    max_stretch: 0.5,
                     seed: 0,
                     hash: String::new(),
                 },

@@ -137,6 +137,11 @@ impl<'a> Builder<'a> {
                 .unwrap_or(0.0),
             None => 0.0,
         };
+        if let Some(m) = p.get(self, "max_stretch") {
+            if let Some(x) = self.prop_positive(m, Dimension::NONE, true, scope) {
+                self.model.scene.max_stretch = x;
+            }
+        }
         p.finish(self);
     }
 

@@ -66,8 +66,12 @@ pub struct Scene {
     pub output: String,
     /// Trajectory frame interval in steps (`None`: no trajectory).
     pub trajectory_every: Option<u64>,
-    /// Verlet skin for neighbour lists, m (> 0).
+    /// Verlet skin for neighbour lists, m; 0 lets the engine choose
+    /// (0.3 × the largest cutoff).
     pub skin: f64,
+    /// A harmonic bond stretched by more than this fraction of its rest
+    /// length stops the run (default 0.5).
+    pub max_stretch: f64,
     /// Default seed of the scene.
     pub seed: u64,
     /// Hex FNV-1a hash of every source file's text, in load order.

@@ -90,7 +90,7 @@ mod tests {
     fn nearly_straight_joints_keep_their_exact_restoring_force() {
         // A cilium joint bent by 1e-5 rad from straight, rest angle 180°.
         let k = 2.5e-14;
-        let eps = 1e-5;
+        let eps: f64 = 1e-5;
         let b = [0.0, 0.0, 0.0];
         let a = [-2e-6, 0.0, 0.0];
         let c = [2e-6 * eps.cos(), 2e-6 * eps.sin(), 0.0];

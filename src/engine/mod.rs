@@ -1,0 +1,427 @@
+//! The engine: runs any particle graph a model describes.
+//!
+//! One mechanism for every particle method: each step, interactions (pair
+//! kernels found by neighbour search, bonds, angles, tethers, fixes) read the
+//! particles they join and add to their force accumulators; an integrator
+//! then advances the state; rigid bonds are held by SHAKE/RATTLE; sensors
+//! record; switches turn named interactions on or off. Nothing here knows
+//! what a scene is for.
+//!
+//! Determinism: the same model gives the same numbers on any number of
+//! threads. Pair forces are summed per particle over a sorted full
+//! neighbour list, every other sum runs in a fixed order, and parallel work
+//! is split in fixed chunks.
+
+pub mod constraints;
+pub mod error;
+pub mod forces;
+pub mod geometry;
+pub mod kernels;
+pub mod neighbors;
+pub mod sensors;
+pub mod state;
+
+use rayon::prelude::*;
+
+use crate::model::{BondStyle, Integrator, Model, SwitchTrigger};
+
+pub use error::EngineError;
+pub use forces::Energies;
+pub use sensors::Signal;
+
+use constraints::Constraints;
+use forces::Forces;
+use geometry::Geometry;
+use kernels::V3;
+use neighbors::{NeighborList, PairTopology, CHUNK};
+use sensors::Recorder;
+use state::State;
+
+/// Counters a run reports.
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
+pub struct Stats {
+    /// Neighbour-list builds.
+    pub neighbor_builds: u64,
+    /// Most SHAKE/RATTLE iterations in one step.
+    pub max_constraint_iterations: usize,
+    /// Switches applied.
+    pub switches_applied: usize,
+}
+
+/// A scheduled switch, compiled.
+#[derive(Debug, Clone)]
+struct Scheduled {
+    step: u64,
+    targets: Vec<u32>,
+    on: bool,
+}
+
+/// One run of a model.
+pub struct Simulation {
+    /// Particle state.
+    pub state: State,
+    /// The box.
+    pub geom: Geometry,
+    forces: Forces,
+    topo: PairTopology,
+    nl: NeighborList,
+    rods: Constraints,
+    /// Whether each model interaction acts now.
+    pub active: Vec<bool>,
+    schedule: Vec<Scheduled>,
+    next_switch: usize,
+    integrator: Integrator,
+    /// Drag coefficient per particle (overdamped integrator), kg/s.
+    gamma: Vec<f64>,
+    /// Flow velocity per particle (overdamped integrator), m/s.
+    flow: Vec<V3>,
+    /// Constraint weights: 1/m (Verlet) or 1/γ (overdamped).
+    weight: Vec<f64>,
+    recorders: Vec<Recorder>,
+    step: u64,
+    dt: f64,
+    total_steps: u64,
+    max_stretch: f64,
+    potential: Energies,
+    old: Vec<V3>,
+    /// Interaction names, for errors.
+    names: Vec<String>,
+    /// Innermost group of each particle, for errors.
+    particle_paths: Vec<String>,
+    dim: usize,
+    /// Counters.
+    pub stats: Stats,
+}
+
+impl Simulation {
+    /// Prepare a run: compile interactions, build the neighbour list, apply
+    /// switches due at time 0 and evaluate the initial forces.
+    pub fn new(model: &Model) -> Result<Simulation, EngineError> {
+        let n = model.particles.len();
+        let state = State::new(model);
+        let geom = Geometry::new(&model.scene);
+        let (forces, topo) = Forces::new(model).map_err(EngineError::Setup)?;
+        let cutoff = forces.max_cutoff();
+        let skin = if model.scene.skin > 0.0 { model.scene.skin } else { 0.3 * cutoff };
+        for k in 0..geom.dim {
+            if geom.periodic[k] && geom.hi[k] - geom.lo[k] < 2.0 * (cutoff + skin) {
+                return Err(EngineError::Setup(format!(
+                    "the periodic {} axis is shorter than twice the interaction range plus skin ({:e} m)",
+                    ["x", "y", "z"][k],
+                    2.0 * (cutoff + skin)
+                )));
+            }
+        }
+        let nl = NeighborList::new(n, cutoff, skin);
+        let rods = Constraints::new(model);
+        let active: Vec<bool> = model.interactions.iter().map(|i| i.active).collect();
+        let mut schedule: Vec<Scheduled> = model
+            .switches
+            .iter()
+            .filter_map(|s| match s.trigger {
+                SwitchTrigger::At { step, .. } => Some(Scheduled { step, targets: s.targets.clone(), on: s.on }),
+                SwitchTrigger::When { .. } => None,
+            })
+            .collect();
+        // Stable: switches at the same step apply in the order written.
+        schedule.sort_by_key(|s| s.step);
+        let (gamma, flow) = forces.drag(n, &active);
+        let integrator = model.scene.integrator;
+        let weight = match integrator {
+            Integrator::Verlet => state.inv_mass.clone(),
+            Integrator::Overdamped => {
+                if let Some(i) = (0..n).find(|&i| !state.frozen[i] && gamma[i] <= 0.0) {
+                    return Err(EngineError::Setup(format!(
+                        "the overdamped integrator moves particles at v = F/γ, but particle {i} has no drag; give every mobile particle a `fix drag`"
+                    )));
+                }
+                gamma.iter().zip(&state.frozen).map(|(&g, &f)| if f { 0.0 } else { 1.0 / g }).collect()
+            }
+        };
+        let property_names: Vec<String> = model.particles.properties.iter().map(|c| c.name.clone()).collect();
+        let recorders = model
+            .sensors
+            .iter()
+            .map(|s| Recorder::new(s, model.scene.dimension, model.scene.timestep, model.scene.steps, &property_names))
+            .collect();
+        // The innermost (longest) group path of each particle.
+        let mut particle_paths = vec![String::new(); n];
+        for g in &model.groups {
+            for &m in &g.members {
+                if g.path.len() > particle_paths[m as usize].len() {
+                    particle_paths[m as usize] = g.path.clone();
+                }
+            }
+        }
+        let mut sim = Simulation {
+            state,
+            geom,
+            forces,
+            topo,
+            nl,
+            rods,
+            active,
+            schedule,
+            next_switch: 0,
+            integrator,
+            gamma,
+            flow,
+            weight,
+            recorders,
+            step: 0,
+            dt: model.scene.timestep,
+            total_steps: model.scene.steps,
+            max_stretch: model.scene.max_stretch,
+            potential: Energies::default(),
+            old: vec![[0.0; 3]; n],
+            names: model.interactions.iter().map(|i| i.name.clone()).collect(),
+            particle_paths,
+            dim: model.scene.dimension,
+            stats: Stats::default(),
+        };
+        sim.apply_switches(0);
+        sim.nl.build(&sim.state.pos, &sim.state.frozen, &sim.topo, &sim.geom);
+        sim.compute_forces();
+        sim.record();
+        Ok(sim)
+    }
+
+    /// Steps taken.
+    pub fn step_index(&self) -> u64 {
+        self.step
+    }
+
+    /// Simulated time, s.
+    pub fn time(&self) -> f64 {
+        self.step as f64 * self.dt
+    }
+
+    /// Steps the scene asks for.
+    pub fn total_steps(&self) -> u64 {
+        self.total_steps
+    }
+
+    /// Energies of the current state, J.
+    pub fn energies(&self) -> Energies {
+        let s = &self.state;
+        let kinetic: f64 = s
+            .vel
+            .par_chunks(CHUNK)
+            .zip(s.mass.par_chunks(CHUNK))
+            .zip(s.frozen.par_chunks(CHUNK))
+            .map(|((v, m), f)| {
+                v.iter()
+                    .zip(m)
+                    .zip(f)
+                    .filter(|(_, &f)| !f)
+                    .map(|((v, &m), _)| 0.5 * m * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]))
+                    .sum::<f64>()
+            })
+            .collect::<Vec<f64>>()
+            .iter()
+            .sum();
+        Energies { kinetic, ..self.potential }
+    }
+
+    /// The signals recorded so far.
+    pub fn signals(&self) -> impl Iterator<Item = &Signal> {
+        self.recorders.iter().map(|r| &r.signal)
+    }
+
+    fn apply_switches(&mut self, step: u64) {
+        let mut changed = false;
+        while let Some(s) = self.schedule.get(self.next_switch) {
+            if s.step > step {
+                break;
+            }
+            for &t in &s.targets {
+                self.active[t as usize] = s.on;
+            }
+            self.next_switch += 1;
+            self.stats.switches_applied += 1;
+            changed = true;
+        }
+        if changed && self.integrator == Integrator::Overdamped {
+            // A drag switched off or on changes the mobility.
+            let (g, f) = self.forces.drag(self.state.len(), &self.active);
+            self.gamma = g;
+            self.flow = f;
+        }
+    }
+
+    fn compute_forces(&mut self) {
+        let with_drag = self.integrator == Integrator::Verlet;
+        self.potential = self.forces.compute(&mut self.state, &self.nl, &self.geom, &self.active, with_drag);
+    }
+
+    fn record(&mut self) {
+        let t = self.time();
+        for r in &mut self.recorders {
+            if r.due(self.step) {
+                r.record(&self.state, t, self.dim);
+            }
+        }
+    }
+
+    /// Advance one step.
+    pub fn step(&mut self) -> Result<(), EngineError> {
+        let dt = self.dt;
+        let next = self.step + 1;
+        self.old.copy_from_slice(&self.state.pos);
+        match self.integrator {
+            Integrator::Verlet => {
+                // Half kick and drift.
+                let State { pos, vel, force, inv_mass, .. } = &mut self.state;
+                pos.par_chunks_mut(CHUNK)
+                    .zip(vel.par_chunks_mut(CHUNK))
+                    .zip(force.par_chunks(CHUNK))
+                    .zip(inv_mass.par_chunks(CHUNK))
+                    .for_each(|(((p, v), f), w)| {
+                        for k in 0..p.len() {
+                            if w[k] == 0.0 {
+                                continue;
+                            }
+                            for c in 0..3 {
+                                v[k][c] += 0.5 * dt * f[k][c] * w[k];
+                                p[k][c] += dt * v[k][c];
+                            }
+                        }
+                    });
+            }
+            Integrator::Overdamped => {
+                let State { pos, vel, force, frozen, .. } = &mut self.state;
+                let (gamma, flow) = (&self.gamma, &self.flow);
+                for i in 0..pos.len() {
+                    if frozen[i] {
+                        continue;
+                    }
+                    for c in 0..3 {
+                        vel[i][c] = force[i][c] / gamma[i] + flow[i][c];
+                        pos[i][c] += dt * vel[i][c];
+                    }
+                }
+            }
+        }
+        if !self.rods.is_empty() {
+            let State { pos, vel, .. } = &mut self.state;
+            self.rods
+                .shake(pos, &self.old, vel, &self.weight, dt, &self.geom, &self.active)
+                .map_err(|e| self.constraint_error(next, e))?;
+            self.stats.max_constraint_iterations = self.stats.max_constraint_iterations.max(self.rods.last_iterations);
+        }
+        {
+            let State { pos, vel, frozen, .. } = &mut self.state;
+            for i in 0..pos.len() {
+                if !frozen[i] {
+                    self.geom.confine(&mut pos[i], &mut vel[i]);
+                }
+            }
+        }
+        self.step = next;
+        self.apply_switches(next);
+        if self.nl.stale(&self.state.pos, &self.geom) {
+            self.nl.build(&self.state.pos, &self.state.frozen, &self.topo, &self.geom);
+        }
+        self.compute_forces();
+        if self.integrator == Integrator::Verlet {
+            let State { vel, force, inv_mass, .. } = &mut self.state;
+            vel.par_chunks_mut(CHUNK)
+                .zip(force.par_chunks(CHUNK))
+                .zip(inv_mass.par_chunks(CHUNK))
+                .for_each(|((v, f), w)| {
+                    for k in 0..v.len() {
+                        for c in 0..3 {
+                            v[k][c] += 0.5 * dt * f[k][c] * w[k];
+                        }
+                    }
+                });
+            if !self.rods.is_empty() {
+                let State { pos, vel, .. } = &mut self.state;
+                self.rods
+                    .rattle(pos, vel, &self.weight, dt, &self.geom, &self.active)
+                    .map_err(|e| self.constraint_error(next, e))?;
+            }
+        }
+        self.stats.neighbor_builds = self.nl.builds;
+        self.guard()?;
+        self.record();
+        Ok(())
+    }
+
+    /// Run until the scene's step count, calling `each` after every step.
+    pub fn run(&mut self, mut each: impl FnMut(&Simulation)) -> Result<(), EngineError> {
+        while self.step < self.total_steps {
+            self.step()?;
+            each(self);
+        }
+        Ok(())
+    }
+
+    fn constraint_error(&self, step: u64, e: constraints::NoConvergence) -> EngineError {
+        EngineError::Constraint {
+            step,
+            i: e.rod.i as usize,
+            j: e.rod.j as usize,
+            interaction: self.names[e.rod.interaction as usize].clone(),
+            error: e.error,
+        }
+    }
+
+    /// Stop on a non-finite state or an over-stretched bond.
+    fn guard(&self) -> Result<(), EngineError> {
+        let s = &self.state;
+        let bad = (0..s.len()).find(|&i| {
+            !s.frozen[i] && !(s.pos[i].iter().all(|x| x.is_finite()) && s.vel[i].iter().all(|x| x.is_finite()))
+        });
+        if let Some(i) = bad {
+            let what = if s.pos[i].iter().all(|x| x.is_finite()) { "velocity" } else { "position" };
+            return Err(EngineError::NonFinite {
+                step: self.step,
+                particle: i,
+                path: self.particle_paths[i].clone(),
+                what,
+            });
+        }
+        for b in &self.forces.bonds {
+            if !self.active[b.interaction as usize] {
+                continue;
+            }
+            let d = self.geom.delta(s.pos[b.i as usize], s.pos[b.j as usize]);
+            let r = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+            let stretch = r / b.r0 - 1.0;
+            if stretch > self.max_stretch {
+                return Err(EngineError::Stretch {
+                    step: self.step,
+                    i: b.i as usize,
+                    j: b.j as usize,
+                    interaction: self.names[b.interaction as usize].clone(),
+                    stretch: 100.0 * stretch,
+                    limit: 100.0 * self.max_stretch,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// Whether the model's rigid bonds hold (largest relative length error).
+    pub fn max_rod_error(&self) -> f64 {
+        self.rods
+            .rods
+            .iter()
+            .map(|r| {
+                let d = self.geom.delta(self.state.pos[r.i as usize], self.state.pos[r.j as usize]);
+                ((d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt() / r.d2.sqrt() - 1.0).abs()
+            })
+            .fold(0.0, f64::max)
+    }
+}
+
+/// Whether a model has switches that wait for a network.
+pub fn network_switches(model: &Model) -> usize {
+    model.switches.iter().filter(|s| matches!(s.trigger, SwitchTrigger::When { .. })).count()
+}
+
+/// Whether any bond of the model is rigid.
+pub fn has_rigid_bonds(model: &Model) -> bool {
+    model.bonds.iter().any(|b| matches!(b.style, BondStyle::Rigid { .. }))
+}

@@ -1,0 +1,232 @@
+//! The engine against analytic results: energy conservation, momentum,
+//! drag decay, tether oscillation, rigid bonds, switches and determinism.
+//! Run in release (`cargo test --release`); each test states its bound.
+
+use dmp::engine::Simulation;
+use dmp::model::{self, Model, Realization};
+
+fn model(text: &str) -> Model {
+    let src = match model::load_str("test.dmp", text) {
+        Ok(s) => s,
+        Err(e) => panic!("{}", e.0.sources.render(&e.1, false)),
+    };
+    src.build(&Realization { seed: None, run_index: Some(0), population: None })
+        .unwrap_or_else(|d| panic!("{}", src.sources.render(&d, false)))
+}
+
+fn sim(m: &Model) -> Simulation {
+    Simulation::new(m).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// A periodic soft-disk gas with random velocities.
+fn gas(n_side: usize, steps: u64, dt_us: f64) -> String {
+    let l = 2.0 * n_side as f64;
+    format!(
+        r#"
+scene gas {{
+  dimension 2
+  x 0 um .. {l} um, periodic
+  y 0 um .. {l} um, periodic
+  timestep {dt_us} us
+  steps {steps}
+  seed 4
+}}
+param vx = normal(0 mm/s, 1 mm/s)
+type disk {{ mass 1e-11 kg }}
+rect a {{ from (0.5 um, 0.5 um); to ({h} um, {top} um); spacing 2 um; type disk }}
+rect b {{ from (1.5 um, 1.5 um); to ({h2} um, {top2} um); spacing 2 um; type disk; velocity (vx, 1 mm/s) }}
+pair soft contact between all, all {{ A 5e-15 J; rc 2.2 um }}
+"#,
+        h = l - 1.0,
+        top = l / 2.0 - 1.0,
+        h2 = l - 1.0,
+        top2 = l / 2.0,
+    )
+}
+
+#[test]
+fn nve_soft_disks_conserve_energy() {
+    // 0.5 us steps; the contact's stiffest frequency is sqrt(k/m) with
+    // k ≈ A π²/rc² = 1.0e-2 N/m, m = 1e-11 kg: ω dt ≈ 0.016.
+    let m = model(&gas(10, 100_000, 0.5));
+    let mut s = sim(&m);
+    let e0 = s.energies().total();
+    let mut series = Vec::new();
+    s.run(|s| {
+        if s.step_index() % 100 == 0 {
+            series.push(s.energies().total());
+        }
+    })
+    .unwrap();
+    // Fluctuation: the largest excursion; drift: the mean of the last tenth
+    // against the mean of the first tenth.
+    let worst = series.iter().map(|e| (e - e0).abs()).fold(0.0, f64::max) / e0.abs();
+    let tenth = series.len() / 10;
+    let mean = |s: &[f64]| s.iter().sum::<f64>() / s.len() as f64;
+    let drift = (mean(&series[series.len() - tenth..]) - mean(&series[..tenth])).abs() / e0.abs();
+    eprintln!("NVE: {} particles, 1e5 steps: max |E - E0|/E0 = {worst:.3e}, drift {drift:.3e}", m.particles.len());
+    assert!(worst < 1e-3, "energy fluctuates by {worst:e} (bound 1e-3)");
+    assert!(drift < 1e-4, "energy drifts by {drift:e} over 1e5 steps (bound 1e-4)");
+}
+
+#[test]
+fn pair_forces_conserve_momentum() {
+    let m = model(&gas(8, 5_000, 0.5));
+    let mut s = sim(&m);
+    let p = |s: &Simulation| {
+        let mut p = [0.0f64; 3];
+        for i in 0..s.state.len() {
+            for c in 0..3 {
+                p[c] += s.state.mass[i] * s.state.vel[i][c];
+            }
+        }
+        p
+    };
+    let p0 = p(&s);
+    let scale: f64 = (0..s.state.len())
+        .map(|i| s.state.mass[i] * (s.state.vel[i][0].abs() + s.state.vel[i][1].abs()))
+        .sum();
+    s.run(|_| {}).unwrap();
+    let p1 = p(&s);
+    let err = ((p1[0] - p0[0]).abs() + (p1[1] - p0[1]).abs()) / scale;
+    eprintln!("momentum: relative change {err:.3e} after 5000 steps");
+    assert!(err < 1e-12, "momentum changed by {err:e} of its scale");
+}
+
+fn single(body: &str, dt: &str, steps: u64) -> Model {
+    model(&format!(
+        r#"
+scene one {{
+  dimension 2
+  timestep {dt}
+  steps {steps}
+}}
+type bead {{ mass 1e-11 kg }}
+particle p {{ at (0 um, 0 um); type bead; velocity (1 mm/s, 0 mm/s) }}
+{body}
+"#
+    ))
+}
+
+#[test]
+fn drag_decays_as_exp_minus_gamma_t_over_m() {
+    // m/γ = 0.5 ms; run to t = 2 m/γ with γ dt / m = 1e-3.
+    let m = single("fix drag { on p; gamma 2e-8 kg/s }", "0.5 us", 2_000);
+    let mut s = sim(&m);
+    let mut worst = 0.0f64;
+    s.run(|s| {
+        let t = s.time();
+        let exact = 1e-3 * (-t * 2e-8 / 1e-11f64).exp();
+        worst = worst.max((s.state.vel[0][0] - exact).abs() / exact);
+    })
+    .unwrap();
+    eprintln!("drag: max relative error {worst:.3e} over two decay times");
+    assert!(worst < 2e-3, "velocity departs from exp(-γt/m) by {worst:e}");
+}
+
+#[test]
+fn tether_oscillates_with_period_two_pi_sqrt_m_over_k() {
+    // T = 2π sqrt(1e-11 / 0.01) = 198.69 us; 2000 steps per period, 10 periods.
+    let period = 2.0 * std::f64::consts::PI * (1e-11f64 / 0.01).sqrt();
+    let dt = period / 2000.0;
+    let m = single("fix tether t { on p; k 0.01 N/m }", &format!("{dt} s"), 20_000);
+    let mut s = sim(&m);
+    // Upward zero crossings of x(t), interpolated.
+    let mut crossings = Vec::new();
+    let mut prev = (0.0, s.state.pos[0][0]);
+    s.run(|s| {
+        let x = s.state.pos[0][0];
+        if prev.1 < 0.0 && x >= 0.0 {
+            let t = prev.0 + (s.time() - prev.0) * (-prev.1) / (x - prev.1);
+            crossings.push(t);
+        }
+        prev = (s.time(), x);
+    })
+    .unwrap();
+    let n = crossings.len() - 1;
+    let measured = (crossings[n] - crossings[0]) / n as f64;
+    let rel = (measured - period).abs() / period;
+    eprintln!("tether: period {measured:.6e} s against {period:.6e} s ({rel:.2e})");
+    assert!(n >= 8);
+    assert!(rel < 1e-5, "period off by {rel:e}");
+}
+
+#[test]
+fn rigid_bonds_hold_along_a_fifty_particle_chain() {
+    let m = model(
+        r#"
+scene chain {
+  dimension 2
+  timestep 1 us
+  steps 20000
+}
+type bead { mass 1e-11 kg }
+type post { mass 1e-11 kg; frozen }
+particle anchor { at (0 um, 0 um); type post }
+line links { from (2 um, 0 um); direction (1, 0); spacing 2 um; count 49; type bead }
+bond rigid along anchor, links
+angle harmonic along anchor, links { k 1e-15 J; theta0 180 deg }
+fix accel gravity { on links; accel (0 m/s^2, -40 m/s^2) }
+"#,
+    );
+    let mut s = sim(&m);
+    let mut worst = 0.0f64;
+    s.run(|s| worst = worst.max(s.max_rod_error())).unwrap();
+    let tip = s.state.pos[49];
+    eprintln!("chain: max |r/d - 1| = {worst:.2e}, tip at {tip:?}, {} SHAKE iterations at most", s.stats.max_constraint_iterations);
+    assert!(tip[1] < -10e-6, "the chain should have swung down");
+    assert!(worst < 1e-10, "rigid bonds drift by {worst:e}");
+}
+
+#[test]
+fn a_scheduled_switch_changes_the_trajectory_from_its_step_on() {
+    let text = |switch: &str| {
+        format!(
+            r#"
+scene sw {{
+  dimension 2
+  timestep 1 us
+  steps 400
+}}
+type bead {{ mass 1e-11 kg }}
+particle p {{ at (1 um, 0 um); type bead }}
+particle q {{ at (0 um, 3 um); type bead; velocity (0 mm/s, 1 mm/s) }}
+fix tether spring {{ on p, q; k 0.01 N/m }}
+{switch}
+"#
+        )
+    };
+    let base = model(&text(""));
+    let switched = model(&text("switch spring off at 200 us"));
+    assert_eq!(switched.switches.len(), 1);
+    let (mut a, mut b) = (sim(&base), sim(&switched));
+    for step in 1..=400u64 {
+        a.step().unwrap();
+        b.step().unwrap();
+        let same = a.state.pos == b.state.pos;
+        if step <= 200 {
+            assert!(same, "trajectories differ at step {step}, before the switch");
+        } else {
+            assert!(!same, "trajectories agree at step {step}, after the switch");
+        }
+    }
+}
+
+#[test]
+fn results_do_not_depend_on_the_thread_count() {
+    let m = model(&gas(40, 300, 0.5));
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        pool.install(|| {
+            let mut s = sim(&m);
+            s.run(|_| {}).unwrap();
+            (s.state.pos.clone(), s.state.vel.clone(), s.energies())
+        })
+    };
+    let one = run(1);
+    let two = run(2);
+    assert!(m.particles.len() > 1000, "enough particles for several chunks");
+    assert_eq!(one.0, two.0, "positions differ between 1 and 2 threads");
+    assert_eq!(one.1, two.1, "velocities differ between 1 and 2 threads");
+    assert_eq!(one.2, two.2, "energies differ between 1 and 2 threads");
+}
