@@ -12,6 +12,8 @@
 pub mod cli;
 pub mod diagnostics;
 pub mod engine;
+pub mod io;
 pub mod model;
+pub mod runner;
 pub mod syntax;
 pub mod units;

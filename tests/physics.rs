@@ -10,8 +10,12 @@ fn model(text: &str) -> Model {
         Ok(s) => s,
         Err(e) => panic!("{}", e.0.sources.render(&e.1, false)),
     };
-    src.build(&Realization { seed: None, run_index: Some(0), population: None })
-        .unwrap_or_else(|d| panic!("{}", src.sources.render(&d, false)))
+    src.build(&Realization {
+        seed: None,
+        run_index: Some(0),
+        population: None,
+    })
+    .unwrap_or_else(|d| panic!("{}", src.sources.render(&d, false)))
 }
 
 fn sim(m: &Model) -> Simulation {
@@ -64,9 +68,15 @@ fn nve_soft_disks_conserve_energy() {
     let tenth = series.len() / 10;
     let mean = |s: &[f64]| s.iter().sum::<f64>() / s.len() as f64;
     let drift = (mean(&series[series.len() - tenth..]) - mean(&series[..tenth])).abs() / e0.abs();
-    eprintln!("NVE: {} particles, 1e5 steps: max |E - E0|/E0 = {worst:.3e}, drift {drift:.3e}", m.particles.len());
+    eprintln!(
+        "NVE: {} particles, 1e5 steps: max |E - E0|/E0 = {worst:.3e}, drift {drift:.3e}",
+        m.particles.len()
+    );
     assert!(worst < 1e-3, "energy fluctuates by {worst:e} (bound 1e-3)");
-    assert!(drift < 1e-4, "energy drifts by {drift:e} over 1e5 steps (bound 1e-4)");
+    assert!(
+        drift < 1e-4,
+        "energy drifts by {drift:e} over 1e5 steps (bound 1e-4)"
+    );
 }
 
 #[test]
@@ -121,7 +131,10 @@ fn drag_decays_as_exp_minus_gamma_t_over_m() {
     })
     .unwrap();
     eprintln!("drag: max relative error {worst:.3e} over two decay times");
-    assert!(worst < 2e-3, "velocity departs from exp(-γt/m) by {worst:e}");
+    assert!(
+        worst < 2e-3,
+        "velocity departs from exp(-γt/m) by {worst:e}"
+    );
 }
 
 #[test]
@@ -129,7 +142,11 @@ fn tether_oscillates_with_period_two_pi_sqrt_m_over_k() {
     // T = 2π sqrt(1e-11 / 0.01) = 198.69 us; 2000 steps per period, 10 periods.
     let period = 2.0 * std::f64::consts::PI * (1e-11f64 / 0.01).sqrt();
     let dt = period / 2000.0;
-    let m = single("fix tether t { on p; k 0.01 N/m }", &format!("{dt} s"), 20_000);
+    let m = single(
+        "fix tether t { on p; k 0.01 N/m }",
+        &format!("{dt} s"),
+        20_000,
+    );
     let mut s = sim(&m);
     // Upward zero crossings of x(t), interpolated.
     let mut crossings = Vec::new();
@@ -173,7 +190,10 @@ fix accel gravity { on links; accel (0 m/s^2, -40 m/s^2) }
     let mut worst = 0.0f64;
     s.run(|s| worst = worst.max(s.max_rod_error())).unwrap();
     let tip = s.state.pos[49];
-    eprintln!("chain: max |r/d - 1| = {worst:.2e}, tip at {tip:?}, {} SHAKE iterations at most", s.stats.max_constraint_iterations);
+    eprintln!(
+        "chain: max |r/d - 1| = {worst:.2e}, tip at {tip:?}, {} SHAKE iterations at most",
+        s.stats.max_constraint_iterations
+    );
     assert!(tip[1] < -10e-6, "the chain should have swung down");
     assert!(worst < 1e-10, "rigid bonds drift by {worst:e}");
 }
@@ -205,7 +225,10 @@ fix tether spring {{ on p, q; k 0.01 N/m }}
         b.step().unwrap();
         let same = a.state.pos == b.state.pos;
         if step <= 200 {
-            assert!(same, "trajectories differ at step {step}, before the switch");
+            assert!(
+                same,
+                "trajectories differ at step {step}, before the switch"
+            );
         } else {
             assert!(!same, "trajectories agree at step {step}, after the switch");
         }
@@ -216,7 +239,10 @@ fix tether spring {{ on p, q; k 0.01 N/m }}
 fn results_do_not_depend_on_the_thread_count() {
     let m = model(&gas(40, 300, 0.5));
     let run = |threads: usize| {
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
         pool.install(|| {
             let mut s = sim(&m);
             s.run(|_| {}).unwrap();
@@ -225,7 +251,10 @@ fn results_do_not_depend_on_the_thread_count() {
     };
     let one = run(1);
     let two = run(2);
-    assert!(m.particles.len() > 1000, "enough particles for several chunks");
+    assert!(
+        m.particles.len() > 1000,
+        "enough particles for several chunks"
+    );
     assert_eq!(one.0, two.0, "positions differ between 1 and 2 threads");
     assert_eq!(one.1, two.1, "velocities differ between 1 and 2 threads");
     assert_eq!(one.2, two.2, "energies differ between 1 and 2 threads");

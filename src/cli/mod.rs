@@ -2,6 +2,7 @@
 //! print, and choose the exit code (0 valid, 1 scene errors, 2 usage or I/O).
 
 mod check;
+mod run;
 
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -34,6 +35,8 @@ enum Command {
         #[arg(long, short)]
         quiet: bool,
     },
+    /// Run one realization of a scene and write its outputs.
+    Run(run::RunArgs),
     /// Print the typed model of a scene as JSON.
     Model {
         /// Scene file.
@@ -58,6 +61,7 @@ pub fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
         Command::Check { files, set, quiet } => check::run(&files, &set, quiet),
+        Command::Run(args) => run::run(args),
         Command::Model {
             file,
             set,

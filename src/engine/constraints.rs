@@ -6,14 +6,16 @@
 //! of N links, too slowly to hold a 50-link chain to 1e-10. Here every
 //! iteration solves the coupled linear system
 //!
-//!   (R W Rᵀ) λ = g,
+//!   (2 R W Rᵀ) λ = g,
 //!
 //! R the bond vectors, W the inverse masses (or inverse drag coefficients for
-//! the overdamped integrator), by conjugate gradients, which converges in at
-//! most one iteration per bond and in practice far fewer. For positions the
-//! system is the linearisation of |s(λ)|² = d² about the previous step's
-//! bonds, repeated until every bond holds to `TOL`; for velocities it is
-//! linear and solved once. A frozen end has weight 0 and does not move.
+//! the overdamped integrator), directly: the matrix couples two bonds only
+//! when they share a particle, so with bonds numbered along their chains it
+//! is banded (a ring adds one full row), and a Cholesky factorisation of its
+//! envelope costs O(bonds) for chains. For positions the system is the
+//! linearisation of |s(λ)|² = d² about the previous step's bonds, repeated
+//! until every bond holds to `TOL` (two or three passes); for velocities it
+//! is linear and solved once. A frozen end has weight 0 and does not move.
 
 use crate::model::{BondStyle, Model};
 
@@ -47,22 +49,34 @@ pub struct NoConvergence {
     pub error: f64,
 }
 
-/// The rigid bonds of a run, with scratch space for the solver.
+/// Where two bonds share a particle: row `k`, column `l` < `k`.
+#[derive(Debug, Clone, Copy)]
+struct Coupling {
+    k: usize,
+    l: usize,
+    /// The shared particle.
+    p: u32,
+    /// +1 when the particle has the same role (first or second end) in both.
+    sign: f64,
+}
+
+/// The rigid bonds of a run, with the structure and scratch of the solver.
 #[derive(Debug, Clone, Default)]
 pub struct Constraints {
     /// All rods.
     pub rods: Vec<Rod>,
     /// Outer iterations of the last SHAKE.
     pub last_iterations: usize,
-    /// Rods taking part in the current solve (active, not both ends frozen).
-    live: Vec<usize>,
+    /// First column of each row's envelope.
+    first: Vec<usize>,
+    /// Start of each row in `env` (row k holds columns first[k]..=k).
+    row: Vec<usize>,
+    /// The envelope of the matrix, then of its Cholesky factor.
+    env: Vec<f64>,
+    couplings: Vec<Coupling>,
+    live: Vec<bool>,
     dir: Vec<V3>,
-    lambda: Vec<f64>,
-    rhs: Vec<f64>,
-    res: Vec<f64>,
-    p: Vec<f64>,
-    q: Vec<f64>,
-    acc: Vec<V3>,
+    x: Vec<f64>,
 }
 
 impl Constraints {
@@ -72,23 +86,58 @@ impl Constraints {
             .bonds
             .iter()
             .filter_map(|b| match b.style {
-                BondStyle::Rigid { r0 } => Some(Rod { i: b.i, j: b.j, d2: r0 * r0, interaction: b.interaction }),
+                BondStyle::Rigid { r0 } => Some(Rod {
+                    i: b.i,
+                    j: b.j,
+                    d2: r0 * r0,
+                    interaction: b.interaction,
+                }),
                 BondStyle::Harmonic { .. } => None,
             })
             .collect();
         let m = rods.len();
-        let n = model.particles.len();
+        // Bonds at each particle, to find the couplings.
+        let mut at: std::collections::BTreeMap<u32, Vec<(usize, f64)>> = Default::default();
+        for (k, r) in rods.iter().enumerate() {
+            at.entry(r.i).or_default().push((k, 1.0));
+            at.entry(r.j).or_default().push((k, -1.0));
+        }
+        let mut couplings = Vec::new();
+        let mut first: Vec<usize> = (0..m).collect();
+        for (&p, list) in &at {
+            for (a, &(k1, s1)) in list.iter().enumerate() {
+                for &(k2, s2) in &list[..a] {
+                    let (k, l) = if k1 > k2 { (k1, k2) } else { (k2, k1) };
+                    if k == l {
+                        continue;
+                    }
+                    couplings.push(Coupling {
+                        k,
+                        l,
+                        p,
+                        sign: s1 * s2,
+                    });
+                    first[k] = first[k].min(l);
+                }
+            }
+        }
+        let mut row = Vec::with_capacity(m + 1);
+        let mut len = 0;
+        for (k, &f) in first.iter().enumerate() {
+            row.push(len);
+            len += k - f + 1;
+        }
+        row.push(len);
         Constraints {
             rods,
             last_iterations: 0,
-            live: Vec::with_capacity(m),
+            first,
+            row,
+            env: vec![0.0; len],
+            couplings,
+            live: vec![false; m],
             dir: vec![[0.0; 3]; m],
-            lambda: vec![0.0; m],
-            rhs: vec![0.0; m],
-            res: vec![0.0; m],
-            p: vec![0.0; m],
-            q: vec![0.0; m],
-            acc: vec![[0.0; 3]; if m > 0 { n } else { 0 }],
+            x: vec![0.0; m],
         }
     }
 
@@ -98,73 +147,83 @@ impl Constraints {
     }
 
     fn select_live(&mut self, w: &[f64], active: &[bool]) {
-        self.live.clear();
         for (k, r) in self.rods.iter().enumerate() {
-            if active[r.interaction as usize] && w[r.i as usize] + w[r.j as usize] > 0.0 {
-                self.live.push(k);
-            }
+            self.live[k] =
+                active[r.interaction as usize] && w[r.i as usize] + w[r.j as usize] > 0.0;
         }
     }
 
-    /// out = 2 R W Rᵀ x over the live rods (R = `dir`).
-    fn apply(&mut self, w: &[f64], x_is_p: bool) {
-        let live = &self.live;
-        let (rods, dir, acc) = (&self.rods, &self.dir, &mut self.acc);
-        let x = if x_is_p { &self.p } else { &self.lambda };
-        for &k in live {
-            let r = rods[k];
-            acc[r.i as usize] = [0.0; 3];
-            acc[r.j as usize] = [0.0; 3];
-        }
-        for &k in live {
-            let r = rods[k];
-            let (i, j) = (r.i as usize, r.j as usize);
-            for c in 0..3 {
-                acc[i][c] += x[k] * w[i] * dir[k][c];
-                acc[j][c] -= x[k] * w[j] * dir[k][c];
-            }
-        }
-        for &k in live {
-            let r = rods[k];
-            let (i, j) = (r.i as usize, r.j as usize);
-            let mut s = 0.0;
-            for c in 0..3 {
-                s += dir[k][c] * (acc[i][c] - acc[j][c]);
-            }
-            self.q[k] = 2.0 * s;
-        }
+    #[inline]
+    fn at(&self, k: usize, l: usize) -> usize {
+        self.row[k] + (l - self.first[k])
     }
 
-    /// Solve (2 R W Rᵀ) λ = rhs by conjugate gradients, λ starting at 0.
-    fn solve(&mut self, w: &[f64]) {
-        for &k in &self.live {
-            self.lambda[k] = 0.0;
-            self.res[k] = self.rhs[k];
-            self.p[k] = self.rhs[k];
+    /// Assemble 2 R W Rᵀ from `dir` and factor it in place (L Lᵀ). Bonds
+    /// that are not live get an identity row, so their λ is 0.
+    fn factor(&mut self, w: &[f64]) -> bool {
+        self.env.iter_mut().for_each(|x| *x = 0.0);
+        for k in 0..self.rods.len() {
+            let d = self.dir[k];
+            let r = self.rods[k];
+            let a = self.at(k, k);
+            self.env[a] = if self.live[k] {
+                2.0 * (w[r.i as usize] + w[r.j as usize])
+                    * (d[0] * d[0] + d[1] * d[1] + d[2] * d[2])
+            } else {
+                1.0
+            };
         }
-        let dotl = |a: &[f64], b: &[f64], live: &[usize]| live.iter().map(|&k| a[k] * b[k]).sum::<f64>();
-        let mut rr = dotl(&self.res, &self.res, &self.live);
-        let target = rr * 1e-30;
-        for _ in 0..(2 * self.live.len() + 10) {
-            if rr <= target || rr == 0.0 {
-                break;
+        for c in &self.couplings {
+            if !(self.live[c.k] && self.live[c.l]) {
+                continue;
             }
-            self.apply(w, true);
-            let pq = dotl(&self.p, &self.q, &self.live);
-            if pq <= 0.0 || !pq.is_finite() {
-                break;
+            let (a, b) = (self.dir[c.k], self.dir[c.l]);
+            let v = 2.0 * c.sign * w[c.p as usize] * (a[0] * b[0] + a[1] * b[1] + a[2] * b[2]);
+            let idx = self.at(c.k, c.l);
+            self.env[idx] += v;
+        }
+        // Envelope Cholesky, row by row.
+        for i in 0..self.rods.len() {
+            let fi = self.first[i];
+            for j in fi..=i {
+                let fj = self.first[j];
+                let from = fi.max(fj);
+                let mut sum = self.env[self.at(i, j)];
+                for k in from..j {
+                    sum -= self.env[self.at(i, k)] * self.env[self.at(j, k)];
+                }
+                if j == i {
+                    if !(sum > 0.0) {
+                        return false;
+                    }
+                    let idx = self.at(i, i);
+                    self.env[idx] = sum.sqrt();
+                } else {
+                    let idx = self.at(i, j);
+                    self.env[idx] = sum / self.env[self.at(j, j)];
+                }
             }
-            let alpha = rr / pq;
-            for &k in &self.live {
-                self.lambda[k] += alpha * self.p[k];
-                self.res[k] -= alpha * self.q[k];
+        }
+        true
+    }
+
+    /// Solve L Lᵀ x = x in place.
+    fn substitute(&mut self) {
+        let n = self.rods.len();
+        for i in 0..n {
+            let mut s = self.x[i];
+            for k in self.first[i]..i {
+                s -= self.env[self.at(i, k)] * self.x[k];
             }
-            let rr_new = dotl(&self.res, &self.res, &self.live);
-            let beta = rr_new / rr;
-            for &k in &self.live {
-                self.p[k] = self.res[k] + beta * self.p[k];
+            self.x[i] = s / self.env[self.at(i, i)];
+        }
+        for i in (0..n).rev() {
+            let xi = self.x[i] / self.env[self.at(i, i)];
+            self.x[i] = xi;
+            for k in self.first[i]..i {
+                let l = self.env[self.at(i, k)];
+                self.x[k] -= l * xi;
             }
-            rr = rr_new;
         }
     }
 
@@ -183,37 +242,46 @@ impl Constraints {
         active: &[bool],
     ) -> Result<(), NoConvergence> {
         self.select_live(w, active);
-        for &k in &self.live {
-            let r = self.rods[k];
+        for (k, r) in self.rods.iter().enumerate() {
             self.dir[k] = geom.delta(old[r.i as usize], old[r.j as usize]);
         }
+        // Linearised about the old bonds (s·r0 ≈ r0·r0): one factorisation
+        // serves every pass.
+        let factored = self.factor(w);
         for it in 0..MAX_ITER {
             let mut worst = 0.0f64;
             let mut worst_rod = None;
-            for &k in &self.live {
-                let r = self.rods[k];
+            for (k, r) in self.rods.iter().enumerate() {
+                if !self.live[k] {
+                    self.x[k] = 0.0;
+                    continue;
+                }
                 let s = geom.delta(pos[r.i as usize], pos[r.j as usize]);
                 let g = s[0] * s[0] + s[1] * s[1] + s[2] * s[2] - r.d2;
                 let rel = g.abs() / (2.0 * r.d2);
                 if !(rel <= worst) {
                     worst = rel;
-                    worst_rod = Some(r);
+                    worst_rod = Some(*r);
                 }
-                self.rhs[k] = g;
+                self.x[k] = g;
             }
             if worst <= TOL {
                 self.last_iterations = it;
                 return Ok(());
             }
-            if !worst.is_finite() || it + 1 == MAX_ITER {
-                return Err(NoConvergence { rod: worst_rod.unwrap_or(self.rods[0]), error: worst });
+            if !factored || !worst.is_finite() || it + 1 == MAX_ITER {
+                return Err(NoConvergence {
+                    rod: worst_rod.unwrap_or(self.rods[0]),
+                    error: worst,
+                });
             }
-            // Linearised about the old bonds: s·r0 ≈ r0·r0.
-            self.solve(w);
-            for &k in &self.live {
-                let r = self.rods[k];
+            self.substitute();
+            for (k, r) in self.rods.iter().enumerate() {
+                if !self.live[k] {
+                    continue;
+                }
                 let (i, j) = (r.i as usize, r.j as usize);
-                let l = self.lambda[k];
+                let l = self.x[k];
                 for c in 0..3 {
                     let d = l * self.dir[k][c];
                     pos[i][c] -= w[i] * d;
@@ -230,34 +298,62 @@ impl Constraints {
     /// that d|r|²/dt = 0, to the precision of the linear solve. Fails if a
     /// bond would still change its length by more than `TOL` of itself in
     /// one step `dt`.
-    pub fn rattle(&mut self, pos: &[V3], vel: &mut [V3], w: &[f64], dt: f64, geom: &Geometry, active: &[bool]) -> Result<(), NoConvergence> {
+    pub fn rattle(
+        &mut self,
+        pos: &[V3],
+        vel: &mut [V3],
+        w: &[f64],
+        dt: f64,
+        geom: &Geometry,
+        active: &[bool],
+    ) -> Result<(), NoConvergence> {
         self.select_live(w, active);
-        for &k in &self.live {
-            let r = self.rods[k];
+        for (k, r) in self.rods.iter().enumerate() {
             let (i, j) = (r.i as usize, r.j as usize);
             let d = geom.delta(pos[i], pos[j]);
             self.dir[k] = d;
             // 2 r·(v_i − v_j) = d|r|²/dt; the matrix carries the factor 2.
-            self.rhs[k] = 2.0 * (d[0] * (vel[i][0] - vel[j][0]) + d[1] * (vel[i][1] - vel[j][1]) + d[2] * (vel[i][2] - vel[j][2]));
+            self.x[k] = if self.live[k] {
+                2.0 * (d[0] * (vel[i][0] - vel[j][0])
+                    + d[1] * (vel[i][1] - vel[j][1])
+                    + d[2] * (vel[i][2] - vel[j][2]))
+            } else {
+                0.0
+            };
         }
-        self.solve(w);
-        for &k in &self.live {
-            let r = self.rods[k];
+        if !self.factor(w) {
+            return Err(NoConvergence {
+                rod: self.rods[0],
+                error: f64::NAN,
+            });
+        }
+        self.substitute();
+        for (k, r) in self.rods.iter().enumerate() {
+            if !self.live[k] {
+                continue;
+            }
             let (i, j) = (r.i as usize, r.j as usize);
-            let l = self.lambda[k];
+            let l = self.x[k];
             for c in 0..3 {
                 vel[i][c] -= w[i] * l * self.dir[k][c];
                 vel[j][c] += w[j] * l * self.dir[k][c];
             }
         }
-        for &k in &self.live {
-            let r = self.rods[k];
+        for (k, r) in self.rods.iter().enumerate() {
+            if !self.live[k] {
+                continue;
+            }
             let (i, j) = (r.i as usize, r.j as usize);
             let d = self.dir[k];
-            let rv = d[0] * (vel[i][0] - vel[j][0]) + d[1] * (vel[i][1] - vel[j][1]) + d[2] * (vel[i][2] - vel[j][2]);
+            let rv = d[0] * (vel[i][0] - vel[j][0])
+                + d[1] * (vel[i][1] - vel[j][1])
+                + d[2] * (vel[i][2] - vel[j][2]);
             let rel = rv.abs() * dt / r.d2;
             if !(rel <= 1e3 * TOL) {
-                return Err(NoConvergence { rod: r, error: rel });
+                return Err(NoConvergence {
+                    rod: *r,
+                    error: rel,
+                });
             }
         }
         Ok(())

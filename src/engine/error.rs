@@ -71,9 +71,9 @@ impl EngineError {
     pub fn step(&self) -> Option<u64> {
         match self {
             EngineError::Setup(_) => None,
-            EngineError::NonFinite { step, .. } | EngineError::Constraint { step, .. } | EngineError::Stretch { step, .. } => {
-                Some(*step)
-            }
+            EngineError::NonFinite { step, .. }
+            | EngineError::Constraint { step, .. }
+            | EngineError::Stretch { step, .. } => Some(*step),
         }
     }
 }

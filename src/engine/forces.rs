@@ -31,7 +31,9 @@ impl PairTerm {
     pub fn eval(&self, r2: f64) -> (f64, f64) {
         match self.style {
             PairStyle::Soft { a, rc } => soft(a, rc, r2),
-            PairStyle::LennardJones { epsilon, sigma, rc } => lj::lj(epsilon, sigma, rc, self.shift, r2),
+            PairStyle::LennardJones { epsilon, sigma, rc } => {
+                lj::lj(epsilon, sigma, rc, self.shift, r2)
+            }
         }
     }
 }
@@ -158,7 +160,11 @@ impl Forces {
                 PairStyle::LennardJones { epsilon, sigma, rc } => lj::shift(epsilon, sigma, rc),
                 PairStyle::Soft { .. } => 0.0,
             };
-            pairs.push(PairTerm { style: p.style, shift, interaction: p.interaction });
+            pairs.push(PairTerm {
+                style: p.style,
+                shift,
+                interaction: p.interaction,
+            });
         }
         let mut bonded = vec![Vec::new(); n];
         for b in &model.bonds {
@@ -186,20 +192,35 @@ impl Forces {
             .bonds
             .iter()
             .filter_map(|b| match b.style {
-                BondStyle::Harmonic { k, r0 } => Some(BondTerm { i: b.i, j: b.j, k, r0, interaction: b.interaction }),
+                BondStyle::Harmonic { k, r0 } => Some(BondTerm {
+                    i: b.i,
+                    j: b.j,
+                    k,
+                    r0,
+                    interaction: b.interaction,
+                }),
                 BondStyle::Rigid { .. } => None,
             })
             .collect();
         let angles = model
             .angles
             .iter()
-            .map(|a| AngleTerm { p: [a.i, a.j, a.l], k: a.k, theta0: a.theta0, interaction: a.interaction })
+            .map(|a| AngleTerm {
+                p: [a.i, a.j, a.l],
+                k: a.k,
+                theta0: a.theta0,
+                interaction: a.interaction,
+            })
             .collect();
         let fixes: Vec<FixTerm> = model
             .fixes
             .iter()
             .filter(|f| !matches!(f.style, FixStyle::Freeze))
-            .map(|f| FixTerm { on: members(&f.on, n), style: f.style, interaction: f.interaction })
+            .map(|f| FixTerm {
+                on: members(&f.on, n),
+                style: f.style,
+                interaction: f.interaction,
+            })
             .collect();
         let mut tethered: Vec<u32> = fixes
             .iter()
@@ -209,14 +230,24 @@ impl Forces {
         tethered.sort_unstable();
         tethered.dedup();
         Ok((
-            Forces { pairs, bonds, angles, fixes, pair_energy: vec![0.0; n], tethered },
+            Forces {
+                pairs,
+                bonds,
+                angles,
+                fixes,
+                pair_energy: vec![0.0; n],
+                tethered,
+            },
             topo,
         ))
     }
 
     /// The largest pair cutoff, m (0 without pair kernels).
     pub fn max_cutoff(&self) -> f64 {
-        self.pairs.iter().map(|p| p.style.cutoff()).fold(0.0, f64::max)
+        self.pairs
+            .iter()
+            .map(|p| p.style.cutoff())
+            .fold(0.0, f64::max)
     }
 
     /// Per-particle drag coefficient, kg/s, and the flow velocity it drags
@@ -260,7 +291,16 @@ impl Forces {
         with_drag: bool,
     ) -> Energies {
         let mut e = Energies::default();
-        let State { pos, vel, force, mass, frozen, pos0, tether_force, .. } = state;
+        let State {
+            pos,
+            vel,
+            force,
+            mass,
+            frozen,
+            pos0,
+            tether_force,
+            ..
+        } = state;
         let (pos, frozen) = (&*pos, &*frozen);
 
         // Pairs: each mobile particle sums its own row, in order.
@@ -375,7 +415,15 @@ impl Forces {
                     for &i in &fx.on {
                         let i = i as usize;
                         let v = vel[i];
-                        add(force, i, [-gamma * (v[0] - flow[0]), -gamma * (v[1] - flow[1]), -gamma * (v[2] - flow[2])]);
+                        add(
+                            force,
+                            i,
+                            [
+                                -gamma * (v[0] - flow[0]),
+                                -gamma * (v[1] - flow[1]),
+                                -gamma * (v[2] - flow[2]),
+                            ],
+                        );
                     }
                 }
                 FixStyle::Drag { .. } => {}
@@ -387,7 +435,11 @@ impl Forces {
                 FixStyle::Accel { accel } => {
                     for &i in &fx.on {
                         let m = mass[i as usize];
-                        add(force, i as usize, [m * accel[0], m * accel[1], m * accel[2]]);
+                        add(
+                            force,
+                            i as usize,
+                            [m * accel[0], m * accel[1], m * accel[2]],
+                        );
                     }
                 }
                 FixStyle::Freeze => {}

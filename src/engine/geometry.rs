@@ -123,7 +123,13 @@ impl Geometry {
                 n[k] = m;
             }
         }
-        Grid { lo, size, n, wrap, dim: self.dim }
+        Grid {
+            lo,
+            size,
+            n,
+            wrap,
+            dim: self.dim,
+        }
     }
 }
 
@@ -147,7 +153,11 @@ impl Grid {
         let mut c = [0usize; 3];
         for k in 0..self.dim {
             let x = ((p[k] - self.lo[k]) / self.size[k]).floor();
-            c[k] = if x.is_finite() { (x.max(0.0) as usize).min(self.n[k] - 1) } else { 0 };
+            c[k] = if x.is_finite() {
+                (x.max(0.0) as usize).min(self.n[k] - 1)
+            } else {
+                0
+            };
         }
         c
     }
@@ -162,7 +172,11 @@ impl Grid {
     /// The distinct cells adjacent to `cell` (itself included), written to
     /// `out`; returns how many.
     pub fn neighbors(&self, cell: usize, out: &mut [usize; 27]) -> usize {
-        let c = [cell % self.n[0], (cell / self.n[0]) % self.n[1], cell / (self.n[0] * self.n[1])];
+        let c = [
+            cell % self.n[0],
+            (cell / self.n[0]) % self.n[1],
+            cell / (self.n[0] * self.n[1]),
+        ];
         let mut m = 0;
         let range = |k: usize| -> (i64, i64) {
             if k < self.dim {

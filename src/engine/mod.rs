@@ -102,7 +102,11 @@ impl Simulation {
         let geom = Geometry::new(&model.scene);
         let (forces, topo) = Forces::new(model).map_err(EngineError::Setup)?;
         let cutoff = forces.max_cutoff();
-        let skin = if model.scene.skin > 0.0 { model.scene.skin } else { 0.3 * cutoff };
+        let skin = if model.scene.skin > 0.0 {
+            model.scene.skin
+        } else {
+            0.3 * cutoff
+        };
         for k in 0..geom.dim {
             if geom.periodic[k] && geom.hi[k] - geom.lo[k] < 2.0 * (cutoff + skin) {
                 return Err(EngineError::Setup(format!(
@@ -119,7 +123,11 @@ impl Simulation {
             .switches
             .iter()
             .filter_map(|s| match s.trigger {
-                SwitchTrigger::At { step, .. } => Some(Scheduled { step, targets: s.targets.clone(), on: s.on }),
+                SwitchTrigger::At { step, .. } => Some(Scheduled {
+                    step,
+                    targets: s.targets.clone(),
+                    on: s.on,
+                }),
                 SwitchTrigger::When { .. } => None,
             })
             .collect();
@@ -135,14 +143,31 @@ impl Simulation {
                         "the overdamped integrator moves particles at v = F/γ, but particle {i} has no drag; give every mobile particle a `fix drag`"
                     )));
                 }
-                gamma.iter().zip(&state.frozen).map(|(&g, &f)| if f { 0.0 } else { 1.0 / g }).collect()
+                gamma
+                    .iter()
+                    .zip(&state.frozen)
+                    .map(|(&g, &f)| if f { 0.0 } else { 1.0 / g })
+                    .collect()
             }
         };
-        let property_names: Vec<String> = model.particles.properties.iter().map(|c| c.name.clone()).collect();
+        let property_names: Vec<String> = model
+            .particles
+            .properties
+            .iter()
+            .map(|c| c.name.clone())
+            .collect();
         let recorders = model
             .sensors
             .iter()
-            .map(|s| Recorder::new(s, model.scene.dimension, model.scene.timestep, model.scene.steps, &property_names))
+            .map(|s| {
+                Recorder::new(
+                    s,
+                    model.scene.dimension,
+                    model.scene.timestep,
+                    model.scene.steps,
+                    &property_names,
+                )
+            })
             .collect();
         // The innermost (longest) group path of each particle.
         let mut particle_paths = vec![String::new(); n];
@@ -180,7 +205,8 @@ impl Simulation {
             stats: Stats::default(),
         };
         sim.apply_switches(0);
-        sim.nl.build(&sim.state.pos, &sim.state.frozen, &sim.topo, &sim.geom);
+        sim.nl
+            .build(&sim.state.pos, &sim.state.frozen, &sim.topo, &sim.geom);
         sim.compute_forces();
         sim.record();
         Ok(sim)
@@ -220,7 +246,10 @@ impl Simulation {
             .collect::<Vec<f64>>()
             .iter()
             .sum();
-        Energies { kinetic, ..self.potential }
+        Energies {
+            kinetic,
+            ..self.potential
+        }
     }
 
     /// The signals recorded so far.
@@ -251,7 +280,13 @@ impl Simulation {
 
     fn compute_forces(&mut self) {
         let with_drag = self.integrator == Integrator::Verlet;
-        self.potential = self.forces.compute(&mut self.state, &self.nl, &self.geom, &self.active, with_drag);
+        self.potential = self.forces.compute(
+            &mut self.state,
+            &self.nl,
+            &self.geom,
+            &self.active,
+            with_drag,
+        );
     }
 
     fn record(&mut self) {
@@ -271,7 +306,13 @@ impl Simulation {
         match self.integrator {
             Integrator::Verlet => {
                 // Half kick and drift.
-                let State { pos, vel, force, inv_mass, .. } = &mut self.state;
+                let State {
+                    pos,
+                    vel,
+                    force,
+                    inv_mass,
+                    ..
+                } = &mut self.state;
                 pos.par_chunks_mut(CHUNK)
                     .zip(vel.par_chunks_mut(CHUNK))
                     .zip(force.par_chunks(CHUNK))
@@ -289,7 +330,13 @@ impl Simulation {
                     });
             }
             Integrator::Overdamped => {
-                let State { pos, vel, force, frozen, .. } = &mut self.state;
+                let State {
+                    pos,
+                    vel,
+                    force,
+                    frozen,
+                    ..
+                } = &mut self.state;
                 let (gamma, flow) = (&self.gamma, &self.flow);
                 for i in 0..pos.len() {
                     if frozen[i] {
@@ -305,12 +352,25 @@ impl Simulation {
         if !self.rods.is_empty() {
             let State { pos, vel, .. } = &mut self.state;
             self.rods
-                .shake(pos, &self.old, vel, &self.weight, dt, &self.geom, &self.active)
+                .shake(
+                    pos,
+                    &self.old,
+                    vel,
+                    &self.weight,
+                    dt,
+                    &self.geom,
+                    &self.active,
+                )
                 .map_err(|e| self.constraint_error(next, e))?;
-            self.stats.max_constraint_iterations = self.stats.max_constraint_iterations.max(self.rods.last_iterations);
+            self.stats.max_constraint_iterations = self
+                .stats
+                .max_constraint_iterations
+                .max(self.rods.last_iterations);
         }
         {
-            let State { pos, vel, frozen, .. } = &mut self.state;
+            let State {
+                pos, vel, frozen, ..
+            } = &mut self.state;
             for i in 0..pos.len() {
                 if !frozen[i] {
                     self.geom.confine(&mut pos[i], &mut vel[i]);
@@ -320,11 +380,17 @@ impl Simulation {
         self.step = next;
         self.apply_switches(next);
         if self.nl.stale(&self.state.pos, &self.geom) {
-            self.nl.build(&self.state.pos, &self.state.frozen, &self.topo, &self.geom);
+            self.nl
+                .build(&self.state.pos, &self.state.frozen, &self.topo, &self.geom);
         }
         self.compute_forces();
         if self.integrator == Integrator::Verlet {
-            let State { vel, force, inv_mass, .. } = &mut self.state;
+            let State {
+                vel,
+                force,
+                inv_mass,
+                ..
+            } = &mut self.state;
             vel.par_chunks_mut(CHUNK)
                 .zip(force.par_chunks(CHUNK))
                 .zip(inv_mass.par_chunks(CHUNK))
@@ -371,10 +437,16 @@ impl Simulation {
     fn guard(&self) -> Result<(), EngineError> {
         let s = &self.state;
         let bad = (0..s.len()).find(|&i| {
-            !s.frozen[i] && !(s.pos[i].iter().all(|x| x.is_finite()) && s.vel[i].iter().all(|x| x.is_finite()))
+            !s.frozen[i]
+                && !(s.pos[i].iter().all(|x| x.is_finite())
+                    && s.vel[i].iter().all(|x| x.is_finite()))
         });
         if let Some(i) = bad {
-            let what = if s.pos[i].iter().all(|x| x.is_finite()) { "velocity" } else { "position" };
+            let what = if s.pos[i].iter().all(|x| x.is_finite()) {
+                "velocity"
+            } else {
+                "position"
+            };
             return Err(EngineError::NonFinite {
                 step: self.step,
                 particle: i,
@@ -409,7 +481,9 @@ impl Simulation {
             .rods
             .iter()
             .map(|r| {
-                let d = self.geom.delta(self.state.pos[r.i as usize], self.state.pos[r.j as usize]);
+                let d = self
+                    .geom
+                    .delta(self.state.pos[r.i as usize], self.state.pos[r.j as usize]);
                 ((d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt() / r.d2.sqrt() - 1.0).abs()
             })
             .fold(0.0, f64::max)
@@ -418,10 +492,17 @@ impl Simulation {
 
 /// Whether a model has switches that wait for a network.
 pub fn network_switches(model: &Model) -> usize {
-    model.switches.iter().filter(|s| matches!(s.trigger, SwitchTrigger::When { .. })).count()
+    model
+        .switches
+        .iter()
+        .filter(|s| matches!(s.trigger, SwitchTrigger::When { .. }))
+        .count()
 }
 
 /// Whether any bond of the model is rigid.
 pub fn has_rigid_bonds(model: &Model) -> bool {
-    model.bonds.iter().any(|b| matches!(b.style, BondStyle::Rigid { .. }))
+    model
+        .bonds
+        .iter()
+        .any(|b| matches!(b.style, BondStyle::Rigid { .. }))
 }

@@ -181,7 +181,9 @@ impl NeighborList {
                     if !frozen[i] && topo.sides[i] != 0 {
                         let m = grid.neighbors(cell_of[i] as usize, &mut near);
                         for &c in &near[..m] {
-                            for &j in &cell_items[cell_start[c] as usize..cell_start[c + 1] as usize] {
+                            for &j in
+                                &cell_items[cell_start[c] as usize..cell_start[c + 1] as usize]
+                            {
                                 let ju = j as usize;
                                 if ju == i || topo.sides[ju] == 0 {
                                     continue;

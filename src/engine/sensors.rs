@@ -41,9 +41,19 @@ pub struct Recorder {
 impl Recorder {
     /// A recorder for a sensor of a run of `steps` steps of `dt`, preallocated
     /// so that recording never allocates.
-    pub fn new(sensor: &Sensor, dim: usize, dt: f64, steps: u64, property_names: &[String]) -> Recorder {
+    pub fn new(
+        sensor: &Sensor,
+        dim: usize,
+        dt: f64,
+        steps: u64,
+        property_names: &[String],
+    ) -> Recorder {
         let first = (sensor.start / dt).round() as u64;
-        let possible = if steps >= first { (steps - first) / sensor.every_steps + 1 } else { 0 };
+        let possible = if steps >= first {
+            (steps - first) / sensor.every_steps + 1
+        } else {
+            0
+        };
         let frames = sensor.frames.map_or(possible, |f| f.min(possible)) as usize;
         let axes = ["x", "y", "z"];
         let mut channels = Vec::with_capacity(sensor.channels);
@@ -54,7 +64,10 @@ impl Recorder {
             SensorComponent::Z => vec!["z"],
             SensorComponent::Magnitude => vec!["norm"],
         };
-        let scalar = matches!(sensor.quantity, SensorQuantity::KineticEnergy | SensorQuantity::Property(_));
+        let scalar = matches!(
+            sensor.quantity,
+            SensorQuantity::KineticEnergy | SensorQuantity::Property(_)
+        );
         let who: Vec<String> = match sensor.reduce {
             Reduce::None => sensor.of.iter().map(|i| format!("p{i}")).collect(),
             Reduce::Sum => vec!["sum".into()],
@@ -91,12 +104,17 @@ impl Recorder {
     pub fn due(&self, n: u64) -> bool {
         n >= self.first
             && (n - self.first) % self.sensor.every_steps == 0
-            && self.sensor.frames.is_none_or(|f| (self.signal.times.len() as u64) < f)
+            && self
+                .sensor
+                .frames
+                .is_none_or(|f| (self.signal.times.len() as u64) < f)
     }
 
     /// Whether every frame has been recorded.
     pub fn complete(&self) -> bool {
-        self.sensor.frames.is_some_and(|f| self.signal.times.len() as u64 >= f)
+        self.sensor
+            .frames
+            .is_some_and(|f| self.signal.times.len() as u64 >= f)
     }
 
     /// Record one frame.
@@ -122,13 +140,18 @@ impl Recorder {
                 _ => 0.0,
             }
         };
-        let is_scalar = matches!(s.quantity, SensorQuantity::KineticEnergy | SensorQuantity::Property(_));
+        let is_scalar = matches!(
+            s.quantity,
+            SensorQuantity::KineticEnergy | SensorQuantity::Property(_)
+        );
         let comps = |v: V3, out: &mut Vec<f64>| match s.component {
             SensorComponent::All => out.extend_from_slice(&v[..dim]),
             SensorComponent::X => out.push(v[0]),
             SensorComponent::Y => out.push(v[1]),
             SensorComponent::Z => out.push(v[2]),
-            SensorComponent::Magnitude => out.push((v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()),
+            SensorComponent::Magnitude => {
+                out.push((v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt())
+            }
         };
         let out = &mut self.signal.values;
         match s.reduce {
@@ -143,7 +166,11 @@ impl Recorder {
                 }
             }
             Reduce::Sum | Reduce::Mean => {
-                let div = if s.reduce == Reduce::Mean { s.of.len() as f64 } else { 1.0 };
+                let div = if s.reduce == Reduce::Mean {
+                    s.of.len() as f64
+                } else {
+                    1.0
+                };
                 if is_scalar {
                     let total: f64 = s.of.iter().map(|&i| scalar(i as usize)).sum();
                     out.push(total / div);

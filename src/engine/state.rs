@@ -39,14 +39,21 @@ impl State {
             .map(|&k| model.types[k as usize].frozen)
             .collect();
         for f in &model.fixes {
-            if matches!(f.style, FixStyle::Freeze) && model.interactions[f.interaction as usize].active {
+            if matches!(f.style, FixStyle::Freeze)
+                && model.interactions[f.interaction as usize].active
+            {
                 match &f.on {
                     Selection::All => frozen.iter_mut().for_each(|x| *x = true),
                     Selection::Members(m) => m.iter().for_each(|&i| frozen[i as usize] = true),
                 }
             }
         }
-        let mass: Vec<f64> = model.particles.kind.iter().map(|&k| model.types[k as usize].mass).collect();
+        let mass: Vec<f64> = model
+            .particles
+            .kind
+            .iter()
+            .map(|&k| model.types[k as usize].mass)
+            .collect();
         let inv_mass = mass
             .iter()
             .zip(&frozen)
@@ -68,7 +75,12 @@ impl State {
             frozen,
             pos0: model.particles.position.clone(),
             tether_force: vec![[0.0; 3]; n],
-            props: model.particles.properties.iter().map(|c| c.values.clone()).collect(),
+            props: model
+                .particles
+                .properties
+                .iter()
+                .map(|c| c.values.clone())
+                .collect(),
         }
     }
 

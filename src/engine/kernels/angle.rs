@@ -45,7 +45,11 @@ pub fn harmonic_angle(k: f64, theta0: f64, a: V3, b: V3, c: V3) -> (f64, [V3; 3]
         // Straight or folded: any perpendicular to u will do; stay in the xy
         // plane when possible so that 2-D scenes keep to their plane.
         let n = (uh[0] * uh[0] + uh[1] * uh[1]).sqrt();
-        let p = if n > 0.0 { [-uh[1] / n, uh[0] / n, 0.0] } else { [1.0, 0.0, 0.0] };
+        let p = if n > 0.0 {
+            [-uh[1] / n, uh[0] / n, 0.0]
+        } else {
+            [1.0, 0.0, 0.0]
+        };
         (p, scale(p, if cos < 0.0 { 1.0 } else { -1.0 }), 1.0)
     };
     let g = k * d / s;
@@ -78,11 +82,17 @@ mod tests {
         for t in 0..300 {
             let three_d = t % 2 == 0;
             let z = |g: &mut Lcg| if three_d { g.next() * 2e-6 } else { 0.0 };
-            let x: Vec<V3> = (0..3).map(|_| [g.next() * 4e-6, g.next() * 4e-6, z(&mut g)]).collect();
+            let x: Vec<V3> = (0..3)
+                .map(|_| [g.next() * 4e-6, g.next() * 4e-6, z(&mut g)])
+                .collect();
             let t0 = g.next() * std::f64::consts::PI;
             let (_, f) = harmonic_angle(k, t0, x[0], x[1], x[2]);
             let err = max_rel_error(&energy(k, t0), &f, &x, 1e-13);
-            assert!(err < 1e-6, "relative error {err} at θ = {}", angle(x[0], x[1], x[2]));
+            assert!(
+                err < 1e-6,
+                "relative error {err} at θ = {}",
+                angle(x[0], x[1], x[2])
+            );
         }
     }
 
@@ -101,7 +111,10 @@ mod tests {
         // |F_c| = k (π − θ) / |v| exactly.
         let expected = k * eps / 2e-6;
         let got = norm(f[2]);
-        assert!((got - expected).abs() < 1e-9 * expected, "{got} vs {expected}");
+        assert!(
+            (got - expected).abs() < 1e-9 * expected,
+            "{got} vs {expected}"
+        );
         // A straight joint at rest feels nothing.
         let (e, f) = harmonic_angle(k, std::f64::consts::PI, a, b, [2e-6, 0.0, 0.0]);
         assert_eq!(e, 0.0);

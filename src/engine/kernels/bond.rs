@@ -26,7 +26,9 @@ mod tests {
         };
         let mut g = Lcg(3);
         for _ in 0..200 {
-            let x: Vec<V3> = (0..2).map(|_| [g.next() * 3e-6, g.next() * 3e-6, g.next() * 3e-6]).collect();
+            let x: Vec<V3> = (0..2)
+                .map(|_| [g.next() * 3e-6, g.next() * 3e-6, g.next() * 3e-6])
+                .collect();
             let d = sub(x[0], x[1]);
             let (_, f) = harmonic(k, r0, d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
             let err = max_rel_error(&energy, &[scale(d, f), scale(d, -f)], &x, 1e-13);

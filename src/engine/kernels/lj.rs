@@ -38,7 +38,14 @@ mod tests {
         };
         let mut g = Lcg(7);
         for _ in 0..200 {
-            let x: Vec<V3> = vec![[0.0; 3], [0.85e-6 + g.next() * 1.6e-6, g.next() * 1e-7, g.next() * 1e-7]];
+            let x: Vec<V3> = vec![
+                [0.0; 3],
+                [
+                    0.85e-6 + g.next() * 1.6e-6,
+                    g.next() * 1e-7,
+                    g.next() * 1e-7,
+                ],
+            ];
             let d = sub(x[0], x[1]);
             let (_, f) = lj(eps, sigma, rc, sh, d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
             let err = max_rel_error(&energy, &[scale(d, f), scale(d, -f)], &x, 1e-13);

@@ -27,7 +27,11 @@ pub(crate) fn scale(a: V3, s: f64) -> V3 {
 
 #[inline]
 pub(crate) fn cross(a: V3, b: V3) -> V3 {
-    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
 }
 
 #[inline]
@@ -53,7 +57,11 @@ pub(crate) mod fd {
     /// Relative error between a force and −∇E, over all particles and
     /// coordinates, against the largest force component.
     pub fn max_rel_error(energy: &dyn Fn(&[V3]) -> f64, forces: &[V3], x: &[V3], h: f64) -> f64 {
-        let scale = forces.iter().flatten().fold(0f64, |m, f| m.max(f.abs())).max(1e-300);
+        let scale = forces
+            .iter()
+            .flatten()
+            .fold(0f64, |m, f| m.max(f.abs()))
+            .max(1e-300);
         let mut worst = 0f64;
         for p in 0..x.len() {
             for c in 0..3 {
@@ -70,7 +78,10 @@ pub(crate) mod fd {
     impl Lcg {
         /// Uniform in [0, 1).
         pub fn next(&mut self) -> f64 {
-            self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            self.0 = self
+                .0
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             (self.0 >> 11) as f64 / (1u64 << 53) as f64
         }
     }

@@ -36,7 +36,9 @@ mod tests {
         let (a, rc) = (5e-15, 2e-6);
         let mut g = Lcg(1);
         for _ in 0..200 {
-            let x: Vec<V3> = (0..2).map(|_| [g.next() * 2.4e-6, g.next() * 2.4e-6, g.next() * 1e-6]).collect();
+            let x: Vec<V3> = (0..2)
+                .map(|_| [g.next() * 2.4e-6, g.next() * 2.4e-6, g.next() * 1e-6])
+                .collect();
             let d = sub(x[0], x[1]);
             let r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
             let (_, f) = soft(a, rc, r2);

@@ -1,0 +1,134 @@
+//! `dmp run`: run one realization of a scene and write its outputs.
+
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use crate::model::Realization;
+use crate::runner::{self, RunOptions};
+
+/// Arguments of `dmp run`.
+#[derive(Debug, clap::Args)]
+pub struct RunArgs {
+    /// Scene file.
+    file: PathBuf,
+    /// Output folder (default: the scene's `output`, or out/<scene>).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Override a parameter: `--set d_cell=28um` (repeatable).
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    set: Vec<String>,
+    /// Seed (default: the scene's).
+    #[arg(long)]
+    seed: Option<u64>,
+    /// Run index: distributions are sampled for this run (default: the
+    /// nominal values).
+    #[arg(long)]
+    run_index: Option<u64>,
+    /// Population of the scene's experiment.
+    #[arg(long)]
+    population: Option<String>,
+    /// Run this many steps instead of the scene's.
+    #[arg(long)]
+    steps: Option<u64>,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Write no trajectory.
+    #[arg(long)]
+    no_trajectory: bool,
+    /// No progress bar or summary.
+    #[arg(long, short)]
+    quiet: bool,
+}
+
+/// Run `dmp run`.
+pub fn run(a: RunArgs) -> ExitCode {
+    let src = match super::load(&a.file, &a.set) {
+        Ok(s) => s,
+        Err(code) => return code,
+    };
+    let realization = Realization {
+        seed: a.seed,
+        run_index: a.run_index,
+        population: a.population.clone(),
+    };
+    let model = match src.build(&realization) {
+        Ok(m) => m,
+        Err(d) => {
+            super::report(&src, &d);
+            return ExitCode::from(1);
+        }
+    };
+    let out = a.out.clone().unwrap_or_else(|| runner::default_out(&model));
+    let opts = RunOptions {
+        out: out.clone(),
+        steps: a.steps,
+        no_trajectory: a.no_trajectory,
+    };
+    let threads = a.threads.unwrap_or(0);
+    let pool = match rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
+        Ok(p) => p,
+        Err(e) => {
+            eprintln!("error: cannot start {threads} threads: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let show = !a.quiet && std::io::stderr().is_terminal() && std::env::var_os("CI").is_none();
+    let bar = show.then(|| {
+        let b = indicatif::ProgressBar::new(opts.steps.unwrap_or(model.scene.steps));
+        b.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{spinner} {wide_bar} {pos}/{len} steps  {per_sec}  eta {eta}",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        b
+    });
+    let result = pool.install(|| {
+        runner::run(&model, &opts, |n, _| {
+            if let Some(b) = &bar {
+                b.set_position(n);
+            }
+        })
+    });
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    match result {
+        Ok(s) => {
+            if !a.quiet {
+                println!(
+                    "{}: {} steps, {:.1} s simulated in {:.2} s wall ({:.3e} particle-steps/s on {} thread{}); outputs in {}",
+                    a.file.display(),
+                    s.steps_done,
+                    s.time,
+                    s.wall_seconds,
+                    s.particle_steps_per_second,
+                    s.threads,
+                    if s.threads == 1 { "" } else { "s" },
+                    out.display()
+                );
+                if s.network_switches > 0 {
+                    println!(
+                        "  note: {} switch(es) wait for a network output and did not fire (networks are trained by `dmp ensemble`)",
+                        s.network_switches
+                    );
+                }
+            }
+            ExitCode::SUCCESS
+        }
+        Err((s, e)) => {
+            let report = miette::Report::msg(e.to_string()).wrap_err(format!(
+                "{}: the run stopped at step {} of {}; what it computed is in {}",
+                a.file.display(),
+                s.steps_done,
+                s.steps_planned,
+                out.display()
+            ));
+            eprintln!("{report:?}");
+            eprintln!("  help: {}", e.hint());
+            ExitCode::from(1)
+        }
+    }
+}

@@ -1,0 +1,284 @@
+//! One run of a model with its outputs: the trajectory, the recorded signals
+//! and `summary.json`, each written atomically. A run that fails keeps what
+//! it computed: the trajectory and signals up to the failure are written and
+//! the summary says why it stopped.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use serde::Serialize;
+
+use crate::engine::{Energies, EngineError, Simulation, Stats};
+use crate::io::{atomic, csv, xyz};
+use crate::model::Model;
+
+/// How to run.
+#[derive(Debug, Clone, Default)]
+pub struct RunOptions {
+    /// Output folder.
+    pub out: PathBuf,
+    /// Run this many steps instead of the scene's.
+    pub steps: Option<u64>,
+    /// Write no trajectory even if the scene asks for one.
+    pub no_trajectory: bool,
+}
+
+/// Statistics of the final state of the mobile particles.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct FinalState {
+    /// Mobile particles.
+    pub mobile: usize,
+    /// Mean position, m.
+    pub centroid: [f64; 3],
+    /// Root-mean-square speed, m/s.
+    pub rms_speed: f64,
+    /// Lower corner of their bounding box, m.
+    pub min: [f64; 3],
+    /// Upper corner, m.
+    pub max: [f64; 3],
+}
+
+/// What `summary.json` holds.
+#[derive(Debug, Clone, Serialize)]
+pub struct Summary {
+    /// `ok` or `failed`.
+    pub status: &'static str,
+    /// Why the run stopped early.
+    pub error: Option<String>,
+    /// What to try.
+    pub hint: Option<String>,
+    /// Scene name.
+    pub scene: String,
+    /// Hash of the scene's source.
+    pub hash: String,
+    /// Seed used.
+    pub seed: u64,
+    /// Run index, if sampled.
+    pub run_index: Option<u64>,
+    /// Population, if any.
+    pub population: Option<String>,
+    /// Particles.
+    pub particles: usize,
+    /// Steps asked for.
+    pub steps_planned: u64,
+    /// Steps done.
+    pub steps_done: u64,
+    /// Time step, s.
+    pub timestep: f64,
+    /// Simulated time reached, s.
+    pub time: f64,
+    /// Wall-clock time of the time loop, s.
+    pub wall_seconds: f64,
+    /// Particle-steps per second of wall time.
+    pub particle_steps_per_second: f64,
+    /// Threads.
+    pub threads: usize,
+    /// Energies at the start, J.
+    pub energy_initial: Energies,
+    /// Energies at the end, J.
+    pub energy_final: Energies,
+    /// The final state.
+    pub final_state: FinalState,
+    /// Engine counters.
+    pub stats: Stats,
+    /// Signals written: name → frames.
+    pub signals: Vec<(String, usize)>,
+    /// Switches waiting for a network output (they do not fire without one).
+    pub network_switches: usize,
+}
+
+/// Run a model and write its outputs. `progress(step, total)` is called
+/// every few hundred steps.
+pub fn run(
+    model: &Model,
+    opts: &RunOptions,
+    mut progress: impl FnMut(u64, u64),
+) -> Result<Summary, (Summary, EngineError)> {
+    let start_model = model;
+    let mut sim = match Simulation::new(model) {
+        Ok(s) => s,
+        Err(e) => return Err((empty_summary(model, &e), e)),
+    };
+    let total = opts.steps.unwrap_or(model.scene.steps);
+    let traj_every = if opts.no_trajectory {
+        None
+    } else {
+        model.scene.trajectory_every
+    };
+    let traj_path = opts.out.join("trajectory.xyz");
+    let mut traj = match traj_every {
+        Some(_) => match atomic::AtomicFile::create(&traj_path) {
+            Ok(f) => Some(f),
+            Err(e) => {
+                let err = EngineError::Setup(format!("cannot write {}: {e}", traj_path.display()));
+                return Err((empty_summary(model, &err), err));
+            }
+        },
+        None => None,
+    };
+    let mut io_error: Option<String> = None;
+    let write_frame =
+        |traj: &mut Option<atomic::AtomicFile>, sim: &Simulation, io_error: &mut Option<String>| {
+            if let Some(f) = traj.as_mut() {
+                if let Err(e) = xyz::write_frame(
+                    f.writer(),
+                    start_model,
+                    &sim.state,
+                    sim.step_index(),
+                    sim.time(),
+                ) {
+                    *io_error = Some(e.to_string());
+                }
+            }
+        };
+    write_frame(&mut traj, &sim, &mut io_error);
+    let e0 = sim.energies();
+    let clock = Instant::now();
+    let mut failure = None;
+    let report_every = (total / 200).max(100);
+    while sim.step_index() < total {
+        if let Err(e) = sim.step() {
+            failure = Some(e);
+            break;
+        }
+        let n = sim.step_index();
+        if let Some(every) = traj_every {
+            if n % every == 0 || n == total {
+                write_frame(&mut traj, &sim, &mut io_error);
+            }
+        }
+        if n % report_every == 0 {
+            progress(n, total);
+        }
+    }
+    progress(sim.step_index(), total);
+    let wall = clock.elapsed().as_secs_f64();
+    // Keep what was computed, also when the run failed.
+    if let Some(f) = traj {
+        if let Err(e) = f.commit() {
+            io_error = Some(e.to_string());
+        }
+    }
+    let mut signals = Vec::new();
+    for s in sim.signals() {
+        let mut bytes = Vec::new();
+        if csv::write_signal(&mut bytes, s).is_ok() {
+            let path = opts.out.join("signals").join(format!("{}.csv", s.name));
+            if let Err(e) = atomic::write(&path, &bytes) {
+                io_error = Some(format!("{}: {e}", path.display()));
+            }
+        }
+        signals.push((s.name.clone(), s.frames()));
+    }
+    let steps_done = sim.step_index();
+    let mut summary = Summary {
+        status: if failure.is_some() { "failed" } else { "ok" },
+        error: failure.as_ref().map(|e| e.to_string()),
+        hint: failure.as_ref().map(|e| e.hint().to_string()),
+        scene: model.scene.name.clone(),
+        hash: model.scene.hash.clone(),
+        seed: model.realization.seed.unwrap_or(model.scene.seed),
+        run_index: model.realization.run_index,
+        population: model.realization.population.clone(),
+        particles: model.particles.len(),
+        steps_planned: total,
+        steps_done,
+        timestep: model.scene.timestep,
+        time: sim.time(),
+        wall_seconds: wall,
+        particle_steps_per_second: if wall > 0.0 {
+            (model.particles.len() as f64 * steps_done as f64) / wall
+        } else {
+            0.0
+        },
+        threads: rayon::current_num_threads(),
+        energy_initial: e0,
+        energy_final: sim.energies(),
+        final_state: final_state(&sim),
+        stats: sim.stats,
+        signals,
+        network_switches: crate::engine::network_switches(model),
+    };
+    if let Some(e) = io_error {
+        summary.status = "failed";
+        summary.error = Some(format!("could not write an output: {e}"));
+    }
+    let json = serde_json::to_vec_pretty(&summary).unwrap_or_default();
+    let _ = atomic::write(&opts.out.join("summary.json"), &json);
+    match failure {
+        Some(e) => Err((summary, e)),
+        None => Ok(summary),
+    }
+}
+
+fn final_state(sim: &Simulation) -> FinalState {
+    let s = &sim.state;
+    let mut n = 0usize;
+    let mut c = [0.0; 3];
+    let mut v2 = 0.0;
+    let mut lo = [f64::INFINITY; 3];
+    let mut hi = [f64::NEG_INFINITY; 3];
+    for i in 0..s.len() {
+        if s.frozen[i] {
+            continue;
+        }
+        n += 1;
+        for k in 0..3 {
+            c[k] += s.pos[i][k];
+            lo[k] = lo[k].min(s.pos[i][k]);
+            hi[k] = hi[k].max(s.pos[i][k]);
+            v2 += s.vel[i][k] * s.vel[i][k];
+        }
+    }
+    let d = n.max(1) as f64;
+    if n == 0 {
+        lo = [0.0; 3];
+        hi = [0.0; 3];
+    }
+    FinalState {
+        mobile: n,
+        centroid: [c[0] / d, c[1] / d, c[2] / d],
+        rms_speed: (v2 / d).sqrt(),
+        min: lo,
+        max: hi,
+    }
+}
+
+fn empty_summary(model: &Model, e: &EngineError) -> Summary {
+    Summary {
+        status: "failed",
+        error: Some(e.to_string()),
+        hint: Some(e.hint().to_string()),
+        scene: model.scene.name.clone(),
+        hash: model.scene.hash.clone(),
+        seed: model.realization.seed.unwrap_or(model.scene.seed),
+        run_index: model.realization.run_index,
+        population: model.realization.population.clone(),
+        particles: model.particles.len(),
+        steps_planned: model.scene.steps,
+        steps_done: 0,
+        timestep: model.scene.timestep,
+        time: 0.0,
+        wall_seconds: 0.0,
+        particle_steps_per_second: 0.0,
+        threads: rayon::current_num_threads(),
+        energy_initial: Energies::default(),
+        energy_final: Energies::default(),
+        final_state: FinalState {
+            mobile: 0,
+            centroid: [0.0; 3],
+            rms_speed: 0.0,
+            min: [0.0; 3],
+            max: [0.0; 3],
+        },
+        stats: Stats::default(),
+        signals: vec![],
+        network_switches: crate::engine::network_switches(model),
+    }
+}
+
+/// The default output folder of a scene: the scene's `output`, relative to
+/// the working directory.
+pub fn default_out(model: &Model) -> PathBuf {
+    Path::new(&model.scene.output).to_path_buf()
+}

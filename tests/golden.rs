@@ -1,0 +1,136 @@
+//! Golden outputs per shipped scene: each scene runs a short fixed number of
+//! steps and its recorded signals, energies and final statistics are compared
+//! with the reviewed file `tests/golden/<scene>.json`.
+//!
+//! Tolerance: 1e-9 relative (with an absolute floor of 1e-9 of each signal's
+//! largest value), so that a change of instruction order between compilers
+//! passes and any change of the physics does not. To regenerate after an
+//! intended change: `DMP_BLESS=1 cargo test --release --test golden`, then
+//! review the diff.
+
+use dmp::engine::Simulation;
+use dmp::model::{self, Realization};
+use serde_json::{json, Value};
+
+/// Steps per scene: enough to exercise every interaction and record frames.
+fn steps_for(name: &str, scene_steps: u64) -> u64 {
+    match name {
+        // Past the fingerprint's first frames (30 ms = 6000 steps).
+        n if n.starts_with("sorter_case") => 9_000,
+        // Past its switch at 2 ms (40 000 steps); two particles are cheap.
+        "tether_switch" => scene_steps,
+        _ => scene_steps.min(5_000),
+    }
+}
+
+fn run(path: &std::path::Path) -> Value {
+    let src = model::load(path).unwrap_or_else(|_| panic!("{} loads", path.display()));
+    let m = src.build(&Realization::default()).expect("valid");
+    let name = path.file_stem().unwrap().to_string_lossy().to_string();
+    let steps = steps_for(&name, m.scene.steps);
+    let mut sim = Simulation::new(&m).unwrap_or_else(|e| panic!("{name}: {e}"));
+    while sim.step_index() < steps {
+        sim.step().unwrap_or_else(|e| panic!("{name}: {e}"));
+    }
+    let e = sim.energies();
+    let mobile: Vec<usize> = (0..sim.state.len())
+        .filter(|&i| !sim.state.frozen[i])
+        .collect();
+    let mut centroid = [0.0; 3];
+    for &i in &mobile {
+        for c in 0..3 {
+            centroid[c] += sim.state.pos[i][c] / mobile.len().max(1) as f64;
+        }
+    }
+    let signals: serde_json::Map<String, Value> = sim
+        .signals()
+        .map(|s| {
+            (
+                s.name.clone(),
+                json!({ "channels": s.channels.len(), "times": s.times, "values": s.values }),
+            )
+        })
+        .collect();
+    json!({
+        "scene": name,
+        "steps": steps,
+        "energy": { "kinetic": e.kinetic, "pair": e.pair, "bond": e.bond, "angle": e.angle, "tether": e.tether },
+        "centroid": centroid,
+        "signals": signals,
+    })
+}
+
+/// Compare numbers with the stated tolerance; return the first difference.
+fn compare(path: &str, a: &Value, b: &Value, scale: f64) -> Option<String> {
+    match (a, b) {
+        (Value::Number(x), Value::Number(y)) => {
+            let (x, y) = (x.as_f64().unwrap(), y.as_f64().unwrap());
+            let tol = 1e-9 * x.abs().max(y.abs()).max(scale);
+            ((x - y).abs() > tol).then(|| format!("{path}: {x:e} vs golden {y:e}"))
+        }
+        (Value::Array(xs), Value::Array(ys)) => {
+            if xs.len() != ys.len() {
+                return Some(format!(
+                    "{path}: {} values vs golden {}",
+                    xs.len(),
+                    ys.len()
+                ));
+            }
+            let scale = ys
+                .iter()
+                .filter_map(|v| v.as_f64())
+                .fold(0.0, |m: f64, v| m.max(v.abs()));
+            xs.iter()
+                .zip(ys)
+                .enumerate()
+                .find_map(|(i, (x, y))| compare(&format!("{path}[{i}]"), x, y, scale))
+        }
+        (Value::Object(xs), Value::Object(ys)) => {
+            if xs.keys().ne(ys.keys()) {
+                return Some(format!(
+                    "{path}: keys {:?} vs golden {:?}",
+                    xs.keys().collect::<Vec<_>>(),
+                    ys.keys().collect::<Vec<_>>()
+                ));
+            }
+            xs.iter()
+                .find_map(|(k, x)| compare(&format!("{path}.{k}"), x, &ys[k], 0.0))
+        }
+        _ => (a != b).then(|| format!("{path}: {a} vs golden {b}")),
+    }
+}
+
+#[test]
+fn every_shipped_scene_matches_its_golden_output() {
+    let bless = std::env::var_os("DMP_BLESS").is_some();
+    let mut scenes: Vec<_> = std::fs::read_dir("scenes")
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "dmp"))
+        .collect();
+    scenes.sort();
+    let mut failures = Vec::new();
+    for p in &scenes {
+        let got = run(p);
+        let name = got["scene"].as_str().unwrap().to_string();
+        let golden = std::path::Path::new("tests/golden").join(format!("{name}.json"));
+        match std::fs::read_to_string(&golden) {
+            Ok(text) if !bless => {
+                let want: Value = serde_json::from_str(&text).expect("golden file is JSON");
+                if let Some(d) = compare(&name, &got, &want, 0.0) {
+                    failures.push(format!(
+                        "{name}: {d}\n  (if the change is intended: DMP_BLESS=1 cargo test --release --test golden, and review the diff)"
+                    ));
+                }
+            }
+            _ if bless => {
+                std::fs::write(&golden, serde_json::to_string_pretty(&got).unwrap() + "\n").unwrap()
+            }
+            _ => failures.push(format!(
+                "{name}: no golden file {} (create it with DMP_BLESS=1)",
+                golden.display()
+            )),
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
