@@ -8,6 +8,9 @@
 //! any stage are [`diagnostics::Diagnostic`]s that point at the source.
 
 #![warn(missing_docs)]
+// Numeric code: `!(x <= y)` is how a comparison also refuses NaN, and index
+// loops over x/y/z components read as the formulas they implement.
+#![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
 
 pub mod cli;
 pub mod diagnostics;

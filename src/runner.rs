@@ -93,11 +93,11 @@ pub fn run(
     model: &Model,
     opts: &RunOptions,
     mut progress: impl FnMut(u64, u64),
-) -> Result<Summary, (Summary, EngineError)> {
+) -> Result<Summary, Box<(Summary, EngineError)>> {
     let start_model = model;
     let mut sim = match Simulation::new(model) {
         Ok(s) => s,
-        Err(e) => return Err((empty_summary(model, &e), e)),
+        Err(e) => return Err(Box::new((empty_summary(model, &e), e))),
     };
     let total = opts.steps.unwrap_or(model.scene.steps);
     let traj_every = if opts.no_trajectory {
@@ -111,7 +111,7 @@ pub fn run(
             Ok(f) => Some(f),
             Err(e) => {
                 let err = EngineError::Setup(format!("cannot write {}: {e}", traj_path.display()));
-                return Err((empty_summary(model, &err), err));
+                return Err(Box::new((empty_summary(model, &err), err)));
             }
         },
         None => None,
@@ -206,7 +206,7 @@ pub fn run(
     let json = serde_json::to_vec_pretty(&summary).unwrap_or_default();
     let _ = atomic::write(&opts.out.join("summary.json"), &json);
     match failure {
-        Some(e) => Err((summary, e)),
+        Some(e) => Err(Box::new((summary, e))),
         None => Ok(summary),
     }
 }

@@ -1,3 +1,4 @@
+#![allow(clippy::needless_range_loop)]
 //! Golden outputs per shipped scene: each scene runs a short fixed number of
 //! steps and its recorded signals, energies and final statistics are compared
 //! with the reviewed file `tests/golden/<scene>.json`.

@@ -1,3 +1,4 @@
+#![allow(clippy::needless_range_loop)]
 //! The engine against analytic results: energy conservation, momentum,
 //! drag decay, tether oscillation, rigid bonds, switches and determinism.
 //! Run in release (`cargo test --release`); each test states its bound.

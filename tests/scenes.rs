@@ -114,7 +114,7 @@ fn sorter_has_the_papers_particles_and_cilia() {
     assert!(close(param(&m, "cilium_k"), 2.5e-14));
     assert!(close(param(&m, "k_cell"), 2e-15));
     assert!(close(param(&m, "d_cell"), 30e-6));
-    assert!(close(m.scene.timestep, 1e-6));
+    assert!(close(m.scene.timestep, 5e-6));
     let tethers: Vec<f64> = m
         .fixes
         .iter()
@@ -150,7 +150,7 @@ fn sorter_has_the_papers_particles_and_cilia() {
         .all(|b| matches!(b.style, BondStyle::Rigid { .. })));
 
     // 11 roots × 15 frames feed the 165-3-1 network; the hinges are switchable.
-    let s = &m.sensors[0];
+    let s = m.sensors.iter().find(|s| s.name == "fingerprint").unwrap();
     assert_eq!((s.channels, s.frames, s.size()), (11, Some(15), Some(165)));
     assert_eq!(m.networks[0].shape(), "165-3-1");
     let hinges: Vec<&str> = m

@@ -1,6 +1,7 @@
 //! The command-line interface. Thin: parse arguments, call the library,
 //! print, and choose the exit code (0 valid, 1 scene errors, 2 usage or I/O).
 
+mod bench;
 mod check;
 mod run;
 
@@ -37,6 +38,8 @@ enum Command {
     },
     /// Run one realization of a scene and write its outputs.
     Run(run::RunArgs),
+    /// Time the engine: particle-steps per second on the sorter and on soft-disk gases.
+    Bench(bench::BenchArgs),
     /// Print the typed model of a scene as JSON.
     Model {
         /// Scene file.
@@ -62,6 +65,7 @@ pub fn main() -> ExitCode {
     match cli.command {
         Command::Check { files, set, quiet } => check::run(&files, &set, quiet),
         Command::Run(args) => run::run(args),
+        Command::Bench(args) => bench::run(args),
         Command::Model {
             file,
             set,

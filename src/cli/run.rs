@@ -118,7 +118,8 @@ pub fn run(a: RunArgs) -> ExitCode {
             }
             ExitCode::SUCCESS
         }
-        Err((s, e)) => {
+        Err(failure) => {
+            let (s, e) = *failure;
             let report = miette::Report::msg(e.to_string()).wrap_err(format!(
                 "{}: the run stopped at step {} of {}; what it computed is in {}",
                 a.file.display(),

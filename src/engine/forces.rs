@@ -26,6 +26,26 @@ pub struct PairTerm {
 }
 
 impl PairTerm {
+    /// The force factor alone (the energy costs a cosine the force does not need).
+    #[inline]
+    pub fn force(&self, r2: f64) -> f64 {
+        match self.style {
+            PairStyle::Soft { a, rc } => {
+                if r2 >= rc * rc {
+                    return 0.0;
+                }
+                let r = r2.sqrt();
+                let k = std::f64::consts::PI / rc;
+                if r > 1e-12 * rc {
+                    a * k * (k * r).sin() / r
+                } else {
+                    a * k * k
+                }
+            }
+            PairStyle::LennardJones { .. } => self.eval(r2).1,
+        }
+    }
+
     /// Energy and force factor at squared distance r2.
     #[inline]
     pub fn eval(&self, r2: f64) -> (f64, f64) {
@@ -281,7 +301,9 @@ impl Forces {
     /// Compute every force on the mobile particles. `active[k]` says whether
     /// model interaction k acts. Drag uses the velocities in `state.vel`;
     /// `with_drag` = false leaves drag out (the overdamped integrator treats
-    /// it implicitly). Returns the potential energies (kinetic left 0).
+    /// it implicitly). With `energy`, also returns the potential energies
+    /// (kinetic left 0); without, the pair energy is left 0 and the forces
+    /// are the same.
     pub fn compute(
         &mut self,
         state: &mut State,
@@ -289,6 +311,7 @@ impl Forces {
         geom: &Geometry,
         active: &[bool],
         with_drag: bool,
+        energy: bool,
     ) -> Energies {
         let mut e = Energies::default();
         let State {
@@ -339,11 +362,16 @@ impl Forces {
                         while mask != 0 {
                             let k = mask.trailing_zeros() as usize;
                             mask &= mask - 1;
-                            let (ep, fp) = pairs[k].eval(r2);
+                            let fp = if energy {
+                                let (ep, fp) = pairs[k].eval(r2);
+                                ei += share * ep;
+                                fp
+                            } else {
+                                pairs[k].force(r2)
+                            };
                             acc[0] += fp * d[0];
                             acc[1] += fp * d[1];
                             acc[2] += fp * d[2];
-                            ei += share * ep;
                         }
                     }
                     *f = acc;

@@ -45,14 +45,19 @@ impl Geometry {
         self.hi[a] - self.lo[a]
     }
 
-    /// a − b, with the minimum image on periodic axes.
+    /// a − b, with the minimum image on periodic axes. Positions are kept
+    /// inside the box, so one correction by the box length suffices.
     #[inline]
     pub fn delta(&self, a: V3, b: V3) -> V3 {
         let mut d = [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
         for (k, dk) in d.iter_mut().enumerate() {
             if self.periodic[k] {
                 let l = self.len(k);
-                *dk -= l * (*dk / l).round();
+                if *dk > 0.5 * l {
+                    *dk -= l;
+                } else if *dk < -0.5 * l {
+                    *dk += l;
+                }
             }
         }
         d

@@ -83,6 +83,8 @@ pub struct Simulation {
     total_steps: u64,
     max_stretch: f64,
     potential: Energies,
+    /// Whether `potential` holds the pair energy of the current state.
+    energy_fresh: bool,
     old: Vec<V3>,
     /// Interaction names, for errors.
     names: Vec<String>,
@@ -198,6 +200,7 @@ impl Simulation {
             total_steps: model.scene.steps,
             max_stretch: model.scene.max_stretch,
             potential: Energies::default(),
+            energy_fresh: false,
             old: vec![[0.0; 3]; n],
             names: model.interactions.iter().map(|i| i.name.clone()).collect(),
             particle_paths,
@@ -227,8 +230,22 @@ impl Simulation {
         self.total_steps
     }
 
-    /// Energies of the current state, J.
-    pub fn energies(&self) -> Energies {
+    /// Energies of the current state, J. The pair energy is evaluated on
+    /// demand (the time loop computes forces only); the forces it recomputes
+    /// on the way are the same.
+    pub fn energies(&mut self) -> Energies {
+        if !self.energy_fresh {
+            let with_drag = self.integrator == Integrator::Verlet;
+            self.potential = self.forces.compute(
+                &mut self.state,
+                &self.nl,
+                &self.geom,
+                &self.active,
+                with_drag,
+                true,
+            );
+            self.energy_fresh = true;
+        }
         let s = &self.state;
         let kinetic: f64 = s
             .vel
@@ -286,7 +303,9 @@ impl Simulation {
             &self.geom,
             &self.active,
             with_drag,
+            false,
         );
+        self.energy_fresh = false;
     }
 
     fn record(&mut self) {
@@ -415,7 +434,7 @@ impl Simulation {
     }
 
     /// Run until the scene's step count, calling `each` after every step.
-    pub fn run(&mut self, mut each: impl FnMut(&Simulation)) -> Result<(), EngineError> {
+    pub fn run(&mut self, mut each: impl FnMut(&mut Simulation)) -> Result<(), EngineError> {
         while self.step < self.total_steps {
             self.step()?;
             each(self);
@@ -438,8 +457,8 @@ impl Simulation {
         let s = &self.state;
         let bad = (0..s.len()).find(|&i| {
             !s.frozen[i]
-                && !(s.pos[i].iter().all(|x| x.is_finite())
-                    && s.vel[i].iter().all(|x| x.is_finite()))
+                && (s.pos[i].iter().any(|x| !x.is_finite())
+                    || s.vel[i].iter().any(|x| !x.is_finite()))
         });
         if let Some(i) = bad {
             let what = if s.pos[i].iter().all(|x| x.is_finite()) {

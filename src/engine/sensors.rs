@@ -103,7 +103,7 @@ impl Recorder {
     #[inline]
     pub fn due(&self, n: u64) -> bool {
         n >= self.first
-            && (n - self.first) % self.sensor.every_steps == 0
+            && (n - self.first).is_multiple_of(self.sensor.every_steps)
             && self
                 .sensor
                 .frames

@@ -70,6 +70,9 @@ pub(super) struct Builder<'a> {
     pub groups: GroupTree,
     pub deferred: Vec<Deferred<'a>>,
     pub aliases: Vec<Alias<'a>>,
+    /// Groups left empty by an error already reported: selecting them
+    /// reports nothing more.
+    pub poisoned: Vec<Vec<Key>>,
     pub iterations: usize,
     /// Paths of the interactions, parallel to `model.interactions`.
     pub interaction_keys: Vec<Vec<Key>>,
@@ -98,6 +101,7 @@ impl<'a> Builder<'a> {
             groups: GroupTree::new(),
             deferred: vec![],
             aliases: vec![],
+            poisoned: vec![],
             iterations: 0,
             interaction_keys: vec![],
             interaction_set: Default::default(),
@@ -473,12 +477,14 @@ impl<'a> Builder<'a> {
 
         // Arguments are evaluated where the placement stands.
         let Some(vars) = self.bind_args(comp, p, scope) else {
+            self.poisoned.push(prefix);
             return;
         };
 
         let mut local = Transform::identity();
         for t in &p.transforms {
             let Some(step) = self.transform(t, scope) else {
+                self.poisoned.push(prefix);
                 return;
             };
             local = step.after(&local);

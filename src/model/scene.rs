@@ -381,9 +381,11 @@ impl<'a> Builder<'a> {
         let overrides: Vec<_> = p.assignments();
         p.finish(self);
         let (Some(ty), Some(points), Some(velocity)) = (ty, points, velocity) else {
+            self.poisoned.push(path);
             return;
         };
         if points.is_empty() {
+            self.poisoned.push(path.clone());
             self.error(
                 Diagnostic::new(
                     Code::GroupEmpty,

@@ -206,6 +206,16 @@ impl<'a> Builder<'a> {
                 return Some(out);
             }
         }
+        // A group left empty by an earlier error has reported why already.
+        let mut rel: Vec<PatKey> = scope.prefix.iter().map(key_pattern).collect();
+        rel.extend_from_slice(&pat);
+        if self
+            .poisoned
+            .iter()
+            .any(|p| super::groups::matches(&pat, p) || super::groups::matches(&rel, p))
+        {
+            return None;
+        }
         // A selection that failed has reported why already.
         if self.aliases.iter().any(|a| {
             a.state == 2 && !self.groups.exists(&a.path) && super::groups::matches(&pat, &a.path)
@@ -269,6 +279,14 @@ impl<'a> Builder<'a> {
                 self.resolve_alias(k);
             }
             let nodes = self.groups.select(&c);
+            let failed =
+                |n: &&super::groups::Node| self.poisoned.iter().any(|p| n.path.starts_with(p));
+            if !nodes.is_empty()
+                && nodes.iter().all(|n| n.members.is_empty())
+                && nodes.iter().any(failed)
+            {
+                return None;
+            }
             if !nodes.is_empty() {
                 return Some(nodes.into_iter().map(|n| n.members.clone()).collect());
             }

@@ -12,9 +12,10 @@ pub fn soft(a: f64, rc: f64, r2: f64) -> (f64, f64) {
     }
     let r = r2.sqrt();
     let k = std::f64::consts::PI / rc;
-    let e = a * (1.0 + (k * r).cos());
+    let (sin, cos) = (k * r).sin_cos();
+    let e = a * (1.0 + cos);
     // sin(kr)/r stays finite as r → 0 (→ k); use the limit there.
-    let sinc = if r > 1e-12 * rc { (k * r).sin() / r } else { k };
+    let sinc = if r > 1e-12 * rc { sin / r } else { k };
     (e, a * k * sinc)
 }
 

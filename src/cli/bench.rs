@@ -1,0 +1,182 @@
+//! `dmp bench`: particle-steps per second of the engine on the sorter and on
+//! soft-disk gases of growing size, on one thread and on all, as medians of
+//! repeated timings (this machine is shared and noisy).
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Instant;
+
+use crate::engine::Simulation;
+use crate::model::{self, Model, Realization};
+
+/// Arguments of `dmp bench`.
+#[derive(Debug, clap::Args)]
+pub struct BenchArgs {
+    /// Soft-disk sizes (particles).
+    #[arg(long, value_delimiter = ',', default_values_t = [10_000usize, 100_000, 1_000_000])]
+    sizes: Vec<usize>,
+    /// Timed repetitions per case; the median is reported.
+    #[arg(long, default_value_t = 5)]
+    repeats: usize,
+    /// The sorter scene to time.
+    #[arg(long, default_value = "scenes/sorter_case1.dmp")]
+    sorter: PathBuf,
+    /// Write the results as JSON here too.
+    #[arg(long)]
+    json: Option<PathBuf>,
+}
+
+/// A soft-disk gas of about `n` particles on a square lattice in a periodic
+/// box, with random velocities.
+pub fn soft_disks(n: usize) -> String {
+    let side = (n as f64).sqrt().ceil() as usize;
+    let l = 2.0 * side as f64;
+    format!(
+        r#"
+scene bench {{
+  dimension 2
+  x 0 um .. {l} um, periodic
+  y 0 um .. {l} um, periodic
+  timestep 0.5 us
+  steps 1000
+  seed 1
+}}
+param vy = normal(0 mm/s, 1 mm/s)
+type disk {{ mass 1e-11 kg }}
+rect gas {{ from (0.5 um, 0.5 um); to ({h} um, {h} um); spacing 2 um; type disk; velocity (1 mm/s, vy) }}
+pair soft contact between all, all {{ A 5e-15 J; rc 2.2 um }}
+"#,
+        h = l - 1.5
+    )
+}
+
+fn build(text: &str) -> Result<Model, String> {
+    let src = model::load_str("bench.dmp", text).map_err(|e| e.0.sources.render(&e.1, false))?;
+    src.build(&Realization {
+        seed: None,
+        run_index: Some(0),
+        population: None,
+    })
+    .map_err(|d| src.sources.render(&d, false))
+}
+
+#[derive(Debug, serde::Serialize)]
+struct Case {
+    name: String,
+    particles: usize,
+    threads: usize,
+    steps: u64,
+    median_seconds: f64,
+    particle_steps_per_second: f64,
+    ns_per_particle_step: f64,
+}
+
+fn time(model: &Model, threads: usize, repeats: usize, name: &str) -> Result<Case, String> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| e.to_string())?;
+    pool.install(|| {
+        let mut sim = Simulation::new(model).map_err(|e| e.to_string())?;
+        // Size the sample to about a quarter of a second.
+        let clock = Instant::now();
+        let mut probe = 0u64;
+        while clock.elapsed().as_secs_f64() < 0.05 || probe < 3 {
+            sim.step().map_err(|e| e.to_string())?;
+            probe += 1;
+        }
+        let per_step = clock.elapsed().as_secs_f64() / probe as f64;
+        let steps = ((0.25 / per_step) as u64).clamp(3, 200_000);
+        let mut samples = Vec::with_capacity(repeats);
+        for _ in 0..repeats {
+            let t = Instant::now();
+            for _ in 0..steps {
+                sim.step().map_err(|e| e.to_string())?;
+            }
+            samples.push(t.elapsed().as_secs_f64());
+        }
+        samples.sort_by(f64::total_cmp);
+        let median = samples[samples.len() / 2];
+        let n = model.particles.len();
+        let ps = n as f64 * steps as f64 / median;
+        Ok(Case {
+            name: name.to_string(),
+            particles: n,
+            threads,
+            steps,
+            median_seconds: median,
+            particle_steps_per_second: ps,
+            ns_per_particle_step: 1e9 / ps,
+        })
+    })
+}
+
+/// Run `dmp bench`.
+pub fn run(a: BenchArgs) -> ExitCode {
+    let all = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let mut threads = vec![1];
+    if all > 1 {
+        threads.push(all);
+    }
+    let mut cases = Vec::new();
+    let mut models = Vec::new();
+    match model::load(&a.sorter)
+        .ok()
+        .map(|s| s.build(&Realization::default()))
+    {
+        Some(Ok(m)) => models.push(("sorter".to_string(), m)),
+        _ => {
+            eprintln!("error: cannot build {}", a.sorter.display());
+            return ExitCode::from(2);
+        }
+    }
+    for &n in &a.sizes {
+        match build(&soft_disks(n)) {
+            Ok(m) => models.push((format!("soft disks {n}"), m)),
+            Err(e) => {
+                eprintln!("{e}");
+                return ExitCode::from(1);
+            }
+        }
+    }
+    println!(
+        "{:<20} {:>10} {:>8} {:>14} {:>12}",
+        "case", "particles", "threads", "particle-steps/s", "ns/particle-step"
+    );
+    for (name, m) in &models {
+        for &t in &threads {
+            match time(m, t, a.repeats, name) {
+                Ok(c) => {
+                    println!(
+                        "{:<20} {:>10} {:>8} {:>14.3e} {:>12.1}",
+                        c.name,
+                        c.particles,
+                        c.threads,
+                        c.particle_steps_per_second,
+                        c.ns_per_particle_step
+                    );
+                    cases.push(c);
+                }
+                Err(e) => {
+                    eprintln!("error: {name}: {e}");
+                    return ExitCode::from(1);
+                }
+            }
+        }
+    }
+    if let Some(sorter) = cases.iter().find(|c| c.name == "sorter" && c.threads == 1) {
+        let pass = models[0].1.scene.steps as f64 * sorter.median_seconds / sorter.steps as f64;
+        println!(
+            "one sorter pass ({} steps) on one core: {pass:.2} s",
+            models[0].1.scene.steps
+        );
+    }
+    if let Some(p) = a.json {
+        let json = serde_json::to_vec_pretty(&cases).unwrap_or_default();
+        if let Err(e) = crate::io::atomic::write(&p, &json) {
+            eprintln!("error: cannot write {}: {e}", p.display());
+            return ExitCode::from(2);
+        }
+    }
+    ExitCode::SUCCESS
+}

@@ -1,0 +1,101 @@
+#![allow(clippy::needless_range_loop)]
+//! The sorter device runs: a cell placed at the inlet crosses the ciliated
+//! section, bends the cilia, leaves a tether-force signal at each of the 11
+//! roots, and stays a simple closed ring (SORTER.md: a soft ring can buckle).
+
+use dmp::engine::Simulation;
+use dmp::model::{self, Model, Realization};
+
+fn sorter(k_cell: &str, d_cell: &str) -> Model {
+    let Ok(mut src) = model::load(std::path::Path::new("scenes/sorter_case1.dmp")) else {
+        panic!("the sorter loads")
+    };
+    src.set_overrides(&[
+        ("k_cell".into(), k_cell.into()),
+        ("d_cell".into(), d_cell.into()),
+    ])
+    .unwrap();
+    src.build(&Realization::default())
+        .unwrap_or_else(|d| panic!("{}", src.sources.render(&d, false)))
+}
+
+fn cross(o: [f64; 3], a: [f64; 3], b: [f64; 3]) -> f64 {
+    (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+}
+
+/// Whether two segments properly intersect.
+fn intersect(p: [f64; 3], q: [f64; 3], r: [f64; 3], s: [f64; 3]) -> bool {
+    let d1 = cross(r, s, p);
+    let d2 = cross(r, s, q);
+    let d3 = cross(p, q, r);
+    let d4 = cross(p, q, s);
+    d1 * d2 < 0.0 && d3 * d4 < 0.0
+}
+
+fn ring_is_simple(ring: &[[f64; 3]]) -> bool {
+    let n = ring.len();
+    for a in 0..n {
+        for b in a + 2..n {
+            if a == 0 && b == n - 1 {
+                continue;
+            }
+            if intersect(ring[a], ring[(a + 1) % n], ring[b], ring[(b + 1) % n]) {
+                return false;
+            }
+        }
+    }
+    true
+}
+
+fn pass(k_cell: &str, d_cell: &str) {
+    let m = sorter(k_cell, d_cell);
+    let cell: Vec<usize> = m
+        .groups
+        .iter()
+        .find(|g| g.path == "cell")
+        .unwrap()
+        .members
+        .iter()
+        .map(|&i| i as usize)
+        .collect();
+    let mut sim = Simulation::new(&m).unwrap();
+    let x0 = cell.iter().map(|&i| sim.state.pos[i][0]).sum::<f64>() / cell.len() as f64;
+    while sim.step_index() < m.scene.steps {
+        sim.step().unwrap_or_else(|e| panic!("k = {k_cell}: {e}"));
+        if sim.step_index().is_multiple_of(500) {
+            let ring: Vec<[f64; 3]> = cell.iter().map(|&i| sim.state.pos[i]).collect();
+            assert!(
+                ring_is_simple(&ring),
+                "k = {k_cell}, d = {d_cell}: the membrane crosses itself at t = {:.3} s",
+                sim.time()
+            );
+        }
+    }
+    let x1 = cell.iter().map(|&i| sim.state.pos[i][0]).sum::<f64>() / cell.len() as f64;
+    assert!(
+        x0 < 0.0 && x1 > 150e-6,
+        "k = {k_cell}: the cell went from x = {x0:e} to {x1:e} m"
+    );
+    let f = sim.signals().find(|s| s.name == "fingerprint").unwrap();
+    assert_eq!((f.channels.len(), f.frames()), (11, 15));
+    for c in 0..11 {
+        let peak = (0..15).map(|t| f.values[t * 11 + c]).fold(0.0, f64::max);
+        assert!(
+            peak > 1e-11,
+            "k = {k_cell}: root {c} felt at most {peak:e} N"
+        );
+    }
+    let total: f64 = f.values.iter().sum();
+    eprintln!("k = {k_cell}, d = {d_cell}: cell from x = {:.1} to {:.1} um; fingerprint total {total:.3e} N", x0 * 1e6, x1 * 1e6);
+}
+
+#[test]
+fn a_soft_cell_crosses_and_stays_a_ring() {
+    // The softest cell of Table 1 (case 1, 1.8 fJ) at the largest diameter.
+    pass("1.8 fJ", "33 um");
+}
+
+#[test]
+fn a_rigid_cell_crosses_and_stays_a_ring() {
+    pass("22 fJ", "27 um");
+}
