@@ -1,0 +1,132 @@
+//! The `dmp` command as a user meets it: exit codes, outputs on disk, and
+//! bit-identical results whatever the thread count.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn dmp(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_dmp"))
+        .args(args)
+        .env("CI", "1")
+        .output()
+        .expect("dmp runs")
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let p = std::env::temp_dir().join(format!("dmp-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&p);
+    p
+}
+
+#[test]
+fn check_exit_codes_are_0_1_and_2() {
+    assert_eq!(
+        dmp(&["check", "scenes/soft_disks.dmp"]).status.code(),
+        Some(0)
+    );
+    let bad = dmp(&["check", "tests/bad/unit_mismatch_timestep.dmp"]);
+    assert_eq!(bad.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("dmp::unit::mismatch"));
+    assert_eq!(dmp(&["check", "no/such/file.dmp"]).status.code(), Some(2));
+    assert_eq!(dmp(&["check", "--no-such-flag"]).status.code(), Some(2));
+}
+
+fn read(dir: &Path, file: &str) -> Vec<u8> {
+    std::fs::read(dir.join(file)).unwrap_or_else(|e| panic!("{}: {e}", dir.join(file).display()))
+}
+
+#[test]
+fn run_writes_its_outputs_and_does_not_depend_on_threads() {
+    let (a, b) = (tmp("t1"), tmp("t2"));
+    for (dir, threads) in [(&a, "1"), (&b, "2")] {
+        let out = dmp(&[
+            "run",
+            "scenes/chain_3d.dmp",
+            "--steps",
+            "600",
+            "--threads",
+            threads,
+            "--out",
+            dir.to_str().unwrap(),
+        ]);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    for f in ["trajectory.xyz", "signals/tips.csv"] {
+        assert_eq!(
+            read(&a, f),
+            read(&b, f),
+            "{f} differs between 1 and 2 threads"
+        );
+    }
+    let summary: serde_json::Value = serde_json::from_slice(&read(&a, "summary.json")).unwrap();
+    assert_eq!(summary["status"], "ok");
+    assert_eq!(summary["steps_done"], 600);
+    let xyz = String::from_utf8(read(&a, "trajectory.xyz")).unwrap();
+    // Frames at step 0, every 100 us (500 steps), and the last step (600).
+    assert_eq!(
+        xyz.lines()
+            .filter(|l| l.contains("Properties=species"))
+            .count(),
+        3
+    );
+    // No temporary file is left behind.
+    assert!(std::fs::read_dir(&a).unwrap().all(|e| !e
+        .unwrap()
+        .file_name()
+        .to_string_lossy()
+        .contains(".tmp")));
+    let _ = std::fs::remove_dir_all(&a);
+    let _ = std::fs::remove_dir_all(&b);
+}
+
+#[test]
+fn a_failed_run_keeps_what_it_computed_and_says_why() {
+    let dir = tmp("blowup");
+    let scene = dir.with_extension("dmp");
+    std::fs::write(
+        &scene,
+        r#"
+scene blowup {
+  dimension 2
+  timestep 1 ms
+  steps 1000
+  trajectory 1 ms
+}
+type bead { mass 1e-15 kg }
+line pair { from (0 um, 0 um); to (1 um, 0 um); count 2; type bead }
+bond harmonic along pair { k 1 N/m }
+particle other { at (0.2 um, 0.1 um); type bead }
+pair soft push between all, all { A 1e-12 J; rc 2 um; exclude bonded }
+"#,
+    )
+    .unwrap();
+    let out = dmp(&[
+        "run",
+        scene.to_str().unwrap(),
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("step") && err.contains("smaller `timestep`"),
+        "{err}"
+    );
+    let summary: serde_json::Value = serde_json::from_slice(&read(&dir, "summary.json")).unwrap();
+    assert_eq!(summary["status"], "failed");
+    let done = summary["steps_done"].as_u64().unwrap();
+    assert!(done < 1000);
+    let xyz = String::from_utf8(read(&dir, "trajectory.xyz")).unwrap();
+    assert!(
+        xyz.lines()
+            .filter(|l| l.contains("Properties=species"))
+            .count() as u64
+            >= done.max(1)
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+    let _ = std::fs::remove_file(&scene);
+}
