@@ -182,25 +182,30 @@ impl Constraints {
             let idx = self.at(c.k, c.l);
             self.env[idx] += v;
         }
-        // Envelope Cholesky, row by row.
+        // Envelope Cholesky, row by row: row i holds columns first[i]..=i.
+        let (first, row) = (&self.first, &self.row);
         for i in 0..self.rods.len() {
-            let fi = self.first[i];
+            let fi = first[i];
+            let (done, rest) = self.env.split_at_mut(row[i]);
+            let ri = &mut rest[..=i - fi];
             for j in fi..=i {
-                let fj = self.first[j];
+                let fj = first[j];
                 let from = fi.max(fj);
-                let mut sum = self.env[self.at(i, j)];
-                for k in from..j {
-                    sum -= self.env[self.at(i, k)] * self.env[self.at(j, k)];
-                }
+                let mut sum = ri[j - fi];
                 if j == i {
+                    for v in &ri[from - fi..j - fi] {
+                        sum -= v * v;
+                    }
                     if !(sum > 0.0) {
                         return false;
                     }
-                    let idx = self.at(i, i);
-                    self.env[idx] = sum.sqrt();
+                    ri[i - fi] = sum.sqrt();
                 } else {
-                    let idx = self.at(i, j);
-                    self.env[idx] = sum / self.env[self.at(j, j)];
+                    let rj = &done[row[j]..row[j + 1]];
+                    for (a, b) in ri[from - fi..j - fi].iter().zip(&rj[from - fj..j - fj]) {
+                        sum -= a * b;
+                    }
+                    ri[j - fi] = sum / rj[j - fj];
                 }
             }
         }
@@ -210,19 +215,23 @@ impl Constraints {
     /// Solve L Lᵀ x = x in place.
     fn substitute(&mut self) {
         let n = self.rods.len();
+        let (first, row, env, x) = (&self.first, &self.row, &self.env, &mut self.x);
         for i in 0..n {
-            let mut s = self.x[i];
-            for k in self.first[i]..i {
-                s -= self.env[self.at(i, k)] * self.x[k];
+            let ri = &env[row[i]..row[i + 1]];
+            let fi = first[i];
+            let mut s = x[i];
+            for (l, xk) in ri[..i - fi].iter().zip(&x[fi..i]) {
+                s -= l * xk;
             }
-            self.x[i] = s / self.env[self.at(i, i)];
+            x[i] = s / ri[i - fi];
         }
         for i in (0..n).rev() {
-            let xi = self.x[i] / self.env[self.at(i, i)];
-            self.x[i] = xi;
-            for k in self.first[i]..i {
-                let l = self.env[self.at(i, k)];
-                self.x[k] -= l * xi;
+            let ri = &env[row[i]..row[i + 1]];
+            let fi = first[i];
+            let xi = x[i] / ri[i - fi];
+            x[i] = xi;
+            for (l, xk) in ri[..i - fi].iter().zip(&mut x[fi..i]) {
+                *xk -= l * xi;
             }
         }
     }
