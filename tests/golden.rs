@@ -16,8 +16,8 @@ use serde_json::{json, Value};
 /// Steps per scene: enough to exercise every interaction and record frames.
 fn steps_for(name: &str, scene_steps: u64) -> u64 {
     match name {
-        // Past the fingerprint's first frames (30 ms = 6000 steps).
-        n if n.starts_with("sorter_case") => 9_000,
+        // Past the fingerprint's first frames (40 ms = 2000 steps).
+        n if n.starts_with("sorter_case") => 3_000,
         // Past its switch at 2 ms (40 000 steps); two particles are cheap.
         "tether_switch" => scene_steps,
         _ => scene_steps.min(5_000),
@@ -115,22 +115,23 @@ fn every_shipped_scene_matches_its_golden_output() {
         let got = run(p);
         let name = got["scene"].as_str().unwrap().to_string();
         let golden = std::path::Path::new("tests/golden").join(format!("{name}.json"));
-        match std::fs::read_to_string(&golden) {
-            Ok(text) if !bless => {
+        let differs = match std::fs::read_to_string(&golden) {
+            Ok(text) => {
                 let want: Value = serde_json::from_str(&text).expect("golden file is JSON");
-                if let Some(d) = compare(&name, &got, &want, 0.0) {
-                    failures.push(format!(
-                        "{name}: {d}\n  (if the change is intended: DMP_BLESS=1 cargo test --release --test golden, and review the diff)"
-                    ));
-                }
+                compare(&name, &got, &want, 0.0)
             }
-            _ if bless => {
+            Err(_) => Some(format!("no golden file {}", golden.display())),
+        };
+        // Blessing rewrites only what is out of tolerance, so that the diff
+        // shows real changes.
+        match differs {
+            Some(_) if bless => {
                 std::fs::write(&golden, serde_json::to_string_pretty(&got).unwrap() + "\n").unwrap()
             }
-            _ => failures.push(format!(
-                "{name}: no golden file {} (create it with DMP_BLESS=1)",
-                golden.display()
+            Some(d) => failures.push(format!(
+                "{name}: {d}\n  (if the change is intended: DMP_BLESS=1 cargo test --release --test golden, and review the diff)"
             )),
+            None => {}
         }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));

@@ -114,7 +114,7 @@ fn sorter_has_the_papers_particles_and_cilia() {
     assert!(close(param(&m, "cilium_k"), 2.5e-14));
     assert!(close(param(&m, "k_cell"), 2e-15));
     assert!(close(param(&m, "d_cell"), 30e-6));
-    assert!(close(m.scene.timestep, 5e-6));
+    assert!(close(m.scene.timestep, 2e-5));
     let tethers: Vec<f64> = m
         .fixes
         .iter()

@@ -77,6 +77,12 @@ pub struct Constraints {
     live: Vec<bool>,
     dir: Vec<V3>,
     x: Vec<f64>,
+    /// The factor in `env` is that of the current positions (left by RATTLE,
+    /// and exactly what the next SHAKE would build from its old positions).
+    cached: bool,
+    /// The multipliers of the last SHAKE, a first guess for the next: the
+    /// constraint forces change little from step to step.
+    warm: Vec<f64>,
 }
 
 impl Constraints {
@@ -138,12 +144,38 @@ impl Constraints {
             live: vec![false; m],
             dir: vec![[0.0; 3]; m],
             x: vec![0.0; m],
+            cached: false,
+            warm: vec![0.0; m],
         }
     }
 
     /// Whether there are any.
     pub fn is_empty(&self) -> bool {
         self.rods.is_empty()
+    }
+
+    /// Forget the cached factorisation (the set of acting rods changed).
+    pub fn invalidate(&mut self) {
+        self.cached = false;
+        self.warm.iter_mut().for_each(|l| *l = 0.0);
+    }
+
+    /// Move the ends of every live rod by multipliers `l` along `dir`.
+    fn displace(&self, warm: bool, pos: &mut [V3], vel: &mut [V3], w: &[f64], dt: f64) {
+        let l = if warm { &self.warm } else { &self.x };
+        for (k, r) in self.rods.iter().enumerate() {
+            if !self.live[k] || l[k] == 0.0 {
+                continue;
+            }
+            let (i, j) = (r.i as usize, r.j as usize);
+            for c in 0..3 {
+                let d = l[k] * self.dir[k][c];
+                pos[i][c] -= w[i] * d;
+                pos[j][c] += w[j] * d;
+                vel[i][c] -= w[i] * d / dt;
+                vel[j][c] += w[j] * d / dt;
+            }
+        }
     }
 
     fn select_live(&mut self, w: &[f64], active: &[bool]) {
@@ -250,13 +282,19 @@ impl Constraints {
         geom: &Geometry,
         active: &[bool],
     ) -> Result<(), NoConvergence> {
-        self.select_live(w, active);
-        for (k, r) in self.rods.iter().enumerate() {
-            self.dir[k] = geom.delta(old[r.i as usize], old[r.j as usize]);
-        }
         // Linearised about the old bonds (s·r0 ≈ r0·r0): one factorisation
-        // serves every pass.
-        let factored = self.factor(w);
+        // serves every pass, and after a RATTLE it is already there.
+        let factored = if self.cached {
+            true
+        } else {
+            self.select_live(w, active);
+            for (k, r) in self.rods.iter().enumerate() {
+                self.dir[k] = geom.delta(old[r.i as usize], old[r.j as usize]);
+            }
+            self.factor(w)
+        };
+        self.cached = false;
+        self.displace(true, pos, vel, w, dt);
         for it in 0..MAX_ITER {
             let mut worst = 0.0f64;
             let mut worst_rod = None;
@@ -285,19 +323,9 @@ impl Constraints {
                 });
             }
             self.substitute();
-            for (k, r) in self.rods.iter().enumerate() {
-                if !self.live[k] {
-                    continue;
-                }
-                let (i, j) = (r.i as usize, r.j as usize);
-                let l = self.x[k];
-                for c in 0..3 {
-                    let d = l * self.dir[k][c];
-                    pos[i][c] -= w[i] * d;
-                    pos[j][c] += w[j] * d;
-                    vel[i][c] -= w[i] * d / dt;
-                    vel[j][c] += w[j] * d / dt;
-                }
+            self.displace(false, pos, vel, w, dt);
+            for k in 0..self.rods.len() {
+                self.warm[k] += self.x[k];
             }
         }
         unreachable!("the loop returns on its last iteration")
@@ -336,6 +364,8 @@ impl Constraints {
                 error: f64::NAN,
             });
         }
+        // Positions do not move until the next SHAKE, whose matrix this is.
+        self.cached = true;
         self.substitute();
         for (k, r) in self.rods.iter().enumerate() {
             if !self.live[k] {

@@ -11,7 +11,7 @@ use crate::model::{BondStyle, FixStyle, Model, PairStyle, Selection};
 
 use super::geometry::Geometry;
 use super::kernels::{angle::harmonic_angle, bond::harmonic, lj, soft::soft, V3};
-use super::neighbors::{NeighborList, PairTopology, CHUNK};
+use super::neighbors::{NeighborList, PairTopology, CHUNK, PAR_MIN};
 use super::state::State;
 
 /// A pair kernel ready to evaluate.
@@ -334,50 +334,59 @@ impl Forces {
                 pair_mask |= 1 << k;
             }
         }
-        force
-            .par_chunks_mut(CHUNK)
-            .zip(self.pair_energy.par_chunks_mut(CHUNK))
-            .enumerate()
-            .for_each(|(chunk, (fc, ec))| {
-                for (k, (f, en)) in fc.iter_mut().zip(ec.iter_mut()).enumerate() {
-                    let i = chunk * CHUNK + k;
-                    *f = [0.0; 3];
-                    *en = 0.0;
-                    if frozen[i] {
+        let rows = |(chunk, (fc, ec)): (usize, (&mut [V3], &mut [f64]))| {
+            for (k, (f, en)) in fc.iter_mut().zip(ec.iter_mut()).enumerate() {
+                let i = chunk * CHUNK + k;
+                *f = [0.0; 3];
+                *en = 0.0;
+                if frozen[i] {
+                    continue;
+                }
+                let xi = pos[i];
+                let mut acc = [0.0; 3];
+                let mut ei = 0.0;
+                for nb in nl.row(i) {
+                    let mut mask = nb.kernels & pair_mask;
+                    if mask == 0 {
                         continue;
                     }
-                    let xi = pos[i];
-                    let mut acc = [0.0; 3];
-                    let mut ei = 0.0;
-                    for nb in nl.row(i) {
-                        let mut mask = nb.kernels & pair_mask;
-                        if mask == 0 {
-                            continue;
-                        }
-                        let j = nb.j as usize;
-                        let d = geom.delta(xi, pos[j]);
-                        let r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-                        // A frozen partner has no row: count the whole pair here.
-                        let share = if frozen[j] { 1.0 } else { 0.5 };
-                        while mask != 0 {
-                            let k = mask.trailing_zeros() as usize;
-                            mask &= mask - 1;
-                            let fp = if energy {
-                                let (ep, fp) = pairs[k].eval(r2);
-                                ei += share * ep;
-                                fp
-                            } else {
-                                pairs[k].force(r2)
-                            };
-                            acc[0] += fp * d[0];
-                            acc[1] += fp * d[1];
-                            acc[2] += fp * d[2];
-                        }
+                    let j = nb.j as usize;
+                    let d = geom.delta(xi, pos[j]);
+                    let r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+                    // A frozen partner has no row: count the whole pair here.
+                    let share = if frozen[j] { 1.0 } else { 0.5 };
+                    while mask != 0 {
+                        let k = mask.trailing_zeros() as usize;
+                        mask &= mask - 1;
+                        let fp = if energy {
+                            let (ep, fp) = pairs[k].eval(r2);
+                            ei += share * ep;
+                            fp
+                        } else {
+                            pairs[k].force(r2)
+                        };
+                        acc[0] += fp * d[0];
+                        acc[1] += fp * d[1];
+                        acc[2] += fp * d[2];
                     }
-                    *f = acc;
-                    *en = ei;
                 }
-            });
+                *f = acc;
+                *en = ei;
+            }
+        };
+        if force.len() < PAR_MIN {
+            force
+                .chunks_mut(CHUNK)
+                .zip(self.pair_energy.chunks_mut(CHUNK))
+                .enumerate()
+                .for_each(rows);
+        } else {
+            force
+                .par_chunks_mut(CHUNK)
+                .zip(self.pair_energy.par_chunks_mut(CHUNK))
+                .enumerate()
+                .for_each(rows);
+        }
         // Fixed-order sum: the same on any number of threads.
         e.pair = self.pair_energy.iter().sum();
 

@@ -33,7 +33,7 @@ use constraints::Constraints;
 use forces::Forces;
 use geometry::Geometry;
 use kernels::V3;
-use neighbors::{NeighborList, PairTopology, CHUNK};
+use neighbors::{NeighborList, PairTopology, CHUNK, PAR_MIN};
 use sensors::Recorder;
 use state::State;
 
@@ -287,6 +287,9 @@ impl Simulation {
             self.stats.switches_applied += 1;
             changed = true;
         }
+        if changed {
+            self.rods.invalidate();
+        }
         if changed && self.integrator == Integrator::Overdamped {
             // A drag switched off or on changes the mobility.
             let (g, f) = self.forces.drag(self.state.len(), &self.active);
@@ -332,21 +335,30 @@ impl Simulation {
                     inv_mass,
                     ..
                 } = &mut self.state;
-                pos.par_chunks_mut(CHUNK)
-                    .zip(vel.par_chunks_mut(CHUNK))
-                    .zip(force.par_chunks(CHUNK))
-                    .zip(inv_mass.par_chunks(CHUNK))
-                    .for_each(|(((p, v), f), w)| {
-                        for k in 0..p.len() {
-                            if w[k] == 0.0 {
-                                continue;
-                            }
-                            for c in 0..3 {
-                                v[k][c] += 0.5 * dt * f[k][c] * w[k];
-                                p[k][c] += dt * v[k][c];
-                            }
+                let kick_drift = |(((p, v), f), w): (((&mut [V3], &mut [V3]), &[V3]), &[f64])| {
+                    for k in 0..p.len() {
+                        if w[k] == 0.0 {
+                            continue;
                         }
-                    });
+                        for c in 0..3 {
+                            v[k][c] += 0.5 * dt * f[k][c] * w[k];
+                            p[k][c] += dt * v[k][c];
+                        }
+                    }
+                };
+                if pos.len() < PAR_MIN {
+                    pos.chunks_mut(CHUNK)
+                        .zip(vel.chunks_mut(CHUNK))
+                        .zip(force.chunks(CHUNK))
+                        .zip(inv_mass.chunks(CHUNK))
+                        .for_each(kick_drift);
+                } else {
+                    pos.par_chunks_mut(CHUNK)
+                        .zip(vel.par_chunks_mut(CHUNK))
+                        .zip(force.par_chunks(CHUNK))
+                        .zip(inv_mass.par_chunks(CHUNK))
+                        .for_each(kick_drift);
+                }
             }
             Integrator::Overdamped => {
                 let State {
@@ -410,16 +422,24 @@ impl Simulation {
                 inv_mass,
                 ..
             } = &mut self.state;
-            vel.par_chunks_mut(CHUNK)
-                .zip(force.par_chunks(CHUNK))
-                .zip(inv_mass.par_chunks(CHUNK))
-                .for_each(|((v, f), w)| {
-                    for k in 0..v.len() {
-                        for c in 0..3 {
-                            v[k][c] += 0.5 * dt * f[k][c] * w[k];
-                        }
+            let kick = |((v, f), w): ((&mut [V3], &[V3]), &[f64])| {
+                for k in 0..v.len() {
+                    for c in 0..3 {
+                        v[k][c] += 0.5 * dt * f[k][c] * w[k];
                     }
-                });
+                }
+            };
+            if vel.len() < PAR_MIN {
+                vel.chunks_mut(CHUNK)
+                    .zip(force.chunks(CHUNK))
+                    .zip(inv_mass.chunks(CHUNK))
+                    .for_each(kick);
+            } else {
+                vel.par_chunks_mut(CHUNK)
+                    .zip(force.par_chunks(CHUNK))
+                    .zip(inv_mass.par_chunks(CHUNK))
+                    .for_each(kick);
+            }
             if !self.rods.is_empty() {
                 let State { pos, vel, .. } = &mut self.state;
                 self.rods

@@ -97,6 +97,11 @@ pub struct NeighborList {
 /// on the thread count.
 pub const CHUNK: usize = 512;
 
+/// Below this many particles the chunks run on the calling thread: waking
+/// the pool costs more than the work. The chunks, and so the results, are
+/// the same either way.
+pub const PAR_MIN: usize = 4096;
+
 impl NeighborList {
     /// An empty list for `n` particles.
     pub fn new(n: usize, cutoff: f64, skin: f64) -> NeighborList {
@@ -119,14 +124,21 @@ impl NeighborList {
     /// Whether some particle moved more than half the skin since the build.
     pub fn stale(&self, pos: &[V3], geom: &Geometry) -> bool {
         let limit = 0.25 * self.skin * self.skin;
-        pos.par_chunks(CHUNK)
-            .zip(self.reference.par_chunks(CHUNK))
-            .any(|(p, r)| {
-                p.iter().zip(r).any(|(a, b)| {
-                    let d = geom.delta(*a, *b);
-                    !(d[0] * d[0] + d[1] * d[1] + d[2] * d[2] <= limit)
-                })
+        let moved = |(p, r): (&[V3], &[V3])| {
+            p.iter().zip(r).any(|(a, b)| {
+                let d = geom.delta(*a, *b);
+                !(d[0] * d[0] + d[1] * d[1] + d[2] * d[2] <= limit)
             })
+        };
+        if pos.len() < PAR_MIN {
+            pos.chunks(CHUNK)
+                .zip(self.reference.chunks(CHUNK))
+                .any(moved)
+        } else {
+            pos.par_chunks(CHUNK)
+                .zip(self.reference.par_chunks(CHUNK))
+                .any(moved)
+        }
     }
 
     /// Rebuild from positions. `frozen[i]`: i gets no row, and pairs of two
