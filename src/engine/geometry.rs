@@ -63,6 +63,11 @@ impl Geometry {
         d
     }
 
+    /// Whether any axis wraps or reflects (otherwise `confine` does nothing).
+    pub fn confines(&self) -> bool {
+        (0..self.dim).any(|k| self.periodic[k] || self.reflect[k])
+    }
+
     /// Bring a particle back into the box: wrap periodic axes, reflect at
     /// reflecting walls (position mirrored, normal velocity reversed).
     #[inline]

@@ -398,19 +398,21 @@ impl Simulation {
                 .max_constraint_iterations
                 .max(self.rods.last_iterations);
         }
-        {
+        if self.geom.confines() {
             let State {
-                pos, vel, frozen, ..
+                pos, vel, mobile, ..
             } = &mut self.state;
-            for i in 0..pos.len() {
-                if !frozen[i] {
-                    self.geom.confine(&mut pos[i], &mut vel[i]);
-                }
+            for &i in mobile.iter() {
+                let i = i as usize;
+                self.geom.confine(&mut pos[i], &mut vel[i]);
             }
         }
         self.step = next;
         self.apply_switches(next);
-        if self.nl.stale(&self.state.pos, &self.geom) {
+        if self
+            .nl
+            .stale(&self.state.pos, &self.state.mobile, &self.geom)
+        {
             self.nl
                 .build(&self.state.pos, &self.state.frozen, &self.topo, &self.geom);
         }
@@ -475,10 +477,8 @@ impl Simulation {
     /// Stop on a non-finite state or an over-stretched bond.
     fn guard(&self) -> Result<(), EngineError> {
         let s = &self.state;
-        let bad = (0..s.len()).find(|&i| {
-            !s.frozen[i]
-                && (s.pos[i].iter().any(|x| !x.is_finite())
-                    || s.vel[i].iter().any(|x| !x.is_finite()))
+        let bad = s.mobile.iter().map(|&i| i as usize).find(|&i| {
+            s.pos[i].iter().any(|x| !x.is_finite()) || s.vel[i].iter().any(|x| !x.is_finite())
         });
         if let Some(i) = bad {
             let what = if s.pos[i].iter().all(|x| x.is_finite()) {

@@ -122,8 +122,18 @@ impl NeighborList {
     }
 
     /// Whether some particle moved more than half the skin since the build.
-    pub fn stale(&self, pos: &[V3], geom: &Geometry) -> bool {
+    pub fn stale(&self, pos: &[V3], mobile: &[u32], geom: &Geometry) -> bool {
         let limit = 0.25 * self.skin * self.skin;
+        if self.builds == 0 {
+            return true;
+        }
+        // Frozen particles never move; in small systems look at the others only.
+        if pos.len() < PAR_MIN {
+            return mobile.iter().any(|&i| {
+                let d = geom.delta(pos[i as usize], self.reference[i as usize]);
+                !(d[0] * d[0] + d[1] * d[1] + d[2] * d[2] <= limit)
+            });
+        }
         let moved = |(p, r): (&[V3], &[V3])| {
             p.iter().zip(r).any(|(a, b)| {
                 let d = geom.delta(*a, *b);

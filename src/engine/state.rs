@@ -26,6 +26,8 @@ pub struct State {
     pub tether_force: Vec<V3>,
     /// Extra per-particle properties, one column each (model order).
     pub props: Vec<Vec<f64>>,
+    /// Indices of the particles that move, ascending.
+    pub mobile: Vec<u32>,
 }
 
 impl State {
@@ -66,7 +68,9 @@ impl State {
             .zip(&frozen)
             .map(|(&v, &f)| if f { [0.0; 3] } else { v })
             .collect();
+        let mobile = (0..n as u32).filter(|&i| !frozen[i as usize]).collect();
         State {
+            mobile,
             pos: model.particles.position.clone(),
             vel,
             force: vec![[0.0; 3]; n],
