@@ -3,8 +3,9 @@
 //! steps and its recorded signals, energies and final statistics are compared
 //! with the reviewed file `tests/golden/<scene>.json`.
 //!
-//! Tolerance: 1e-9 relative (with an absolute floor of 1e-9 of each signal's
-//! largest value), so that a change of instruction order between compilers
+//! Tolerance: 1e-9 relative, with an absolute floor of 1e-9 of the largest
+//! value of the same signal or object (so a small energy term next to large
+//! ones is not held to its own last digits), so that a change of rounding
 //! passes and any change of the physics does not. To regenerate after an
 //! intended change: `DMP_BLESS=1 cargo test --release --test golden`, then
 //! review the diff.
@@ -94,8 +95,14 @@ fn compare(path: &str, a: &Value, b: &Value, scale: f64) -> Option<String> {
                     ys.keys().collect::<Vec<_>>()
                 ));
             }
+            // Numbers of one object (the energies) share a scale: a small
+            // term next to large ones is held to the same absolute floor.
+            let scale = ys
+                .values()
+                .filter_map(|v| v.as_f64())
+                .fold(0.0, |m: f64, v| m.max(v.abs()));
             xs.iter()
-                .find_map(|(k, x)| compare(&format!("{path}.{k}"), x, &ys[k], 0.0))
+                .find_map(|(k, x)| compare(&format!("{path}.{k}"), x, &ys[k], scale))
         }
         _ => (a != b).then(|| format!("{path}: {a} vs golden {b}")),
     }

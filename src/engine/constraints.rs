@@ -73,6 +73,9 @@ pub struct Constraints {
     row: Vec<usize>,
     /// The envelope of the matrix, then of its Cholesky factor.
     env: Vec<f64>,
+    /// 1 / L_kk: substitution multiplies, since a division's latency
+    /// serialises along a chain.
+    inv_diag: Vec<f64>,
     couplings: Vec<Coupling>,
     live: Vec<bool>,
     dir: Vec<V3>,
@@ -140,6 +143,7 @@ impl Constraints {
             first,
             row,
             env: vec![0.0; len],
+            inv_diag: vec![0.0; m],
             couplings,
             live: vec![false; m],
             dir: vec![[0.0; 3]; m],
@@ -163,6 +167,7 @@ impl Constraints {
     /// Move the ends of every live rod by multipliers `l` along `dir`.
     fn displace(&self, warm: bool, pos: &mut [V3], vel: &mut [V3], w: &[f64], dt: f64) {
         let l = if warm { &self.warm } else { &self.x };
+        let inv_dt = 1.0 / dt;
         for (k, r) in self.rods.iter().enumerate() {
             if !self.live[k] || l[k] == 0.0 {
                 continue;
@@ -172,8 +177,8 @@ impl Constraints {
                 let d = l[k] * self.dir[k][c];
                 pos[i][c] -= w[i] * d;
                 pos[j][c] += w[j] * d;
-                vel[i][c] -= w[i] * d / dt;
-                vel[j][c] += w[j] * d / dt;
+                vel[i][c] -= w[i] * d * inv_dt;
+                vel[j][c] += w[j] * d * inv_dt;
             }
         }
     }
@@ -232,12 +237,13 @@ impl Constraints {
                         return false;
                     }
                     ri[i - fi] = sum.sqrt();
+                    self.inv_diag[i] = 1.0 / ri[i - fi];
                 } else {
                     let rj = &done[row[j]..row[j + 1]];
                     for (a, b) in ri[from - fi..j - fi].iter().zip(&rj[from - fj..j - fj]) {
                         sum -= a * b;
                     }
-                    ri[j - fi] = sum / rj[j - fj];
+                    ri[j - fi] = sum * self.inv_diag[j];
                 }
             }
         }
@@ -247,7 +253,13 @@ impl Constraints {
     /// Solve L Lᵀ x = x in place.
     fn substitute(&mut self) {
         let n = self.rods.len();
-        let (first, row, env, x) = (&self.first, &self.row, &self.env, &mut self.x);
+        let (first, row, env, x, inv) = (
+            &self.first,
+            &self.row,
+            &self.env,
+            &mut self.x,
+            &self.inv_diag,
+        );
         for i in 0..n {
             let ri = &env[row[i]..row[i + 1]];
             let fi = first[i];
@@ -255,12 +267,12 @@ impl Constraints {
             for (l, xk) in ri[..i - fi].iter().zip(&x[fi..i]) {
                 s -= l * xk;
             }
-            x[i] = s / ri[i - fi];
+            x[i] = s * inv[i];
         }
         for i in (0..n).rev() {
             let ri = &env[row[i]..row[i + 1]];
             let fi = first[i];
-            let xi = x[i] / ri[i - fi];
+            let xi = x[i] * inv[i];
             x[i] = xi;
             for (l, xk) in ri[..i - fi].iter().zip(&mut x[fi..i]) {
                 *xk -= l * xi;
