@@ -37,6 +37,9 @@ use neighbors::{NeighborList, PairTopology, CHUNK, PAR_MIN};
 use sensors::Recorder;
 use state::State;
 
+/// One chunk of positions, velocities, forces and inverse masses.
+type KickDriftChunk<'a> = (((&'a mut [V3], &'a mut [V3]), &'a [V3]), &'a [f64]);
+
 /// Counters a run reports.
 #[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
 pub struct Stats {
@@ -335,7 +338,7 @@ impl Simulation {
                     inv_mass,
                     ..
                 } = &mut self.state;
-                let kick_drift = |(((p, v), f), w): (((&mut [V3], &mut [V3]), &[V3]), &[f64])| {
+                let kick_drift = |(((p, v), f), w): KickDriftChunk| {
                     for k in 0..p.len() {
                         if w[k] == 0.0 {
                             continue;
