@@ -17,6 +17,7 @@ pub mod diagnostics;
 pub mod engine;
 pub mod io;
 pub mod model;
+pub mod neural;
 pub mod runner;
 pub mod syntax;
 pub mod units;

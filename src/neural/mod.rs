@@ -1,0 +1,197 @@
+//! Neurons: the information half of the particle–neuron duality.
+//!
+//! A scene's `network` block is a layered graph of neurons whose first layer
+//! reads a sensor (hybrid neurons: the sorter's cilium roots) and whose
+//! outputs drive switches (hybrid neurons: the gates). This module holds the
+//! dense layers with backpropagation ([`mlp`]), the optimisers ([`optim`]),
+//! min–max normalisation ([`normalize`]) and mini-batch training
+//! ([`train`]), and the [`Trained`] network as it is saved: weights, the
+//! normalisation of inputs and targets fitted on the training set, and the
+//! hash of the scene it was trained on.
+
+pub mod mlp;
+pub mod normalize;
+pub mod optim;
+
+use rand::seq::SliceRandom;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+
+use crate::model::{Loss, Network, Normalize, Training};
+
+pub use mlp::{LossKind, Mlp};
+pub use normalize::MinMax;
+
+/// A trained network with everything needed to use it on new inputs.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Trained {
+    /// Network name in the scene.
+    pub name: String,
+    /// Hash of the scene source it was trained on.
+    pub scene_hash: String,
+    /// Weights and biases.
+    pub mlp: Mlp,
+    /// Input normalisation (eq. 5), fitted on the training inputs.
+    pub inputs: MinMax,
+    /// Target normalisation (eq. 6), fitted on the training targets.
+    pub targets: MinMax,
+    /// Mean loss after each epoch.
+    pub loss_history: Vec<f64>,
+}
+
+impl Trained {
+    /// The network's (normalised) output for a raw input.
+    pub fn predict(&self, raw: &[f64]) -> Vec<f64> {
+        self.mlp.forward(&self.inputs.apply(raw))
+    }
+
+    /// Write as JSON (atomically).
+    pub fn save(&self, path: &std::path::Path) -> std::io::Result<()> {
+        let json = serde_json::to_vec_pretty(self).map_err(std::io::Error::other)?;
+        crate::io::atomic::write(path, &json)
+    }
+
+    /// Read from JSON.
+    pub fn load(path: &std::path::Path) -> std::io::Result<Trained> {
+        let bytes = std::fs::read(path)?;
+        serde_json::from_slice(&bytes)
+            .map_err(|e| std::io::Error::new(std::io::ErrorKind::InvalidData, e))
+    }
+}
+
+/// Train the network a scene declares on raw inputs and raw targets.
+/// Inputs and targets are min–max normalised as the scene says, the
+/// weights are drawn from `seed`, and each epoch visits the samples in an
+/// order shuffled from `seed`.
+pub fn train(
+    net: &Network,
+    training: &Training,
+    target_normalize: Normalize,
+    inputs: &[Vec<f64>],
+    targets: &[Vec<f64>],
+    seed: u64,
+    scene_hash: &str,
+) -> Trained {
+    let sizes: Vec<usize> = net.layers.iter().map(|l| l.size).collect();
+    let acts: Vec<_> = net.layers.iter().skip(1).map(|l| l.activation).collect();
+    let mut mlp = Mlp::new(&sizes, &acts, seed);
+    let rows: Vec<&[f64]> = inputs.iter().map(|v| v.as_slice()).collect();
+    let trows: Vec<&[f64]> = targets.iter().map(|v| v.as_slice()).collect();
+    let in_norm = match net.normalize {
+        Normalize::MinMax => MinMax::fit(&rows),
+        Normalize::None => MinMax::identity(sizes[0]),
+    };
+    let out_norm = match target_normalize {
+        Normalize::MinMax => MinMax::fit(&trows),
+        Normalize::None => MinMax::identity(*sizes.last().unwrap_or(&1)),
+    };
+    let xs: Vec<Vec<f64>> = inputs.iter().map(|x| in_norm.apply(x)).collect();
+    let ts: Vec<Vec<f64>> = targets.iter().map(|t| out_norm.apply(t)).collect();
+    let loss = match training.loss {
+        Loss::Mse => LossKind::Mse,
+        Loss::CrossEntropy => LossKind::CrossEntropy,
+    };
+    let mut opt = optim::Optim::new(training.optimizer, training.learning_rate, &mlp);
+    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x5eed_5eed);
+    let mut order: Vec<usize> = (0..xs.len()).collect();
+    let mut history = Vec::with_capacity(training.epochs);
+    for _ in 0..training.epochs {
+        order.shuffle(&mut rng);
+        for batch in order.chunks(training.batch.max(1)) {
+            let bx: Vec<&[f64]> = batch.iter().map(|&i| xs[i].as_slice()).collect();
+            let bt: Vec<&[f64]> = batch.iter().map(|&i| ts[i].as_slice()).collect();
+            let (_, g) = mlp.loss_and_grad(&bx, &bt, loss);
+            opt.update(&mut mlp, &g);
+        }
+        let all_x: Vec<&[f64]> = xs.iter().map(|v| v.as_slice()).collect();
+        let all_t: Vec<&[f64]> = ts.iter().map(|v| v.as_slice()).collect();
+        history.push(mlp.loss(&all_x, &all_t, loss));
+    }
+    Trained {
+        name: net.name.clone(),
+        scene_hash: scene_hash.to_string(),
+        mlp,
+        inputs: in_norm,
+        targets: out_norm,
+        loss_history: history,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{Activation, Layer, Optimizer};
+
+    fn xor_net() -> (Network, Training) {
+        let layer = |name: &str, size, activation| Layer {
+            name: name.into(),
+            size,
+            activation,
+            from: None,
+        };
+        let net = Network {
+            name: "xor".into(),
+            layers: vec![
+                layer("input", 2, Activation::Linear),
+                layer("hidden", 4, Activation::Tanh),
+                layer("out", 1, Activation::Logistic),
+            ],
+            normalize: Normalize::None,
+        };
+        let training = Training {
+            batch: 4,
+            epochs: 2000,
+            optimizer: Optimizer::Adam {
+                beta1: 0.9,
+                beta2: 0.999,
+            },
+            learning_rate: 0.05,
+            loss: Loss::CrossEntropy,
+        };
+        (net, training)
+    }
+
+    #[test]
+    fn a_small_network_learns_xor() {
+        let (net, training) = xor_net();
+        let xs = vec![
+            vec![0.0, 0.0],
+            vec![0.0, 1.0],
+            vec![1.0, 0.0],
+            vec![1.0, 1.0],
+        ];
+        let ts = vec![vec![0.0], vec![1.0], vec![1.0], vec![0.0]];
+        let t = train(&net, &training, Normalize::None, &xs, &ts, 1, "h");
+        for (x, y) in xs.iter().zip(&ts) {
+            let p = t.predict(x)[0];
+            assert!((p - y[0]).abs() < 0.1, "xor{x:?} = {p}");
+        }
+        assert!(t.loss_history.last().unwrap() < &t.loss_history[0]);
+    }
+
+    #[test]
+    fn training_is_reproducible_and_save_load_round_trips() {
+        let (net, training) = xor_net();
+        let xs = vec![
+            vec![0.0, 0.0],
+            vec![0.0, 1.0],
+            vec![1.0, 0.0],
+            vec![1.0, 1.0],
+        ];
+        let ts = vec![vec![0.0], vec![1.0], vec![1.0], vec![0.0]];
+        let short = Training {
+            epochs: 50,
+            ..training
+        };
+        let a = train(&net, &short, Normalize::MinMax, &xs, &ts, 7, "h");
+        let b = train(&net, &short, Normalize::MinMax, &xs, &ts, 7, "h");
+        assert_eq!(a, b, "same seed, same network");
+        let path = std::env::temp_dir().join(format!("dmp-net-{}.json", std::process::id()));
+        a.save(&path).unwrap();
+        let c = Trained::load(&path).unwrap();
+        std::fs::remove_file(&path).unwrap();
+        assert_eq!(a, c, "a saved network loads back the same");
+        assert_eq!(a.predict(&[1.0, 0.0]), c.predict(&[1.0, 0.0]));
+    }
+}
