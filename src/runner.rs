@@ -21,6 +21,8 @@ pub struct RunOptions {
     pub steps: Option<u64>,
     /// Write no trajectory even if the scene asks for one.
     pub no_trajectory: bool,
+    /// Trained networks to drive the scene's `when` switches.
+    pub networks: Vec<crate::neural::Trained>,
 }
 
 /// Statistics of the final state of the mobile particles.
@@ -85,6 +87,8 @@ pub struct Summary {
     pub signals: Vec<(String, usize)>,
     /// Switches waiting for a network output (they do not fire without one).
     pub network_switches: usize,
+    /// Each attached network: name, the step it fired at, its output layer.
+    pub network_outputs: Vec<(String, Option<u64>, Vec<f64>)>,
 }
 
 /// Run a model and write its outputs. `progress(step, total)` is called
@@ -99,6 +103,11 @@ pub fn run(
         Ok(s) => s,
         Err(e) => return Err(Box::new((empty_summary(model, &e), e))),
     };
+    for t in &opts.networks {
+        if let Err(e) = sim.attach(model, t.clone()) {
+            return Err(Box::new((empty_summary(model, &e), e)));
+        }
+    }
     let total = opts.steps.unwrap_or(model.scene.steps);
     let traj_every = if opts.no_trajectory {
         None
@@ -198,6 +207,17 @@ pub fn run(
         stats: sim.stats,
         signals,
         network_switches: crate::engine::network_switches(model),
+        network_outputs: sim
+            .brains
+            .iter()
+            .map(|b| {
+                (
+                    b.trained.name.clone(),
+                    b.fired_at,
+                    b.output().map(<[f64]>::to_vec).unwrap_or_default(),
+                )
+            })
+            .collect(),
     };
     if let Some(e) = io_error {
         summary.status = "failed";
@@ -274,6 +294,7 @@ fn empty_summary(model: &Model, e: &EngineError) -> Summary {
         stats: Stats::default(),
         signals: vec![],
         network_switches: crate::engine::network_switches(model),
+        network_outputs: vec![],
     }
 }
 

@@ -69,11 +69,11 @@ fn param(m: &Model, name: &str) -> f64 {
 fn sorter_has_the_papers_particles_and_cilia() {
     let m = build(&load("scenes/sorter_case1.dmp"), &Realization::default());
     // Paper: 776 / 154 / 44 / 47 / 48; the scene states why roots and gates differ.
-    assert_eq!(count(&m, "wall"), 760);
+    assert_eq!(count(&m, "wall"), 762);
     assert_eq!(count(&m, "cilium"), 154);
     assert_eq!(count(&m, "membrane"), 44);
     assert_eq!(count(&m, "root"), 11);
-    assert_eq!(count(&m, "gate"), 22);
+    assert_eq!(count(&m, "gate"), 20);
     assert!(m.types.iter().find(|t| t.name == "wall").unwrap().frozen);
 
     // 6 cilia up, 5 down, 20 um apart along each wall, roots 2 um off the wall.

@@ -99,3 +99,58 @@ fn a_soft_cell_crosses_and_stays_a_ring() {
 fn a_rigid_cell_crosses_and_stays_a_ring() {
     pass("22 fJ", "27 um");
 }
+
+/// A network that answers `output` whatever the fingerprint: zero weights,
+/// and an output bias whose logistic is `output`.
+fn constant_network(m: &Model, output: f64) -> dmp::neural::Trained {
+    use dmp::model::Activation;
+    let mut mlp = dmp::neural::Mlp::new(
+        &[165, 3, 1],
+        &[Activation::Logistic, Activation::Logistic],
+        1,
+    );
+    mlp.weights.iter_mut().flatten().for_each(|w| *w = 0.0);
+    mlp.biases[1][0] = (output / (1.0 - output)).ln();
+    dmp::neural::Trained {
+        name: "classifier".into(),
+        scene_hash: m.scene.hash.clone(),
+        mlp,
+        inputs: dmp::neural::MinMax::identity(165),
+        targets: dmp::neural::MinMax::identity(1),
+        loss_history: vec![],
+    }
+}
+
+#[test]
+fn the_network_opens_the_gate_it_chooses_and_the_cell_enters_that_chamber() {
+    // The output neuron drives the hinge springs inside the time loop:
+    // k* < 0.5 opens the upper (soft) gate, otherwise the lower (rigid) one.
+    for (output, upper) in [(0.1, true), (0.9, false)] {
+        let m = sorter("2 fJ", "30 um");
+        let cell: Vec<usize> = m
+            .groups
+            .iter()
+            .find(|g| g.path == "cell")
+            .unwrap()
+            .members
+            .iter()
+            .map(|&i| i as usize)
+            .collect();
+        let mut sim = Simulation::new(&m).unwrap();
+        sim.attach(&m, constant_network(&m, output)).unwrap();
+        sim.run(|_| {}).unwrap();
+        let fired = sim.brains[0].fired_at.expect("the network fired");
+        // After the fingerprint's last frame (40 ms + 14 × 18 ms).
+        assert_eq!(fired as f64 * m.scene.timestep, 0.292);
+        let c = cell.iter().fold([0.0; 2], |a, &i| {
+            [a[0] + sim.state.pos[i][0], a[1] + sim.state.pos[i][1]]
+        });
+        let (x, y) = (c[0] / cell.len() as f64, c[1] / cell.len() as f64);
+        assert!(x > 205e-6, "output {output}: the cell stopped at x = {x:e}");
+        assert_eq!(
+            y > 25e-6,
+            upper,
+            "output {output}: the cell is at y = {y:e}, in the wrong chamber"
+        );
+    }
+}

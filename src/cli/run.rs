@@ -37,6 +37,9 @@ pub struct RunArgs {
     /// Write no trajectory.
     #[arg(long)]
     no_trajectory: bool,
+    /// A trained network (JSON) that drives the scene's `when` switches.
+    #[arg(long)]
+    network: Vec<PathBuf>,
     /// No progress bar or summary.
     #[arg(long, short)]
     quiet: bool,
@@ -61,10 +64,31 @@ pub fn run(a: RunArgs) -> ExitCode {
         }
     };
     let out = a.out.clone().unwrap_or_else(|| runner::default_out(&model));
+    let mut networks = Vec::new();
+    for p in &a.network {
+        match crate::neural::Trained::load(p) {
+            Ok(t) => {
+                if t.scene_hash != model.scene.hash {
+                    eprintln!(
+                        "warning: {} was trained on another version of the scene (hash {}, this one {})",
+                        p.display(),
+                        t.scene_hash,
+                        model.scene.hash
+                    );
+                }
+                networks.push(t);
+            }
+            Err(e) => {
+                eprintln!("error: cannot read the network {}: {e}", p.display());
+                return ExitCode::from(2);
+            }
+        }
+    }
     let opts = RunOptions {
         out: out.clone(),
         steps: a.steps,
         no_trajectory: a.no_trajectory,
+        networks,
     };
     let threads = a.threads.unwrap_or(0);
     let pool = match rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
@@ -109,7 +133,17 @@ pub fn run(a: RunArgs) -> ExitCode {
                     if s.threads == 1 { "" } else { "s" },
                     out.display()
                 );
-                if s.network_switches > 0 {
+                for (name, fired, output) in &s.network_outputs {
+                    match fired {
+                        Some(step) => {
+                            println!("  network {name} fired at step {step}: output {output:?}")
+                        }
+                        None => {
+                            println!("  network {name} did not fire (its sensor was not complete)")
+                        }
+                    }
+                }
+                if s.network_switches > 0 && s.network_outputs.is_empty() {
                     println!(
                         "  note: {} switch(es) wait for a network output and did not fire (networks are trained by `dmp ensemble`)",
                         s.network_switches

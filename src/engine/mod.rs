@@ -12,6 +12,7 @@
 //! neighbour list, every other sum runs in a fixed order, and parallel work
 //! is split in fixed chunks.
 
+pub mod brain;
 pub mod constraints;
 pub mod error;
 pub mod forces;
@@ -25,6 +26,7 @@ use rayon::prelude::*;
 
 use crate::model::{BondStyle, Integrator, Model, SwitchTrigger};
 
+pub use brain::Brain;
 pub use error::EngineError;
 pub use forces::Energies;
 pub use sensors::Signal;
@@ -96,6 +98,8 @@ pub struct Simulation {
     dim: usize,
     /// Counters.
     pub stats: Stats,
+    /// Trained networks driving switches.
+    pub brains: Vec<Brain>,
 }
 
 impl Simulation {
@@ -209,6 +213,7 @@ impl Simulation {
             particle_paths,
             dim: model.scene.dimension,
             stats: Stats::default(),
+            brains: Vec::new(),
         };
         sim.apply_switches(0);
         sim.nl
@@ -291,13 +296,7 @@ impl Simulation {
             changed = true;
         }
         if changed {
-            self.rods.invalidate();
-        }
-        if changed && self.integrator == Integrator::Overdamped {
-            // A drag switched off or on changes the mobility.
-            let (g, f) = self.forces.drag(self.state.len(), &self.active);
-            self.gamma = g;
-            self.flow = f;
+            self.switched();
         }
     }
 
@@ -321,6 +320,43 @@ impl Simulation {
                 r.record(&self.state, t, self.dim);
             }
         }
+        // A network fires once, as soon as its sensor is complete.
+        let mut fired = Vec::new();
+        for b in &mut self.brains {
+            let rec = &self.recorders[b.sensor];
+            if b.fired_at.is_none() && rec.complete() {
+                fired.extend(b.fire(&rec.signal.values, self.step));
+            }
+        }
+        for (targets, on) in fired {
+            for t in targets {
+                self.active[t as usize] = on;
+            }
+            self.stats.switches_applied += 1;
+            self.switched();
+        }
+    }
+
+    /// What a change of the acting interactions invalidates.
+    fn switched(&mut self) {
+        self.rods.invalidate();
+        if self.integrator == Integrator::Overdamped {
+            // A drag switched off or on changes the mobility.
+            let (g, f) = self.forces.drag(self.state.len(), &self.active);
+            self.gamma = g;
+            self.flow = f;
+        }
+    }
+
+    /// Attach a trained network: it fires in the time loop when its sensor
+    /// is complete and drives the switches wired to its outputs.
+    pub fn attach(
+        &mut self,
+        model: &Model,
+        trained: crate::neural::Trained,
+    ) -> Result<(), EngineError> {
+        self.brains.push(Brain::new(model, trained)?);
+        Ok(())
     }
 
     /// Advance one step.

@@ -1,0 +1,128 @@
+//! Networks inside the time loop: when the sensor that feeds a network has
+//! recorded its last frame, the network's neurons fire once (input layer:
+//! the sensor's frames, frame-major; then each layer in turn) and the
+//! switches wired to its outputs (`switch … when net.layer[i] < x`) act on
+//! the physics from the next force evaluation on.
+
+use crate::model::{Model, SwitchTrigger};
+use crate::neural::Trained;
+use crate::syntax::ast::Compare;
+
+use super::EngineError;
+
+/// A switch that waits for a neuron.
+#[derive(Debug, Clone)]
+pub(super) struct NeuronSwitch {
+    pub layer: usize,
+    pub neuron: usize,
+    pub compare: Compare,
+    pub threshold: f64,
+    pub targets: Vec<u32>,
+    pub on: bool,
+}
+
+/// A trained network attached to a run.
+#[derive(Debug, Clone)]
+pub struct Brain {
+    /// The weights, normalisations and history.
+    pub trained: Trained,
+    /// Index of the sensor (recorder) feeding the input layer.
+    pub(super) sensor: usize,
+    pub(super) switches: Vec<NeuronSwitch>,
+    /// Activations of every layer once fired (input normalised).
+    pub activations: Option<Vec<Vec<f64>>>,
+    /// Step at which it fired.
+    pub fired_at: Option<u64>,
+}
+
+impl Brain {
+    /// Bind a trained network to the model's network of the same name.
+    pub fn new(model: &Model, trained: Trained) -> Result<Brain, EngineError> {
+        let Some(n) = model.networks.iter().position(|n| n.name == trained.name) else {
+            return Err(EngineError::Setup(format!(
+                "the scene has no network `{}` for the trained network to drive",
+                trained.name
+            )));
+        };
+        let net = &model.networks[n];
+        let sizes: Vec<usize> = net.layers.iter().map(|l| l.size).collect();
+        if sizes != trained.mlp.sizes {
+            return Err(EngineError::Setup(format!(
+                "the trained network is {} but the scene's `{}` is {}",
+                trained
+                    .mlp
+                    .sizes
+                    .iter()
+                    .map(|s| s.to_string())
+                    .collect::<Vec<_>>()
+                    .join("-"),
+                net.name,
+                net.shape()
+            )));
+        }
+        let sensor = net.layers[0]
+            .from
+            .ok_or_else(|| EngineError::Setup("the network reads no sensor".into()))?
+            as usize;
+        let switches = model
+            .switches
+            .iter()
+            .filter_map(|s| match s.trigger {
+                SwitchTrigger::When {
+                    network,
+                    layer,
+                    neuron,
+                    compare,
+                    threshold,
+                } if network as usize == n => Some(NeuronSwitch {
+                    layer: layer as usize,
+                    neuron: neuron as usize,
+                    compare,
+                    threshold,
+                    targets: s.targets.clone(),
+                    on: s.on,
+                }),
+                _ => None,
+            })
+            .collect();
+        Ok(Brain {
+            trained,
+            sensor,
+            switches,
+            activations: None,
+            fired_at: None,
+        })
+    }
+
+    /// Fire on the sensor's frames: returns the (targets, on) of every
+    /// switch whose condition holds.
+    pub(super) fn fire(&mut self, frames: &[f64], step: u64) -> Vec<(Vec<u32>, bool)> {
+        let x = self.trained.inputs.apply(frames);
+        let acts = self.trained.mlp.forward_all(&x);
+        let fired = self
+            .switches
+            .iter()
+            .filter(|s| {
+                let y = acts[s.layer][s.neuron];
+                match s.compare {
+                    Compare::Less => y < s.threshold,
+                    Compare::LessEq => y <= s.threshold,
+                    Compare::Greater => y > s.threshold,
+                    Compare::GreaterEq => y >= s.threshold,
+                }
+            })
+            .map(|s| (s.targets.clone(), s.on))
+            .collect();
+        self.activations = Some(acts);
+        self.fired_at = Some(step);
+        fired
+    }
+
+    /// The network's output layer once fired.
+    pub fn output(&self) -> Option<&[f64]> {
+        self.activations
+            .as_ref()
+            .and_then(|a| a.last())
+            .map(|v| v.as_slice())
+    }
+}
