@@ -15,6 +15,7 @@
 pub mod cli;
 pub mod diagnostics;
 pub mod engine;
+pub mod experiment;
 pub mod io;
 pub mod model;
 pub mod neural;

@@ -3,6 +3,7 @@
 
 mod bench;
 mod check;
+mod ensemble;
 mod run;
 
 use std::io::IsTerminal;
@@ -38,6 +39,8 @@ enum Command {
     },
     /// Run one realization of a scene and write its outputs.
     Run(run::RunArgs),
+    /// Run a scene's experiment: many runs, train the network, report.
+    Ensemble(ensemble::EnsembleArgs),
     /// Time the engine: particle-steps per second on the sorter and on soft-disk gases.
     Bench(bench::BenchArgs),
     /// Print the typed model of a scene as JSON.
@@ -66,6 +69,7 @@ pub fn main() -> ExitCode {
         Command::Check { files, set, quiet } => check::run(&files, &set, quiet),
         Command::Run(args) => run::run(args),
         Command::Bench(args) => bench::run(args),
+        Command::Ensemble(args) => ensemble::run(args),
         Command::Model {
             file,
             set,

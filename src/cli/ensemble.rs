@@ -1,0 +1,112 @@
+//! `dmp ensemble`: run a scene's experiment, train its network, report.
+
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use crate::experiment::{self, EnsembleOptions};
+
+/// Arguments of `dmp ensemble`.
+#[derive(Debug, clap::Args)]
+pub struct EnsembleArgs {
+    /// Scene file with an `experiment`.
+    file: PathBuf,
+    /// Runs in all (default: the experiment's); train and validate keep
+    /// their proportions.
+    #[arg(long)]
+    runs: Option<usize>,
+    /// Simulations at once (default: all cores).
+    #[arg(long)]
+    jobs: Option<usize>,
+    /// Output folder (default: out/<scene>/<experiment>).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Seed (default: the scene's).
+    #[arg(long)]
+    seed: Option<u64>,
+    /// Keep the runs already finished in the output folder.
+    #[arg(long)]
+    resume: bool,
+    /// Override a parameter (repeatable).
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    set: Vec<String>,
+    /// No progress bar.
+    #[arg(long, short)]
+    quiet: bool,
+}
+
+/// Run `dmp ensemble`.
+pub fn run(a: EnsembleArgs) -> ExitCode {
+    let src = match super::load(&a.file, &a.set) {
+        Ok(s) => s,
+        Err(code) => return code,
+    };
+    let nominal = match src.nominal() {
+        Ok(m) => m,
+        Err(d) => {
+            super::report(&src, &d);
+            return ExitCode::from(1);
+        }
+    };
+    let name = nominal
+        .experiments
+        .first()
+        .map_or("experiment".to_string(), |e| e.name.clone());
+    let out = a
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from(&nominal.scene.output).join(&name));
+    let opts = EnsembleOptions {
+        runs: a.runs,
+        out: out.clone(),
+        seed: a.seed,
+        resume: a.resume,
+    };
+    let pool = match rayon::ThreadPoolBuilder::new()
+        .num_threads(a.jobs.unwrap_or(0))
+        .build()
+    {
+        Ok(p) => p,
+        Err(e) => {
+            eprintln!("error: cannot start the worker threads: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let show = !a.quiet && std::io::stderr().is_terminal() && std::env::var_os("CI").is_none();
+    let bar = show.then(|| {
+        let b = indicatif::ProgressBar::new(0);
+        b.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{spinner} {wide_bar} {pos}/{len} runs  eta {eta}",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        b
+    });
+    let result = pool.install(|| {
+        experiment::run(&src, &opts, |done, total| {
+            if let Some(b) = &bar {
+                b.set_length(total as u64);
+                b.set_position(done as u64);
+            }
+        })
+    });
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    match result {
+        Ok((report, _)) => {
+            print!("{}", experiment::markdown(&report));
+            println!("\nresults in {}", out.display());
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            eprintln!(
+                "  help: finished runs are kept in {}; run again with --resume",
+                out.join("runs.jsonl").display()
+            );
+            ExitCode::from(1)
+        }
+    }
+}

@@ -1,0 +1,107 @@
+//! Ensembles end to end: a reduced Table 1 case separates the populations,
+//! an interrupted ensemble resumes to the same report, and the report does
+//! not depend on the number of simulations run at once.
+
+use std::path::{Path, PathBuf};
+
+use dmp::experiment::{self, EnsembleOptions, Report};
+use dmp::model;
+
+fn source() -> model::SceneSource {
+    let Ok(src) = model::load(Path::new("scenes/sorter_case1.dmp")) else {
+        panic!("the sorter loads")
+    };
+    src
+}
+
+fn out(name: &str) -> PathBuf {
+    let p = std::env::temp_dir().join(format!("dmp-ensemble-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&p);
+    p
+}
+
+fn ensemble(runs: usize, dir: &Path, resume: bool, jobs: usize) -> Report {
+    let opts = EnsembleOptions {
+        runs: Some(runs),
+        out: dir.to_path_buf(),
+        seed: None,
+        resume,
+    };
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs)
+        .build()
+        .unwrap();
+    pool.install(|| experiment::run(&source(), &opts, |_, _| {}))
+        .unwrap_or_else(|e| panic!("{e}"))
+        .0
+}
+
+fn predictions(r: &Report) -> Vec<(u64, f64)> {
+    r.validation.iter().map(|j| (j.run, j.predicted)).collect()
+}
+
+#[test]
+fn a_reduced_case_1_separates_soft_from_rigid_cells() {
+    let dir = out("case1");
+    let r = ensemble(40, &dir, false, 2);
+    let mean = |pop: &str| {
+        let v: Vec<f64> = r
+            .validation
+            .iter()
+            .filter(|j| j.population == pop)
+            .map(|j| j.predicted)
+            .collect();
+        v.iter().sum::<f64>() / v.len() as f64
+    };
+    eprintln!(
+        "40 runs of case 1: error {:.0} % by population, {:.0} % by true k*; mean output soft {:.3}, rigid {:.3}",
+        100.0 * r.error_by_population,
+        100.0 * r.error_by_true_target,
+        mean("soft"),
+        mean("rigid")
+    );
+    assert_eq!((r.train, r.validate), (20, 20));
+    assert!(
+        mean("rigid") - mean("soft") > 0.5,
+        "the network does not separate the populations"
+    );
+    assert!(
+        r.error_by_population <= 0.1,
+        "validation error {:.0} %",
+        100.0 * r.error_by_population
+    );
+    for f in ["runs.jsonl", "network.json", "results.json", "results.md"] {
+        assert!(dir.join(f).exists(), "{f} is written");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn an_interrupted_ensemble_resumes_to_the_same_report() {
+    let whole = out("whole");
+    let a = ensemble(10, &whole, false, 2);
+    // Keep five finished runs and half of a sixth, as a kill would leave them.
+    let cut = out("cut");
+    std::fs::create_dir_all(&cut).unwrap();
+    let log = std::fs::read_to_string(whole.join("runs.jsonl")).unwrap();
+    let lines: Vec<&str> = log.lines().collect();
+    let mut partial = lines[..5].join("\n");
+    partial.push('\n');
+    partial.push_str(&lines[5][..lines[5].len() / 2]);
+    std::fs::write(cut.join("runs.jsonl"), partial).unwrap();
+    let b = ensemble(10, &cut, true, 2);
+    assert_eq!(predictions(&a), predictions(&b));
+    assert_eq!(a.error_by_population, b.error_by_population);
+    let _ = std::fs::remove_dir_all(&whole);
+    let _ = std::fs::remove_dir_all(&cut);
+}
+
+#[test]
+fn the_report_does_not_depend_on_the_number_of_jobs() {
+    let (d1, d2) = (out("j1"), out("j2"));
+    let a = ensemble(8, &d1, false, 1);
+    let b = ensemble(8, &d2, false, 2);
+    assert_eq!(predictions(&a), predictions(&b));
+    let _ = std::fs::remove_dir_all(&d1);
+    let _ = std::fs::remove_dir_all(&d2);
+}
