@@ -154,3 +154,42 @@ fn the_network_opens_the_gate_it_chooses_and_the_cell_enters_that_chamber() {
         );
     }
 }
+
+/// The fingerprint after the sensor's last frame, for a cell at height `y`.
+fn fingerprint(y: &str) -> Vec<f64> {
+    let Ok(mut src) = model::load(std::path::Path::new("scenes/sorter_case1.dmp")) else {
+        panic!("the sorter loads")
+    };
+    src.set_overrides(&[("y_cell".into(), y.into())]).unwrap();
+    let m = src.build(&Realization::default()).unwrap();
+    let mut sim = Simulation::new(&m).unwrap();
+    loop {
+        sim.step().unwrap();
+        if let Some(f) = sim
+            .signals()
+            .find(|s| s.name == "fingerprint")
+            .filter(|f| f.frames() == 15)
+        {
+            return f.values.clone();
+        }
+    }
+}
+
+#[test]
+fn the_fingerprint_is_not_chaotic_in_the_initial_conditions() {
+    // SORTER.md: a fingerprint that is chaotic in the initial conditions
+    // cannot be learned. Move the cell by 1 pm and compare.
+    let a = fingerprint("25 um");
+    let b = fingerprint("25.000001 um");
+    let diff: f64 = a.iter().zip(&b).map(|(x, y)| (x - y).abs()).sum();
+    let size: f64 = a.iter().map(|x| x.abs()).sum();
+    eprintln!(
+        "1 pm shift of the cell: the fingerprint changes by {:.2} % (L1)",
+        100.0 * diff / size
+    );
+    assert!(
+        diff / size < 0.05,
+        "the fingerprint changes by {:.1} %",
+        100.0 * diff / size
+    );
+}
