@@ -218,7 +218,7 @@ impl Simulation {
         sim.apply_switches(0);
         sim.nl
             .build(&sim.state.pos, &sim.state.frozen, &sim.topo, &sim.geom);
-        sim.compute_forces();
+        sim.compute_forces(false);
         sim.record();
         Ok(sim)
     }
@@ -243,16 +243,7 @@ impl Simulation {
     /// on the way are the same.
     pub fn energies(&mut self) -> Energies {
         if !self.energy_fresh {
-            let with_drag = self.integrator == Integrator::Verlet;
-            self.potential = self.forces.compute(
-                &mut self.state,
-                &self.nl,
-                &self.geom,
-                &self.active,
-                with_drag,
-                true,
-            );
-            self.energy_fresh = true;
+            self.compute_forces(true);
         }
         let s = &self.state;
         let kinetic: f64 = s
@@ -300,7 +291,8 @@ impl Simulation {
         }
     }
 
-    fn compute_forces(&mut self) {
+    /// Evaluate the forces; with `energy`, also the potential energies.
+    fn compute_forces(&mut self, energy: bool) {
         let with_drag = self.integrator == Integrator::Verlet;
         self.potential = self.forces.compute(
             &mut self.state,
@@ -308,9 +300,9 @@ impl Simulation {
             &self.geom,
             &self.active,
             with_drag,
-            false,
+            energy,
         );
-        self.energy_fresh = false;
+        self.energy_fresh = energy;
     }
 
     fn record(&mut self) {
@@ -455,7 +447,7 @@ impl Simulation {
             self.nl
                 .build(&self.state.pos, &self.state.frozen, &self.topo, &self.geom);
         }
-        self.compute_forces();
+        self.compute_forces(false);
         if self.integrator == Integrator::Verlet {
             let State {
                 vel,
