@@ -1,7 +1,7 @@
 //! The second pass: statements that refer to particles and groups.
 
 use crate::diagnostics::{did_you_mean, Code, Diagnostic};
-use crate::syntax::ast::{self, Arg, Compare, Expr, ExprKind, Stmt};
+use crate::syntax::ast::{self, Arg, Expr, ExprKind, Stmt};
 use crate::syntax::Span;
 use crate::units::Dimension;
 
@@ -1624,14 +1624,4 @@ pub(super) fn angle_at(a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> f64 {
     let cos = u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
     // atan2 keeps full precision near 0 and π, where acos does not.
     sin.atan2(cos)
-}
-
-#[allow(dead_code)]
-fn compare_text(c: Compare) -> &'static str {
-    match c {
-        Compare::Less => "<",
-        Compare::LessEq => "<=",
-        Compare::Greater => ">",
-        Compare::GreaterEq => ">=",
-    }
 }

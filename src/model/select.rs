@@ -7,7 +7,7 @@ use crate::units::Dimension;
 
 use super::build::{Builder, Scope};
 use super::geometry::distance;
-use super::groups::{Key, PatKey, PathDisplay};
+use super::groups::{Key, PatKey};
 
 impl<'a> Builder<'a> {
     /// The particles an expression selects, in order, without repeats.
@@ -323,9 +323,4 @@ pub(super) fn empty(span: crate::syntax::Span, msg: &str) -> Diagnostic {
     Diagnostic::new(Code::GroupEmpty, span, msg.to_string())
         .label("no particles")
         .help("check the group's name, or that its generator makes particles")
-}
-
-#[allow(dead_code)]
-fn show_path(p: &[Key]) -> String {
-    PathDisplay(p).to_string()
 }
