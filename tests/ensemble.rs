@@ -105,3 +105,23 @@ fn the_report_does_not_depend_on_the_number_of_jobs() {
     let _ = std::fs::remove_dir_all(&d1);
     let _ = std::fs::remove_dir_all(&d2);
 }
+
+#[test]
+fn the_bayes_floor_of_the_overlapping_case_is_22_5_percent() {
+    // Case 3: soft k uniform on [4.05, 4.95] fJ, rigid on [4.5, 5.5] fJ.
+    let Ok(src) = model::load(Path::new("scenes/sorter_case3.dmp")) else {
+        panic!("case 3 loads")
+    };
+    let pops = ["soft".to_string(), "rigid".to_string()];
+    let floor =
+        experiment::bayes_floor(&src, None, "k_cell", &pops).expect("both populations are uniform");
+    assert!((floor - 0.225).abs() < 1e-9, "floor {floor}");
+    // Case 1's populations do not overlap.
+    let Ok(src) = model::load(Path::new("scenes/sorter_case1.dmp")) else {
+        panic!("case 1 loads")
+    };
+    assert_eq!(
+        experiment::bayes_floor(&src, None, "k_cell", &pops),
+        Some(0.0)
+    );
+}

@@ -82,6 +82,10 @@ pub struct Report {
     pub error_by_true_target: f64,
     /// Confusion matrix by population: rows true, columns predicted.
     pub confusion: [[usize; 2]; 2],
+    /// The least error by population label that any classifier reading only
+    /// the target could reach, when both populations draw it uniformly
+    /// (equal priors): half the overlap integral of min(p_soft, p_rigid).
+    pub bayes_floor: Option<f64>,
     /// Every validation run.
     pub validation: Vec<Judged>,
 }
@@ -306,6 +310,7 @@ pub fn run(
         })
         .collect();
     let n = validation.len().max(1) as f64;
+    let bayes_floor = bayes_floor(src, opts.seed, &e.target, &pops);
     let report = Report {
         experiment: e.name.clone(),
         train,
@@ -316,6 +321,7 @@ pub fn run(
         error_by_population: wrong_pop as f64 / n,
         error_by_true_target: wrong_true as f64 / n,
         confusion,
+        bayes_floor,
         validation,
     };
     let json = serde_json::to_vec_pretty(&report).map_err(std::io::Error::other)?;
@@ -324,10 +330,45 @@ pub fn run(
     Ok((report, trained))
 }
 
+/// The Bayes floor of two populations whose target is uniform on an
+/// interval each: with equal priors, the best rule errs on half the overlap
+/// of the two densities, ½ ∫ min(p₁, p₂) dk.
+pub fn bayes_floor(
+    src: &SceneSource,
+    seed: Option<u64>,
+    target: &str,
+    pops: &[String],
+) -> Option<f64> {
+    let mut ranges = Vec::new();
+    for p in pops {
+        let r = Realization {
+            seed,
+            run_index: None,
+            population: Some(p.clone()),
+        };
+        let m = src.build(&r).ok()?;
+        match m
+            .parameters
+            .iter()
+            .find(|q| q.name == target)?
+            .distribution?
+        {
+            crate::model::Distribution::Uniform { lo, hi } if hi > lo => ranges.push((lo, hi)),
+            _ => return None,
+        }
+    }
+    let [(a0, a1), (b0, b1)] = ranges[..] else {
+        return None;
+    };
+    let overlap = (a1.min(b1) - a0.max(b0)).max(0.0);
+    let density = (1.0 / (a1 - a0)).min(1.0 / (b1 - b0));
+    Some(0.5 * overlap * density)
+}
+
 /// The report as a Markdown table.
 pub fn markdown(r: &Report) -> String {
     format!(
-        "# {}\n\n| | |\n|---|---|\n| training runs | {} |\n| validation runs | {} |\n| training loss (MSE on k*) | {:.4e} |\n| validation loss | {:.4e} |\n| validation error by population | {:.1} % |\n| validation error against the true k* < 0.5 side | {:.1} % |\n\nConfusion (rows: true population, columns: predicted):\n\n| | {} | {} |\n|---|---|---|\n| {} | {} | {} |\n| {} | {} | {} |\n",
+        "# {}\n\n| | |\n|---|---|\n| training runs | {} |\n| validation runs | {} |\n| training loss (MSE on k*) | {:.4e} |\n| validation loss | {:.4e} |\n| validation error by population | {:.1} % |\n| validation error against the true k* < 0.5 side | {:.1} % |\n| Bayes floor by population label | {} |\n\nConfusion (rows: true population, columns: predicted):\n\n| | {} | {} |\n|---|---|---|\n| {} | {} | {} |\n| {} | {} | {} |\n",
         r.experiment,
         r.train,
         r.validate,
@@ -335,6 +376,7 @@ pub fn markdown(r: &Report) -> String {
         r.validation_loss,
         100.0 * r.error_by_population,
         100.0 * r.error_by_true_target,
+        r.bayes_floor.map_or("—".to_string(), |b| format!("{:.1} %", 100.0 * b)),
         r.populations[0],
         r.populations[1],
         r.populations[0],
