@@ -47,8 +47,10 @@ type KickDriftChunk<'a> = (((&'a mut [V3], &'a mut [V3]), &'a [V3]), &'a [f64]);
 pub struct Stats {
     /// Neighbour-list builds.
     pub neighbor_builds: u64,
-    /// Most SHAKE/RATTLE iterations in one step.
+    /// Most SHAKE iterations in one step.
     pub max_constraint_iterations: usize,
+    /// SHAKE iterations in all (their mean per step is this over the steps).
+    pub constraint_iterations: u64,
     /// Switches applied.
     pub switches_applied: usize,
 }
@@ -428,6 +430,7 @@ impl Simulation {
                 .stats
                 .max_constraint_iterations
                 .max(self.rods.last_iterations);
+            self.stats.constraint_iterations += self.rods.last_iterations as u64;
         }
         if self.geom.confines() {
             let State {
