@@ -102,10 +102,12 @@ pub fn run(a: EnsembleArgs) -> ExitCode {
         }
         Err(e) => {
             eprintln!("error: {e}");
-            eprintln!(
-                "  help: finished runs are kept in {}; run again with --resume",
-                out.join("runs.jsonl").display()
-            );
+            if !matches!(e, experiment::EnsembleError::Setup(_)) {
+                eprintln!(
+                    "  help: finished runs are kept in {}; run again with --resume",
+                    out.join("runs.jsonl").display()
+                );
+            }
             ExitCode::from(1)
         }
     }
