@@ -125,3 +125,31 @@ fn the_bayes_floor_of_the_overlapping_case_is_22_5_percent() {
         Some(0.0)
     );
 }
+
+#[test]
+fn a_corrupt_row_in_the_log_is_redone_and_a_malformed_network_is_refused() {
+    let dir = out("corrupt");
+    let a = ensemble(4, &dir, false, 2);
+    // Shorten run 0's fingerprint: resuming must redo it, not trust it.
+    let log = std::fs::read_to_string(dir.join("runs.jsonl")).unwrap();
+    let mut rows: Vec<serde_json::Value> = log
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    for r in &mut rows {
+        if r["run"] == 0 {
+            r["fingerprint"] = serde_json::json!([1.0, 2.0, 3.0]);
+        }
+    }
+    let text: String = rows.iter().map(|r| r.to_string() + "\n").collect();
+    std::fs::write(dir.join("runs.jsonl"), text).unwrap();
+    let b = ensemble(4, &dir, true, 2);
+    assert_eq!(predictions(&a), predictions(&b));
+    // A network file whose arrays do not fit its layers is refused on load.
+    let mut net: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.join("network.json")).unwrap()).unwrap();
+    net["mlp"]["biases"][1] = serde_json::json!([]);
+    std::fs::write(dir.join("bad.json"), net.to_string()).unwrap();
+    assert!(dmp::neural::Trained::load(&dir.join("bad.json")).is_err());
+    let _ = std::fs::remove_dir_all(&dir);
+}

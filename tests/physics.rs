@@ -260,3 +260,31 @@ fn results_do_not_depend_on_the_thread_count() {
     assert_eq!(one.1, two.1, "velocities differ between 1 and 2 threads");
     assert_eq!(one.2, two.2, "energies differ between 1 and 2 threads");
 }
+
+#[test]
+fn particles_placed_outside_a_periodic_box_are_wrapped_in() {
+    let text = |x: &str| {
+        format!(
+            r#"
+scene wrap {{
+  dimension 2
+  x 0 um .. 20 um, periodic
+  y 0 um .. 20 um, periodic
+  timestep 1 us
+  steps 10
+}}
+type bead {{ mass 1e-11 kg }}
+particle a {{ at (1 um, 5 um); type bead }}
+particle b {{ at ({x}, 5 um); type bead }}
+pair soft contact between all, all {{ A 5e-15 J; rc 2 um }}
+"#
+        )
+    };
+    // −60 µm is 0 µm three boxes away: 1 µm from a, across no boundary.
+    let inside = model(&text("0 um"));
+    let outside = model(&text("-60 um"));
+    let (mut a, mut b) = (sim(&inside), sim(&outside));
+    let (ea, eb) = (a.energies().pair, b.energies().pair);
+    assert!(ea > 0.0);
+    assert!((ea - eb).abs() <= 1e-12 * ea, "{ea:e} vs {eb:e}");
+}

@@ -16,8 +16,8 @@ pub struct BenchArgs {
     #[arg(long, value_delimiter = ',', default_values_t = [10_000usize, 100_000, 1_000_000])]
     sizes: Vec<usize>,
     /// Timed repetitions per case; the median is reported.
-    #[arg(long, default_value_t = 5)]
-    repeats: usize,
+    #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u16).range(1..))]
+    repeats: u16,
     /// The sorter scene to time.
     #[arg(long, default_value = "scenes/sorter_case1.dmp")]
     sorter: PathBuf,
@@ -145,7 +145,7 @@ pub fn run(a: BenchArgs) -> ExitCode {
     );
     for (name, m) in &models {
         for &t in &threads {
-            match time(m, t, a.repeats, name) {
+            match time(m, t, a.repeats as usize, name) {
                 Ok(c) => {
                     println!(
                         "{:<20} {:>10} {:>8} {:>14.3e} {:>12.1}",

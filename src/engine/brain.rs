@@ -38,6 +38,9 @@ pub struct Brain {
 impl Brain {
     /// Bind a trained network to the model's network of the same name.
     pub fn new(model: &Model, trained: Trained) -> Result<Brain, EngineError> {
+        trained
+            .validate()
+            .map_err(|e| EngineError::Setup(format!("the trained network is malformed: {e}")))?;
         let Some(n) = model.networks.iter().position(|n| n.name == trained.name) else {
             return Err(EngineError::Setup(format!(
                 "the scene has no network `{}` for the trained network to drive",

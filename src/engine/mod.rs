@@ -217,11 +217,20 @@ impl Simulation {
             stats: Stats::default(),
             brains: Vec::new(),
         };
-        sim.apply_switches(0);
+        // Positions outside a periodic or reflecting box are brought in
+        // first: the minimum image assumes every particle is inside.
+        if sim.geom.confines() {
+            let State { pos, vel, pos0, .. } = &mut sim.state;
+            for i in 0..pos.len() {
+                sim.geom.confine(&mut pos[i], &mut vel[i]);
+                pos0[i] = pos[i];
+            }
+        }
+        sim.apply_switches(0)?;
         sim.nl
             .build(&sim.state.pos, &sim.state.frozen, &sim.topo, &sim.geom);
         sim.compute_forces(false);
-        sim.record();
+        sim.record()?;
         Ok(sim)
     }
 
@@ -275,7 +284,7 @@ impl Simulation {
         self.recorders.iter().map(|r| &r.signal)
     }
 
-    fn apply_switches(&mut self, step: u64) {
+    fn apply_switches(&mut self, step: u64) -> Result<(), EngineError> {
         let mut changed = false;
         while let Some(s) = self.schedule.get(self.next_switch) {
             if s.step > step {
@@ -289,8 +298,9 @@ impl Simulation {
             changed = true;
         }
         if changed {
-            self.switched();
+            self.switched()?;
         }
+        Ok(())
     }
 
     /// Evaluate the forces; with `energy`, also the potential energies.
@@ -307,7 +317,7 @@ impl Simulation {
         self.energy_fresh = energy;
     }
 
-    fn record(&mut self) {
+    fn record(&mut self) -> Result<(), EngineError> {
         let t = self.time();
         for r in &mut self.recorders {
             if r.due(self.step) {
@@ -327,19 +337,31 @@ impl Simulation {
                 self.active[t as usize] = on;
             }
             self.stats.switches_applied += 1;
-            self.switched();
+            self.switched()?;
         }
+        Ok(())
     }
 
     /// What a change of the acting interactions invalidates.
-    fn switched(&mut self) {
+    fn switched(&mut self) -> Result<(), EngineError> {
         self.rods.invalidate();
         if self.integrator == Integrator::Overdamped {
-            // A drag switched off or on changes the mobility.
+            // A drag switched off or on changes the mobility, and the
+            // constraint weights 1/γ with it.
             let (g, f) = self.forces.drag(self.state.len(), &self.active);
+            if let Some(&i) = self.state.mobile.iter().find(|&&i| g[i as usize] <= 0.0) {
+                return Err(EngineError::Setup(format!(
+                    "at step {}, a switch left particle {i} without drag, which the overdamped integrator needs",
+                    self.step
+                )));
+            }
+            for &i in &self.state.mobile {
+                self.weight[i as usize] = 1.0 / g[i as usize];
+            }
             self.gamma = g;
             self.flow = f;
         }
+        Ok(())
     }
 
     /// Attach a trained network: it fires in the time loop when its sensor
@@ -442,7 +464,7 @@ impl Simulation {
             }
         }
         self.step = next;
-        self.apply_switches(next);
+        self.apply_switches(next)?;
         if self
             .nl
             .stale(&self.state.pos, &self.state.mobile, &self.geom)
@@ -485,7 +507,7 @@ impl Simulation {
         }
         self.stats.neighbor_builds = self.nl.builds;
         self.guard()?;
-        self.record();
+        self.record()?;
         Ok(())
     }
 

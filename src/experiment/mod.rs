@@ -220,9 +220,14 @@ pub fn run(
         std::fs::remove_file(&log)?;
     }
     let mut done: Vec<Option<RunResult>> = vec![None; needed];
+    let pops: Vec<String> = e.populations.iter().map(|p| p.name.clone()).collect();
+    let net = &nominal.networks[e.network as usize];
+    let input = net.layers[0].size;
+    // A row that does not fit this experiment (another population order, a
+    // fingerprint of another size) is redone, not trusted.
     for r in read_done(&log) {
-        if (r.run as usize) < needed {
-            let k = r.run as usize;
+        let k = r.run as usize;
+        if k < needed && r.fingerprint.len() == input && r.population == pops[k % pops.len()] {
             done[k] = Some(r);
         }
     }
@@ -234,7 +239,6 @@ pub fn run(
         .append(true)
         .open(&log)?;
     let sink = Mutex::new((file, needed - todo.len()));
-    let pops: Vec<String> = e.populations.iter().map(|p| p.name.clone()).collect();
     let fresh: Vec<Result<RunResult, EnsembleError>> = todo
         .par_iter()
         .map(|&i| {
@@ -261,7 +265,6 @@ pub fn run(
 
     // Train on the first `train` runs, judge the rest.
     let (tr, va) = results.split_at(train);
-    let net = &nominal.networks[e.network as usize];
     let xs: Vec<Vec<f64>> = tr.iter().map(|r| r.fingerprint.clone()).collect();
     let ts: Vec<Vec<f64>> = tr.iter().map(|r| vec![r.target]).collect();
     let seed = opts.seed.unwrap_or(nominal.scene.seed);

@@ -55,8 +55,52 @@ impl Trained {
     /// Read from JSON.
     pub fn load(path: &std::path::Path) -> std::io::Result<Trained> {
         let bytes = std::fs::read(path)?;
-        serde_json::from_slice(&bytes)
-            .map_err(|e| std::io::Error::new(std::io::ErrorKind::InvalidData, e))
+        let t: Trained = serde_json::from_slice(&bytes)
+            .map_err(|e| std::io::Error::new(std::io::ErrorKind::InvalidData, e))?;
+        t.validate()
+            .map_err(|e| std::io::Error::new(std::io::ErrorKind::InvalidData, e))?;
+        Ok(t)
+    }
+
+    /// Whether the weights, biases, activations and normalisations fit the
+    /// layer sizes.
+    pub fn validate(&self) -> Result<(), String> {
+        let m = &self.mlp;
+        let s = &m.sizes;
+        if s.len() < 2 || s.contains(&0) {
+            return Err(format!(
+                "layer sizes {s:?}: a network needs at least two non-empty layers"
+            ));
+        }
+        if m.activations.len() != s.len() - 1
+            || m.weights.len() != s.len() - 1
+            || m.biases.len() != s.len() - 1
+        {
+            return Err(
+                "one activation, weight matrix and bias vector per layer after the input".into(),
+            );
+        }
+        for l in 1..s.len() {
+            if m.weights[l - 1].len() != s[l] * s[l - 1] || m.biases[l - 1].len() != s[l] {
+                return Err(format!(
+                    "layer {l}: weights or biases do not match sizes {} x {}",
+                    s[l],
+                    s[l - 1]
+                ));
+            }
+        }
+        let (n_in, n_out) = (s[0], s[s.len() - 1]);
+        if self.inputs.min.len() != n_in || self.inputs.max.len() != n_in {
+            return Err(format!(
+                "the input normalisation has the wrong length for {n_in} inputs"
+            ));
+        }
+        if self.targets.min.len() != n_out || self.targets.max.len() != n_out {
+            return Err(format!(
+                "the target normalisation has the wrong length for {n_out} outputs"
+            ));
+        }
+        Ok(())
     }
 }
 
