@@ -140,15 +140,9 @@ impl NeighborList {
                 !(d[0] * d[0] + d[1] * d[1] + d[2] * d[2] <= limit)
             })
         };
-        if pos.len() < PAR_MIN {
-            pos.chunks(CHUNK)
-                .zip(self.reference.chunks(CHUNK))
-                .any(moved)
-        } else {
-            pos.par_chunks(CHUNK)
-                .zip(self.reference.par_chunks(CHUNK))
-                .any(moved)
-        }
+        pos.par_chunks(CHUNK)
+            .zip(self.reference.par_chunks(CHUNK))
+            .any(moved)
     }
 
     /// Rebuild from positions. `frozen[i]`: i gets no row, and pairs of two
