@@ -164,10 +164,10 @@ impl Constraints {
         self.warm.iter_mut().for_each(|l| *l = 0.0);
     }
 
-    /// Move the ends of every live rod by multipliers `l` along `dir`.
-    fn displace(&self, warm: bool, pos: &mut [V3], vel: &mut [V3], w: &[f64], dt: f64) {
+    /// Move the ends of every live rod by multipliers `l` along `dir`
+    /// (`warm`: the step's accumulated multipliers, else the last correction).
+    fn displace(&self, warm: bool, pos: &mut [V3], w: &[f64]) {
         let l = if warm { &self.warm } else { &self.x };
-        let inv_dt = 1.0 / dt;
         for (k, r) in self.rods.iter().enumerate() {
             if !self.live[k] || l[k] == 0.0 {
                 continue;
@@ -177,8 +177,6 @@ impl Constraints {
                 let d = l[k] * self.dir[k][c];
                 pos[i][c] -= w[i] * d;
                 pos[j][c] += w[j] * d;
-                vel[i][c] -= w[i] * d * inv_dt;
-                vel[j][c] += w[j] * d * inv_dt;
             }
         }
     }
@@ -306,7 +304,7 @@ impl Constraints {
             self.factor(w)
         };
         self.cached = false;
-        self.displace(true, pos, vel, w, dt);
+        self.displace(true, pos, w);
         for it in 0..MAX_ITER {
             let mut worst = 0.0f64;
             let mut worst_rod = None;
@@ -326,6 +324,20 @@ impl Constraints {
             }
             if worst <= TOL {
                 self.last_iterations = it;
+                // The velocities take the whole displacement at once: the
+                // accumulated multipliers along the same directions.
+                let inv_dt = 1.0 / dt;
+                for (k, r) in self.rods.iter().enumerate() {
+                    if !self.live[k] || self.warm[k] == 0.0 {
+                        continue;
+                    }
+                    let (i, j) = (r.i as usize, r.j as usize);
+                    for c in 0..3 {
+                        let d = self.warm[k] * self.dir[k][c] * inv_dt;
+                        vel[i][c] -= w[i] * d;
+                        vel[j][c] += w[j] * d;
+                    }
+                }
                 return Ok(());
             }
             if !factored || !worst.is_finite() || it + 1 == MAX_ITER {
@@ -335,7 +347,7 @@ impl Constraints {
                 });
             }
             self.substitute();
-            self.displace(false, pos, vel, w, dt);
+            self.displace(false, pos, w);
             for k in 0..self.rods.len() {
                 self.warm[k] += self.x[k];
             }
