@@ -153,3 +153,25 @@ fn a_corrupt_row_in_the_log_is_redone_and_a_malformed_network_is_refused() {
     assert!(dmp::neural::Trained::load(&dir.join("bad.json")).is_err());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn a_network_without_physics_learns_xor_in_the_same_machinery() {
+    let Ok(src) = model::load(Path::new("scenes/xor.dmp")) else {
+        panic!("xor loads")
+    };
+    let dir = out("xor");
+    let opts = EnsembleOptions {
+        runs: None,
+        out: dir.clone(),
+        seed: None,
+        resume: false,
+    };
+    let (r, _) = experiment::run(&src, &opts, |_, _| {}).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!((r.train, r.validate), (100, 100));
+    assert_eq!(
+        r.error_by_population, 0.0,
+        "XOR misclassified: {:?}",
+        r.confusion
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -70,9 +70,10 @@ pub struct Report {
     pub validate: usize,
     /// Population names, in order: the first is the "low" class (k* < 0.5).
     pub populations: Vec<String>,
-    /// Training loss after the last epoch.
+    /// Training loss (the experiment's loss function) after the last epoch.
     pub train_loss: f64,
-    /// Validation loss of the trained network.
+    /// Mean squared error of the trained network on the normalised
+    /// validation targets.
     pub validation_loss: f64,
     /// Share of validation runs whose prediction falls on the wrong side of
     /// 0.5 for their population label.
@@ -371,7 +372,7 @@ pub fn bayes_floor(
 /// The report as a Markdown table.
 pub fn markdown(r: &Report) -> String {
     format!(
-        "# {}\n\n| | |\n|---|---|\n| training runs | {} |\n| validation runs | {} |\n| training loss (MSE on k*) | {:.4e} |\n| validation loss | {:.4e} |\n| validation error by population | {:.1} % |\n| validation error against the true k* < 0.5 side | {:.1} % |\n| Bayes floor by population label | {} |\n\nConfusion (rows: true population, columns: predicted):\n\n| | {} | {} |\n|---|---|---|\n| {} | {} | {} |\n| {} | {} | {} |\n",
+        "# {}\n\n| | |\n|---|---|\n| training runs | {} |\n| validation runs | {} |\n| final training loss (the experiment's loss) | {:.4e} |\n| validation MSE on the normalised target | {:.4e} |\n| validation error by population | {:.1} % |\n| validation error against the true k* < 0.5 side | {:.1} % |\n| Bayes floor by population label | {} |\n\nConfusion (rows: true population, columns: predicted):\n\n| | {} | {} |\n|---|---|---|\n| {} | {} | {} |\n| {} | {} | {} |\n",
         r.experiment,
         r.train,
         r.validate,
