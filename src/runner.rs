@@ -184,15 +184,8 @@ pub fn run(
         status: if failure.is_some() { "failed" } else { "ok" },
         error: failure.as_ref().map(|e| e.to_string()),
         hint: failure.as_ref().map(|e| e.hint().to_string()),
-        scene: model.scene.name.clone(),
-        hash: model.scene.hash.clone(),
-        seed: model.realization.seed.unwrap_or(model.scene.seed),
-        run_index: model.realization.run_index,
-        population: model.realization.population.clone(),
-        particles: model.particles.len(),
         steps_planned: total,
         steps_done,
-        timestep: model.scene.timestep,
         time: sim.time(),
         wall_seconds: wall,
         particle_steps_per_second: if wall > 0.0 {
@@ -200,13 +193,11 @@ pub fn run(
         } else {
             0.0
         },
-        threads: rayon::current_num_threads(),
         energy_initial: e0,
         energy_final: sim.energies(),
         final_state: final_state(&sim),
         stats: sim.stats,
         signals,
-        network_switches: crate::engine::network_switches(model),
         network_outputs: sim
             .brains
             .iter()
@@ -218,6 +209,7 @@ pub fn run(
                 )
             })
             .collect(),
+        ..base_summary(model)
     };
     if let Some(e) = io_error {
         summary.status = "failed";
@@ -264,11 +256,12 @@ fn final_state(sim: &Simulation) -> FinalState {
     }
 }
 
-fn empty_summary(model: &Model, e: &EngineError) -> Summary {
+/// The summary of a run that has not started: what the model says.
+fn base_summary(model: &Model) -> Summary {
     Summary {
-        status: "failed",
-        error: Some(e.to_string()),
-        hint: Some(e.hint().to_string()),
+        status: "ok",
+        error: None,
+        hint: None,
         scene: model.scene.name.clone(),
         hash: model.scene.hash.clone(),
         seed: model.realization.seed.unwrap_or(model.scene.seed),
@@ -295,6 +288,16 @@ fn empty_summary(model: &Model, e: &EngineError) -> Summary {
         signals: vec![],
         network_switches: crate::engine::network_switches(model),
         network_outputs: vec![],
+    }
+}
+
+/// The summary of a run that failed before its first step.
+fn empty_summary(model: &Model, e: &EngineError) -> Summary {
+    Summary {
+        status: "failed",
+        error: Some(e.to_string()),
+        hint: Some(e.hint().to_string()),
+        ..base_summary(model)
     }
 }
 

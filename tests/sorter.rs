@@ -47,17 +47,19 @@ fn ring_is_simple(ring: &[[f64; 3]]) -> bool {
     true
 }
 
-fn pass(k_cell: &str, d_cell: &str) {
-    let m = sorter(k_cell, d_cell);
-    let cell: Vec<usize> = m
+/// The membrane particles of the cell.
+fn cell_particles(m: &Model) -> Vec<usize> {
+    let g = m
         .groups
         .iter()
         .find(|g| g.path == "cell")
-        .unwrap()
-        .members
-        .iter()
-        .map(|&i| i as usize)
-        .collect();
+        .expect("the sorter places a cell");
+    g.members.iter().map(|&i| i as usize).collect()
+}
+
+fn pass(k_cell: &str, d_cell: &str) {
+    let m = sorter(k_cell, d_cell);
+    let cell = cell_particles(&m);
     let mut sim = Simulation::new(&m).unwrap();
     let x0 = cell.iter().map(|&i| sim.state.pos[i][0]).sum::<f64>() / cell.len() as f64;
     while sim.step_index() < m.scene.steps {
@@ -127,15 +129,7 @@ fn the_network_opens_the_gate_it_chooses_and_the_cell_enters_that_chamber() {
     // k* < 0.5 opens the upper (soft) gate, otherwise the lower (rigid) one.
     for (output, upper) in [(0.1, true), (0.9, false)] {
         let m = sorter("2 fJ", "30 um");
-        let cell: Vec<usize> = m
-            .groups
-            .iter()
-            .find(|g| g.path == "cell")
-            .unwrap()
-            .members
-            .iter()
-            .map(|&i| i as usize)
-            .collect();
+        let cell = cell_particles(&m);
         let mut sim = Simulation::new(&m).unwrap();
         sim.attach(&m, constant_network(&m, output)).unwrap();
         sim.run(|_| {}).unwrap();

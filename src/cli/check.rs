@@ -6,7 +6,6 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use crate::model::{BondStyle, Distribution, FixStyle, Model, PairStyle, Selection, SwitchTrigger};
-use crate::syntax::ast::Compare;
 use crate::units::Dimension;
 
 /// Check every file; exit 2 if any could not be read, else 1 if any has
@@ -199,12 +198,7 @@ pub fn summary(file: &str, m: &Model) -> String {
                 threshold,
             } => {
                 let net = &m.networks[*network as usize];
-                let op = match compare {
-                    Compare::Less => "<",
-                    Compare::LessEq => "<=",
-                    Compare::Greater => ">",
-                    Compare::GreaterEq => ">=",
-                };
+                let op = compare.symbol();
                 format!(
                     "when {}.{}[{neuron}] {op} {threshold}",
                     net.name, net.layers[*layer as usize].name

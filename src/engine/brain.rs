@@ -107,12 +107,7 @@ impl Brain {
             .iter()
             .filter(|s| {
                 let y = acts[s.layer][s.neuron];
-                match s.compare {
-                    Compare::Less => y < s.threshold,
-                    Compare::LessEq => y <= s.threshold,
-                    Compare::Greater => y > s.threshold,
-                    Compare::GreaterEq => y >= s.threshold,
-                }
+                s.compare.holds(y, s.threshold)
             })
             .map(|s| (s.targets.clone(), s.on))
             .collect();

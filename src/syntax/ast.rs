@@ -269,6 +269,28 @@ pub enum Compare {
     GreaterEq,
 }
 
+impl Compare {
+    /// Whether `a op b` holds.
+    pub fn holds(self, a: f64, b: f64) -> bool {
+        match self {
+            Compare::Less => a < b,
+            Compare::LessEq => a <= b,
+            Compare::Greater => a > b,
+            Compare::GreaterEq => a >= b,
+        }
+    }
+
+    /// The operator as written.
+    pub fn symbol(self) -> &'static str {
+        match self {
+            Compare::Less => "<",
+            Compare::LessEq => "<=",
+            Compare::Greater => ">",
+            Compare::GreaterEq => ">=",
+        }
+    }
+}
+
 /// The entries of an entry block.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Body {
