@@ -113,6 +113,27 @@ pub fn summary(file: &str, m: &Model) -> String {
                 si(sigma, Dimension::LENGTH),
                 si(rc, Dimension::LENGTH)
             ),
+            PairStyle::Sph(x) => format!(
+                "sph h {} rho0 {} c0 {} (support {})",
+                si(x.h, Dimension::LENGTH),
+                si(x.rho0, Dimension::DENSITY),
+                si(x.c0, Dimension::VELOCITY),
+                si(p.style.cutoff(), Dimension::LENGTH)
+            ),
+            PairStyle::Dem {
+                kn,
+                restitution,
+                friction,
+                reach,
+            } => format!(
+                "dem kn {} restitution {restitution} friction {friction} (reach {})",
+                si(kn, Dimension::STIFFNESS),
+                si(reach, Dimension::LENGTH)
+            ),
+            PairStyle::Conduction { conductance, rc, .. } => format!(
+                "conduction {conductance:e} W/K rc {}",
+                si(rc, Dimension::LENGTH)
+            ),
         };
         let _ = writeln!(
             s,
@@ -136,6 +157,8 @@ pub fn summary(file: &str, m: &Model) -> String {
             FixStyle::Force { .. } => "force",
             FixStyle::Accel { .. } => "accel",
             FixStyle::Freeze => "freeze",
+            FixStyle::Langevin { .. } => "langevin",
+            FixStyle::Hold { .. } => "hold",
         }))
     );
     for x in &m.sensors {

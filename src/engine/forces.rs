@@ -10,6 +10,7 @@ use rayon::prelude::*;
 use crate::model::{BondStyle, FixStyle, Model, PairStyle, Selection};
 
 use super::geometry::Geometry;
+use super::methods::Method;
 use super::kernels::{angle::harmonic_angle, bond::harmonic, lj, soft::soft, V3};
 use super::neighbors::{NeighborList, PairTopology, CHUNK, PAR_MIN};
 use super::state::State;
@@ -43,6 +44,8 @@ impl PairTerm {
                 }
             }
             PairStyle::LennardJones { .. } => self.eval(r2).1,
+            // Not central: evaluated by their own modules, never here.
+            PairStyle::Sph(_) | PairStyle::Dem { .. } | PairStyle::Conduction { .. } => 0.0,
         }
     }
 
@@ -54,6 +57,7 @@ impl PairTerm {
             PairStyle::LennardJones { epsilon, sigma, rc } => {
                 lj::lj(epsilon, sigma, rc, self.shift, r2)
             }
+            PairStyle::Sph(_) | PairStyle::Dem { .. } | PairStyle::Conduction { .. } => (0.0, 0.0),
         }
     }
 }
@@ -139,6 +143,10 @@ pub struct Forces {
     pair_energy: Vec<f64>,
     /// Particles each tether acts on (to clear `tether_force`).
     tethered: Vec<u32>,
+    /// Pair kernels whose force is central (bit mask), summed in one loop.
+    central: u16,
+    /// The other pair kernels (SPH, DEM, conduction), each with its own loop.
+    pub methods: Vec<Method>,
 }
 
 fn members(s: &Selection, n: usize) -> Vec<u32> {
@@ -162,6 +170,8 @@ impl Forces {
         let mut sides = vec![0u32; n];
         let mut excl_bonded = 0u16;
         let mut excl_angle = 0u16;
+        let (mut frozen_rows, mut frozen_pairs, mut central) = (0u16, 0u16, 0u16);
+        let mut methods = Vec::new();
         let mut pairs = Vec::new();
         for (k, p) in model.pairs.iter().enumerate() {
             for i in members(&p.a, n) {
@@ -178,8 +188,21 @@ impl Forces {
             }
             let shift = match p.style {
                 PairStyle::LennardJones { epsilon, sigma, rc } => lj::shift(epsilon, sigma, rc),
-                PairStyle::Soft { .. } => 0.0,
+                _ => 0.0,
             };
+            match p.style {
+                PairStyle::Sph(_) => frozen_rows |= 1 << k,
+                PairStyle::Conduction { .. } => {
+                    frozen_rows |= 1 << k;
+                    frozen_pairs |= 1 << k;
+                }
+                _ => {}
+            }
+            if p.style.is_central() {
+                central |= 1 << k;
+            } else {
+                methods.push(Method::new(model, k, p)?);
+            }
             pairs.push(PairTerm {
                 style: p.style,
                 shift,
@@ -206,6 +229,8 @@ impl Forces {
             angle13,
             excl_bonded,
             excl_angle,
+            frozen_rows,
+            frozen_pairs,
             kernels: pairs.len(),
         };
         let bonds = model
@@ -235,7 +260,12 @@ impl Forces {
         let fixes: Vec<FixTerm> = model
             .fixes
             .iter()
-            .filter(|f| !matches!(f.style, FixStyle::Freeze))
+            .filter(|f| {
+                !matches!(
+                    f.style,
+                    FixStyle::Freeze | FixStyle::Langevin { .. } | FixStyle::Hold { .. }
+                )
+            })
             .map(|f| FixTerm {
                 on: members(&f.on, n),
                 style: f.style,
@@ -257,6 +287,8 @@ impl Forces {
                 fixes,
                 pair_energy: vec![0.0; n],
                 tethered,
+                central,
+                methods,
             },
             topo,
         ))
@@ -314,23 +346,19 @@ impl Forces {
         energy: bool,
     ) -> Energies {
         let mut e = Energies::default();
-        let State {
-            pos,
-            vel,
-            force,
-            mass,
-            frozen,
-            pos0,
-            tether_force,
-            ..
-        } = state;
-        let (pos, frozen) = (&*pos, &*frozen);
 
         // Pairs: each mobile particle sums its own row, in order.
         let pairs = &self.pairs;
         let mut pair_mask = 0u16;
+        for r in state.rates.iter_mut() {
+            r.iter_mut().for_each(|x| *x = 0.0);
+        }
+        let State {
+            pos, force, frozen, ..
+        } = &mut *state;
+        let (pos, frozen) = (&*pos, &*frozen);
         for (k, p) in pairs.iter().enumerate() {
-            if active[p.interaction as usize] {
+            if active[p.interaction as usize] && self.central & (1 << k) != 0 {
                 pair_mask |= 1 << k;
             }
         }
@@ -389,6 +417,23 @@ impl Forces {
         }
         // Fixed-order sum: the same on any number of threads.
         e.pair = self.pair_energy.iter().sum();
+
+        for m in &mut self.methods {
+            if active[m.interaction as usize] {
+                m.apply(state, nl, geom);
+            }
+        }
+        let State {
+            pos,
+            vel,
+            force,
+            mass,
+            frozen,
+            pos0,
+            tether_force,
+            ..
+        } = state;
+        let (pos, frozen) = (&*pos, &*frozen);
 
         let add = |force: &mut [V3], i: usize, f: V3| {
             if !frozen[i] {
@@ -479,7 +524,7 @@ impl Forces {
                         );
                     }
                 }
-                FixStyle::Freeze => {}
+                FixStyle::Freeze | FixStyle::Langevin { .. } | FixStyle::Hold { .. } => {}
             }
         }
         e

@@ -18,9 +18,13 @@ pub mod error;
 pub mod forces;
 pub mod geometry;
 pub mod kernels;
+pub mod methods;
 pub mod neighbors;
+pub mod noise;
+pub mod properties;
 pub mod sensors;
 pub mod state;
+pub mod thermostat;
 
 use rayon::prelude::*;
 
@@ -36,8 +40,10 @@ use forces::Forces;
 use geometry::Geometry;
 use kernels::V3;
 use neighbors::{NeighborList, PairTopology, CHUNK, PAR_MIN};
+use properties::Properties;
 use sensors::Recorder;
 use state::State;
+use thermostat::Thermostat;
 
 /// One chunk of positions, velocities, forces and inverse masses.
 type KickDriftChunk<'a> = (((&'a mut [V3], &'a mut [V3]), &'a [V3]), &'a [f64]);
@@ -102,6 +108,10 @@ pub struct Simulation {
     pub stats: Stats,
     /// Trained networks driving switches.
     pub brains: Vec<Brain>,
+    /// Langevin fixes.
+    thermostats: Vec<Thermostat>,
+    /// Properties that evolve, and holds.
+    properties: Properties,
 }
 
 impl Simulation {
@@ -109,7 +119,7 @@ impl Simulation {
     /// switches due at time 0 and evaluate the initial forces.
     pub fn new(model: &Model) -> Result<Simulation, EngineError> {
         let n = model.particles.len();
-        let state = State::new(model);
+        let mut state = State::new(model);
         let geom = Geometry::new(&model.scene);
         let (forces, topo) = Forces::new(model).map_err(EngineError::Setup)?;
         let cutoff = forces.max_cutoff();
@@ -144,7 +154,10 @@ impl Simulation {
             .collect();
         // Stable: switches at the same step apply in the order written.
         schedule.sort_by_key(|s| s.step);
-        let (gamma, flow) = forces.drag(n, &active);
+        let thermostats = Thermostat::compile(model);
+        let properties = Properties::new(model, &forces.methods);
+        properties.prepare(&mut state, &active_at_start(model));
+        let (gamma, flow) = mobility(&forces, &thermostats, n, &active);
         let integrator = model.scene.integrator;
         let weight = match integrator {
             Integrator::Verlet => state.inv_mass.clone(),
@@ -216,6 +229,8 @@ impl Simulation {
             dim: model.scene.dimension,
             stats: Stats::default(),
             brains: Vec::new(),
+            thermostats,
+            properties,
         };
         // Positions outside a periodic or reflecting box are brought in
         // first: the minimum image assumes every particle is inside.
@@ -348,7 +363,7 @@ impl Simulation {
         if self.integrator == Integrator::Overdamped {
             // A drag switched off or on changes the mobility, and the
             // constraint weights 1/γ with it.
-            let (g, f) = self.forces.drag(self.state.len(), &self.active);
+            let (g, f) = mobility(&self.forces, &self.thermostats, self.state.len(), &self.active);
             if let Some(&i) = self.state.mobile.iter().find(|&&i| g[i as usize] <= 0.0) {
                 return Err(EngineError::Setup(format!(
                     "at step {}, a switch left particle {i} without drag, which the overdamped integrator needs",
@@ -382,6 +397,7 @@ impl Simulation {
         self.old.copy_from_slice(&self.state.pos);
         match self.integrator {
             Integrator::Verlet => {
+                self.thermostat_half(0);
                 // Half kick and drift.
                 let State {
                     pos,
@@ -433,8 +449,15 @@ impl Simulation {
                         pos[i][c] += dt * vel[i][c];
                     }
                 }
+                for t in &self.thermostats {
+                    if self.active[t.interaction as usize] {
+                        t.kick_overdamped(pos, vel, gamma, frozen, dt, self.step, self.dim);
+                    }
+                }
             }
         }
+        self.properties
+            .advance(&mut self.state, dt, &self.active, &self.forces.methods);
         if !self.rods.is_empty() {
             let State { pos, vel, .. } = &mut self.state;
             self.rods
@@ -498,6 +521,7 @@ impl Simulation {
                     .zip(inv_mass.par_chunks(CHUNK))
                     .for_each(kick);
             }
+            self.thermostat_half(1);
             if !self.rods.is_empty() {
                 let State { pos, vel, .. } = &mut self.state;
                 self.rods
@@ -509,6 +533,18 @@ impl Simulation {
         self.guard()?;
         self.record()?;
         Ok(())
+    }
+
+    /// Half a step of every active Langevin fix (Verlet).
+    fn thermostat_half(&mut self, phase: u64) {
+        let State {
+            vel, mass, frozen, ..
+        } = &mut self.state;
+        for t in &self.thermostats {
+            if self.active[t.interaction as usize] {
+                t.half_step(vel, mass, frozen, 0.5 * self.dt, self.step, phase, self.dim);
+            }
+        }
     }
 
     /// Run until the scene's step count, calling `each` after every step.
@@ -583,6 +619,35 @@ impl Simulation {
             })
             .fold(0.0, f64::max)
     }
+}
+
+/// Per-particle drag coefficient, kg/s, and the flow it drags towards, from
+/// the active drag and Langevin fixes (the overdamped integrator's mobility).
+fn mobility(
+    forces: &Forces,
+    thermostats: &[Thermostat],
+    n: usize,
+    active: &[bool],
+) -> (Vec<f64>, Vec<V3>) {
+    let (mut gamma, mut flow) = forces.drag(n, active);
+    for t in thermostats {
+        if active[t.interaction as usize] {
+            for &i in &t.on {
+                let i = i as usize;
+                // The bath is at rest: the γ-weighted mean flow shrinks.
+                let g = gamma[i] + t.gamma;
+                for c in 0..3 {
+                    flow[i][c] *= gamma[i] / g;
+                }
+                gamma[i] = g;
+            }
+        }
+    }
+    (gamma, flow)
+}
+
+fn active_at_start(model: &Model) -> Vec<bool> {
+    model.interactions.iter().map(|i| i.active).collect()
 }
 
 /// Whether a model has switches that wait for a network.

@@ -3,7 +3,9 @@
 //! The list is a full list (each mobile particle holds all its neighbours),
 //! so that every particle sums its own pair forces in a fixed order: the
 //! result does not depend on the number of threads. Frozen particles have
-//! no row (they need no force) and pairs of two frozen particles never enter.
+//! no row (they need no force) and pairs of two frozen particles never
+//! enter, except for kernels that carry a property frozen particles hold
+//! too (an SPH boundary's density, a wall's temperature).
 //! Each entry carries the bit mask of the pair kernels that apply to it, with
 //! excluded (bonded, 1–3) pairs already removed per kernel.
 //!
@@ -38,6 +40,11 @@ pub struct PairTopology {
     pub excl_bonded: u16,
     /// Kernels that skip 1–3 pairs (bit mask).
     pub excl_angle: u16,
+    /// Kernels for which frozen particles get rows too (they carry a
+    /// property that evolves: SPH boundary density, temperature).
+    pub frozen_rows: u16,
+    /// Kernels that act between two frozen particles (conduction).
+    pub frozen_pairs: u16,
     /// Number of kernels (≤ 16).
     pub kernels: usize,
 }
@@ -51,6 +58,19 @@ impl PairTopology {
         for k in 0..self.kernels {
             let (sa, sb) = (1u32 << (2 * k), 1u32 << (2 * k + 1));
             if (a & sa != 0 && b & sb != 0) || (a & sb != 0 && b & sa != 0) {
+                m |= 1 << k;
+            }
+        }
+        m
+    }
+
+    /// Kernels particle i takes part in (either side).
+    #[inline]
+    fn member_of(&self, i: usize) -> u16 {
+        let s = self.sides[i];
+        let mut m = 0u16;
+        for k in 0..self.kernels {
+            if (s >> (2 * k)) & 3 != 0 {
                 m |= 1 << k;
             }
         }
@@ -145,8 +165,9 @@ impl NeighborList {
             .any(moved)
     }
 
-    /// Rebuild from positions. `frozen[i]`: i gets no row, and pairs of two
-    /// frozen particles are skipped.
+    /// Rebuild from positions. A frozen particle gets a row only for the
+    /// kernels in `frozen_rows` (with mobile partners, and frozen ones for
+    /// `frozen_pairs`); otherwise pairs of two frozen particles are skipped.
     pub fn build(&mut self, pos: &[V3], frozen: &[bool], topo: &PairTopology, geom: &Geometry) {
         let n = pos.len();
         self.builds += 1;
@@ -194,7 +215,12 @@ impl NeighborList {
                 for (k, count) in counts.iter_mut().enumerate() {
                     let i = chunk * CHUNK + k;
                     let before = row.len();
-                    if !frozen[i] && topo.sides[i] != 0 {
+                    let has_row = if frozen[i] {
+                        topo.member_of(i) & topo.frozen_rows != 0
+                    } else {
+                        topo.sides[i] != 0
+                    };
+                    if has_row {
                         let m = grid.neighbors(cell_of[i] as usize, &mut near);
                         for &c in &near[..m] {
                             for &j in
@@ -208,7 +234,13 @@ impl NeighborList {
                                 if d[0] * d[0] + d[1] * d[1] + d[2] * d[2] >= reach2 {
                                     continue;
                                 }
-                                let mask = topo.mask(i, ju) & !topo.exclusions(i, j);
+                                let mut mask = topo.mask(i, ju) & !topo.exclusions(i, j);
+                                if frozen[i] {
+                                    mask &= topo.frozen_rows;
+                                    if frozen[ju] {
+                                        mask &= topo.frozen_pairs;
+                                    }
+                                }
                                 if mask != 0 {
                                     row.push(Neighbor { j, kernels: mask });
                                 }

@@ -24,8 +24,15 @@ pub struct State {
     pub pos0: Vec<V3>,
     /// Force of the active tethers on each particle, N (read by sensors).
     pub tether_force: Vec<V3>,
+    /// Radius, m (contact models).
+    pub radius: Vec<f64>,
+    /// Type index into the model's types.
+    pub kind: Vec<u32>,
     /// Extra per-particle properties, one column each (model order).
     pub props: Vec<Vec<f64>>,
+    /// Rate of change of each property, SI per second, accumulated by the
+    /// kernels that make it evolve; empty for a column nothing changes.
+    pub rates: Vec<Vec<f64>>,
     /// Indices of the particles that move, ascending.
     pub mobile: Vec<u32>,
 }
@@ -79,12 +86,20 @@ impl State {
             frozen,
             pos0: model.particles.position.clone(),
             tether_force: vec![[0.0; 3]; n],
+            radius: model
+                .particles
+                .kind
+                .iter()
+                .map(|&k| model.types[k as usize].radius)
+                .collect(),
+            kind: model.particles.kind.clone(),
             props: model
                 .particles
                 .properties
                 .iter()
                 .map(|c| c.values.clone())
                 .collect(),
+            rates: vec![Vec::new(); model.particles.properties.len()],
         }
     }
 

@@ -9,6 +9,7 @@ mod build;
 mod eval;
 mod geometry;
 mod groups;
+mod methods;
 mod params;
 mod props;
 mod resolve;

@@ -53,6 +53,24 @@ pub(super) mod keys {
     pub const ANGLE: &[&str] = &["active", "along", "between", "closed", "k", "theta0"];
     pub const PAIR_SOFT: &[&str] = &["active", "between", "exclude", "A", "rc"];
     pub const PAIR_LJ: &[&str] = &["active", "between", "exclude", "epsilon", "sigma", "rc"];
+    pub const PAIR_SPH: &[&str] = &[
+        "active",
+        "between",
+        "exclude",
+        "h",
+        "kernel",
+        "rho0",
+        "c0",
+        "exponent",
+        "background",
+        "mu",
+        "alpha",
+        "thickness",
+    ];
+    pub const PAIR_DEM: &[&str] = &["active", "between", "exclude", "kn", "restitution", "friction"];
+    pub const PAIR_CONDUCTION: &[&str] = &["active", "between", "exclude", "conductance", "rc"];
+    pub const FIX_LANGEVIN: &[&str] = &["active", "on", "temperature", "gamma"];
+    pub const FIX_HOLD: &[&str] = &["active", "on", "="];
     pub const FIX_TETHER: &[&str] = &["active", "on", "k"];
     pub const FIX_DRAG: &[&str] = &["active", "on", "gamma", "flow"];
     pub const FIX_STOKES: &[&str] = &["active", "on", "mu", "diameter", "flow"];

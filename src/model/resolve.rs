@@ -299,6 +299,11 @@ impl<'a> Builder<'a> {
             ("angle", "harmonic") => keys::ANGLE,
             ("pair", "soft") => keys::PAIR_SOFT,
             ("pair", "lj") => keys::PAIR_LJ,
+            ("pair", "sph") => keys::PAIR_SPH,
+            ("pair", "dem") => keys::PAIR_DEM,
+            ("pair", "conduction") => keys::PAIR_CONDUCTION,
+            ("fix", "langevin") => keys::FIX_LANGEVIN,
+            ("fix", "hold") => keys::FIX_HOLD,
             ("fix", "tether") => keys::FIX_TETHER,
             ("fix", "drag") => keys::FIX_DRAG,
             ("fix", "stokes") => keys::FIX_STOKES,
@@ -309,8 +314,10 @@ impl<'a> Builder<'a> {
                 let styles: &[&str] = match kind {
                     "bond" => &["rigid", "harmonic"],
                     "angle" => &["harmonic"],
-                    "pair" => &["soft", "lj"],
-                    _ => &["tether", "drag", "stokes", "force", "accel", "freeze"],
+                    "pair" => &["soft", "lj", "sph", "dem", "conduction"],
+                    _ => &[
+                        "tether", "drag", "stokes", "force", "accel", "freeze", "langevin", "hold",
+                    ],
                 };
                 return self.style_error(i, styles);
             }
@@ -501,6 +508,9 @@ impl<'a> Builder<'a> {
                     _ => None,
                 }
             }
+            "sph" => self.sph(p, scope),
+            "dem" => self.dem(p, scope),
+            "conduction" => self.conduction(p, scope),
             _ => {
                 let eps = p
                     .require(self, "epsilon", "1e-21 J")
@@ -561,6 +571,9 @@ impl<'a> Builder<'a> {
             self.error(empty(i.span, "this pair kernel acts on an empty group"));
             return;
         }
+        let Some(style) = self.bind_pair(style, &a, &b, i) else {
+            return;
+        };
         let Some(id) = self.new_interaction(i, scope, InteractionKind::Pair, active) else {
             return;
         };
@@ -634,6 +647,8 @@ impl<'a> Builder<'a> {
                 .map(|a| FixStyle::Accel {
                     accel: scope.transform.direction(a),
                 }),
+            "langevin" => self.langevin(p, scope),
+            "hold" => self.hold(p, scope, on.as_deref()),
             // The schema admitted only the styles above and `freeze`.
             _ => Some(FixStyle::Freeze),
         };

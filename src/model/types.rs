@@ -368,15 +368,102 @@ pub enum PairStyle {
         /// Cutoff, m (> 0).
         rc: f64,
     },
+    /// Weakly compressible SPH (density by the continuity equation).
+    Sph(Sph),
+    /// A DEM contact between spheres (disks in 2-D) of the types' radii:
+    /// a linear spring and dashpot along the line of centres,
+    /// F_n = k_n δ − γ_n v_n with the overlap δ = R_i + R_j − r, and a
+    /// tangential force −min(γ_n |v_t|, μ |F_n|) v̂_t. γ_n is set per pair
+    /// from the restitution e and the reduced mass m*:
+    /// γ_n = 2 √(m* k_n) (−ln e) / √(π² + ln² e).
+    Dem {
+        /// Normal stiffness, N/m (> 0).
+        kn: f64,
+        /// Normal coefficient of restitution, in (0, 1].
+        restitution: f64,
+        /// Coulomb friction coefficient, dimensionless (≥ 0).
+        friction: f64,
+        /// Largest contact distance R_i + R_j over the kernel's pairs, m.
+        reach: f64,
+    },
+    /// Heat carried between particles closer than rc: particle i gains
+    /// G (T_j − T_i) (W) from each, so dT_i/dt = Σ G (T_j − T_i) / (m_i c_i).
+    Conduction {
+        /// Conductance of one pair, W/K (> 0).
+        conductance: f64,
+        /// Range, m (> 0).
+        rc: f64,
+        /// Index of the `temperature` property column (K).
+        temperature: u32,
+        /// Index of the `specific_heat` property column (J/(kg·K)).
+        specific_heat: u32,
+    },
 }
 
 impl PairStyle {
     /// Interaction range, m.
     pub fn cutoff(&self) -> f64 {
         match *self {
-            PairStyle::Soft { rc, .. } | PairStyle::LennardJones { rc, .. } => rc,
+            PairStyle::Soft { rc, .. }
+            | PairStyle::LennardJones { rc, .. }
+            | PairStyle::Dem { reach: rc, .. }
+            | PairStyle::Conduction { rc, .. } => rc,
+            PairStyle::Sph(s) => s.kernel.support(s.h),
         }
     }
+
+    /// Whether the force is central and depends on the distance only
+    /// (soft, Lennard-Jones); the others read velocities and properties.
+    pub fn is_central(&self) -> bool {
+        matches!(self, PairStyle::Soft { .. } | PairStyle::LennardJones { .. })
+    }
+}
+
+/// Smoothing kernels of SPH. Both have compact support 2h.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SmoothingKernel {
+    /// Wendland C2 (quintic).
+    Wendland,
+    /// Cubic B-spline (M4).
+    Cubic,
+}
+
+impl SmoothingKernel {
+    /// Support radius for smoothing length `h`, m.
+    pub fn support(&self, h: f64) -> f64 {
+        2.0 * h
+    }
+}
+
+/// Weakly compressible SPH between the particles of one set. Mobile
+/// particles are fluid; frozen ones are boundary particles whose density
+/// evolves like the fluid's and whose pressure pushes it back (dynamic
+/// boundary particles). Every particle carries a `density` property.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Sph {
+    /// Smoothing length, m (> 0).
+    pub h: f64,
+    /// Smoothing kernel.
+    pub kernel: SmoothingKernel,
+    /// Reference density, kg/m³ (> 0).
+    pub rho0: f64,
+    /// Speed of sound, m/s (> 0).
+    pub c0: f64,
+    /// Exponent γ of the Tait equation p = B((ρ/ρ0)^γ − 1) + p_b,
+    /// B = ρ0 c0² / γ; 1 gives the linear equation p = c0² (ρ − ρ0) + p_b.
+    pub exponent: f64,
+    /// Background pressure p_b, Pa (≥ 0).
+    pub background: f64,
+    /// Dynamic viscosity of the laminar (Morris) term, Pa·s (≥ 0).
+    pub mu: f64,
+    /// Artificial (Monaghan) viscosity α, dimensionless (≥ 0).
+    pub alpha: f64,
+    /// Thickness of a 2-D slab, m: a particle's mass is spread over it,
+    /// so that densities stay in kg/m³. 1 in 3-D (unused).
+    pub thickness: f64,
+    /// Index of the `density` property column.
+    pub density: u32,
 }
 
 /// Which pairs a kernel skips.
@@ -427,6 +514,26 @@ pub enum FixStyle {
     },
     /// The particles never move.
     Freeze,
+    /// Langevin thermostat at temperature T (K) with friction γ (kg/s):
+    /// under velocity Verlet an exact Ornstein–Uhlenbeck update of the
+    /// velocities for half a step before and after each step (OBABO);
+    /// under the overdamped integrator a drag γ and the Brownian
+    /// displacement that goes with it.
+    Langevin {
+        /// Temperature, K (> 0).
+        temperature: f64,
+        /// Friction per particle, kg/s (> 0).
+        gamma: f64,
+    },
+    /// Holds a property of the particles at a value (a heat bath holding a
+    /// temperature): property column `property` is reset to `value` (SI)
+    /// after every step, and its rate ignored.
+    Hold {
+        /// Property column.
+        property: u32,
+        /// Value held, SI.
+        value: f64,
+    },
 }
 
 /// What a sensor reads.

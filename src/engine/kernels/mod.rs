@@ -5,6 +5,7 @@
 pub mod angle;
 pub mod bond;
 pub mod lj;
+pub mod smoothing;
 pub mod soft;
 
 /// A 3-vector (z is 0 in 2-D scenes).

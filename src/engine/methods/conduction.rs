@@ -1,0 +1,65 @@
+//! Heat conduction on a lattice: each pair closer than rc carries
+//! G (T_j − T_i) from j to i, so dT_i/dt = Σ_j G (T_j − T_i) / (m_i c_i).
+//! Heat is conserved pair by pair.
+
+use super::super::geometry::Geometry;
+use super::super::neighbors::NeighborList;
+use super::super::state::State;
+use super::rows;
+
+/// A conduction kernel ready to evaluate.
+#[derive(Debug, Clone)]
+pub struct ConductionTerm {
+    /// Conductance of a pair, W/K.
+    g: f64,
+    /// Range, m.
+    rc: f64,
+    /// Temperature column (K).
+    pub temperature: u32,
+    /// Specific heat column (J/(kg·K)).
+    specific_heat: u32,
+    /// Rate of each particle's temperature (scratch), K/s.
+    out: Vec<f64>,
+}
+
+impl ConductionTerm {
+    /// Compile for `n` particles.
+    pub fn new(g: f64, rc: f64, temperature: u32, specific_heat: u32, n: usize) -> ConductionTerm {
+        ConductionTerm {
+            g,
+            rc,
+            temperature,
+            specific_heat,
+            out: vec![0.0; n],
+        }
+    }
+
+    pub(super) fn apply(&mut self, bit: u16, state: &mut State, nl: &NeighborList, geom: &Geometry) {
+        let State {
+            pos, mass, props, ..
+        } = &*state;
+        let (t, c) = (&props[self.temperature as usize], &props[self.specific_heat as usize]);
+        let (g, rc2) = (self.g, self.rc * self.rc);
+        rows(&mut self.out, |i, rate| {
+            *rate = 0.0;
+            let mut q = 0.0;
+            for nb in nl.row(i) {
+                if nb.kernels & bit == 0 {
+                    continue;
+                }
+                let j = nb.j as usize;
+                let d = geom.delta(pos[i], pos[j]);
+                if d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < rc2 {
+                    q += g * (t[j] - t[i]);
+                }
+            }
+            if q != 0.0 {
+                *rate = q / (mass[i] * c[i]);
+            }
+        });
+        let rates = &mut state.rates[self.temperature as usize];
+        for (r, x) in rates.iter_mut().zip(&self.out) {
+            *r += x;
+        }
+    }
+}

@@ -1,0 +1,127 @@
+//! DEM contacts: a linear spring and dashpot along the line of centres and
+//! a regularised Coulomb friction across it, between spheres (disks in 2-D)
+//! of the particles' radii. The particles do not rotate.
+
+use super::super::geometry::Geometry;
+use super::super::kernels::V3;
+use super::super::neighbors::NeighborList;
+use super::super::state::State;
+use super::rows;
+
+/// A DEM contact kernel ready to evaluate.
+#[derive(Debug, Clone)]
+pub struct DemTerm {
+    /// Normal stiffness, N/m.
+    kn: f64,
+    /// γ_n / √(m* k_n) = 2 (−ln e) / √(π² + ln² e), dimensionless.
+    damping: f64,
+    /// Coulomb coefficient.
+    friction: f64,
+    /// Force on each particle (scratch), N.
+    out: Vec<V3>,
+}
+
+/// The dashpot factor that gives restitution `e` to a linear contact:
+/// the damped oscillator x'' + 2ζω x' + ω² x = 0 leaves after half a period
+/// with speed ratio exp(−πζ/√(1 − ζ²)) = e.
+pub fn damping_for(e: f64) -> f64 {
+    let l = -e.ln();
+    2.0 * l / (std::f64::consts::PI.powi(2) + l * l).sqrt()
+}
+
+impl DemTerm {
+    /// Compile for `n` particles.
+    pub fn new(kn: f64, restitution: f64, friction: f64, n: usize) -> DemTerm {
+        DemTerm {
+            kn,
+            damping: damping_for(restitution),
+            friction,
+            out: vec![[0.0; 3]; n],
+        }
+    }
+
+    pub(super) fn apply(&mut self, bit: u16, state: &mut State, nl: &NeighborList, geom: &Geometry) {
+        let State {
+            pos,
+            vel,
+            mass,
+            frozen,
+            radius,
+            ..
+        } = &*state;
+        let (kn, damping, mu) = (self.kn, self.damping, self.friction);
+        rows(&mut self.out, |i, f| {
+            *f = [0.0; 3];
+            if frozen[i] {
+                return;
+            }
+            let (xi, vi, ri, mi) = (pos[i], vel[i], radius[i], mass[i]);
+            for nb in nl.row(i) {
+                if nb.kernels & bit == 0 {
+                    continue;
+                }
+                let j = nb.j as usize;
+                let d = geom.delta(xi, pos[j]);
+                let r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+                let reach = ri + radius[j];
+                if r2 >= reach * reach || r2 == 0.0 {
+                    continue;
+                }
+                let r = r2.sqrt();
+                let n = [d[0] / r, d[1] / r, d[2] / r];
+                let vj = vel[j];
+                let v = [vi[0] - vj[0], vi[1] - vj[1], vi[2] - vj[2]];
+                let vn = v[0] * n[0] + v[1] * n[1] + v[2] * n[2];
+                // A wall (frozen) partner is infinitely heavy.
+                let m = if frozen[j] { mi } else { mi * mass[j] / (mi + mass[j]) };
+                let gamma = damping * (m * kn).sqrt();
+                let fnorm = kn * (reach - r) - gamma * vn;
+                let mut fc = [fnorm * n[0], fnorm * n[1], fnorm * n[2]];
+                if mu > 0.0 {
+                    let vt = [v[0] - vn * n[0], v[1] - vn * n[1], v[2] - vn * n[2]];
+                    let s = (vt[0] * vt[0] + vt[1] * vt[1] + vt[2] * vt[2]).sqrt();
+                    if s > 0.0 {
+                        let ft = (gamma * s).min(mu * fnorm.abs());
+                        for c in 0..3 {
+                            fc[c] -= ft * vt[c] / s;
+                        }
+                    }
+                }
+                for c in 0..3 {
+                    f[c] += fc[c];
+                }
+            }
+        });
+        let force = &mut state.force;
+        for (i, f) in self.out.iter().enumerate() {
+            for c in 0..3 {
+                force[i][c] += f[c];
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::damping_for;
+
+    /// The analytic restitution of a linear spring–dashpot, by integrating
+    /// the oscillator finely.
+    #[test]
+    fn damping_gives_the_restitution() {
+        for e in [0.3, 0.6, 0.9, 0.99] {
+            let z = damping_for(e) / 2.0; // damping ratio ζ (ω = 1)
+            let (mut x, mut v) = (0.0f64, -1.0f64); // overlap is −x
+            let dt = 1e-6;
+            loop {
+                let a = -x - 2.0 * z * v;
+                v += dt * a;
+                x += dt * v;
+                if x >= 0.0 {
+                    break;
+                }
+            }
+            assert!((v - e).abs() < 1e-4, "e {e}: rebound {v}");
+        }
+    }
+}

@@ -1,0 +1,166 @@
+//! Weakly compressible SPH.
+//!
+//! Density by the continuity equation, dρ_i/dt = Σ_j m_j v_ij · ∇_i W_ij;
+//! pressure by the Tait equation; momentum
+//! dv_i/dt = −Σ_j m_j (p_i/ρ_i² + p_j/ρ_j² + Π_ij) ∇_i W_ij
+//!           + Σ_j m_j (μ_i + μ_j)/(ρ_i ρ_j) · (r_ij · ∇_i W_ij)/(r² + η²) · v_ij,
+//! with Monaghan's artificial viscosity Π_ij and Morris's laminar term.
+//! Frozen particles of the set are boundary particles: their density
+//! evolves by the same continuity sum (never below ρ0), and their pressure
+//! pushes the fluid back (dynamic boundary particles). In 2-D the masses
+//! are spread over the slab thickness, so that densities are in kg/m³.
+
+use crate::model::Sph;
+
+use super::super::geometry::Geometry;
+use super::super::kernels::smoothing::Smoothing;
+use super::super::kernels::V3;
+use super::super::neighbors::NeighborList;
+use super::super::state::State;
+use super::rows;
+
+/// An SPH kernel ready to evaluate.
+#[derive(Debug, Clone)]
+pub struct SphTerm {
+    /// Its parameters.
+    pub p: Sph,
+    w: Smoothing,
+    /// Tait's B = ρ0 c0² / γ, Pa.
+    b: f64,
+    /// Pressure of each particle in the last evaluation, Pa (scratch).
+    pressure: Vec<f64>,
+    /// Per particle: acceleration and density rate (scratch).
+    out: Vec<(V3, f64)>,
+    /// Whether each particle belongs to the set.
+    member: Vec<bool>,
+}
+
+impl SphTerm {
+    /// Compile in `dim` dimensions for the particles with `member` set.
+    pub fn new(p: Sph, dim: usize, member: Vec<bool>) -> SphTerm {
+        let n = member.len();
+        SphTerm {
+            member,
+            p,
+            w: Smoothing::new(p.kernel, p.h, dim),
+            b: p.rho0 * p.c0 * p.c0 / p.exponent,
+            pressure: vec![0.0; n],
+            out: vec![([0.0; 3], 0.0); n],
+        }
+    }
+
+    /// Pressure at density ρ, Pa.
+    #[inline]
+    pub fn pressure(&self, rho: f64) -> f64 {
+        let x = rho / self.p.rho0;
+        let e = self.p.exponent;
+        let rel = if e == 1.0 {
+            x - 1.0
+        } else if e == 7.0 {
+            let x2 = x * x;
+            x2 * x2 * x2 * x - 1.0
+        } else {
+            x.powf(e) - 1.0
+        };
+        self.b * rel + self.p.background
+    }
+
+    pub(super) fn apply(&mut self, bit: u16, state: &mut State, nl: &NeighborList, geom: &Geometry) {
+        let dc = self.p.density as usize;
+        {
+            let rho = &state.props[dc];
+            let mut pressure = std::mem::take(&mut self.pressure);
+            for (p, &r) in pressure.iter_mut().zip(rho) {
+                // NaN for particles outside the fluid (they carry no density).
+                *p = self.pressure(r);
+            }
+            self.pressure = pressure;
+        }
+        let State {
+            pos,
+            vel,
+            mass,
+            frozen,
+            props,
+            ..
+        } = &*state;
+        let rho = &props[dc];
+        let (w, pr, p) = (&self.w, &self.pressure, &self.p);
+        let support2 = (2.0 * p.h) * (2.0 * p.h);
+        let eta2 = 0.01 * p.h * p.h;
+        let inv_t = 1.0 / p.thickness;
+        rows(&mut self.out, |i, slot| {
+            *slot = ([0.0; 3], 0.0);
+            let (xi, vi, ri, pi) = (pos[i], vel[i], rho[i], pr[i]);
+            let pi_r2 = pi / (ri * ri);
+            let mut acc = [0.0; 3];
+            let mut drho = 0.0;
+            for nb in nl.row(i) {
+                if nb.kernels & bit == 0 {
+                    continue;
+                }
+                let j = nb.j as usize;
+                let d = geom.delta(xi, pos[j]);
+                let r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+                if r2 >= support2 {
+                    continue;
+                }
+                let g = w.grad_over_r(r2.sqrt());
+                let vj = vel[j];
+                let v = [vi[0] - vj[0], vi[1] - vj[1], vi[2] - vj[2]];
+                let vr = v[0] * d[0] + v[1] * d[1] + v[2] * d[2];
+                let mj = mass[j] * inv_t;
+                drho += mj * g * vr;
+                if frozen[i] {
+                    continue;
+                }
+                let rj = rho[j];
+                let mut s = pi_r2 + pr[j] / (rj * rj);
+                if p.alpha > 0.0 && vr < 0.0 {
+                    let mu = p.h * vr / (r2 + eta2);
+                    s -= p.alpha * p.c0 * mu / (0.5 * (ri + rj));
+                }
+                let radial = -mj * s * g;
+                let visc = if p.mu > 0.0 {
+                    mj * 2.0 * p.mu / (ri * rj) * g * r2 / (r2 + eta2)
+                } else {
+                    0.0
+                };
+                for c in 0..3 {
+                    acc[c] += radial * d[c] + visc * v[c];
+                }
+            }
+            *slot = (acc, drho);
+        });
+        let State {
+            force,
+            mass,
+            frozen,
+            rates,
+            ..
+        } = state;
+        let drho = &mut rates[dc];
+        for (i, (a, r)) in self.out.iter().enumerate() {
+            if *r != 0.0 {
+                drho[i] += r;
+            }
+            if !frozen[i] && (a[0] != 0.0 || a[1] != 0.0 || a[2] != 0.0) {
+                for c in 0..3 {
+                    force[i][c] += mass[i] * a[c];
+                }
+            }
+        }
+    }
+
+    /// Boundary particles never fall below the reference density, so that
+    /// a wall never pulls the fluid in.
+    pub(super) fn clamp_boundary(&self, state: &mut State) {
+        let dc = self.p.density as usize;
+        let State { frozen, props, .. } = state;
+        for ((r, &f), &m) in props[dc].iter_mut().zip(frozen.iter()).zip(&self.member) {
+            if f && m && *r < self.p.rho0 {
+                *r = self.p.rho0;
+            }
+        }
+    }
+}

@@ -1,0 +1,91 @@
+//! Per-particle properties that evolve during a run: the kernels that make
+//! a property change add to its rate; each step advances it by explicit
+//! Euler, T ← T + Δt · dT/dt, with the rates of the state the step starts
+//! from; `fix hold` then resets what it holds.
+
+use crate::model::{FixStyle, Model, Selection};
+
+use super::methods::Method;
+use super::state::State;
+
+/// A compiled `fix hold`.
+#[derive(Debug, Clone)]
+struct Hold {
+    interaction: u32,
+    on: Vec<u32>,
+    column: usize,
+    value: f64,
+}
+
+/// Which property columns evolve, and the holds.
+#[derive(Debug, Clone, Default)]
+pub struct Properties {
+    evolving: Vec<usize>,
+    holds: Vec<Hold>,
+}
+
+impl Properties {
+    /// What evolves in `model` given its compiled kernels.
+    pub fn new(model: &Model, methods: &[Method]) -> Properties {
+        let mut evolving: Vec<usize> = methods
+            .iter()
+            .filter_map(|m| m.evolves())
+            .map(|c| c as usize)
+            .collect();
+        evolving.sort_unstable();
+        evolving.dedup();
+        let n = model.particles.len() as u32;
+        let holds = model
+            .fixes
+            .iter()
+            .filter_map(|f| match f.style {
+                FixStyle::Hold { property, value } => Some(Hold {
+                    interaction: f.interaction,
+                    on: match &f.on {
+                        Selection::All => (0..n).collect(),
+                        Selection::Members(m) => m.clone(),
+                    },
+                    column: property as usize,
+                    value,
+                }),
+                _ => None,
+            })
+            .collect();
+        Properties { evolving, holds }
+    }
+
+    /// Allocate the rate columns and apply the holds active at the start.
+    pub fn prepare(&self, state: &mut State, active: &[bool]) {
+        for &c in &self.evolving {
+            state.rates[c] = vec![0.0; state.len()];
+        }
+        self.hold(state, active);
+    }
+
+    /// Advance the evolving properties by `dt` (s) and re-apply the holds.
+    pub fn advance(&self, state: &mut State, dt: f64, active: &[bool], methods: &[Method]) {
+        for &c in &self.evolving {
+            let State { props, rates, .. } = &mut *state;
+            for (x, r) in props[c].iter_mut().zip(&rates[c]) {
+                *x += dt * r;
+            }
+        }
+        for m in methods {
+            if active[m.interaction as usize] {
+                m.after_update(state);
+            }
+        }
+        self.hold(state, active);
+    }
+
+    fn hold(&self, state: &mut State, active: &[bool]) {
+        for h in &self.holds {
+            if active[h.interaction as usize] {
+                let col = &mut state.props[h.column];
+                for &i in &h.on {
+                    col[i as usize] = h.value;
+                }
+            }
+        }
+    }
+}

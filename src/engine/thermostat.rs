@@ -1,0 +1,111 @@
+//! The Langevin thermostat.
+//!
+//! Under velocity Verlet, each step begins and ends with half a step of the
+//! exact Ornstein–Uhlenbeck process dv = −(γ/m) v dt + √(2γ k_B T)/m dW:
+//! v ← c v + √((1 − c²) k_B T / m) ξ with c = exp(−γ Δt / 2m) (the OBABO
+//! splitting). Free particles then hold equipartition exactly and diffuse
+//! with D = k_B T / γ. Under the overdamped integrator the fix is a drag γ
+//! and the Brownian displacement √(2 γ k_B T Δt) ξ / γ_total.
+
+use crate::model::{FixStyle, Model, Selection};
+
+use super::kernels::V3;
+use super::noise::Noise;
+
+/// Boltzmann's constant, J/K.
+pub const K_B: f64 = 1.380_649e-23;
+
+/// One Langevin fix, compiled.
+#[derive(Debug, Clone)]
+pub struct Thermostat {
+    /// Model interaction index.
+    pub interaction: u32,
+    /// Particles it acts on.
+    pub on: Vec<u32>,
+    /// Temperature, K.
+    pub temperature: f64,
+    /// Friction per particle, kg/s.
+    pub gamma: f64,
+    noise: Noise,
+}
+
+impl Thermostat {
+    /// The Langevin fixes of a model, with noise streams of this run.
+    pub fn compile(model: &Model) -> Vec<Thermostat> {
+        let seed = model.realization.seed.unwrap_or(model.scene.seed);
+        let run = model.realization.run_index.unwrap_or(0);
+        let n = model.particles.len() as u32;
+        model
+            .fixes
+            .iter()
+            .filter_map(|f| match f.style {
+                FixStyle::Langevin { temperature, gamma } => Some(Thermostat {
+                    interaction: f.interaction,
+                    on: match &f.on {
+                        Selection::All => (0..n).collect(),
+                        Selection::Members(m) => m.clone(),
+                    },
+                    temperature,
+                    gamma,
+                    noise: Noise::new(seed, run, f.interaction),
+                }),
+                _ => None,
+            })
+            .collect()
+    }
+
+    /// Half a step (`half` = Δt/2, s) of the velocity process; `phase`
+    /// tells the two halves of step `step` apart.
+    pub fn half_step(
+        &self,
+        vel: &mut [V3],
+        mass: &[f64],
+        frozen: &[bool],
+        half: f64,
+        step: u64,
+        phase: u64,
+        dim: usize,
+    ) {
+        for &i in &self.on {
+            let i = i as usize;
+            if frozen[i] {
+                continue;
+            }
+            let m = mass[i];
+            let c = (-self.gamma * half / m).exp();
+            let s = ((1.0 - c * c) * K_B * self.temperature / m).sqrt();
+            for k in 0..dim {
+                let xi = self.noise.normal(2 * step + phase, i as u64, k as u64);
+                vel[i][k] = c * vel[i][k] + s * xi;
+            }
+        }
+    }
+
+    /// The Brownian displacement of one overdamped step over `dt` (s) for
+    /// particles whose total drag is `gamma_total` (kg/s), added to `pos`
+    /// and, as a velocity, to `vel`.
+    pub fn kick_overdamped(
+        &self,
+        pos: &mut [V3],
+        vel: &mut [V3],
+        gamma_total: &[f64],
+        frozen: &[bool],
+        dt: f64,
+        step: u64,
+        dim: usize,
+    ) {
+        let q = (2.0 * self.gamma * K_B * self.temperature * dt).sqrt();
+        for &i in &self.on {
+            let i = i as usize;
+            if frozen[i] {
+                continue;
+            }
+            let s = q / gamma_total[i];
+            for k in 0..dim {
+                let dx = s * self.noise.normal(2 * step, i as u64, k as u64);
+                pos[i][k] += dx;
+                vel[i][k] += dx / dt;
+            }
+        }
+    }
+}

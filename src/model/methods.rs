@@ -1,0 +1,326 @@
+//! The particle methods beyond the lattice spring model: SPH, DEM and heat
+//! conduction kernels, the Langevin thermostat and property holds. Each
+//! reads its keys here and checks that every particle it acts on carries
+//! the properties it reads and writes.
+
+use crate::diagnostics::{Code, Diagnostic};
+use crate::syntax::ast;
+use crate::units::Dimension;
+
+use super::build::{Builder, Scope};
+use super::props::Props;
+use super::types::*;
+
+/// W/K.
+const CONDUCTANCE: Dimension = Dimension([2, 1, -3, 0, -1, 0]);
+
+impl<'a> Builder<'a> {
+    pub(super) fn sph(&mut self, p: &mut Props<'a>, scope: &Scope) -> Option<PairStyle> {
+        let h = p
+            .require(self, "h", "1.3 mm")
+            .and_then(|x| self.prop_positive(x, Dimension::LENGTH, true, scope));
+        let rho0 = p
+            .require(self, "rho0", "1000 kg/m^3")
+            .and_then(|x| self.prop_positive(x, Dimension::DENSITY, true, scope));
+        let c0 = p
+            .require(self, "c0", "20 m/s")
+            .and_then(|x| self.prop_positive(x, Dimension::VELOCITY, true, scope));
+        let exponent = match p.get(self, "exponent") {
+            Some(x) => self.prop_positive(x, Dimension::NONE, true, scope),
+            None => Some(7.0),
+        };
+        let background = self.optional(p, "background", Dimension::PRESSURE, scope);
+        let mu = self.optional(p, "mu", Dimension::VISCOSITY, scope);
+        let alpha = self.optional(p, "alpha", Dimension::NONE, scope);
+        let kernel = match p.get(self, "kernel") {
+            Some(k) => match self.prop_keyword(k, &["wendland", "cubic"])? {
+                "cubic" => SmoothingKernel::Cubic,
+                _ => SmoothingKernel::Wendland,
+            },
+            None => SmoothingKernel::Wendland,
+        };
+        let thickness = match (self.dim, p.get(self, "thickness")) {
+            (2, Some(t)) => self.prop_positive(t, Dimension::LENGTH, true, scope),
+            (2, None) => {
+                self.error(
+                    Diagnostic::new(
+                        Code::PropertyMissing,
+                        p.head(),
+                        "a 2-D SPH fluid is a slab: this `pair sph` needs `thickness`",
+                    )
+                    .label("no `thickness`")
+                    .help("add `thickness 1 mm`; a particle's mass is spread over it (m = ρ0 · dx² · thickness)"),
+                );
+                None
+            }
+            (_, Some(t)) => {
+                self.error(
+                    Diagnostic::new(
+                        Code::PropertyConflict,
+                        t.span,
+                        "`thickness` is for 2-D scenes only",
+                    )
+                    .label("a 3-D scene")
+                    .help("remove `thickness`: in 3-D a particle's mass fills its own volume"),
+                );
+                None
+            }
+            (_, None) => Some(1.0),
+        };
+        Some(PairStyle::Sph(Sph {
+            h: h?,
+            kernel,
+            rho0: rho0?,
+            c0: c0?,
+            exponent: exponent?,
+            background: background?,
+            mu: mu?,
+            alpha: alpha?,
+            thickness: thickness?,
+            density: 0,
+        }))
+    }
+
+    pub(super) fn dem(&mut self, p: &mut Props<'a>, scope: &Scope) -> Option<PairStyle> {
+        let kn = p
+            .require(self, "kn", "1000 N/m")
+            .and_then(|x| self.prop_positive(x, Dimension::STIFFNESS, true, scope));
+        let restitution = match p.get(self, "restitution") {
+            Some(x) => {
+                let e = self.prop_positive(x, Dimension::NONE, true, scope)?;
+                if e > 1.0 {
+                    self.error(
+                        Diagnostic::new(
+                            Code::ValueRange,
+                            x.span,
+                            format!("`restitution` must be at most 1, found {e}"),
+                        )
+                        .label("more than 1")
+                        .help("a contact cannot give back more energy than it took: write a value in (0, 1]"),
+                    );
+                    return None;
+                }
+                Some(e)
+            }
+            None => Some(1.0),
+        };
+        let friction = self.optional(p, "friction", Dimension::NONE, scope);
+        Some(PairStyle::Dem {
+            kn: kn?,
+            restitution: restitution?,
+            friction: friction?,
+            reach: 0.0,
+        })
+    }
+
+    pub(super) fn conduction(&mut self, p: &mut Props<'a>, scope: &Scope) -> Option<PairStyle> {
+        let g = p
+            .require(self, "conductance", "1e-3 W/K")
+            .and_then(|x| self.prop_positive(x, CONDUCTANCE, true, scope));
+        let rc = p
+            .require(self, "rc", "1.5 mm")
+            .and_then(|x| self.prop_positive(x, Dimension::LENGTH, true, scope));
+        Some(PairStyle::Conduction {
+            conductance: g?,
+            rc: rc?,
+            temperature: 0,
+            specific_heat: 0,
+        })
+    }
+
+    pub(super) fn langevin(&mut self, p: &mut Props<'a>, scope: &Scope) -> Option<FixStyle> {
+        let t = p
+            .require(self, "temperature", "300 K")
+            .and_then(|x| self.prop_positive(x, Dimension::TEMPERATURE, true, scope));
+        let g = p
+            .require(self, "gamma", "1e-9 kg/s")
+            .and_then(|x| self.prop_positive(x, Dimension::DAMPING, true, scope));
+        Some(FixStyle::Langevin {
+            temperature: t?,
+            gamma: g?,
+        })
+    }
+
+    /// `fix hold { NAME = value }`: exactly one property, carried by every
+    /// particle held.
+    pub(super) fn hold(
+        &mut self,
+        p: &mut Props<'a>,
+        scope: &Scope,
+        on: Option<&[u32]>,
+    ) -> Option<FixStyle> {
+        let bindings = p.assignments();
+        let b = match bindings.as_slice() {
+            [b] => *b,
+            [] => {
+                self.error(
+                    Diagnostic::new(Code::PropertyMissing, p.head(), "this `fix hold` holds nothing")
+                        .label("no `NAME = value`")
+                        .help("write the property and its value: `temperature = 250 K`"),
+                );
+                return None;
+            }
+            [_, second, ..] => {
+                self.error(
+                    Diagnostic::new(
+                        Code::PropertyConflict,
+                        second.span,
+                        "a `fix hold` holds one property",
+                    )
+                    .label("a second property")
+                    .help("write one `fix hold` per property"),
+                );
+                return None;
+            }
+        };
+        let name = b.name.name.clone();
+        let column = self.column_of(&name, on?, b.name.span, "fix hold")?;
+        let dim = self.particles.properties[column as usize].dimension;
+        let value = self.eval_scalar(&b.value, dim, scope)?;
+        Some(FixStyle::Hold {
+            property: column,
+            value,
+        })
+    }
+
+    /// An optional non-negative key, 0 by default.
+    fn optional(
+        &mut self,
+        p: &mut Props<'a>,
+        key: &'static str,
+        dim: Dimension,
+        scope: &Scope,
+    ) -> Option<f64> {
+        match p.get(self, key) {
+            Some(x) => self.prop_positive(x, dim, false, scope),
+            None => Some(0.0),
+        }
+    }
+
+    /// The column of property `name`, which every particle in `members`
+    /// must carry; a diagnostic at `span` otherwise.
+    pub(super) fn column_of(
+        &mut self,
+        name: &str,
+        members: &[u32],
+        span: crate::syntax::Span,
+        what: &str,
+    ) -> Option<u32> {
+        let carries = |t: &ParticleType| t.properties.iter().any(|q| q.name == name);
+        let lacking = members
+            .iter()
+            .map(|&m| self.particles.kind[m as usize] as usize)
+            .find(|&k| !carries(&self.types[k]));
+        if let Some(k) = lacking {
+            let tname = self.types[k].name.clone();
+            self.error(
+                Diagnostic::new(
+                    Code::ValueKind,
+                    span,
+                    format!("`{what}` reads `{name}`, which type `{tname}` does not carry"),
+                )
+                .label("some particles lack the property")
+                .help(format!(
+                    "declare `{name} = …` in type `{tname}`{}",
+                    example_value(name)
+                )),
+            );
+            return None;
+        }
+        self.particles
+            .properties
+            .iter()
+            .position(|c| c.name == name)
+            .map(|c| c as u32)
+    }
+
+    /// Fill in what a pair kernel reads from its particles: property
+    /// columns (checked for their dimension) and, for DEM, the contact reach.
+    pub(super) fn bind_pair(
+        &mut self,
+        style: PairStyle,
+        a: &[u32],
+        b: &[u32],
+        i: &ast::Interaction,
+    ) -> Option<PairStyle> {
+        let span = i.style.span;
+        let what = format!("pair {}", i.style.name);
+        let all: Vec<u32> = a.iter().chain(b).copied().collect();
+        let column = |s: &mut Self, name: &str, dim: Dimension| -> Option<u32> {
+            let c = s.column_of(name, &all, span, &what)?;
+            let have = s.particles.properties[c as usize].dimension;
+            if have != dim {
+                s.error(
+                    Diagnostic::new(
+                        Code::UnitMismatch,
+                        span,
+                        format!("`{what}` reads `{name}` as {dim}, but the particles carry it as {have}"),
+                    )
+                    .label("wrong dimension")
+                    .help(format!("declare `{name}`{}", example_value(name))),
+                );
+                return None;
+            }
+            Some(c)
+        };
+        match style {
+            PairStyle::Sph(mut s) => {
+                s.density = column(self, "density", Dimension::DENSITY)?;
+                Some(PairStyle::Sph(s))
+            }
+            PairStyle::Conduction {
+                conductance, rc, ..
+            } => Some(PairStyle::Conduction {
+                conductance,
+                rc,
+                temperature: column(self, "temperature", Dimension::TEMPERATURE)?,
+                specific_heat: column(self, "specific_heat", Dimension::SPECIFIC_HEAT)?,
+            }),
+            PairStyle::Dem {
+                kn,
+                restitution,
+                friction,
+                ..
+            } => {
+                let radius = |s: &Self, m: &[u32]| {
+                    m.iter()
+                        .map(|&p| s.types[s.particles.kind[p as usize] as usize].radius)
+                        .fold(0.0, f64::max)
+                };
+                if let Some(&p) = all
+                    .iter()
+                    .find(|&&p| self.types[self.particles.kind[p as usize] as usize].radius <= 0.0)
+                {
+                    let tname = self.types[self.particles.kind[p as usize] as usize].name.clone();
+                    self.error(
+                        Diagnostic::new(
+                            Code::ValueRange,
+                            span,
+                            format!("a DEM contact needs a radius, but type `{tname}` has none"),
+                        )
+                        .label("particles without radius")
+                        .help(format!("give type `{tname}` a `radius`, e.g. `radius 0.5 mm`")),
+                    );
+                    return None;
+                }
+                Some(PairStyle::Dem {
+                    kn,
+                    restitution,
+                    friction,
+                    reach: radius(self, a) + radius(self, b),
+                })
+            }
+            other => Some(other),
+        }
+    }
+}
+
+/// How a property the methods read is usually declared.
+fn example_value(name: &str) -> &'static str {
+    match name {
+        "density" => ", e.g. `density = 1000 kg/m^3`",
+        "temperature" => ", e.g. `temperature = 300 K`",
+        "specific_heat" => ", e.g. `specific_heat = 4186 J/kg/K`",
+        _ => "",
+    }
+}
