@@ -1,0 +1,154 @@
+#![allow(clippy::needless_range_loop)]
+//! The particle methods beyond the lattice spring model against analytic
+//! results: heat conduction, Langevin dynamics, DEM contacts and SPH flows.
+//! Most run a shipped scene (`scenes/`), so the scenes themselves are what
+//! is validated. Each test prints its measured error and states its bound.
+
+use std::path::Path;
+
+use dmp::engine::Simulation;
+use dmp::model::{self, Model, Realization};
+
+fn realization(run: u64) -> Realization {
+    Realization {
+        seed: None,
+        run_index: Some(run),
+        population: None,
+    }
+}
+
+/// A shipped scene with `--set` overrides.
+fn scene(name: &str, sets: &[(&str, &str)]) -> Model {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes").join(name);
+    let mut src = model::load(&path).unwrap_or_else(|e| panic!("{name}: {e:?}"));
+    let sets: Vec<(String, String)> = sets
+        .iter()
+        .map(|(a, b)| (a.to_string(), b.to_string()))
+        .collect();
+    src.set_overrides(&sets)
+        .unwrap_or_else(|d| panic!("{}", src.sources.render(&d, false)));
+    src.build(&realization(0))
+        .unwrap_or_else(|d| panic!("{}", src.sources.render(&d, false)))
+}
+
+fn run(m: &Model) -> Simulation {
+    let mut s = Simulation::new(m).unwrap_or_else(|e| panic!("{e}"));
+    s.run(|_| {}).unwrap_or_else(|e| panic!("{e}"));
+    s
+}
+
+/// T(x, t) of a rod of length L at T0 whose end x = 0 is held at T1 from
+/// t = 0 and whose end x = L stays at T0 (a sine series).
+fn rod_analytic(x: f64, t: f64, l: f64, alpha: f64, t0: f64, t1: f64) -> f64 {
+    let mut s = t1 + (t0 - t1) * x / l;
+    for n in 1..2000 {
+        let k = n as f64 * std::f64::consts::PI / l;
+        s += 2.0 * (t0 - t1) / (n as f64 * std::f64::consts::PI)
+            * (k * x).sin()
+            * (-alpha * k * k * t).exp();
+    }
+    s
+}
+
+#[test]
+fn heat_rod_follows_the_analytic_transient() {
+    let m = scene("heat_rod.dmp", &[]);
+    let s = run(&m);
+    let sig = s.signals().find(|g| g.name == "profile").expect("profile sensor");
+    let n = sig.channels.len();
+    let (dx, g, mc) = (1e-3, 0.05, 1e-3 * 500.0);
+    let l = (n - 1) as f64 * dx;
+    let alpha = g * dx * dx / mc;
+    let mut worst: f64 = 0.0;
+    // Skip the first frames: the lattice and the continuum differ in the
+    // highest modes of the initial step, which die out within a few
+    // lattice times dx²/α = 10 s.
+    for f in 1..sig.frames() {
+        let t = sig.times[f];
+        for c in 0..n {
+            let x = c as f64 * dx;
+            let want = rod_analytic(x, t, l, alpha, 300.0, 400.0);
+            let got = sig.values[f * n + c];
+            worst = worst.max((got - want).abs() / 100.0);
+        }
+    }
+    println!("heat rod: largest error {:.3} % of the end difference", 100.0 * worst);
+    assert!(worst < 0.02, "rod differs from the analytic transient by {worst}");
+}
+
+const K_B: f64 = 1.380_649e-23;
+
+/// Mean squared displacement per particle over windows of `lag` frames of a
+/// position sensor with `component all` in 2-D, averaged over every
+/// non-overlapping window.
+fn msd(sig: &dmp::engine::Signal, lag: usize) -> f64 {
+    let n = sig.channels.len();
+    let (mut sum, mut count) = (0.0, 0usize);
+    let mut f = 0;
+    while f + lag < sig.frames() {
+        for c in 0..n {
+            let d = sig.values[(f + lag) * n + c] - sig.values[f * n + c];
+            sum += d * d;
+        }
+        count += n / 2;
+        f += lag;
+    }
+    sum / count as f64
+}
+
+fn brownian(text: &str) -> (f64, f64) {
+    let src = model::load_str("brownian.dmp", text).unwrap_or_else(|e| panic!("{:?}", e.1));
+    let m = src
+        .build(&realization(0))
+        .unwrap_or_else(|d| panic!("{}", src.sources.render(&d, false)));
+    let s = run(&m);
+    let track = s.signals().find(|g| g.name == "track").expect("track");
+    let lag_t = track.times[1] - track.times[0];
+    let got = msd(track, 1);
+    let (t, gamma, mass) = (300.0, 1e-9, 1e-15);
+    let d = K_B * t / gamma;
+    let tau = mass / gamma;
+    let want = if text.contains("overdamped") {
+        4.0 * d * lag_t
+    } else {
+        4.0 * d * (lag_t - tau * (1.0 - (-lag_t / tau).exp()))
+    };
+    let heat = s.signals().find(|g| g.name == "heat").expect("heat");
+    let nb = track.channels.len() / 2;
+    // After 10 τ the velocities have forgotten their start.
+    let frames: Vec<f64> = heat
+        .times
+        .iter()
+        .zip(&heat.values)
+        .filter(|(t, _)| **t > 10.0 * tau)
+        .map(|(_, v)| *v)
+        .collect();
+    let ke = frames.iter().sum::<f64>() / frames.len() as f64;
+    let equipartition = ke / (nb as f64 * K_B * t);
+    (got / want - 1.0, equipartition - 1.0)
+}
+
+#[test]
+fn langevin_beads_diffuse_with_einstein_coefficient_and_hold_equipartition() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/brownian.dmp");
+    let text = std::fs::read_to_string(path).expect("scene");
+    let (msd_err, ke_err) = brownian(&text);
+    println!(
+        "Langevin (Verlet, OBABO): D off by {:.2} %, kinetic energy off equipartition by {:.2} %",
+        100.0 * msd_err,
+        100.0 * ke_err
+    );
+    assert!(msd_err.abs() < 0.05, "D = k_B T/γ missed by {msd_err}");
+    assert!(ke_err.abs() < 0.02, "equipartition missed by {ke_err}");
+}
+
+#[test]
+fn brownian_dynamics_diffuse_with_einstein_coefficient() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/brownian.dmp");
+    let text = std::fs::read_to_string(path)
+        .expect("scene")
+        .replace("seed 5", "seed 5\n  integrator overdamped");
+    let (msd_err, _) = brownian(&text);
+    println!("Brownian (overdamped): D off by {:.2} %", 100.0 * msd_err);
+    assert!(msd_err.abs() < 0.05, "D = k_B T/γ missed by {msd_err}");
+}
