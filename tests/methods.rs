@@ -152,3 +152,21 @@ fn brownian_dynamics_diffuse_with_einstein_coefficient() {
     println!("Brownian (overdamped): D off by {:.2} %", 100.0 * msd_err);
     assert!(msd_err.abs() < 0.05, "D = k_B T/γ missed by {msd_err}");
 }
+
+#[test]
+fn dem_head_on_collision_gives_back_the_restitution() {
+    let mut worst: f64 = 0.0;
+    for e in ["0.3", "0.8", "0.95"] {
+        let m = scene("dem_collision.dmp", &[("e", e)]);
+        let s = run(&m);
+        let v = s.signals().find(|g| g.name == "speed").expect("speed");
+        let last = v.values.len() - 2;
+        let (before, after) = (v.values[1] - v.values[0], v.values[last] - v.values[last + 1]);
+        let got = after / before;
+        let want: f64 = e.parse().unwrap();
+        println!("DEM: restitution {want}: measured {got:.5}");
+        worst = worst.max((got / want - 1.0).abs());
+    }
+    println!("DEM: largest restitution error {:.3} %", 100.0 * worst);
+    assert!(worst < 0.01, "restitution off by {worst}");
+}

@@ -72,6 +72,8 @@ impl Recorder {
             Reduce::None => sensor.of.iter().map(|i| format!("p{i}")).collect(),
             Reduce::Sum => vec!["sum".into()],
             Reduce::Mean => vec!["mean".into()],
+            Reduce::Max => vec!["max".into()],
+            Reduce::Min => vec!["min".into()],
         };
         for w in &who {
             if scalar {
@@ -183,6 +185,35 @@ impl Recorder {
                         }
                     }
                     comps([acc[0] / div, acc[1] / div, acc[2] / div], out);
+                }
+            }
+            Reduce::Max | Reduce::Min => {
+                // Each channel folds over the particles on its own: the
+                // first particle's values, then the others pushed and folded
+                // in place (no allocation).
+                let start = out.len();
+                let pick = |a: f64, b: f64| {
+                    if s.reduce == Reduce::Max {
+                        a.max(b)
+                    } else {
+                        a.min(b)
+                    }
+                };
+                for (k, &i) in s.of.iter().enumerate() {
+                    let i = i as usize;
+                    let at = out.len();
+                    if is_scalar {
+                        out.push(scalar(i));
+                    } else {
+                        comps(vector(i), out);
+                    }
+                    if k > 0 {
+                        let width = out.len() - at;
+                        for c in 0..width {
+                            out[start + c] = pick(out[start + c], out[at + c]);
+                        }
+                        out.truncate(at);
+                    }
                 }
             }
         }

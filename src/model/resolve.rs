@@ -778,9 +778,11 @@ impl<'a> Builder<'a> {
             }),
         };
         let reduce = match p.get(self, "reduce") {
-            Some(r) => match self.prop_keyword(r, &["none", "sum", "mean"]) {
+            Some(r) => match self.prop_keyword(r, &["none", "sum", "mean", "max", "min"]) {
                 Some("sum") => Some(Reduce::Sum),
                 Some("mean") => Some(Reduce::Mean),
+                Some("max") => Some(Reduce::Max),
+                Some("min") => Some(Reduce::Min),
                 Some(_) => Some(Reduce::None),
                 None => None,
             },

@@ -580,6 +580,10 @@ pub enum Reduce {
     Sum,
     /// Mean over the particles (a centroid for positions).
     Mean,
+    /// Largest value over the particles, channel by channel (a front).
+    Max,
+    /// Smallest value over the particles, channel by channel.
+    Min,
 }
 
 /// A recorder.
