@@ -170,3 +170,86 @@ fn dem_head_on_collision_gives_back_the_restitution() {
     println!("DEM: largest restitution error {:.3} %", 100.0 * worst);
     assert!(worst < 0.01, "restitution off by {worst}");
 }
+
+/// Velocity of plane Poiseuille flow started from rest at time t, height y
+/// (walls at 0 and d), body force f, kinematic viscosity nu.
+fn poiseuille(y: f64, t: f64, d: f64, f: f64, nu: f64) -> f64 {
+    let mut u = f * y * (d - y) / (2.0 * nu);
+    for k in 0..200 {
+        let n = (2 * k + 1) as f64;
+        let a = n * std::f64::consts::PI / d;
+        u -= 4.0 * f * d * d / (nu * (n * std::f64::consts::PI).powi(3))
+            * (a * y).sin()
+            * (-nu * a * a * t).exp();
+    }
+    u
+}
+
+#[test]
+fn sph_poiseuille_flow_reaches_the_parabolic_profile() {
+    let m = scene("poiseuille.dmp", &[]);
+    let s = run(&m);
+    let ys = s.signals().find(|g| g.name == "height").expect("height");
+    let us = s.signals().find(|g| g.name == "speed").expect("speed");
+    let n = ys.channels.len();
+    let (d, f, nu) = (1e-3, 2e-4, 1e-6);
+    let umax = f * d * d / (8.0 * nu);
+    let mut worst_profile: f64 = 0.0;
+    for fr in 1..ys.frames() {
+        let t = ys.times[fr];
+        for c in 0..n {
+            let (y, u) = (ys.values[fr * n + c], us.values[fr * n + c]);
+            worst_profile = worst_profile.max((u - poiseuille(y, t, d, f, nu)).abs() / umax);
+        }
+    }
+    // Centre line at the end: the layers next to y = d/2.
+    let last = ys.frames() - 1;
+    let centre: Vec<f64> = (0..n)
+        .filter(|&c| (ys.values[last * n + c] - 0.5 * d).abs() < 0.03 * d)
+        .map(|c| us.values[last * n + c])
+        .collect();
+    assert!(!centre.is_empty());
+    let uc = centre.iter().sum::<f64>() / centre.len() as f64;
+    let want = poiseuille(0.5 * d - 0.025 * d, ys.times[last], d, f, nu);
+    let err = uc / want - 1.0;
+    println!(
+        "SPH Poiseuille: centre line {:+.2} % against the analytic steady profile; largest deviation over the transient {:.2} % of u_max",
+        100.0 * err,
+        100.0 * worst_profile
+    );
+    assert!(err.abs() < 0.03, "centre-line velocity off by {err}");
+    assert!(worst_profile < 0.05, "profile off by {worst_profile} of u_max");
+}
+
+#[test]
+fn sph_taylor_green_vortex_decays_at_the_viscous_rate() {
+    let m = scene("taylor_green.dmp", &[]);
+    let s = run(&m);
+    let e = s.signals().find(|g| g.name == "energy").expect("energy");
+    let (l, nu) = (1e-3, 1e-6);
+    let rate = 16.0 * std::f64::consts::PI.powi(2) * nu / (l * l);
+    // Least-squares slope of ln E after the first millisecond (the
+    // pressure field the initial state lacks forms acoustically).
+    let pts: Vec<(f64, f64)> = e
+        .times
+        .iter()
+        .zip(&e.values)
+        .filter(|(t, _)| **t > 1e-3)
+        .map(|(t, v)| (*t, v.ln()))
+        .collect();
+    let k = pts.len() as f64;
+    let (mx, my) = (
+        pts.iter().map(|p| p.0).sum::<f64>() / k,
+        pts.iter().map(|p| p.1).sum::<f64>() / k,
+    );
+    let slope = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum::<f64>()
+        / pts.iter().map(|p| (p.0 - mx).powi(2)).sum::<f64>();
+    let err = -slope / rate - 1.0;
+    println!(
+        "SPH Taylor-Green: energy decay rate {:.1}/s against {:.1}/s ({:+.2} %)",
+        -slope,
+        rate,
+        100.0 * err
+    );
+    assert!(err.abs() < 0.05, "decay rate off by {err}");
+}

@@ -12,6 +12,10 @@ use super::geometry::{self, Lattice};
 use super::groups::Key;
 use super::props::{keys, Props};
 use super::types::*;
+use super::value::Value;
+
+/// Names a per-particle expression reads as the particle's coordinates.
+const COORDINATES: &[&str] = &["x", "y", "z"];
 
 impl<'a> Builder<'a> {
     pub(super) fn scene(&mut self, s: &'a ast::Named, scope: &Scope) {
@@ -363,7 +367,17 @@ impl<'a> Builder<'a> {
         let ty = p
             .require(self, "type", "NAME")
             .and_then(|t| self.prop_type(t));
-        let velocity = match p.get(self, "velocity") {
+        let velocity_prop = p.get(self, "velocity");
+        let p_velocity = velocity_prop.and_then(|v| match v.args.as_slice() {
+            [ast::Arg::Expr(e)] => Some(e),
+            _ => None,
+        });
+        let velocity = match velocity_prop {
+            // A field is checked at the origin here, then evaluated per particle.
+            Some(v) if p_velocity.is_some_and(|e| e.mentions(COORDINATES)) => {
+                let at = self.at_point(scope, [0.0; 3]);
+                self.prop_vector(v, Dimension::VELOCITY, &at)
+            }
             Some(v) => self.prop_vector(v, Dimension::VELOCITY, scope),
             None => Some([0.0; 3]),
         };
@@ -412,11 +426,28 @@ impl<'a> Builder<'a> {
         let world: Vec<[f64; 3]> = points.iter().map(|&q| scope.transform.point(q)).collect();
         let vel = scope.transform.direction(velocity);
         let ids = self.add_particles(&path, ty, &world, vel);
+        // A velocity that reads x, y, z is a field: evaluated per particle
+        // at its position in the generator's own frame.
+        if let Some(v) = p_velocity.filter(|v| v.mentions(COORDINATES)) {
+            for (k, &q) in points.iter().enumerate() {
+                let at = self.at_point(scope, q);
+                let Some(u) = self.eval_vector(v, Dimension::VELOCITY, &at) else {
+                    break;
+                };
+                self.particles.velocity[ids[k] as usize] = scope.transform.direction(u);
+            }
+        }
         if kind == "ring" {
             self.rings.insert(path.clone());
         }
         for a in overrides {
-            let Some((v, d)) = self.eval_any_scalar(&a.value, scope) else {
+            let field = a.value.mentions(COORDINATES);
+            let first = if field {
+                self.at_point(scope, points[0])
+            } else {
+                scope.clone()
+            };
+            let Some((v, d)) = self.eval_any_scalar(&a.value, &first) else {
                 continue;
             };
             let carried = self.types[ty as usize]
@@ -452,6 +483,22 @@ impl<'a> Builder<'a> {
                     {
                         for &i in &ids {
                             col.values[i as usize] = v;
+                        }
+                    }
+                    if field {
+                        let c = self
+                            .particles
+                            .properties
+                            .iter()
+                            .position(|c| c.name == a.name.name);
+                        for (k, &q) in points.iter().enumerate().skip(1) {
+                            let at = self.at_point(scope, q);
+                            let Some(x) = self.eval_scalar(&a.value, d, &at) else {
+                                break;
+                            };
+                            if let Some(c) = c {
+                                self.particles.properties[c].values[ids[k] as usize] = x;
+                            }
                         }
                     }
                 }
@@ -664,6 +711,21 @@ impl<'a> Builder<'a> {
             return None;
         }
         Some(geometry::ring(center, r, n, phase))
+    }
+
+    /// A scope in which `x`, `y`, `z` are the coordinates of point `q`, m.
+    fn at_point(&self, scope: &Scope, q: [f64; 3]) -> Scope {
+        let mut vars = std::collections::HashMap::new();
+        for (name, x) in COORDINATES.iter().zip(q) {
+            vars.insert(name.to_string(), Value::Scalar(x, Dimension::LENGTH));
+        }
+        std::rc::Rc::new(super::build::Frame {
+            vars,
+            parent: Some(scope.clone()),
+            prefix: scope.prefix.clone(),
+            transform: scope.transform,
+            placing: scope.placing.clone(),
+        })
     }
 
     fn radius_or_diameter(&mut self, p: &mut Props<'a>, scope: &Scope) -> Option<f64> {

@@ -410,6 +410,29 @@ pub enum ExprKind {
     },
 }
 
+impl Expr {
+    /// Whether the expression reads one of `names` as a plain name.
+    pub fn mentions(&self, names: &[&str]) -> bool {
+        match &self.kind {
+            ExprKind::Number { .. } | ExprKind::Bool(_) | ExprKind::Str(_) => false,
+            ExprKind::Path(p) => {
+                p.as_name().is_some_and(|n| names.contains(&n.name.as_str()))
+                    || p.segments.iter().any(|s| match s {
+                        Segment::Index(e) => e.mentions(names),
+                        _ => false,
+                    })
+            }
+            ExprKind::Call { args, .. } => args.iter().any(|a| a.value.mentions(names)),
+            ExprKind::Vector(v) => v.iter().any(|e| e.mentions(names)),
+            ExprKind::Neg(e) => e.mentions(names),
+            ExprKind::Binary { lhs, rhs, .. } => lhs.mentions(names) || rhs.mentions(names),
+            ExprKind::PlusMinus { center, spread } => {
+                center.mentions(names) || spread.mentions(names)
+            }
+        }
+    }
+}
+
 /// A binary operator.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum BinOp {

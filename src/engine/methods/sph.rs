@@ -7,7 +7,10 @@
 //! with Monaghan's artificial viscosity Π_ij and Morris's laminar term.
 //! Frozen particles of the set are boundary particles: their density
 //! evolves by the same continuity sum (never below ρ0), and their pressure
-//! pushes the fluid back (dynamic boundary particles). In 2-D the masses
+//! pushes the fluid back (dynamic boundary particles); in the viscous term
+//! they move at 2 v_w − ṽ, ṽ the fluid velocity interpolated at them, which
+//! puts the no-slip condition on the wall surface (Adami, Hu & Adams 2012).
+//! In 2-D the masses
 //! are spread over the slab thickness, so that densities are in kg/m³.
 
 use crate::model::Sph;
@@ -33,6 +36,10 @@ pub struct SphTerm {
     out: Vec<(V3, f64)>,
     /// Whether each particle belongs to the set.
     member: Vec<bool>,
+    /// Velocity a boundary particle shows the fluid's viscous term,
+    /// 2 v_w − ṽ with ṽ the kernel-weighted velocity of the fluid around
+    /// it (Adami et al. 2012): no slip at the wall surface (scratch).
+    ghost: Vec<V3>,
 }
 
 impl SphTerm {
@@ -41,6 +48,7 @@ impl SphTerm {
         let n = member.len();
         SphTerm {
             member,
+            ghost: vec![[0.0; 3]; n],
             p,
             w: Smoothing::new(p.kernel, p.h, dim),
             b: p.rho0 * p.c0 * p.c0 / p.exponent,
@@ -85,10 +93,41 @@ impl SphTerm {
             ..
         } = &*state;
         let rho = &props[dc];
-        let (w, pr, p) = (&self.w, &self.pressure, &self.p);
+        let (w, p) = (&self.w, &self.p);
         let support2 = (2.0 * p.h) * (2.0 * p.h);
         let eta2 = 0.01 * p.h * p.h;
         let inv_t = 1.0 / p.thickness;
+        let member = &self.member;
+        if p.mu > 0.0 {
+            rows(&mut self.ghost, |i, g| {
+                *g = vel[i];
+                if !(frozen[i] && member[i]) {
+                    return;
+                }
+                let (mut sw, mut sv) = (0.0, [0.0; 3]);
+                for nb in nl.row(i) {
+                    let j = nb.j as usize;
+                    if nb.kernels & bit == 0 || frozen[j] {
+                        continue;
+                    }
+                    let d = geom.delta(pos[i], pos[j]);
+                    let r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+                    if r2 < support2 {
+                        let wij = w.w(r2.sqrt());
+                        sw += wij;
+                        for c in 0..3 {
+                            sv[c] += wij * vel[j][c];
+                        }
+                    }
+                }
+                if sw > 0.0 {
+                    for c in 0..3 {
+                        g[c] = 2.0 * vel[i][c] - sv[c] / sw;
+                    }
+                }
+            });
+        }
+        let (pr, ghost) = (&self.pressure, &self.ghost);
         rows(&mut self.out, |i, slot| {
             *slot = ([0.0; 3], 0.0);
             let (xi, vi, ri, pi) = (pos[i], vel[i], rho[i], pr[i]);
@@ -121,13 +160,15 @@ impl SphTerm {
                     s -= p.alpha * p.c0 * mu / (0.5 * (ri + rj));
                 }
                 let radial = -mj * s * g;
-                let visc = if p.mu > 0.0 {
-                    mj * 2.0 * p.mu / (ri * rj) * g * r2 / (r2 + eta2)
-                } else {
-                    0.0
-                };
+                if p.mu > 0.0 {
+                    let visc = mj * 2.0 * p.mu / (ri * rj) * g * r2 / (r2 + eta2);
+                    let vj = if frozen[j] { ghost[j] } else { vj };
+                    for c in 0..3 {
+                        acc[c] += visc * (vi[c] - vj[c]);
+                    }
+                }
                 for c in 0..3 {
-                    acc[c] += radial * d[c] + visc * v[c];
+                    acc[c] += radial * d[c];
                 }
             }
             *slot = (acc, drho);
