@@ -253,3 +253,41 @@ fn sph_taylor_green_vortex_decays_at_the_viscous_rate() {
     );
     assert!(err.abs() < 0.05, "decay rate off by {err}");
 }
+
+/// Martin & Moyce (1952), n² = 2, a = 2.25 in: front Z = x/a at
+/// T = t √(2g/a) (their Fig. 3, as tabulated by the PySPH project; the
+/// same points appear in TrixiParticles' validation against t √(g/a)).
+const MARTIN_MOYCE: &[(f64, f64)] = &[
+    (0.832, 1.217),
+    (1.219, 1.474),
+    (1.997, 2.292),
+    (2.547, 2.995),
+];
+
+#[test]
+fn sph_dam_break_front_follows_martin_and_moyce() {
+    // At half the shipped resolution (800 fluid particles) to stay quick;
+    // the README quotes the shipped scene.
+    let m = scene("dam_break.dmp", &[("dx", "a / 20")]);
+    let s = run(&m);
+    let f = s.signals().find(|g| g.name == "front").expect("front");
+    let (a, g) = (0.05715, 9.81);
+    let scale = (2.0 * g / a).sqrt();
+    let mut worst: f64 = 0.0;
+    for &(t, z) in MARTIN_MOYCE {
+        let k = f
+            .times
+            .iter()
+            .position(|&x| x * scale >= t)
+            .expect("the run covers the data");
+        let (t0, t1) = (f.times[k - 1] * scale, f.times[k] * scale);
+        let (z0, z1) = (f.values[k - 1] / a, f.values[k] / a);
+        let got = z0 + (z1 - z0) * (t - t0) / (t1 - t0);
+        println!("SPH dam break: T {t:.3}: front Z {got:.3}, measured {z:.3} ({:+.1} %)", 100.0 * (got / z - 1.0));
+        worst = worst.max((got / z - 1.0).abs());
+    }
+    // Inviscid 2-D SPH runs ahead of the experiment, whose gate took time
+    // to lift and whose floor has friction; the bound catches a front that
+    // is wrong, not one that is 10 % early.
+    assert!(worst < 0.2, "front off the measurements by {worst}");
+}

@@ -330,6 +330,26 @@ impl Forces {
         (gamma, flow)
     }
 
+    /// Property rates of the active kernels (cleared first), with the
+    /// particles at `pos`; see [`Method::rates`].
+    pub fn rates(
+        &mut self,
+        pos: &[V3],
+        state: &mut State,
+        nl: &NeighborList,
+        geom: &Geometry,
+        active: &[bool],
+    ) {
+        for r in state.rates.iter_mut() {
+            r.iter_mut().for_each(|x| *x = 0.0);
+        }
+        for m in &mut self.methods {
+            if active[m.interaction as usize] {
+                m.rates(pos, state, nl, geom);
+            }
+        }
+    }
+
     /// Compute every force on the mobile particles. `active[k]` says whether
     /// model interaction k acts. Drag uses the velocities in `state.vel`;
     /// `with_drag` = false leaves drag out (the overdamped integrator treats
@@ -350,9 +370,6 @@ impl Forces {
         // Pairs: each mobile particle sums its own row, in order.
         let pairs = &self.pairs;
         let mut pair_mask = 0u16;
-        for r in state.rates.iter_mut() {
-            r.iter_mut().for_each(|x| *x = 0.0);
-        }
         let State {
             pos, force, frozen, ..
         } = &mut *state;

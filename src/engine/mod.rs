@@ -456,8 +456,12 @@ impl Simulation {
                 }
             }
         }
-        self.properties
-            .advance(&mut self.state, dt, &self.active, &self.forces.methods);
+        if self.properties.any() {
+            self.forces
+                .rates(&self.old, &mut self.state, &self.nl, &self.geom, &self.active);
+            self.properties
+                .advance(&mut self.state, dt, &self.active, &self.forces.methods);
+        }
         if !self.rods.is_empty() {
             let State { pos, vel, .. } = &mut self.state;
             self.rods

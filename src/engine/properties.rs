@@ -1,7 +1,8 @@
 //! Per-particle properties that evolve during a run: the kernels that make
-//! a property change add to its rate; each step advances it by explicit
-//! Euler, T ← T + Δt · dT/dt, with the rates of the state the step starts
-//! from; `fix hold` then resets what it holds.
+//! a property change add to its rate; each step advances it by
+//! T ← T + Δt · dT/dt with the rates at the step's starting positions and
+//! (under Verlet) half-step velocities; `fix hold` then resets what it
+//! holds.
 
 use crate::model::{FixStyle, Model, Selection};
 
@@ -52,6 +53,11 @@ impl Properties {
             })
             .collect();
         Properties { evolving, holds }
+    }
+
+    /// Whether anything evolves or is held.
+    pub fn any(&self) -> bool {
+        !self.evolving.is_empty() || !self.holds.is_empty()
     }
 
     /// Allocate the rate columns and apply the holds active at the start.

@@ -3,6 +3,7 @@
 //! Heat is conserved pair by pair.
 
 use super::super::geometry::Geometry;
+use super::super::kernels::V3;
 use super::super::neighbors::NeighborList;
 use super::super::state::State;
 use super::rows;
@@ -34,10 +35,9 @@ impl ConductionTerm {
         }
     }
 
-    pub(super) fn apply(&mut self, bit: u16, state: &mut State, nl: &NeighborList, geom: &Geometry) {
-        let State {
-            pos, mass, props, ..
-        } = &*state;
+    /// Temperature rates at positions `pos`.
+    pub(super) fn rates(&mut self, bit: u16, pos: &[V3], state: &mut State, nl: &NeighborList, geom: &Geometry) {
+        let State { mass, props, .. } = &*state;
         let (t, c) = (&props[self.temperature as usize], &props[self.specific_heat as usize]);
         let (g, rc2) = (self.g, self.rc * self.rc);
         rows(&mut self.out, |i, rate| {

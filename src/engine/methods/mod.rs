@@ -16,6 +16,7 @@ use rayon::prelude::*;
 use crate::model::{Model, PairKernel, PairStyle, Selection};
 
 use super::geometry::Geometry;
+use super::kernels::V3;
 use super::neighbors::{NeighborList, CHUNK, PAR_MIN};
 use super::state::State;
 
@@ -78,12 +79,23 @@ impl Method {
         })
     }
 
-    /// Add this kernel's forces and property rates.
+    /// Add this kernel's forces.
     pub fn apply(&mut self, state: &mut State, nl: &NeighborList, geom: &Geometry) {
         match &mut self.kind {
             Kind::Sph(t) => t.apply(self.bit, state, nl, geom),
             Kind::Dem(t) => t.apply(self.bit, state, nl, geom),
-            Kind::Conduction(t) => t.apply(self.bit, state, nl, geom),
+            Kind::Conduction(_) => {}
+        }
+    }
+
+    /// Add this kernel's property rates, with the particles at `pos` (the
+    /// start of the step, where the neighbour list is valid) and the
+    /// state's velocities (the half step under Verlet).
+    pub fn rates(&mut self, pos: &[V3], state: &mut State, nl: &NeighborList, geom: &Geometry) {
+        match &mut self.kind {
+            Kind::Sph(t) => t.rates(self.bit, pos, state, nl, geom),
+            Kind::Conduction(t) => t.rates(self.bit, pos, state, nl, geom),
+            Kind::Dem(_) => {}
         }
     }
 

@@ -32,8 +32,10 @@ pub struct SphTerm {
     b: f64,
     /// Pressure of each particle in the last evaluation, Pa (scratch).
     pressure: Vec<f64>,
-    /// Per particle: acceleration and density rate (scratch).
-    out: Vec<(V3, f64)>,
+    /// Acceleration of each particle (scratch), m/s².
+    out: Vec<V3>,
+    /// Density rate of each particle (scratch), kg/(m³·s).
+    drho: Vec<f64>,
     /// Whether each particle belongs to the set.
     member: Vec<bool>,
     /// Velocity a boundary particle shows the fluid's viscous term,
@@ -53,7 +55,8 @@ impl SphTerm {
             w: Smoothing::new(p.kernel, p.h, dim),
             b: p.rho0 * p.c0 * p.c0 / p.exponent,
             pressure: vec![0.0; n],
-            out: vec![([0.0; 3], 0.0); n],
+            out: vec![[0.0; 3]; n],
+            drho: vec![0.0; n],
         }
     }
 
@@ -129,11 +132,13 @@ impl SphTerm {
         }
         let (pr, ghost) = (&self.pressure, &self.ghost);
         rows(&mut self.out, |i, slot| {
-            *slot = ([0.0; 3], 0.0);
+            *slot = [0.0; 3];
+            if frozen[i] {
+                return;
+            }
             let (xi, vi, ri, pi) = (pos[i], vel[i], rho[i], pr[i]);
             let pi_r2 = pi / (ri * ri);
             let mut acc = [0.0; 3];
-            let mut drho = 0.0;
             for nb in nl.row(i) {
                 if nb.kernels & bit == 0 {
                     continue;
@@ -149,10 +154,6 @@ impl SphTerm {
                 let v = [vi[0] - vj[0], vi[1] - vj[1], vi[2] - vj[2]];
                 let vr = v[0] * d[0] + v[1] * d[1] + v[2] * d[2];
                 let mj = mass[j] * inv_t;
-                drho += mj * g * vr;
-                if frozen[i] {
-                    continue;
-                }
                 let rj = rho[j];
                 let mut s = pi_r2 + pr[j] / (rj * rj);
                 if p.alpha > 0.0 && vr < 0.0 {
@@ -171,25 +172,51 @@ impl SphTerm {
                     acc[c] += radial * d[c];
                 }
             }
-            *slot = (acc, drho);
+            *slot = acc;
         });
         let State {
-            force,
-            mass,
-            frozen,
-            rates,
-            ..
+            force, mass, frozen, ..
         } = state;
-        let drho = &mut rates[dc];
-        for (i, (a, r)) in self.out.iter().enumerate() {
-            if *r != 0.0 {
-                drho[i] += r;
-            }
-            if !frozen[i] && (a[0] != 0.0 || a[1] != 0.0 || a[2] != 0.0) {
+        for (i, a) in self.out.iter().enumerate() {
+            if !frozen[i] {
                 for c in 0..3 {
                     force[i][c] += mass[i] * a[c];
                 }
             }
+        }
+    }
+
+    /// The continuity equation, dρ_i/dt = Σ_j m_j v_ij · ∇_i W_ij, at
+    /// positions `pos` (the start of the step) with the state's
+    /// velocities (the half step): density and velocity then advance as the
+    /// positions and velocities of Störmer–Verlet, which keeps sound waves
+    /// stable (a density advanced with full-step velocities grows them).
+    pub(super) fn rates(&mut self, bit: u16, pos: &[V3], state: &mut State, nl: &NeighborList, geom: &Geometry) {
+        let State { vel, mass, .. } = &*state;
+        let w = &self.w;
+        let support2 = (2.0 * self.p.h) * (2.0 * self.p.h);
+        let inv_t = 1.0 / self.p.thickness;
+        rows(&mut self.drho, |i, rate| {
+            *rate = 0.0;
+            let (xi, vi) = (pos[i], vel[i]);
+            for nb in nl.row(i) {
+                if nb.kernels & bit == 0 {
+                    continue;
+                }
+                let j = nb.j as usize;
+                let d = geom.delta(xi, pos[j]);
+                let r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+                if r2 >= support2 {
+                    continue;
+                }
+                let vj = vel[j];
+                let vr = (vi[0] - vj[0]) * d[0] + (vi[1] - vj[1]) * d[1] + (vi[2] - vj[2]) * d[2];
+                *rate += mass[j] * inv_t * w.grad_over_r(r2.sqrt()) * vr;
+            }
+        });
+        let r = &mut state.rates[self.p.density as usize];
+        for (r, x) in r.iter_mut().zip(&self.drho) {
+            *r += x;
         }
     }
 
