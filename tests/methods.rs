@@ -271,7 +271,7 @@ fn sph_dam_break_front_follows_martin_and_moyce() {
     let m = scene("dam_break.dmp", &[("dx", "a / 20")]);
     let s = run(&m);
     let f = s.signals().find(|g| g.name == "front").expect("front");
-    let (a, g) = (0.05715, 9.81);
+    let (a, g): (f64, f64) = (0.05715, 9.81);
     let scale = (2.0 * g / a).sqrt();
     let mut worst: f64 = 0.0;
     for &(t, z) in MARTIN_MOYCE {
