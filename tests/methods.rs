@@ -291,3 +291,69 @@ fn sph_dam_break_front_follows_martin_and_moyce() {
     // is wrong, not one that is 10 % early.
     assert!(worst < 0.2, "front off the measurements by {worst}");
 }
+
+/// Root-mean-square displacement of the particles of `kind` over the second
+/// half of a run of the freezing droplet; with `check`, also asserts that
+/// water turns to ice exactly on the step its temperature crosses 273 K.
+/// Returns (rms displacement, particles switched, ice at the end).
+fn droplet(sets: &[(&str, &str)], kind: &str, check: bool) -> (f64, usize, usize) {
+    let m = scene("freezing_droplet.dmp", sets);
+    let ty = |n: &str| m.types.iter().position(|t| t.name == n).unwrap() as u32;
+    let (water, ice, watched) = (ty("water"), ty("ice"), ty(kind));
+    let col = m
+        .particles
+        .properties
+        .iter()
+        .position(|c| c.name == "temperature")
+        .unwrap();
+    let mut s = Simulation::new(&m).unwrap_or_else(|e| panic!("{e}"));
+    let half = s.total_steps() / 2;
+    let mut switched = 0;
+    let mut before: Vec<(u32, f64)> = (0..s.state.len())
+        .map(|i| (s.state.kind[i], s.state.props[col][i]))
+        .collect();
+    let mut reference = Vec::new();
+    while s.step_index() < s.total_steps() {
+        s.step().unwrap_or_else(|e| panic!("{e}"));
+        if check {
+            for i in 0..s.state.len() {
+                let (k, t) = (s.state.kind[i], s.state.props[col][i]);
+                // Never water below the threshold after a step, and water
+                // turns to ice on the step its temperature crosses it.
+                assert!(!(k == water && t < 273.0), "particle {i} is water at {t} K");
+                if before[i].0 == water && k == ice {
+                    assert!(before[i].1 >= 273.0 && t < 273.0, "particle {i}: {} K → {t} K", before[i].1);
+                    switched += 1;
+                }
+                before[i] = (k, t);
+            }
+        }
+        if s.step_index() == half {
+            reference = s.state.pos.clone();
+        }
+    }
+    let moved: Vec<f64> = (0..s.state.len())
+        .filter(|&i| s.state.kind[i] == watched)
+        .map(|i| (s.state.pos[i][0] - reference[i][0]).powi(2) + (s.state.pos[i][1] - reference[i][1]).powi(2))
+        .collect();
+    let rms = (moved.iter().sum::<f64>() / moved.len().max(1) as f64).sqrt();
+    let n_ice = s.state.kind.iter().filter(|&&k| k == ice).count();
+    (rms, switched, n_ice)
+}
+
+#[test]
+fn freezing_droplet_switches_on_the_threshold_and_the_ice_holds_its_shape() {
+    let dx = 0.5e-3;
+    let (ice_rms, switched, n_ice) = droplet(&[], "ice", true);
+    // The same drop that never freezes (the threshold out of reach).
+    let (water_rms, _, none) = droplet(&[("T_melt", "0 K")], "water", false);
+    println!(
+        "freezing droplet: {switched} particles froze on the step they crossed 273 K ({n_ice} ice at the end); over the second half the ice moved {:.3} spacings (rms), the unfrozen drop {:.1}",
+        ice_rms / dx,
+        water_rms / dx
+    );
+    assert_eq!(none, 0);
+    assert!(n_ice > 300, "only {n_ice} particles froze");
+    assert!(ice_rms < 0.1 * dx, "the ice deformed by {ice_rms} m (rms)");
+    assert!(water_rms > 10.0 * ice_rms, "the liquid moved only {water_rms} m (rms)");
+}

@@ -99,6 +99,8 @@ pub struct FixTerm {
     pub style: FixStyle,
     /// Model interaction index.
     pub interaction: u32,
+    /// Types whose particles it follows (see `model::Fix::on_types`).
+    pub types: Option<Vec<u32>>,
 }
 
 /// Potential energies by kind, J.
@@ -268,6 +270,7 @@ impl Forces {
             })
             .map(|f| FixTerm {
                 on: members(&f.on, n),
+                types: f.on_types.clone(),
                 style: f.style,
                 interaction: f.interaction,
             })
@@ -292,6 +295,14 @@ impl Forces {
             },
             topo,
         ))
+    }
+
+    /// Particle `p` is now under a tether too (a transition moved it into
+    /// one): its tether force is cleared every evaluation.
+    pub fn add_tethered(&mut self, p: u32) {
+        if let Err(at) = self.tethered.binary_search(&p) {
+            self.tethered.insert(at, p);
+        }
     }
 
     /// The largest pair cutoff, m (0 without pair kernels).

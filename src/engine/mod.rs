@@ -25,6 +25,7 @@ pub mod properties;
 pub mod sensors;
 pub mod state;
 pub mod thermostat;
+pub mod transitions;
 
 use rayon::prelude::*;
 
@@ -44,6 +45,7 @@ use properties::Properties;
 use sensors::Recorder;
 use state::State;
 use thermostat::Thermostat;
+use transitions::Transitions;
 
 /// One chunk of positions, velocities, forces and inverse masses.
 type KickDriftChunk<'a> = (((&'a mut [V3], &'a mut [V3]), &'a [V3]), &'a [f64]);
@@ -59,6 +61,8 @@ pub struct Stats {
     pub constraint_iterations: u64,
     /// Switches applied.
     pub switches_applied: usize,
+    /// Particles that changed type.
+    pub transitions: u64,
 }
 
 /// A scheduled switch, compiled.
@@ -112,6 +116,10 @@ pub struct Simulation {
     thermostats: Vec<Thermostat>,
     /// Properties that evolve, and holds.
     properties: Properties,
+    /// Changes of type.
+    transitions: Transitions,
+    /// The neighbour list must be rebuilt (a particle changed type).
+    rebuild: bool,
 }
 
 impl Simulation {
@@ -231,6 +239,8 @@ impl Simulation {
             brains: Vec::new(),
             thermostats,
             properties,
+            transitions: Transitions::new(model),
+            rebuild: false,
         };
         // Positions outside a periodic or reflecting box are brought in
         // first: the minimum image assumes every particle is inside.
@@ -379,6 +389,21 @@ impl Simulation {
         Ok(())
     }
 
+    /// What particles changing type invalidates: the mobile list, the
+    /// constraint weights, the neighbour list's kernel masks.
+    fn retyped(&mut self) -> Result<(), EngineError> {
+        let s = &mut self.state;
+        s.mobile.clear();
+        s.mobile
+            .extend((0..s.len() as u32).filter(|&i| !s.frozen[i as usize]));
+        if self.integrator == Integrator::Verlet {
+            self.weight.copy_from_slice(&self.state.inv_mass);
+        }
+        self.rebuild = true;
+        self.stats.transitions = self.transitions.count;
+        self.switched()
+    }
+
     /// Attach a trained network: it fires in the time loop when its sensor
     /// is complete and drives the switches wired to its outputs.
     pub fn attach(
@@ -462,6 +487,17 @@ impl Simulation {
             self.properties
                 .advance(&mut self.state, dt, &self.active, &self.forces.methods);
         }
+        if !self.transitions.is_empty()
+            && self.transitions.apply(
+                &mut self.state,
+                &mut self.forces,
+                &mut self.topo,
+                &self.geom,
+                &self.active,
+            ) > 0
+        {
+            self.retyped()?;
+        }
         if !self.rods.is_empty() {
             let State { pos, vel, .. } = &mut self.state;
             self.rods
@@ -492,9 +528,10 @@ impl Simulation {
         }
         self.step = next;
         self.apply_switches(next)?;
-        if self
-            .nl
-            .stale(&self.state.pos, &self.state.mobile, &self.geom)
+        if std::mem::take(&mut self.rebuild)
+            || self
+                .nl
+                .stale(&self.state.pos, &self.state.mobile, &self.geom)
         {
             self.nl
                 .build(&self.state.pos, &self.state.frozen, &self.topo, &self.geom);

@@ -39,7 +39,8 @@ pub fn write_frame(
     for i in 0..n {
         let p = state.pos[i];
         let v = state.vel[i];
-        let t = &model.types[model.particles.kind[i] as usize].name;
+        // The current type: a transition may have changed it.
+        let t = &model.types[state.kind[i] as usize].name;
         writeln!(
             w,
             "{t} {:.6} {:.6} {:.6} {:e} {:e} {:e}",

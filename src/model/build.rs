@@ -136,6 +136,7 @@ impl<'a> Builder<'a> {
                 sensors: vec![],
                 networks: vec![],
                 switches: vec![],
+                transitions: vec![],
                 experiments: vec![],
             },
         }

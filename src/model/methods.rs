@@ -241,12 +241,38 @@ impl<'a> Builder<'a> {
         style: PairStyle,
         a: &[u32],
         b: &[u32],
+        types: &(Option<Vec<u32>>, Option<Vec<u32>>),
         i: &ast::Interaction,
     ) -> Option<PairStyle> {
         let span = i.style.span;
         let what = format!("pair {}", i.style.name);
         let all: Vec<u32> = a.iter().chain(b).copied().collect();
+        // Types a transition brings into the kernel must carry what it reads.
+        let joining: Vec<u32> = types
+            .0
+            .iter()
+            .chain(types.1.iter())
+            .flatten()
+            .copied()
+            .filter(|t| self.model.transitions.iter().any(|x| x.to == *t))
+            .collect();
         let column = |s: &mut Self, name: &str, dim: Dimension| -> Option<u32> {
+            if let Some(&t) = joining
+                .iter()
+                .find(|&&t| !s.types[t as usize].properties.iter().any(|q| q.name == name))
+            {
+                let tname = s.types[t as usize].name.clone();
+                s.error(
+                    Diagnostic::new(
+                        Code::ValueKind,
+                        span,
+                        format!("`{what}` reads `{name}`, which type `{tname}` (reached by a transition) does not carry"),
+                    )
+                    .label("some particles would lack the property")
+                    .help(format!("declare `{name} = …` in type `{tname}`{}", example_value(name))),
+                );
+                return None;
+            }
             let c = s.column_of(name, &all, span, &what)?;
             let have = s.particles.properties[c as usize].dimension;
             if have != dim {
@@ -282,9 +308,12 @@ impl<'a> Builder<'a> {
                 friction,
                 ..
             } => {
-                let radius = |s: &Self, m: &[u32]| {
+                // Particles may join a side of types later: count the
+                // types' radii too.
+                let radius = |s: &Self, m: &[u32], t: &Option<Vec<u32>>| {
                     m.iter()
                         .map(|&p| s.types[s.particles.kind[p as usize] as usize].radius)
+                        .chain(t.iter().flatten().map(|&k| s.types[k as usize].radius))
                         .fold(0.0, f64::max)
                 };
                 if let Some(&p) = all
@@ -307,7 +336,7 @@ impl<'a> Builder<'a> {
                     kn,
                     restitution,
                     friction,
-                    reach: radius(self, a) + radius(self, b),
+                    reach: radius(self, a, &types.0) + radius(self, b, &types.1),
                 })
             }
             other => Some(other),

@@ -15,6 +15,7 @@ mod props;
 mod resolve;
 mod scene;
 mod select;
+mod transitions;
 mod types;
 mod value;
 

@@ -71,6 +71,8 @@ pub(super) mod keys {
     pub const PAIR_CONDUCTION: &[&str] = &["active", "between", "exclude", "conductance", "rc"];
     pub const FIX_LANGEVIN: &[&str] = &["active", "on", "temperature", "gamma"];
     pub const FIX_HOLD: &[&str] = &["active", "on", "="];
+    pub const TRANSITION: &[&str] = &["bond"];
+    pub const TRANSITION_BOND: &[&str] = &["k", "within", "with"];
     pub const FIX_TETHER: &[&str] = &["active", "on", "k"];
     pub const FIX_DRAG: &[&str] = &["active", "on", "gamma", "flow"];
     pub const FIX_STOKES: &[&str] = &["active", "on", "mu", "diameter", "flow"];

@@ -17,7 +17,7 @@ impl<'a> Builder<'a> {
         // Named selections first: everything else may use them.
         let order: [fn(&Stmt) -> bool; 6] = [
             |s| matches!(s, Stmt::Group(_)),
-            |s| matches!(s, Stmt::Interaction(_)),
+            |s| matches!(s, Stmt::Interaction(_) | Stmt::Transition(_)),
             |s| matches!(s, Stmt::Sensor(_)),
             |s| matches!(s, Stmt::Network(_)),
             |s| matches!(s, Stmt::Switch(_)),
@@ -27,6 +27,14 @@ impl<'a> Builder<'a> {
             if n == 1 {
                 for k in 0..self.aliases.len() {
                     self.resolve_alias(k);
+                }
+                // Transitions first: a kernel of a type only a transition
+                // fills may start empty.
+                for d in deferred.iter() {
+                    if let Stmt::Transition(t) = d.stmt {
+                        let scope = d.scope.clone();
+                        self.transition(t, &scope);
+                    }
                 }
             }
             for d in deferred.iter().filter(|d| wanted(d.stmt)) {
@@ -541,10 +549,15 @@ impl<'a> Builder<'a> {
                 }
             }
         }
+        let mut types = (None, None);
         let sides = match p.require(self, "between", "all, all") {
             Some(b) => match b.args.as_slice() {
-                [Arg::Expr(x)] => self.select(x, scope).map(|s| (s.clone(), s)),
+                [Arg::Expr(x)] => {
+                    types = (self.type_set(x), self.type_set(x));
+                    self.select(x, scope).map(|s| (s.clone(), s))
+                }
                 [Arg::Expr(x), Arg::Expr(y)] => {
+                    types = (self.type_set(x), self.type_set(y));
                     let a = self.select(x, scope);
                     let b = self.select(y, scope);
                     a.zip(b)
@@ -567,11 +580,12 @@ impl<'a> Builder<'a> {
         let (Some(style), Some((a, b))) = (style, sides) else {
             return;
         };
-        if a.is_empty() || b.is_empty() {
+        // A side of types that a transition fills may start empty.
+        if (a.is_empty() && !self.fillable(&types.0)) || (b.is_empty() && !self.fillable(&types.1)) {
             self.error(empty(i.span, "this pair kernel acts on an empty group"));
             return;
         }
-        let Some(style) = self.bind_pair(style, &a, &b, i) else {
+        let Some(style) = self.bind_pair(style, &a, &b, &types, i) else {
             return;
         };
         let Some(id) = self.new_interaction(i, scope, InteractionKind::Pair, active) else {
@@ -591,15 +605,16 @@ impl<'a> Builder<'a> {
             b: sel(b),
             style,
             exclude,
+            a_types: types.0,
+            b_types: types.1,
         });
     }
 
     fn fix(&mut self, i: &'a ast::Interaction, p: &mut Props<'a>, scope: &Scope, active: bool) {
         // A set: naming a particle twice does not apply the fix twice.
-        let on = p
-            .require(self, "on", "GROUP")
-            .and_then(|o| self.chain(o, scope))
-            .map(dedupe);
+        let on_prop = p.require(self, "on", "GROUP");
+        let on_types = on_prop.and_then(|o| self.types_of_args(&o.args));
+        let on = on_prop.and_then(|o| self.chain(o, scope)).map(dedupe);
         let style = match i.style.name.as_str() {
             "tether" => p
                 .require(self, "k", "0.01 N/m")
@@ -655,7 +670,7 @@ impl<'a> Builder<'a> {
         let (Some(on), Some(style)) = (on, style) else {
             return;
         };
-        if on.is_empty() {
+        if on.is_empty() && !self.fillable(&on_types) {
             self.error(empty(i.span, "this fix acts on an empty group"));
             return;
         }
@@ -671,6 +686,7 @@ impl<'a> Builder<'a> {
             interaction: id,
             on,
             style,
+            on_types,
         });
     }
 
@@ -1620,6 +1636,10 @@ fn dedupe(v: Vec<u32>) -> Vec<u32> {
 }
 
 /// `name` as written inside the current instance (`cell.name`).
+pub(super) fn qualified_name(scope: &Scope, name: &str) -> String {
+    qualified(scope, name)
+}
+
 fn qualified(scope: &Scope, name: &str) -> String {
     if scope.prefix.is_empty() {
         name.to_string()

@@ -43,6 +43,9 @@ pub struct Model {
     pub networks: Vec<Network>,
     /// Rules that switch interactions on or off.
     pub switches: Vec<SwitchRule>,
+    /// Rules that change a particle's type when a property crosses a threshold.
+    #[serde(default)]
+    pub transitions: Vec<Transition>,
     /// Ensemble experiments.
     pub experiments: Vec<Experiment>,
 }
@@ -346,6 +349,14 @@ pub struct PairKernel {
     pub style: PairStyle,
     /// Pairs skipped.
     pub exclude: Exclusion,
+    /// When side `a` was written as types only (`type(water) + type(ice)`,
+    /// `all`): those types. A particle that changes type then leaves or
+    /// joins the side with its type.
+    #[serde(default)]
+    pub a_types: Option<Vec<u32>>,
+    /// The same for side `b`.
+    #[serde(default)]
+    pub b_types: Option<Vec<u32>>,
 }
 
 /// Pair potentials. Each states its energy; the force is its gradient.
@@ -484,6 +495,10 @@ pub struct Fix {
     pub on: Selection,
     /// What it does.
     pub style: FixStyle,
+    /// When `on` was written as types only: those types (see
+    /// [`PairKernel::a_types`]).
+    #[serde(default)]
+    pub on_types: Option<Vec<u32>>,
 }
 
 /// Fix styles.
@@ -790,4 +805,39 @@ pub struct Experiment {
     pub network: u32,
     /// Training settings.
     pub training: Training,
+}
+
+/// A change of model: particles of type `from` whose property crosses the
+/// threshold take type `to` (its mass, radius, frozen flag, and the kernels
+/// and fixes written for its type), checked after every step.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Transition {
+    /// Name.
+    pub name: String,
+    /// Type left.
+    pub from: u32,
+    /// Type taken.
+    pub to: u32,
+    /// Property column read.
+    pub property: u32,
+    /// Comparison with the threshold.
+    pub compare: crate::syntax::ast::Compare,
+    /// Threshold, SI.
+    pub threshold: f64,
+    /// Bonds formed on switching, to particles of type `to` nearby.
+    pub bond: Option<TransitionBond>,
+}
+
+/// Harmonic bonds a transition forms, at rest at the distance they are
+/// formed at.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TransitionBond {
+    /// Model interaction the bonds belong to (`NAME.bond`).
+    pub interaction: u32,
+    /// Stiffness, N/m.
+    pub k: f64,
+    /// Partners closer than this are bonded, m.
+    pub within: f64,
+    /// Types a particle bonds to (by default the type it takes).
+    pub with: Vec<u32>,
 }

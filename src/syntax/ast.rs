@@ -121,6 +121,8 @@ pub enum Stmt {
     Network(Named),
     /// `switch path on|off at t` or `… when cond`.
     Switch(Switch),
+    /// `transition NAME from A to B when property cmp value { … }`.
+    Transition(Transition),
     /// `experiment name { … }`.
     Experiment(Named),
 }
@@ -236,6 +238,27 @@ pub struct Switch {
     pub on: bool,
     /// When.
     pub trigger: Trigger,
+    /// The whole statement.
+    pub span: Span,
+}
+
+/// `transition NAME from A to B when lhs cmp rhs { bond harmonic { … } }`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Transition {
+    /// Its name.
+    pub name: Ident,
+    /// Type the particles leave.
+    pub from: Ident,
+    /// Type they take.
+    pub to: Ident,
+    /// The property read (a plain name).
+    pub lhs: Expr,
+    /// Comparison.
+    pub cmp: Compare,
+    /// Threshold.
+    pub rhs: Expr,
+    /// Options (bonds formed on switching).
+    pub body: Option<Body>,
     /// The whole statement.
     pub span: Span,
 }

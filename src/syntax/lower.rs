@@ -181,6 +181,9 @@ fn rule_name(rule: Rule) -> Option<&'static str> {
         clause | clause_kind => "`along`, `between` or `on`",
         switch_state => "`on` or `off`",
         switch_at | switch_when => "`at` or `when`",
+        kw_from => "`from`",
+        kw_to => "`to`",
+        kw_when => "`when`",
         compare => "a comparison (`<`, `<=`, `>`, `>=`)",
         generator_kind => "a generator (`particle`, `line`, `ring`, …)",
         interaction_kind => "`bond`, `angle`, `pair` or `fix`",
@@ -306,6 +309,9 @@ fn is_keyword(rule: Rule) -> bool {
             | kw_about
             | kw_mirror
             | kw_when
+            | kw_transition
+            | kw_from
+            | kw_to
             | sep
             | EOI
     )
@@ -529,6 +535,31 @@ impl Lower {
                     target,
                     on,
                     trigger,
+                    span,
+                })
+            }
+            Rule::transition => {
+                let mut it = inner(p);
+                let name = self.ident(it.next().expect("transition has a name"));
+                let from = self.ident(it.next().expect("transition has a from type"));
+                let to = self.ident(it.next().expect("transition has a to type"));
+                let lhs = self.expr(it.next().expect("condition has a left side"));
+                let cmp = match it.next().expect("condition has an operator").as_str() {
+                    "<" => Compare::Less,
+                    "<=" => Compare::LessEq,
+                    ">" => Compare::Greater,
+                    _ => Compare::GreaterEq,
+                };
+                let rhs = self.expr(it.next().expect("condition has a right side"));
+                let body = it.next().map(|b| self.body(b));
+                Stmt::Transition(Transition {
+                    name,
+                    from,
+                    to,
+                    lhs,
+                    cmp,
+                    rhs,
+                    body,
                     span,
                 })
             }
