@@ -230,6 +230,15 @@ pub fn summary(file: &str, m: &Model) -> String {
             "  experiment {}: {} runs ({} train, {} validate), populations [{pops}], target {}, batch {}, {} epochs",
             e.name, e.runs, e.train, e.validate, e.target, e.training.batch, e.training.epochs
         );
+        if let Some(o) = &e.outcome {
+            let names: Vec<&str> = o.regions.iter().map(|r| r.name.as_str()).collect();
+            let _ = writeln!(
+                s,
+                "  outcome    the region of sensor {}'s last frame: {}",
+                m.sensors[o.sensor as usize].name,
+                names.join(", ")
+            );
+        }
     }
     for p in &m.parameters {
         let value = match p.value.as_slice() {

@@ -81,6 +81,9 @@ pub(super) struct Builder<'a> {
     /// Name spans of the networks and experiments built, parallel to the model's lists.
     pub network_spans: Vec<Span>,
     pub experiment_spans: Vec<Span>,
+    /// Full names of every sensor declared, built or not: a reference to one
+    /// that failed to build is no new error.
+    pub declared_sensors: std::collections::HashSet<String>,
     /// Groups made by `ring`: `along` them closes the loop.
     pub rings: std::collections::HashSet<Vec<Key>>,
     pub model: Model,
@@ -107,6 +110,7 @@ impl<'a> Builder<'a> {
             interaction_set: Default::default(),
             network_spans: vec![],
             experiment_spans: vec![],
+            declared_sensors: Default::default(),
             rings: Default::default(),
             model: Model {
                 scene: Scene {

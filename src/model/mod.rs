@@ -9,6 +9,7 @@ mod build;
 mod eval;
 mod geometry;
 mod groups;
+mod outcome;
 mod params;
 mod props;
 mod resolve;

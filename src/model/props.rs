@@ -79,7 +79,10 @@ pub(super) mod keys {
         "network",
         "population",
         "training",
+        "outcome",
     ];
+    pub const OUTCOME: &[&str] = &["of", "region"];
+    pub const REGION: &[&str] = &["x", "y", "z", "value"];
     pub const POPULATION: &[&str] = &["="];
     pub const TRAINING: &[&str] = &[
         "batch",

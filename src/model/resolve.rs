@@ -660,6 +660,7 @@ impl<'a> Builder<'a> {
     }
 
     fn sensor(&mut self, s: &'a ast::Named, scope: &Scope) {
+        self.declared_sensors.insert(qualified(scope, &s.name.name));
         let mut p = Props::new(&s.body, "sensor", keys::SENSOR);
         let quantity = p.require(self, "record", "tether_force").and_then(|q| {
             let e = self.one_arg(q)?;
@@ -1034,7 +1035,7 @@ impl<'a> Builder<'a> {
         });
     }
 
-    fn sensor_ref(&mut self, f: &ast::Property, scope: &Scope) -> Option<u32> {
+    pub(super) fn sensor_ref(&mut self, f: &ast::Property, scope: &Scope) -> Option<u32> {
         let e = self.one_arg(f)?;
         let name = match &e.kind {
             ExprKind::Path(p) => Some(super::params::source_text(self.sources, p.span)),
@@ -1042,8 +1043,12 @@ impl<'a> Builder<'a> {
         };
         let Some(name) = name else {
             self.error(
-                Diagnostic::new(Code::ValueKind, e.span, "`from` takes a sensor name")
-                    .label("not a name"),
+                Diagnostic::new(
+                    Code::ValueKind,
+                    e.span,
+                    format!("`{}` takes a sensor name", f.key.name),
+                )
+                .label("not a name"),
             );
             return None;
         };
@@ -1475,6 +1480,7 @@ impl<'a> Builder<'a> {
             }),
             [t, ..] => self.training(t, scope),
         };
+        let outcome = self.outcome_blocks(&mut p, &populations, scope);
         p.finish(self);
         let (Some(runs), Some(train), Some(validate), Some(target), Some(network), Some(training)) =
             (runs, train, validate, target, network, training)
@@ -1514,6 +1520,7 @@ impl<'a> Builder<'a> {
             target_normalize,
             network,
             training,
+            outcome,
         });
     }
 

@@ -679,4 +679,49 @@ pub struct Experiment {
     pub network: u32,
     /// Training settings.
     pub training: Training,
+    /// How a run's physical result is read (`outcome { … }`), if declared.
+    pub outcome: Option<Outcome>,
+}
+
+/// The physical outcome of a run: the labelled region of a sensor's value
+/// space that the sensor's last frame lies in (the sorter: the chamber the
+/// cell's centroid ends in).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Outcome {
+    /// Sensor read; its last recorded frame is the run's outcome.
+    pub sensor: u32,
+    /// Regions, each named after a population of the experiment; they do
+    /// not overlap.
+    pub regions: Vec<Region>,
+}
+
+/// One labelled region of an outcome: a box in the sensor's channels.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Region {
+    /// Name: a population of the experiment.
+    pub name: String,
+    /// Index of that population.
+    pub population: usize,
+    /// Half-open bounds `[lo, hi)` per channel of the sensor, in the
+    /// sensor's SI unit; `None` leaves the channel unbounded.
+    pub bounds: Vec<Option<(f64, f64)>>,
+}
+
+impl Region {
+    /// Whether a frame (one value per channel) lies in the region.
+    pub fn contains(&self, frame: &[f64]) -> bool {
+        frame.len() == self.bounds.len()
+            && self
+                .bounds
+                .iter()
+                .zip(frame)
+                .all(|(b, &v)| b.is_none_or(|(lo, hi)| lo <= v && v < hi))
+    }
+}
+
+impl Outcome {
+    /// The region a frame lies in, if any (regions do not overlap).
+    pub fn classify(&self, frame: &[f64]) -> Option<&Region> {
+        self.regions.iter().find(|r| r.contains(frame))
+    }
 }

@@ -12,16 +12,15 @@
 pub mod mlp;
 pub mod normalize;
 pub mod optim;
+pub mod trainer;
 
-use rand::seq::SliceRandom;
-use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
-use crate::model::{Loss, Network, Normalize, Training};
+use crate::model::{Network, Normalize, Training};
 
 pub use mlp::{LossKind, Mlp};
 pub use normalize::MinMax;
+pub use trainer::{schedule, Stage, Trainer};
 
 /// A trained network with everything needed to use it on new inputs.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -117,55 +116,17 @@ pub fn train(
     seed: u64,
     scene_hash: &str,
 ) -> Trained {
-    let sizes: Vec<usize> = net.layers.iter().map(|l| l.size).collect();
-    let acts: Vec<_> = net.layers.iter().skip(1).map(|l| l.activation).collect();
-    let mut mlp = Mlp::new(&sizes, &acts, seed);
+    let mut t = Trainer::new(net, training, target_normalize, seed);
     let rows: Vec<&[f64]> = inputs.iter().map(|v| v.as_slice()).collect();
     let trows: Vec<&[f64]> = targets.iter().map(|v| v.as_slice()).collect();
-    let in_norm = match net.normalize {
-        Normalize::MinMax => MinMax::fit(&rows),
-        Normalize::None => MinMax::identity(sizes[0]),
-    };
-    let out_norm = match target_normalize {
-        Normalize::MinMax => MinMax::fit(&trows),
-        Normalize::None => MinMax::identity(*sizes.last().unwrap_or(&1)),
-    };
-    let xs: Vec<Vec<f64>> = inputs.iter().map(|x| in_norm.apply(x)).collect();
-    let ts: Vec<Vec<f64>> = targets.iter().map(|t| out_norm.apply(t)).collect();
-    let loss = match training.loss {
-        Loss::Mse => LossKind::Mse,
-        Loss::CrossEntropy => LossKind::CrossEntropy,
-    };
-    let mut opt = optim::Optim::new(training.optimizer, training.learning_rate, &mlp);
-    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x5eed_5eed);
-    let mut order: Vec<usize> = (0..xs.len()).collect();
-    let mut history = Vec::with_capacity(training.epochs);
-    for _ in 0..training.epochs {
-        order.shuffle(&mut rng);
-        for batch in order.chunks(training.batch.max(1)) {
-            let bx: Vec<&[f64]> = batch.iter().map(|&i| xs[i].as_slice()).collect();
-            let bt: Vec<&[f64]> = batch.iter().map(|&i| ts[i].as_slice()).collect();
-            let (_, g) = mlp.loss_and_grad(&bx, &bt, loss);
-            opt.update(&mut mlp, &g);
-        }
-        let all_x: Vec<&[f64]> = xs.iter().map(|v| v.as_slice()).collect();
-        let all_t: Vec<&[f64]> = ts.iter().map(|v| v.as_slice()).collect();
-        history.push(mlp.loss(&all_x, &all_t, loss));
-    }
-    Trained {
-        name: net.name.clone(),
-        scene_hash: scene_hash.to_string(),
-        mlp,
-        inputs: in_norm,
-        targets: out_norm,
-        loss_history: history,
-    }
+    t.stage(&rows, &trows, training.epochs);
+    t.finish(scene_hash)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::{Activation, Layer, Optimizer};
+    use crate::model::{Activation, Layer, Loss, Optimizer};
 
     fn xor_net() -> (Network, Training) {
         let layer = |name: &str, size, activation| Layer {

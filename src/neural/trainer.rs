@@ -1,0 +1,176 @@
+//! Training in stages, so that a network can learn while the simulations
+//! that feed it are still running.
+//!
+//! A [`Trainer`] keeps its weights, optimiser state and shuffling stream
+//! from one stage to the next. Each stage refits the min–max normalisation
+//! (eqs. 5–6) on the samples it is given and trains on them for a number of
+//! epochs; the last stage sees the whole training set, so the saved
+//! normalisation is the training set's. [`schedule`] fixes the stages from
+//! counts alone, so the result never depends on when samples arrived.
+
+use rand::seq::SliceRandom;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+
+use super::{optim, LossKind, MinMax, Mlp, Trained};
+use crate::model::{Loss, Network, Normalize, Training};
+
+/// One stage of a training schedule.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Stage {
+    /// Training samples it trains on: the first `samples` by run index.
+    pub samples: usize,
+    /// Epochs it runs.
+    pub epochs: usize,
+}
+
+/// The stages for `train` samples arriving over time: one each time
+/// another `batch` samples are in (and one for the remainder), with the
+/// `epochs` shared in proportion to the samples each stage adds, so the
+/// stages run `epochs` epochs in all. With `train <= batch` this is one
+/// stage of `epochs` epochs on everything: plain batch training.
+pub fn schedule(train: usize, batch: usize, epochs: usize) -> Vec<Stage> {
+    let batch = batch.max(1);
+    let mut out: Vec<Stage> = Vec::new();
+    let mut given = 0;
+    let mut n = 0;
+    while n < train {
+        n = (n + batch).min(train);
+        // Cumulative rounding: the epochs sum to `epochs` exactly.
+        let upto = (epochs * n).div_ceil(train);
+        if upto > given {
+            out.push(Stage {
+                samples: n,
+                epochs: upto - given,
+            });
+            given = upto;
+        } else if let Some(last) = out.last_mut() {
+            last.samples = n;
+        }
+    }
+    // The last stage must see every sample.
+    if let Some(last) = out.last_mut() {
+        last.samples = train;
+    }
+    out
+}
+
+/// A network being trained, stage after stage.
+pub struct Trainer {
+    name: String,
+    mlp: Mlp,
+    opt: optim::Optim,
+    rng: ChaCha8Rng,
+    loss: LossKind,
+    batch: usize,
+    input_normalize: Normalize,
+    target_normalize: Normalize,
+    inputs: MinMax,
+    targets: MinMax,
+    history: Vec<f64>,
+}
+
+impl Trainer {
+    /// A fresh network as the scene declares it, weights drawn from `seed`.
+    pub fn new(
+        net: &Network,
+        training: &Training,
+        target_normalize: Normalize,
+        seed: u64,
+    ) -> Trainer {
+        let sizes: Vec<usize> = net.layers.iter().map(|l| l.size).collect();
+        let acts: Vec<_> = net.layers.iter().skip(1).map(|l| l.activation).collect();
+        let mlp = Mlp::new(&sizes, &acts, seed);
+        let opt = optim::Optim::new(training.optimizer, training.learning_rate, &mlp);
+        Trainer {
+            name: net.name.clone(),
+            opt,
+            rng: ChaCha8Rng::seed_from_u64(seed ^ 0x5eed_5eed),
+            loss: match training.loss {
+                Loss::Mse => LossKind::Mse,
+                Loss::CrossEntropy => LossKind::CrossEntropy,
+            },
+            batch: training.batch.max(1),
+            input_normalize: net.normalize,
+            target_normalize,
+            inputs: MinMax::identity(sizes[0]),
+            targets: MinMax::identity(*sizes.last().unwrap_or(&1)),
+            history: Vec::new(),
+            mlp,
+        }
+    }
+
+    /// Refit the normalisations on these raw samples and train on them for
+    /// `epochs` epochs of shuffled mini-batches.
+    pub fn stage(&mut self, inputs: &[&[f64]], targets: &[&[f64]], epochs: usize) {
+        if self.input_normalize == Normalize::MinMax {
+            self.inputs = MinMax::fit(inputs);
+        }
+        if self.target_normalize == Normalize::MinMax {
+            self.targets = MinMax::fit(targets);
+        }
+        let xs: Vec<Vec<f64>> = inputs.iter().map(|x| self.inputs.apply(x)).collect();
+        let ts: Vec<Vec<f64>> = targets.iter().map(|t| self.targets.apply(t)).collect();
+        let all_x: Vec<&[f64]> = xs.iter().map(|v| v.as_slice()).collect();
+        let all_t: Vec<&[f64]> = ts.iter().map(|v| v.as_slice()).collect();
+        let mut order: Vec<usize> = (0..xs.len()).collect();
+        for _ in 0..epochs {
+            order.shuffle(&mut self.rng);
+            for batch in order.chunks(self.batch) {
+                let bx: Vec<&[f64]> = batch.iter().map(|&i| all_x[i]).collect();
+                let bt: Vec<&[f64]> = batch.iter().map(|&i| all_t[i]).collect();
+                let (_, g) = self.mlp.loss_and_grad(&bx, &bt, self.loss);
+                self.opt.update(&mut self.mlp, &g);
+            }
+            self.history.push(self.mlp.loss(&all_x, &all_t, self.loss));
+        }
+    }
+
+    /// The trained network, tagged with the scene it was trained on.
+    pub fn finish(self, scene_hash: &str) -> Trained {
+        Trained {
+            name: self.name,
+            scene_hash: scene_hash.to_string(),
+            mlp: self.mlp,
+            inputs: self.inputs,
+            targets: self.targets,
+            loss_history: self.history,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_schedule_shares_the_epochs_and_ends_on_every_sample() {
+        let s = schedule(150, 100, 1000);
+        assert_eq!(
+            s,
+            vec![
+                Stage {
+                    samples: 100,
+                    epochs: 667
+                },
+                Stage {
+                    samples: 150,
+                    epochs: 333
+                }
+            ]
+        );
+        assert_eq!(
+            schedule(20, 100, 1000),
+            vec![Stage {
+                samples: 20,
+                epochs: 1000
+            }]
+        );
+        // More stages than epochs: stages without an epoch merge forward.
+        let s = schedule(10, 1, 3);
+        assert_eq!(s.iter().map(|s| s.epochs).sum::<usize>(), 3);
+        assert_eq!(s.last().map(|s| s.samples), Some(10));
+        assert!(schedule(0, 100, 1000).is_empty());
+    }
+}
