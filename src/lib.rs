@@ -16,6 +16,7 @@ pub mod cli;
 pub mod diagnostics;
 pub mod engine;
 pub mod experiment;
+pub mod figures;
 pub mod io;
 pub mod model;
 pub mod neural;

@@ -21,11 +21,16 @@ fn out(name: &str) -> PathBuf {
 }
 
 fn ensemble(runs: usize, dir: &Path, resume: bool, jobs: usize) -> Report {
+    ensemble_with(runs, dir, resume, jobs, false)
+}
+
+fn ensemble_with(runs: usize, dir: &Path, resume: bool, jobs: usize, figures: bool) -> Report {
     let opts = EnsembleOptions {
         runs: Some(runs),
         out: dir.to_path_buf(),
         seed: None,
         resume,
+        figures,
     };
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs)
@@ -33,17 +38,30 @@ fn ensemble(runs: usize, dir: &Path, resume: bool, jobs: usize) -> Report {
         .unwrap();
     pool.install(|| experiment::run(&source(), &opts, |_, _| {}))
         .unwrap_or_else(|e| panic!("{e}"))
-        .0
+        .report
 }
 
-fn predictions(r: &Report) -> Vec<(u64, f64)> {
-    r.validation.iter().map(|j| (j.run, j.predicted)).collect()
+fn predictions(r: &Report) -> Vec<(u64, f64, Option<String>)> {
+    r.validation
+        .iter()
+        .map(|j| (j.run, j.predicted, j.region.clone()))
+        .collect()
+}
+
+/// Width and height of a PNG file.
+fn png_size(path: &Path) -> (u32, u32) {
+    let file = std::fs::File::open(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let reader = png::Decoder::new(std::io::BufReader::new(file))
+        .read_info()
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let info = reader.info();
+    (info.width, info.height)
 }
 
 #[test]
 fn a_reduced_case_1_separates_soft_from_rigid_cells() {
     let dir = out("case1");
-    let r = ensemble(40, &dir, false, 2);
+    let r = ensemble_with(40, &dir, false, 2, true);
     let mean = |pop: &str| {
         let v: Vec<f64> = r
             .validation
@@ -70,9 +88,61 @@ fn a_reduced_case_1_separates_soft_from_rigid_cells() {
         "validation error {:.0} %",
         100.0 * r.error_by_population
     );
-    for f in ["runs.jsonl", "network.json", "results.json", "results.md"] {
+    for f in [
+        "runs.jsonl",
+        "network.json",
+        "results.json",
+        "results.md",
+        "timing.json",
+    ] {
         assert!(dir.join(f).exists(), "{f} is written");
     }
+    // Closed loop: every validation cell was sorted by the network in its
+    // time loop. Where a cell ends up is physics, reported as measured; but
+    // no cell may end in the chamber the network did not open.
+    let g = r.routing.as_ref().expect("the case declares an outcome");
+    eprintln!(
+        "routing error {:.0} % ({} of 20; {} in no chamber), classification error {:.0} %",
+        100.0 * g.error,
+        g.wrong,
+        g.unrouted,
+        100.0 * r.error_by_population
+    );
+    for j in &r.validation {
+        let sent = if j.predicted >= 0.5 { "rigid" } else { "soft" };
+        assert!(
+            j.region.as_deref().is_none_or(|c| c == sent),
+            "run {}: sent to {sent}, ended in {:?}",
+            j.run,
+            j.region
+        );
+    }
+    assert_eq!(g.against_decision, g.unrouted);
+    assert_eq!(g.confusion.iter().flatten().sum::<usize>(), 20);
+    // The soft cells pass the upper gate.
+    assert_eq!(g.confusion[0][0], 10, "routing {:?}", g.confusion);
+    // The figures.
+    let fig = dir.join("figures");
+    assert_eq!(
+        png_size(&fig.join("fingerprint_soft.png")),
+        (11 * 24, 15 * 24)
+    );
+    assert_eq!(
+        png_size(&fig.join("fingerprint_rigid.png")),
+        (11 * 24, 15 * 24)
+    );
+    for f in [
+        "fit_training.png",
+        "fit_validation.png",
+        "loss.png",
+        "device_soft.png",
+        "device_rigid.png",
+    ] {
+        let (w, h) = png_size(&fig.join(f));
+        assert!(w >= 600 && h >= 150, "{f}: {w} x {h}");
+    }
+    let gif = std::fs::read(fig.join("passage_soft.gif")).unwrap();
+    assert!(gif.starts_with(b"GIF89a") && gif.len() > 10_000);
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -140,6 +210,11 @@ fn a_corrupt_row_in_the_log_is_redone_and_a_malformed_network_is_refused() {
         if r["run"] == 0 {
             r["fingerprint"] = serde_json::json!([1.0, 2.0, 3.0]);
         }
+        // A validation row made by another network: redone, not trusted.
+        if r["run"] == 3 {
+            r["closed_loop"]["network"] = serde_json::json!("another");
+            r["closed_loop"]["region"] = serde_json::json!("nowhere");
+        }
     }
     let text: String = rows.iter().map(|r| r.to_string() + "\n").collect();
     std::fs::write(dir.join("runs.jsonl"), text).unwrap();
@@ -165,8 +240,11 @@ fn a_network_without_physics_learns_xor_in_the_same_machinery() {
         out: dir.clone(),
         seed: None,
         resume: false,
+        figures: false,
     };
-    let (r, _) = experiment::run(&src, &opts, |_, _| {}).unwrap_or_else(|e| panic!("{e}"));
+    let r = experiment::run(&src, &opts, |_, _| {})
+        .unwrap_or_else(|e| panic!("{e}"))
+        .report;
     assert_eq!((r.train, r.validate), (100, 100));
     assert_eq!(
         r.error_by_population, 0.0,

@@ -268,3 +268,40 @@ switch dev.spring on when dev.net.out >= 0.5
     assert_eq!(m.networks[0].name, "dev.net");
     assert_eq!(m.networks[0].shape(), "2-1");
 }
+
+#[test]
+fn the_outcome_example_of_the_reference_builds_and_classifies_points() {
+    // The `outcome` example of grammar/README.md §17, as written there.
+    let doc = std::fs::read_to_string("grammar/README.md").unwrap();
+    let start = doc
+        .find("scene outcome_demo")
+        .expect("the example is there");
+    let text = &doc[start..start + doc[start..].find("```").unwrap()];
+    let src = model::load_str("outcome_demo.dmp", text)
+        .unwrap_or_else(|b| panic!("{}", b.0.sources.render(&b.1, false)));
+    let m = build(&src, &Realization::default());
+    let o = m.experiments[0].outcome.as_ref().expect("an outcome");
+    assert_eq!(m.sensors[o.sensor as usize].name, "centre");
+    let name = |p: [f64; 2]| o.classify(&p).map(|r| r.name.as_str());
+    assert_eq!(name([5e-6, 1e-6]), Some("soft"));
+    assert_eq!(name([-5e-6, -1e-6]), Some("rigid"));
+    // Half-open: 0 belongs to the region that begins there.
+    assert_eq!(name([0.0, 0.0]), Some("soft"));
+    assert_eq!(name([0.0, 2.0]), None);
+    assert_eq!(o.regions[1].population, 1);
+}
+
+#[test]
+fn the_sorter_cases_name_their_chambers() {
+    for n in 1..=3 {
+        let m = build(
+            &load(&format!("scenes/sorter_case{n}.dmp")),
+            &Realization::default(),
+        );
+        let o = m.experiments[0].outcome.as_ref().expect("an outcome");
+        let at = |x: f64, y: f64| o.classify(&[x, y]).map(|r| r.name.clone());
+        assert_eq!(at(240e-6, 37e-6).as_deref(), Some("soft"), "upper chamber");
+        assert_eq!(at(240e-6, 12e-6).as_deref(), Some("rigid"), "lower chamber");
+        assert_eq!(at(190e-6, 12e-6), None, "before the gates");
+    }
+}

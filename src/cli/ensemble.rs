@@ -30,6 +30,9 @@ pub struct EnsembleArgs {
     /// Override a parameter (repeatable).
     #[arg(long = "set", value_name = "NAME=VALUE")]
     set: Vec<String>,
+    /// Draw no figures.
+    #[arg(long)]
+    no_figures: bool,
     /// No progress bar.
     #[arg(long, short)]
     quiet: bool,
@@ -61,6 +64,7 @@ pub fn run(a: EnsembleArgs) -> ExitCode {
         out: out.clone(),
         seed: a.seed,
         resume: a.resume,
+        figures: !a.no_figures,
     };
     let pool = match rayon::ThreadPoolBuilder::new()
         .num_threads(a.jobs.unwrap_or(0))
@@ -95,9 +99,27 @@ pub fn run(a: EnsembleArgs) -> ExitCode {
         b.finish_and_clear();
     }
     match result {
-        Ok((report, _)) => {
-            print!("{}", experiment::markdown(&report));
-            println!("\nresults in {}", out.display());
+        Ok(e) => {
+            print!("{}", experiment::markdown(&e.report));
+            let t = &e.timing;
+            println!(
+                "\n{} runs simulated in {:.1} s on {} thread{}: training runs {:.1} s, then training {:.2} s more (the trainer worked {:.2} s in all, in {} stage{}), validation runs in closed loop {:.1} s, figures {:.1} s",
+                t.simulated,
+                t.total,
+                t.threads,
+                if t.threads == 1 { "" } else { "s" },
+                t.training_runs,
+                t.training_tail,
+                t.training,
+                t.stages.len(),
+                if t.stages.len() == 1 { "" } else { "s" },
+                t.validation_runs,
+                t.figures
+            );
+            for f in &e.figures {
+                println!("  figure {}", f.display());
+            }
+            println!("results in {}", out.display());
             ExitCode::SUCCESS
         }
         Err(e) => {

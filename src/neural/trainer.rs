@@ -4,8 +4,9 @@
 //! A [`Trainer`] keeps its weights, optimiser state and shuffling stream
 //! from one stage to the next. Each stage refits the min–max normalisation
 //! (eqs. 5–6) on the samples it is given and trains on them for a number of
-//! epochs; the last stage sees the whole training set, so the saved
-//! normalisation is the training set's. [`schedule`] fixes the stages from
+//! epochs; the last stage sees the whole training set for the full epochs,
+//! so the saved normalisation is the training set's and the network has
+//! had at least what batch training gives it. [`schedule`] fixes the stages from
 //! counts alone, so the result never depends on when samples arrived.
 
 use rand::seq::SliceRandom;
@@ -25,34 +26,36 @@ pub struct Stage {
     pub epochs: usize,
 }
 
-/// The stages for `train` samples arriving over time: one each time
-/// another `batch` samples are in (and one for the remainder), with the
-/// `epochs` shared in proportion to the samples each stage adds, so the
-/// stages run `epochs` epochs in all. With `train <= batch` this is one
-/// stage of `epochs` epochs on everything: plain batch training.
+/// The stages for `train` samples arriving over time. Each time another
+/// `batch` samples are in, a warm-up stage trains on those so far for their
+/// share of `epochs` (in proportion to the samples, rounded down and
+/// cumulated; a stage that would get no epoch is skipped); the last stage
+/// then trains `epochs` epochs on every sample, as batch training would,
+/// starting from the warmed-up weights. With `train <= batch` this is one
+/// stage: plain batch training.
 pub fn schedule(train: usize, batch: usize, epochs: usize) -> Vec<Stage> {
+    if train == 0 {
+        return vec![];
+    }
     let batch = batch.max(1);
-    let mut out: Vec<Stage> = Vec::new();
+    let mut out = Vec::new();
     let mut given = 0;
-    let mut n = 0;
+    let mut n = batch;
     while n < train {
-        n = (n + batch).min(train);
-        // Cumulative rounding: the epochs sum to `epochs` exactly.
-        let upto = (epochs * n).div_ceil(train);
+        let upto = epochs * n / train;
         if upto > given {
             out.push(Stage {
                 samples: n,
                 epochs: upto - given,
             });
             given = upto;
-        } else if let Some(last) = out.last_mut() {
-            last.samples = n;
         }
+        n += batch;
     }
-    // The last stage must see every sample.
-    if let Some(last) = out.last_mut() {
-        last.samples = train;
-    }
+    out.push(Stage {
+        samples: train,
+        epochs,
+    });
     out
 }
 
@@ -145,32 +148,17 @@ mod tests {
     use super::*;
 
     #[test]
-    fn a_schedule_shares_the_epochs_and_ends_on_every_sample() {
-        let s = schedule(150, 100, 1000);
+    fn a_schedule_warms_up_on_the_runs_so_far_and_ends_with_every_epoch_on_every_sample() {
+        let pairs = |s: Vec<Stage>| -> Vec<(usize, usize)> {
+            s.iter().map(|s| (s.samples, s.epochs)).collect()
+        };
         assert_eq!(
-            s,
-            vec![
-                Stage {
-                    samples: 100,
-                    epochs: 667
-                },
-                Stage {
-                    samples: 150,
-                    epochs: 333
-                }
-            ]
+            pairs(schedule(150, 100, 1000)),
+            vec![(100, 666), (150, 1000)]
         );
-        assert_eq!(
-            schedule(20, 100, 1000),
-            vec![Stage {
-                samples: 20,
-                epochs: 1000
-            }]
-        );
-        // More stages than epochs: stages without an epoch merge forward.
-        let s = schedule(10, 1, 3);
-        assert_eq!(s.iter().map(|s| s.epochs).sum::<usize>(), 3);
-        assert_eq!(s.last().map(|s| s.samples), Some(10));
+        assert_eq!(pairs(schedule(20, 100, 1000)), vec![(20, 1000)]);
+        // More warm-up stages than epochs: those without an epoch are skipped.
+        assert_eq!(pairs(schedule(10, 1, 3)), vec![(4, 1), (7, 1), (10, 3)]);
         assert!(schedule(0, 100, 1000).is_empty());
     }
 }

@@ -1,0 +1,110 @@
+//! Figures of an ensemble, drawn into `OUT/figures/` as PNG (and one GIF):
+//! the fingerprints of a soft and a rigid cell (paper Fig. 9), data against
+//! network output over the training and validation runs (Figs. 10, 11), the
+//! loss curve, the device with each cell at the gates (Fig. 12) and the
+//! passage of one cell as an animation.
+//!
+//! Everything is drawn into memory with plotters' bitmap backend and
+//! written atomically; text uses the bundled DejaVu Sans
+//! (`assets/fonts/`), so no system font is needed.
+
+mod canvas;
+mod device;
+mod fingerprint;
+mod fit;
+mod loss;
+mod passage;
+
+use std::path::{Path, PathBuf};
+
+use crate::experiment::{Ensemble, EnsembleError, EnsembleOptions};
+use crate::model::SceneSource;
+
+pub use canvas::Canvas;
+
+/// Draw every figure of an ensemble; returns the files written.
+pub fn draw(
+    src: &SceneSource,
+    opts: &EnsembleOptions,
+    e: &Ensemble,
+) -> Result<Vec<PathBuf>, EnsembleError> {
+    let dir = folder(&opts.out);
+    let mut written = Vec::new();
+    let mut put = |name: &str, bytes: Vec<u8>| -> std::io::Result<()> {
+        let path = dir.join(name);
+        crate::io::atomic::write(&path, &bytes)?;
+        written.push(path);
+        Ok(())
+    };
+    let pops = &e.report.populations;
+    // The first validation run of each population (training runs if there
+    // is no validation).
+    let first = |p: &str| {
+        let pick =
+            |rs: &[crate::experiment::RunResult]| rs.iter().find(|r| r.population == p).cloned();
+        pick(&e.runs[e.report.train..]).or_else(|| pick(&e.runs))
+    };
+    let examples: Vec<_> = pops.iter().filter_map(|p| first(p)).collect();
+    let nominal = src
+        .nominal()
+        .map_err(|d| EnsembleError::Setup(src.sources.render(&d, false)))?;
+    let net = &nominal.networks[nominal.experiments[0].network as usize];
+    let sensor = &nominal.sensors[net.layers[0].from.unwrap_or(0) as usize];
+    let channels = sensor.channels.max(1);
+    let scale = examples
+        .iter()
+        .flat_map(|r| r.fingerprint.iter())
+        .fold(0.0_f64, |a, &x| a.max(x.abs()));
+    for r in &examples {
+        put(
+            &format!("fingerprint_{}.png", r.population),
+            fingerprint::draw(&r.fingerprint, channels, scale)?,
+        )?;
+    }
+    let (tr, va) = e.runs.split_at(e.report.train);
+    put(
+        "fit_training.png",
+        fit::draw(&e.trained, tr, "training runs")?,
+    )?;
+    if !va.is_empty() {
+        put(
+            "fit_validation.png",
+            fit::draw(&e.trained, va, "validation runs")?,
+        )?;
+    }
+    put(
+        "loss.png",
+        loss::draw(&e.trained.loss_history, &e.report.training_stages)?,
+    )?;
+    // The device in closed loop: only when the network drives the physics.
+    if nominal.experiments[0].outcome.is_some() {
+        for (i, r) in examples.iter().enumerate() {
+            let p = passage::replay(src, opts.seed, r, &e.trained)?;
+            put(&format!("device_{}.png", r.population), p.snapshot()?)?;
+            if i == 0 {
+                put(&format!("passage_{}.gif", r.population), p.animation()?)?;
+            }
+        }
+    }
+    Ok(written)
+}
+
+/// Make sure the bundled font is registered with plotters (once).
+fn font() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        let bytes: &'static [u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
+        // A font that does not parse only costs the labels.
+        let _ =
+            plotters::style::register_font("sans-serif", plotters::style::FontStyle::Normal, bytes);
+    });
+}
+
+/// Where the figures of an ensemble go.
+pub fn folder(out: &Path) -> PathBuf {
+    out.join("figures")
+}
+
+fn plot_error(e: impl std::fmt::Display) -> std::io::Error {
+    std::io::Error::other(format!("drawing a figure: {e}"))
+}
