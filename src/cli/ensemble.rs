@@ -103,7 +103,7 @@ pub fn run(a: EnsembleArgs) -> ExitCode {
             print!("{}", experiment::markdown(&e.report));
             let t = &e.timing;
             println!(
-                "\n{} runs simulated in {:.1} s on {} thread{}: training runs {:.1} s, then training {:.2} s more (the trainer worked {:.2} s in all, in {} stage{}), validation runs in closed loop {:.1} s, figures {:.1} s",
+                "\n{} runs simulated in {:.1} s on {} thread{}: training runs {:.1} s, then training {:.2} s more (the trainer worked {:.2} s in all, in {} stage{}), validation runs {:.1} s, figures {:.1} s",
                 t.simulated,
                 t.total,
                 t.threads,

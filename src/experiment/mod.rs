@@ -20,8 +20,8 @@ use std::path::{Path, PathBuf};
 use std::sync::{mpsc, Mutex};
 use std::time::Instant;
 
-use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 use crate::model::SceneSource;
 use crate::neural::Trained;
@@ -158,6 +158,43 @@ impl Log {
     }
 }
 
+/// Run `f` on every index of `todo` on the worker threads, handing out the
+/// indices in order, so that runs finish roughly in run-index order and the
+/// trainer's stages can start while later runs still simulate (rayon's
+/// `par_iter` would split the range in halves). The results come back in
+/// no particular order; the first error stops the hand-out.
+fn in_order(
+    todo: &[u64],
+    f: impl Fn(u64) -> Result<RunResult, EnsembleError> + Sync,
+) -> Result<Vec<RunResult>, EnsembleError> {
+    let next = AtomicUsize::new(0);
+    let out = Mutex::new(Vec::with_capacity(todo.len()));
+    let failed: Mutex<Option<EnsembleError>> = Mutex::new(None);
+    rayon::scope(|s| {
+        for _ in 0..rayon::current_num_threads().min(todo.len()) {
+            s.spawn(|_| loop {
+                let k = next.fetch_add(1, Ordering::Relaxed);
+                if k >= todo.len() {
+                    break;
+                }
+                match f(todo[k]) {
+                    Ok(r) => out.lock().expect("no worker panics").push(r),
+                    Err(e) => {
+                        failed.lock().expect("no worker panics").get_or_insert(e);
+                        // No more runs are handed out.
+                        next.store(todo.len(), Ordering::Relaxed);
+                        break;
+                    }
+                }
+            });
+        }
+    });
+    match failed.into_inner().expect("no worker panics") {
+        Some(e) => Err(e),
+        None => Ok(out.into_inner().expect("no worker panics")),
+    }
+}
+
 /// Run the scene's (first) experiment. `progress(done, total)` is called as
 /// runs finish.
 pub fn run(
@@ -230,16 +267,14 @@ pub fn run(
         for r in done[..train].iter().flatten() {
             let _ = tx.send(r.clone());
         }
-        let fresh: Result<Vec<RunResult>, EnsembleError> = todo
-            .par_iter()
-            .map_with(tx, |tx, &i| {
-                let r = simulate(src, opts.seed, i, pop_of(i), None, |_, _| {})?;
-                log.append(&r, &progress)?;
-                let _ = tx.send(r.clone());
-                Ok(r)
-            })
-            .collect();
-        // `tx` is dropped with the workers: the trainer sees the end.
+        let fresh = in_order(&todo, |i| {
+            let r = simulate(src, opts.seed, i, pop_of(i), None, |_, _| {})?;
+            log.append(&r, &progress)?;
+            let _ = tx.send(r.clone());
+            Ok(r)
+        });
+        // The trainer sees the end of the runs.
+        drop(tx);
         let sims_end = Instant::now();
         let trained = trainer.join().expect("the trainer does not panic");
         (fresh.map(|f| (f, sims_end)), trained)
@@ -276,14 +311,11 @@ pub fn run(
         .collect();
     timing.simulated += todo.len();
     let network = closed.then_some((&trained, hash.as_str()));
-    let fresh: Vec<RunResult> = todo
-        .par_iter()
-        .map(|&i| {
-            let r = simulate(src, opts.seed, i, pop_of(i), network, |_, _| {})?;
-            log.append(&r, &progress)?;
-            Ok(r)
-        })
-        .collect::<Result<_, EnsembleError>>()?;
+    let fresh = in_order(&todo, |i| {
+        let r = simulate(src, opts.seed, i, pop_of(i), network, |_, _| {})?;
+        log.append(&r, &progress)?;
+        Ok(r)
+    })?;
     for r in fresh {
         let k = r.run as usize;
         done[k] = Some(r);
