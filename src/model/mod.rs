@@ -10,6 +10,7 @@ mod eval;
 mod geometry;
 mod groups;
 mod methods;
+mod outcome;
 mod params;
 mod props;
 mod resolve;

@@ -691,6 +691,7 @@ impl<'a> Builder<'a> {
     }
 
     fn sensor(&mut self, s: &'a ast::Named, scope: &Scope) {
+        self.declared_sensors.insert(qualified(scope, &s.name.name));
         let mut p = Props::new(&s.body, "sensor", keys::SENSOR);
         let quantity = p.require(self, "record", "tether_force").and_then(|q| {
             let e = self.one_arg(q)?;
@@ -1067,7 +1068,7 @@ impl<'a> Builder<'a> {
         });
     }
 
-    fn sensor_ref(&mut self, f: &ast::Property, scope: &Scope) -> Option<u32> {
+    pub(super) fn sensor_ref(&mut self, f: &ast::Property, scope: &Scope) -> Option<u32> {
         let e = self.one_arg(f)?;
         let name = match &e.kind {
             ExprKind::Path(p) => Some(super::params::source_text(self.sources, p.span)),
@@ -1075,8 +1076,12 @@ impl<'a> Builder<'a> {
         };
         let Some(name) = name else {
             self.error(
-                Diagnostic::new(Code::ValueKind, e.span, "`from` takes a sensor name")
-                    .label("not a name"),
+                Diagnostic::new(
+                    Code::ValueKind,
+                    e.span,
+                    format!("`{}` takes a sensor name", f.key.name),
+                )
+                .label("not a name"),
             );
             return None;
         };
@@ -1508,6 +1513,7 @@ impl<'a> Builder<'a> {
             }),
             [t, ..] => self.training(t, scope),
         };
+        let outcome = self.outcome_blocks(&mut p, &populations, scope);
         p.finish(self);
         let (Some(runs), Some(train), Some(validate), Some(target), Some(network), Some(training)) =
             (runs, train, validate, target, network, training)
@@ -1547,6 +1553,7 @@ impl<'a> Builder<'a> {
             target_normalize,
             network,
             training,
+            outcome,
         });
     }
 
