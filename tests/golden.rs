@@ -21,6 +21,8 @@ fn steps_for(name: &str, scene_steps: u64) -> u64 {
         n if n.starts_with("sorter_case") => 3_000,
         // Past its switch at 2 ms (40 000 steps); two particles are cheap.
         "tether_switch" => scene_steps,
+        // 4 500 particles: enough to see the column start to fall.
+        "dam_break" => 500,
         _ => scene_steps.min(5_000),
     }
 }

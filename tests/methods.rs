@@ -357,3 +357,24 @@ fn freezing_droplet_switches_on_the_threshold_and_the_ice_holds_its_shape() {
     assert!(ice_rms < 0.1 * dx, "the ice deformed by {ice_rms} m (rms)");
     assert!(water_rms > 10.0 * ice_rms, "the liquid moved only {water_rms} m (rms)");
 }
+
+#[test]
+fn cilium_in_sph_flow_bends_downstream_and_settles() {
+    let m = scene("cilium_in_flow.dmp", &[]);
+    let s = run(&m);
+    let tip = s.signals().find(|g| g.name == "tip").expect("tip");
+    let n = tip.frames();
+    let x = |f: usize| tip.values[2 * f];
+    let (x0, xe) = (x(0), x(n - 1));
+    // Settled: the last 0.2 s move the tip by under 1 % of its deflection.
+    let late = (x(n - 1) - x(n - 11)).abs();
+    println!(
+        "cilium in flow: tip deflected {:.0} µm downstream; over the last 0.2 s it moved {:.2} µm; rigid bonds hold to {:.1e}",
+        1e6 * (xe - x0),
+        1e6 * late,
+        s.max_rod_error()
+    );
+    assert!(xe - x0 > 50e-6, "the flow barely bent the cilium");
+    assert!(late < 0.01 * (xe - x0), "the cilium has not settled");
+    assert!(s.max_rod_error() < 1e-9);
+}
