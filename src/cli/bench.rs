@@ -1,6 +1,7 @@
-//! `dmp bench`: particle-steps per second of the engine on the sorter and on
-//! soft-disk gases of growing size, on one thread and on all, as medians of
-//! repeated timings (this machine is shared and noisy).
+//! `dmp bench`: particle-steps per second of the engine on the sorter, on
+//! soft-disk gases of growing size and on the SPH dam break at two
+//! resolutions, on one thread and on all, as medians of repeated timings
+//! (this machine is shared and noisy).
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -12,7 +13,7 @@ use crate::model::{self, Model, Realization};
 /// Arguments of `dmp bench`.
 #[derive(Debug, clap::Args)]
 pub struct BenchArgs {
-    /// Soft-disk sizes (particles).
+    /// Soft-disk sizes (particles); 0 skips them.
     #[arg(long, value_delimiter = ',', default_values_t = [10_000usize, 100_000, 1_000_000])]
     sizes: Vec<usize>,
     /// Timed repetitions per case; the median is reported.
@@ -21,6 +22,12 @@ pub struct BenchArgs {
     /// The sorter scene to time.
     #[arg(long, default_value = "scenes/sorter_case1.dmp")]
     sorter: PathBuf,
+    /// SPH dam-break sizes (fluid particles); 0 or none skips them.
+    #[arg(long, value_delimiter = ',', default_values_t = [10_000usize, 100_000])]
+    sph_sizes: Vec<usize>,
+    /// The SPH dam break to time (its `dx` is set for each size).
+    #[arg(long, default_value = "scenes/dam_break.dmp")]
+    dam_break: PathBuf,
     /// Write the results as JSON here too.
     #[arg(long)]
     json: Option<PathBuf>,
@@ -58,6 +65,17 @@ fn build(text: &str) -> Result<Model, String> {
         population: None,
     })
     .map_err(|d| src.sources.render(&d, false))
+}
+
+/// The dam break with about `n` fluid particles: the column is a × 2a, so
+/// n = 2 (a/dx)².
+fn dam_break(path: &std::path::Path, n: usize) -> Result<Model, String> {
+    let mut src = model::load(path).map_err(|_| format!("error: cannot read {}", path.display()))?;
+    let per_side = (n as f64 / 2.0).sqrt().round().max(1.0);
+    src.set_overrides(&[("dx".into(), format!("a / {per_side}"))])
+        .map_err(|d| src.sources.render(&d, false))?;
+    src.build(&Realization::default())
+        .map_err(|d| src.sources.render(&d, false))
 }
 
 #[derive(Debug, serde::Serialize)]
@@ -130,9 +148,18 @@ pub fn run(a: BenchArgs) -> ExitCode {
             return ExitCode::from(2);
         }
     }
-    for &n in &a.sizes {
+    for &n in a.sizes.iter().filter(|&&n| n > 0) {
         match build(&soft_disks(n)) {
             Ok(m) => models.push((format!("soft disks {n}"), m)),
+            Err(e) => {
+                eprintln!("{e}");
+                return ExitCode::from(1);
+            }
+        }
+    }
+    for &n in a.sph_sizes.iter().filter(|&&n| n > 0) {
+        match dam_break(&a.dam_break, n) {
+            Ok(m) => models.push((format!("SPH dam break {n}"), m)),
             Err(e) => {
                 eprintln!("{e}");
                 return ExitCode::from(1);

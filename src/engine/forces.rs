@@ -430,7 +430,11 @@ impl Forces {
                 *en = ei;
             }
         };
-        if force.len() < PAR_MIN {
+        if pair_mask == 0 {
+            // No central kernel acts: nothing to look up in the rows.
+            force.iter_mut().for_each(|f| *f = [0.0; 3]);
+            self.pair_energy.iter_mut().for_each(|e| *e = 0.0);
+        } else if force.len() < PAR_MIN {
             force
                 .chunks_mut(CHUNK)
                 .zip(self.pair_energy.chunks_mut(CHUNK))
