@@ -305,3 +305,42 @@ fn the_sorter_cases_name_their_chambers() {
         assert_eq!(at(190e-6, 12e-6), None, "before the gates");
     }
 }
+
+#[test]
+fn every_example_of_the_language_reference_builds() {
+    // Each ```dmp block of grammar/README.md, under a minimal scene when it
+    // has none (3-D when it places things in z), read as if it were in
+    // scenes/ so that imports resolve; a block marked `// error:` shows a
+    // diagnostic and must fail instead.
+    let doc = std::fs::read_to_string("grammar/README.md").unwrap();
+    let mut checked = 0;
+    for (k, block) in doc.split("```dmp\n").skip(1).enumerate() {
+        let body = &block[..block.find("```").expect("closed block")];
+        let mut text = String::new();
+        // An import brings its own scene block.
+        if !body.lines().any(|l| {
+            let l = l.trim_start();
+            l.starts_with("scene ") || l.starts_with("import ")
+        }) {
+            let dim = if body.contains("about (") || body.contains("dimension 3") { 3 } else { 2 };
+            text.push_str(&format!("scene example {{ dimension {dim}; timestep 1 us }}\n"));
+        }
+        if body.contains("type bead") && !body.contains("type bead {") {
+            text.push_str("type bead { mass 1e-10 kg; radius 1 um }\n");
+        }
+        text.push_str(body);
+        let built = model::load_str("scenes/example.dmp", &text)
+            .map_err(|b| b.0.sources.render(&b.1, false))
+            .and_then(|src| {
+                src.build(&Realization::default())
+                    .map(|_| ())
+                    .map_err(|d| src.sources.render(&d, false))
+            });
+        match (body.contains("// error:"), built) {
+            (false, Err(e)) => panic!("example {k} of the reference fails:\n{body}\n{e}"),
+            (true, Ok(())) => panic!("example {k} is marked `// error:` but builds:\n{body}"),
+            _ => checked += 1,
+        }
+    }
+    assert!(checked >= 30, "only {checked} examples found");
+}
