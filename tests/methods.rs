@@ -19,7 +19,9 @@ fn realization(run: u64) -> Realization {
 
 /// A shipped scene with `--set` overrides.
 fn scene(name: &str, sets: &[(&str, &str)]) -> Model {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes").join(name);
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("scenes")
+        .join(name);
     let mut src = model::load(&path).unwrap_or_else(|e| panic!("{name}: {e:?}"));
     let sets: Vec<(String, String)> = sets
         .iter()
@@ -54,7 +56,10 @@ fn rod_analytic(x: f64, t: f64, l: f64, alpha: f64, t0: f64, t1: f64) -> f64 {
 fn heat_rod_follows_the_analytic_transient() {
     let m = scene("heat_rod.dmp", &[]);
     let s = run(&m);
-    let sig = s.signals().find(|g| g.name == "profile").expect("profile sensor");
+    let sig = s
+        .signals()
+        .find(|g| g.name == "profile")
+        .expect("profile sensor");
     let n = sig.channels.len();
     let (dx, g, mc) = (1e-3, 0.05, 1e-3 * 500.0);
     let l = (n - 1) as f64 * dx;
@@ -72,8 +77,14 @@ fn heat_rod_follows_the_analytic_transient() {
             worst = worst.max((got - want).abs() / 100.0);
         }
     }
-    println!("heat rod: largest error {:.3} % of the end difference", 100.0 * worst);
-    assert!(worst < 0.02, "rod differs from the analytic transient by {worst}");
+    println!(
+        "heat rod: largest error {:.3} % of the end difference",
+        100.0 * worst
+    );
+    assert!(
+        worst < 0.02,
+        "rod differs from the analytic transient by {worst}"
+    );
 }
 
 const K_B: f64 = 1.380_649e-23;
@@ -161,7 +172,10 @@ fn dem_head_on_collision_gives_back_the_restitution() {
         let s = run(&m);
         let v = s.signals().find(|g| g.name == "speed").expect("speed");
         let last = v.values.len() - 2;
-        let (before, after) = (v.values[1] - v.values[0], v.values[last] - v.values[last + 1]);
+        let (before, after) = (
+            v.values[1] - v.values[0],
+            v.values[last] - v.values[last + 1],
+        );
         let got = after / before;
         let want: f64 = e.parse().unwrap();
         println!("DEM: restitution {want}: measured {got:.5}");
@@ -218,7 +232,10 @@ fn sph_poiseuille_flow_reaches_the_parabolic_profile() {
         100.0 * worst_profile
     );
     assert!(err.abs() < 0.03, "centre-line velocity off by {err}");
-    assert!(worst_profile < 0.05, "profile off by {worst_profile} of u_max");
+    assert!(
+        worst_profile < 0.05,
+        "profile off by {worst_profile} of u_max"
+    );
 }
 
 #[test]
@@ -283,7 +300,10 @@ fn sph_dam_break_front_follows_martin_and_moyce() {
         let (t0, t1) = (f.times[k - 1] * scale, f.times[k] * scale);
         let (z0, z1) = (f.values[k - 1] / a, f.values[k] / a);
         let got = z0 + (z1 - z0) * (t - t0) / (t1 - t0);
-        println!("SPH dam break: T {t:.3}: front Z {got:.3}, measured {z:.3} ({:+.1} %)", 100.0 * (got / z - 1.0));
+        println!(
+            "SPH dam break: T {t:.3}: front Z {got:.3}, measured {z:.3} ({:+.1} %)",
+            100.0 * (got / z - 1.0)
+        );
         worst = worst.max((got / z - 1.0).abs());
     }
     // Inviscid 2-D SPH runs ahead of the experiment, whose gate took time
@@ -322,7 +342,11 @@ fn droplet(sets: &[(&str, &str)], kind: &str, check: bool) -> (f64, usize, usize
                 // turns to ice on the step its temperature crosses it.
                 assert!(!(k == water && t < 273.0), "particle {i} is water at {t} K");
                 if before[i].0 == water && k == ice {
-                    assert!(before[i].1 >= 273.0 && t < 273.0, "particle {i}: {} K → {t} K", before[i].1);
+                    assert!(
+                        before[i].1 >= 273.0 && t < 273.0,
+                        "particle {i}: {} K → {t} K",
+                        before[i].1
+                    );
                     switched += 1;
                 }
                 before[i] = (k, t);
@@ -334,7 +358,10 @@ fn droplet(sets: &[(&str, &str)], kind: &str, check: bool) -> (f64, usize, usize
     }
     let moved: Vec<f64> = (0..s.state.len())
         .filter(|&i| s.state.kind[i] == watched)
-        .map(|i| (s.state.pos[i][0] - reference[i][0]).powi(2) + (s.state.pos[i][1] - reference[i][1]).powi(2))
+        .map(|i| {
+            (s.state.pos[i][0] - reference[i][0]).powi(2)
+                + (s.state.pos[i][1] - reference[i][1]).powi(2)
+        })
         .collect();
     let rms = (moved.iter().sum::<f64>() / moved.len().max(1) as f64).sqrt();
     let n_ice = s.state.kind.iter().filter(|&&k| k == ice).count();
@@ -355,7 +382,10 @@ fn freezing_droplet_switches_on_the_threshold_and_the_ice_holds_its_shape() {
     assert_eq!(none, 0);
     assert!(n_ice > 300, "only {n_ice} particles froze");
     assert!(ice_rms < 0.1 * dx, "the ice deformed by {ice_rms} m (rms)");
-    assert!(water_rms > 10.0 * ice_rms, "the liquid moved only {water_rms} m (rms)");
+    assert!(
+        water_rms > 10.0 * ice_rms,
+        "the liquid moved only {water_rms} m (rms)"
+    );
 }
 
 #[test]
@@ -377,4 +407,53 @@ fn cilium_in_sph_flow_bends_downstream_and_settles() {
     assert!(xe - x0 > 50e-6, "the flow barely bent the cilium");
     assert!(late < 0.01 * (xe - x0), "the cilium has not settled");
     assert!(s.max_rod_error() < 1e-9);
+}
+
+#[test]
+fn sph_dem_and_langevin_do_not_depend_on_the_thread_count() {
+    // Scenes above the size at which rows run in parallel (4096).
+    for (name, steps) in [("dam_break.dmp", 150u64), ("brownian.dmp", 200)] {
+        let mut m = scene(name, &[]);
+        if name == "brownian.dmp" {
+            // Larger than the shipped 1024 beads: several parallel chunks.
+            m = {
+                let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+                    .join("scenes")
+                    .join(name);
+                let text = std::fs::read_to_string(path)
+                    .unwrap()
+                    .replace("to (31 um, 31 um)", "to (79 um, 79 um)");
+                let src =
+                    model::load_str("brownian.dmp", &text).unwrap_or_else(|e| panic!("{:?}", e.1));
+                src.build(&realization(0))
+                    .unwrap_or_else(|d| panic!("{}", src.sources.render(&d, false)))
+            };
+        }
+        assert!(
+            m.particles.len() > 4096,
+            "{name}: too small to run in parallel"
+        );
+        let go = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            pool.install(|| {
+                let mut s = Simulation::new(&m).unwrap();
+                for _ in 0..steps {
+                    s.step().unwrap();
+                }
+                // Bits, so that NaN (a property a type lacks) compares equal.
+                let props: Vec<Vec<u64>> = s
+                    .state
+                    .props
+                    .iter()
+                    .map(|c| c.iter().map(|x| x.to_bits()).collect())
+                    .collect();
+                (s.state.pos.clone(), s.state.vel.clone(), props)
+            })
+        };
+        let (one, two) = (go(1), go(2));
+        assert!(one == two, "{name}: 1 and 2 threads differ");
+    }
 }

@@ -322,8 +322,14 @@ fn every_example_of_the_language_reference_builds() {
             let l = l.trim_start();
             l.starts_with("scene ") || l.starts_with("import ")
         }) {
-            let dim = if body.contains("about (") || body.contains("dimension 3") { 3 } else { 2 };
-            text.push_str(&format!("scene example {{ dimension {dim}; timestep 1 us }}\n"));
+            let dim = if body.contains("about (") || body.contains("dimension 3") {
+                3
+            } else {
+                2
+            };
+            text.push_str(&format!(
+                "scene example {{ dimension {dim}; timestep 1 us }}\n"
+            ));
         }
         if body.contains("type bead") && !body.contains("type bead {") {
             text.push_str("type bead { mass 1e-10 kg; radius 1 um }\n");

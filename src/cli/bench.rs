@@ -70,7 +70,8 @@ fn build(text: &str) -> Result<Model, String> {
 /// The dam break with about `n` fluid particles: the column is a × 2a, so
 /// n = 2 (a/dx)².
 fn dam_break(path: &std::path::Path, n: usize) -> Result<Model, String> {
-    let mut src = model::load(path).map_err(|_| format!("error: cannot read {}", path.display()))?;
+    let mut src =
+        model::load(path).map_err(|_| format!("error: cannot read {}", path.display()))?;
     let per_side = (n as f64 / 2.0).sqrt().round().max(1.0);
     src.set_overrides(&[("dx".into(), format!("a / {per_side}"))])
         .map_err(|d| src.sources.render(&d, false))?;

@@ -130,7 +130,9 @@ pub fn summary(file: &str, m: &Model) -> String {
                 si(kn, Dimension::STIFFNESS),
                 si(reach, Dimension::LENGTH)
             ),
-            PairStyle::Conduction { conductance, rc, .. } => format!(
+            PairStyle::Conduction {
+                conductance, rc, ..
+            } => format!(
                 "conduction {conductance:e} W/K rc {}",
                 si(rc, Dimension::LENGTH)
             ),
@@ -232,6 +234,27 @@ pub fn summary(file: &str, m: &Model) -> String {
             s,
             "  switch     {} {names} {when}",
             if w.on { "on" } else { "off" }
+        );
+    }
+    for t in &m.transitions {
+        let column = &m.particles.properties[t.property as usize];
+        let bond = match &t.bond {
+            Some(b) => format!(
+                ", bonding within {} (k {})",
+                si(b.within, Dimension::LENGTH),
+                si(b.k, Dimension::STIFFNESS)
+            ),
+            None => String::new(),
+        };
+        let _ = writeln!(
+            s,
+            "  transition {}: {} → {} when {} {} {}{bond}",
+            t.name,
+            m.types[t.from as usize].name,
+            m.types[t.to as usize].name,
+            column.name,
+            t.compare.symbol(),
+            si(t.threshold, column.dimension)
         );
     }
     for e in &m.experiments {

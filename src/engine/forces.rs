@@ -10,8 +10,8 @@ use rayon::prelude::*;
 use crate::model::{BondStyle, FixStyle, Model, PairStyle, Selection};
 
 use super::geometry::Geometry;
-use super::methods::Method;
 use super::kernels::{angle::harmonic_angle, bond::harmonic, lj, soft::soft, V3};
+use super::methods::Method;
 use super::neighbors::{NeighborList, PairTopology, CHUNK, PAR_MIN};
 use super::state::State;
 

@@ -373,7 +373,12 @@ impl Simulation {
         if self.integrator == Integrator::Overdamped {
             // A drag switched off or on changes the mobility, and the
             // constraint weights 1/γ with it.
-            let (g, f) = mobility(&self.forces, &self.thermostats, self.state.len(), &self.active);
+            let (g, f) = mobility(
+                &self.forces,
+                &self.thermostats,
+                self.state.len(),
+                &self.active,
+            );
             if let Some(&i) = self.state.mobile.iter().find(|&&i| g[i as usize] <= 0.0) {
                 return Err(EngineError::Setup(format!(
                     "at step {}, a switch left particle {i} without drag, which the overdamped integrator needs",
@@ -482,8 +487,13 @@ impl Simulation {
             }
         }
         if self.properties.any() {
-            self.forces
-                .rates(&self.old, &mut self.state, &self.nl, &self.geom, &self.active);
+            self.forces.rates(
+                &self.old,
+                &mut self.state,
+                &self.nl,
+                &self.geom,
+                &self.active,
+            );
             self.properties
                 .advance(&mut self.state, dt, &self.active, &self.forces.methods);
         }

@@ -165,7 +165,11 @@ impl Transitions {
         if tethered {
             forces.add_tethered(p);
         }
-        if let Some(b) = rule.bond.as_ref().filter(|b| active[b.interaction as usize]) {
+        if let Some(b) = rule
+            .bond
+            .as_ref()
+            .filter(|b| active[b.interaction as usize])
+        {
             let w2 = b.within * b.within;
             for j in 0..state.len() {
                 if j == i || !b.with.contains(&state.kind[j]) {

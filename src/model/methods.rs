@@ -154,9 +154,13 @@ impl<'a> Builder<'a> {
             [b] => *b,
             [] => {
                 self.error(
-                    Diagnostic::new(Code::PropertyMissing, p.head(), "this `fix hold` holds nothing")
-                        .label("no `NAME = value`")
-                        .help("write the property and its value: `temperature = 250 K`"),
+                    Diagnostic::new(
+                        Code::PropertyMissing,
+                        p.head(),
+                        "this `fix hold` holds nothing",
+                    )
+                    .label("no `NAME = value`")
+                    .help("write the property and its value: `temperature = 250 K`"),
                 );
                 return None;
             }
@@ -257,10 +261,12 @@ impl<'a> Builder<'a> {
             .filter(|t| self.model.transitions.iter().any(|x| x.to == *t))
             .collect();
         let column = |s: &mut Self, name: &str, dim: Dimension| -> Option<u32> {
-            if let Some(&t) = joining
-                .iter()
-                .find(|&&t| !s.types[t as usize].properties.iter().any(|q| q.name == name))
-            {
+            if let Some(&t) = joining.iter().find(|&&t| {
+                !s.types[t as usize]
+                    .properties
+                    .iter()
+                    .any(|q| q.name == name)
+            }) {
                 let tname = s.types[t as usize].name.clone();
                 s.error(
                     Diagnostic::new(
@@ -320,7 +326,9 @@ impl<'a> Builder<'a> {
                     .iter()
                     .find(|&&p| self.types[self.particles.kind[p as usize] as usize].radius <= 0.0)
                 {
-                    let tname = self.types[self.particles.kind[p as usize] as usize].name.clone();
+                    let tname = self.types[self.particles.kind[p as usize] as usize]
+                        .name
+                        .clone();
                     self.error(
                         Diagnostic::new(
                             Code::ValueRange,
@@ -328,7 +336,9 @@ impl<'a> Builder<'a> {
                             format!("a DEM contact needs a radius, but type `{tname}` has none"),
                         )
                         .label("particles without radius")
-                        .help(format!("give type `{tname}` a `radius`, e.g. `radius 0.5 mm`")),
+                        .help(format!(
+                            "give type `{tname}` a `radius`, e.g. `radius 0.5 mm`"
+                        )),
                     );
                     return None;
                 }

@@ -67,7 +67,14 @@ pub(super) mod keys {
         "alpha",
         "thickness",
     ];
-    pub const PAIR_DEM: &[&str] = &["active", "between", "exclude", "kn", "restitution", "friction"];
+    pub const PAIR_DEM: &[&str] = &[
+        "active",
+        "between",
+        "exclude",
+        "kn",
+        "restitution",
+        "friction",
+    ];
     pub const PAIR_CONDUCTION: &[&str] = &["active", "between", "exclude", "conductance", "rc"];
     pub const FIX_LANGEVIN: &[&str] = &["active", "on", "temperature", "gamma"];
     pub const FIX_HOLD: &[&str] = &["active", "on", "="];

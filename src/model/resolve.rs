@@ -581,7 +581,8 @@ impl<'a> Builder<'a> {
             return;
         };
         // A side of types that a transition fills may start empty.
-        if (a.is_empty() && !self.fillable(&types.0)) || (b.is_empty() && !self.fillable(&types.1)) {
+        if (a.is_empty() && !self.fillable(&types.0)) || (b.is_empty() && !self.fillable(&types.1))
+        {
             self.error(empty(i.span, "this pair kernel acts on an empty group"));
             return;
         }

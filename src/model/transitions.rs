@@ -60,12 +60,9 @@ impl<'a> Builder<'a> {
     /// Whether a selection of these types can gain particles during the
     /// run (some transition leads into one of them).
     pub(super) fn fillable(&self, types: &Option<Vec<u32>>) -> bool {
-        types.as_ref().is_some_and(|t| {
-            self.model
-                .transitions
-                .iter()
-                .any(|x| t.contains(&x.to))
-        })
+        types
+            .as_ref()
+            .is_some_and(|t| self.model.transitions.iter().any(|x| t.contains(&x.to)))
     }
 
     fn type_named(&mut self, n: &ast::Ident) -> Option<u32> {
@@ -77,9 +74,13 @@ impl<'a> Builder<'a> {
             "declare it with `type NAME { … }`".into()
         });
         self.error(
-            Diagnostic::new(Code::NameUnknown, n.span, format!("unknown type `{}`", n.name))
-                .label("no such type")
-                .help(help),
+            Diagnostic::new(
+                Code::NameUnknown,
+                n.span,
+                format!("unknown type `{}`", n.name),
+            )
+            .label("no such type")
+            .help(help),
         );
         None
     }
@@ -190,7 +191,10 @@ impl<'a> Builder<'a> {
                 Diagnostic::new(
                     Code::GroupEmpty,
                     t.from.span,
-                    format!("no particle carries `{}`: type `{}` has none", prop.name, t.from.name),
+                    format!(
+                        "no particle carries `{}`: type `{}` has none",
+                        prop.name, t.from.name
+                    ),
                 )
                 .label("no particles")
                 .help("make particles of this type, or remove the transition"),
@@ -300,7 +304,9 @@ impl<'a> Builder<'a> {
             active: true,
         });
         let mut path = scope.prefix.clone();
-        path.push(Key::Name(name.rsplit('.').next().unwrap_or(name).to_string()));
+        path.push(Key::Name(
+            name.rsplit('.').next().unwrap_or(name).to_string(),
+        ));
         path.push(Key::Name("bond".into()));
         self.interaction_set.insert(path.clone());
         self.interaction_keys.push(path);

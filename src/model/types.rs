@@ -426,7 +426,10 @@ impl PairStyle {
     /// Whether the force is central and depends on the distance only
     /// (soft, Lennard-Jones); the others read velocities and properties.
     pub fn is_central(&self) -> bool {
-        matches!(self, PairStyle::Soft { .. } | PairStyle::LennardJones { .. })
+        matches!(
+            self,
+            PairStyle::Soft { .. } | PairStyle::LennardJones { .. }
+        )
     }
 }
 

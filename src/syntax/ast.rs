@@ -439,7 +439,8 @@ impl Expr {
         match &self.kind {
             ExprKind::Number { .. } | ExprKind::Bool(_) | ExprKind::Str(_) => false,
             ExprKind::Path(p) => {
-                p.as_name().is_some_and(|n| names.contains(&n.name.as_str()))
+                p.as_name()
+                    .is_some_and(|n| names.contains(&n.name.as_str()))
                     || p.segments.iter().any(|s| match s {
                         Segment::Index(e) => e.mentions(names),
                         _ => false,

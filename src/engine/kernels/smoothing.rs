@@ -136,7 +136,11 @@ mod tests {
                 let fd = (s.w(r + e) - s.w(r - e)) / (2.0 * e);
                 let an = s.grad_over_r(r) * r;
                 let scale = s.grad_over_r(0.5 * h).abs() * h;
-                assert!((fd - an).abs() < 1e-6 * scale, "{kind:?} r/h {}: {fd} vs {an}", r / h);
+                assert!(
+                    (fd - an).abs() < 1e-6 * scale,
+                    "{kind:?} r/h {}: {fd} vs {an}",
+                    r / h
+                );
             }
         }
     }

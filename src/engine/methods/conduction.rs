@@ -36,9 +36,19 @@ impl ConductionTerm {
     }
 
     /// Temperature rates at positions `pos`.
-    pub(super) fn rates(&mut self, bit: u16, pos: &[V3], state: &mut State, nl: &NeighborList, geom: &Geometry) {
+    pub(super) fn rates(
+        &mut self,
+        bit: u16,
+        pos: &[V3],
+        state: &mut State,
+        nl: &NeighborList,
+        geom: &Geometry,
+    ) {
         let State { mass, props, .. } = &*state;
-        let (t, c) = (&props[self.temperature as usize], &props[self.specific_heat as usize]);
+        let (t, c) = (
+            &props[self.temperature as usize],
+            &props[self.specific_heat as usize],
+        );
         let (g, rc2) = (self.g, self.rc * self.rc);
         rows(&mut self.out, |i, rate| {
             *rate = 0.0;

@@ -40,7 +40,13 @@ impl DemTerm {
         }
     }
 
-    pub(super) fn apply(&mut self, bit: u16, state: &mut State, nl: &NeighborList, geom: &Geometry) {
+    pub(super) fn apply(
+        &mut self,
+        bit: u16,
+        state: &mut State,
+        nl: &NeighborList,
+        geom: &Geometry,
+    ) {
         let State {
             pos,
             vel,
@@ -73,7 +79,11 @@ impl DemTerm {
                 let v = [vi[0] - vj[0], vi[1] - vj[1], vi[2] - vj[2]];
                 let vn = v[0] * n[0] + v[1] * n[1] + v[2] * n[2];
                 // A wall (frozen) partner is infinitely heavy.
-                let m = if frozen[j] { mi } else { mi * mass[j] / (mi + mass[j]) };
+                let m = if frozen[j] {
+                    mi
+                } else {
+                    mi * mass[j] / (mi + mass[j])
+                };
                 let gamma = damping * (m * kn).sqrt();
                 let fnorm = kn * (reach - r) - gamma * vn;
                 let mut fc = [fnorm * n[0], fnorm * n[1], fnorm * n[2]];

@@ -76,7 +76,13 @@ impl SphTerm {
         self.b * rel + self.p.background
     }
 
-    pub(super) fn apply(&mut self, bit: u16, state: &mut State, nl: &NeighborList, geom: &Geometry) {
+    pub(super) fn apply(
+        &mut self,
+        bit: u16,
+        state: &mut State,
+        nl: &NeighborList,
+        geom: &Geometry,
+    ) {
         let dc = self.p.density as usize;
         {
             let rho = &state.props[dc];
@@ -175,7 +181,10 @@ impl SphTerm {
             *slot = acc;
         });
         let State {
-            force, mass, frozen, ..
+            force,
+            mass,
+            frozen,
+            ..
         } = state;
         for (i, a) in self.out.iter().enumerate() {
             if !frozen[i] {
@@ -191,7 +200,14 @@ impl SphTerm {
     /// velocities (the half step): density and velocity then advance as the
     /// positions and velocities of Störmer–Verlet, which keeps sound waves
     /// stable (a density advanced with full-step velocities grows them).
-    pub(super) fn rates(&mut self, bit: u16, pos: &[V3], state: &mut State, nl: &NeighborList, geom: &Geometry) {
+    pub(super) fn rates(
+        &mut self,
+        bit: u16,
+        pos: &[V3],
+        state: &mut State,
+        nl: &NeighborList,
+        geom: &Geometry,
+    ) {
         let State { vel, mass, .. } = &*state;
         let w = &self.w;
         let support2 = (2.0 * self.p.h) * (2.0 * self.p.h);
