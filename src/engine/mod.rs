@@ -481,7 +481,7 @@ impl Simulation {
                 }
                 for t in &self.thermostats {
                     if self.active[t.interaction as usize] {
-                        t.kick_overdamped(pos, vel, gamma, frozen, dt, self.step, self.dim);
+                        t.kick_overdamped(&mut self.state, &self.gamma, dt, self.step, self.dim);
                     }
                 }
             }
@@ -588,12 +588,9 @@ impl Simulation {
 
     /// Half a step of every active Langevin fix (Verlet).
     fn thermostat_half(&mut self, phase: u64) {
-        let State {
-            vel, mass, frozen, ..
-        } = &mut self.state;
         for t in &self.thermostats {
             if self.active[t.interaction as usize] {
-                t.half_step(vel, mass, frozen, 0.5 * self.dt, self.step, phase, self.dim);
+                t.half_step(&mut self.state, 0.5 * self.dt, self.step, phase, self.dim);
             }
         }
     }

@@ -9,8 +9,8 @@
 
 use crate::model::{FixStyle, Model, Selection};
 
-use super::kernels::V3;
 use super::noise::Noise;
+use super::state::State;
 
 /// Boltzmann's constant, J/K.
 pub const K_B: f64 = 1.380_649e-23;
@@ -56,16 +56,10 @@ impl Thermostat {
 
     /// Half a step (`half` = Δt/2, s) of the velocity process; `phase`
     /// tells the two halves of step `step` apart.
-    pub fn half_step(
-        &self,
-        vel: &mut [V3],
-        mass: &[f64],
-        frozen: &[bool],
-        half: f64,
-        step: u64,
-        phase: u64,
-        dim: usize,
-    ) {
+    pub fn half_step(&self, state: &mut State, half: f64, step: u64, phase: u64, dim: usize) {
+        let State {
+            vel, mass, frozen, ..
+        } = state;
         for &i in &self.on {
             let i = i as usize;
             if frozen[i] {
@@ -82,18 +76,19 @@ impl Thermostat {
     }
 
     /// The Brownian displacement of one overdamped step over `dt` (s) for
-    /// particles whose total drag is `gamma_total` (kg/s), added to `pos`
-    /// and, as a velocity, to `vel`.
+    /// particles whose total drag is `gamma_total` (kg/s), added to the
+    /// positions and, as a velocity, to the velocities.
     pub fn kick_overdamped(
         &self,
-        pos: &mut [V3],
-        vel: &mut [V3],
+        state: &mut State,
         gamma_total: &[f64],
-        frozen: &[bool],
         dt: f64,
         step: u64,
         dim: usize,
     ) {
+        let State {
+            pos, vel, frozen, ..
+        } = state;
         let q = (2.0 * self.gamma * K_B * self.temperature * dt).sqrt();
         for &i in &self.on {
             let i = i as usize;

@@ -15,6 +15,9 @@ use super::geometry::Geometry;
 use super::neighbors::PairTopology;
 use super::state::State;
 
+/// The types a kernel side or fix was written with, if only types.
+type TypeSet = Option<Vec<u32>>;
+
 /// What a type gives a particle that takes it.
 #[derive(Debug, Clone)]
 struct TypeInfo {
@@ -31,7 +34,7 @@ pub struct Transitions {
     rules: Vec<Transition>,
     types: Vec<TypeInfo>,
     /// Per pair kernel: the types of side a and of side b, when written as types.
-    sides: Vec<(Option<Vec<u32>>, Option<Vec<u32>>)>,
+    sides: Vec<(TypeSet, TypeSet)>,
     /// Particle changes so far.
     pub count: u64,
 }

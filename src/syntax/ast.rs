@@ -122,7 +122,7 @@ pub enum Stmt {
     /// `switch path on|off at t` or `… when cond`.
     Switch(Switch),
     /// `transition NAME from A to B when property cmp value { … }`.
-    Transition(Transition),
+    Transition(Box<Transition>),
     /// `experiment name { … }`.
     Experiment(Named),
 }

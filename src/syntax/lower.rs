@@ -552,7 +552,7 @@ impl Lower {
                 };
                 let rhs = self.expr(it.next().expect("condition has a right side"));
                 let body = it.next().map(|b| self.body(b));
-                Stmt::Transition(Transition {
+                Stmt::Transition(Box::new(Transition {
                     name,
                     from,
                     to,
@@ -561,7 +561,7 @@ impl Lower {
                     rhs,
                     body,
                     span,
-                })
+                }))
             }
             r => unreachable!("rule {r:?} is not a statement"),
         }
