@@ -457,3 +457,37 @@ fn sph_dem_and_langevin_do_not_depend_on_the_thread_count() {
         assert!(one == two, "{name}: 1 and 2 threads differ");
     }
 }
+
+#[test]
+fn dem_friction_turns_a_sliding_disk_into_a_rolling_one() {
+    // A disk launched sliding (no spin) on a flat floor (a frozen disk of
+    // radius 10 m): friction slows it and spins it up until its surface no
+    // longer slips. The torque about the contact point is zero throughout,
+    // so it then rolls at v0 / (1 + I/mR²) = 2/3 v0, ω = v/R.
+    let text = r#"
+scene rolling {
+  dimension 2
+  timestep 0.5 us
+  duration 20 ms
+}
+type disk { mass 1 mg; radius 0.5 mm }
+type ground { mass 1 kg; radius 10 m; frozen }
+particle floor { at (0 m, -10 m); type ground }
+particle wheel { at (0 mm, 0.4995 mm); type disk; velocity (0.1 m/s, 0 m/s) }
+pair dem contact between wheel, floor { kn 1000 N/m; restitution 0.5; friction 0.3 }
+fix accel gravity on wheel { accel (0 m/s^2, -9.81 m/s^2) }
+"#;
+    let src = model::load_str("rolling.dmp", text).unwrap_or_else(|e| panic!("{:?}", e.1));
+    let m = src.build(&realization(0)).unwrap();
+    let s = run(&m);
+    let (v, w) = (s.state.vel[1][0], s.state.omega[1][2]);
+    let r = 0.5e-3;
+    println!(
+        "DEM rolling: v/v0 = {:.5} (2/3 = 0.66667), surface slip (v + ωR)/v = {:.1e}",
+        v / 0.1,
+        (v + w * r) / v
+    );
+    assert!((v / 0.1 - 2.0 / 3.0).abs() < 0.01 * 2.0 / 3.0, "final speed {v}");
+    // Rolling: the contact point is at rest, v = −ωR (ω clockwise).
+    assert!(((v + w * r) / v).abs() < 1e-3, "still slipping: v {v}, ωR {}", w * r);
+}

@@ -305,6 +305,11 @@ impl Forces {
         }
     }
 
+    /// Whether a kernel turns the particles (a DEM contact with friction).
+    pub fn rotates(&self) -> bool {
+        self.methods.iter().any(|m| m.rotates())
+    }
+
     /// The largest pair cutoff, m (0 without pair kernels).
     pub fn max_cutoff(&self) -> f64 {
         self.pairs
@@ -377,6 +382,7 @@ impl Forces {
         energy: bool,
     ) -> Energies {
         let mut e = Energies::default();
+        state.torque.iter_mut().for_each(|t| *t = [0.0; 3]);
 
         // Pairs: each mobile particle sums its own row, in order.
         let pairs = &self.pairs;

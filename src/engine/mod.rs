@@ -163,6 +163,9 @@ impl Simulation {
         // Stable: switches at the same step apply in the order written.
         schedule.sort_by_key(|s| s.step);
         let thermostats = Thermostat::compile(model);
+        if forces.rotates() && model.scene.integrator == Integrator::Verlet {
+            state.enable_rotation(model.scene.dimension);
+        }
         let properties = Properties::new(model, &forces.methods);
         properties.prepare(&mut state, &active_at_start(model));
         let (gamma, flow) = mobility(&forces, &thermostats, n, &active);
@@ -428,6 +431,7 @@ impl Simulation {
         match self.integrator {
             Integrator::Verlet => {
                 self.thermostat_half(0);
+                self.state.spin_kick(0.5 * dt);
                 // Half kick and drift.
                 let State {
                     pos,
@@ -572,6 +576,7 @@ impl Simulation {
                     .zip(inv_mass.par_chunks(CHUNK))
                     .for_each(kick);
             }
+            self.state.spin_kick(0.5 * dt);
             self.thermostat_half(1);
             if !self.rods.is_empty() {
                 let State { pos, vel, .. } = &mut self.state;

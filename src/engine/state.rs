@@ -26,6 +26,14 @@ pub struct State {
     pub tether_force: Vec<V3>,
     /// Radius, m (contact models).
     pub radius: Vec<f64>,
+    /// Angular velocity, rad/s (z only in 2-D); empty unless a contact
+    /// kernel turns the particles (DEM with friction).
+    pub omega: Vec<V3>,
+    /// Torque accumulated in the current evaluation, N·m (as `omega`).
+    pub torque: Vec<V3>,
+    /// 1 / moment of inertia (a disk's ½mR² in 2-D, a sphere's ⅖mR² in
+    /// 3-D), 1/(kg·m²); 0 for frozen particles (as `omega`).
+    pub inv_inertia: Vec<f64>,
     /// Type index into the model's types.
     pub kind: Vec<u32>,
     /// Extra per-particle properties, one column each (model order).
@@ -93,6 +101,9 @@ impl State {
                 .map(|&k| model.types[k as usize].radius)
                 .collect(),
             kind: model.particles.kind.clone(),
+            omega: Vec::new(),
+            torque: Vec::new(),
+            inv_inertia: Vec::new(),
             props: model
                 .particles
                 .properties
@@ -100,6 +111,44 @@ impl State {
                 .map(|c| c.values.clone())
                 .collect(),
             rates: vec![Vec::new(); model.particles.properties.len()],
+        }
+    }
+
+    /// Give the particles rotation (angular velocity, torque, inertia).
+    pub fn enable_rotation(&mut self, dim: usize) {
+        let n = self.len();
+        self.omega = vec![[0.0; 3]; n];
+        self.torque = vec![[0.0; 3]; n];
+        self.inv_inertia = vec![0.0; n];
+        for i in 0..n {
+            self.set_inertia(i, dim);
+        }
+    }
+
+    /// Recompute particle i's inverse moment of inertia (after a change of
+    /// type); nothing without rotation.
+    pub fn set_inertia(&mut self, i: usize, dim: usize) {
+        if self.inv_inertia.is_empty() {
+            return;
+        }
+        let factor = if dim == 2 { 0.5 } else { 0.4 };
+        let inertia = factor * self.mass[i] * self.radius[i] * self.radius[i];
+        self.inv_inertia[i] = if self.frozen[i] || inertia <= 0.0 {
+            0.0
+        } else {
+            1.0 / inertia
+        };
+        if self.frozen[i] {
+            self.omega[i] = [0.0; 3];
+        }
+    }
+
+    /// Half a kick of the angular velocities, ω += ½Δt τ / I.
+    pub fn spin_kick(&mut self, half: f64) {
+        for ((w, t), &k) in self.omega.iter_mut().zip(&self.torque).zip(&self.inv_inertia) {
+            for c in 0..3 {
+                w[c] += half * t[c] * k;
+            }
         }
     }
 

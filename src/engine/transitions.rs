@@ -133,6 +133,7 @@ impl Transitions {
         if state.frozen[i] {
             state.vel[i] = [0.0; 3];
         }
+        state.set_inertia(i, geom.dim);
         for &(c, v) in &t.defaults {
             if state.props[c][i].is_nan() {
                 state.props[c][i] = v;

@@ -1,6 +1,8 @@
 //! DEM contacts: a linear spring and dashpot along the line of centres and
 //! a regularised Coulomb friction across it, between spheres (disks in 2-D)
-//! of the particles' radii. The particles do not rotate.
+//! of the particles' radii. Friction acts at the contact point: it reads
+//! the surfaces' relative velocity, v_ij − (R_i ω_i + R_j ω_j) × n, and
+//! turns both particles, τ = −R n × F_t each.
 
 use super::super::geometry::Geometry;
 use super::super::kernels::V3;
@@ -16,9 +18,9 @@ pub struct DemTerm {
     /// γ_n / √(m* k_n) = 2 (−ln e) / √(π² + ln² e), dimensionless.
     damping: f64,
     /// Coulomb coefficient.
-    friction: f64,
-    /// Force on each particle (scratch), N.
-    out: Vec<V3>,
+    pub friction: f64,
+    /// Force and torque on each particle (scratch), N and N·m.
+    out: Vec<(V3, V3)>,
 }
 
 /// The dashpot factor that gives restitution `e` to a linear contact:
@@ -36,7 +38,7 @@ impl DemTerm {
             kn,
             damping: damping_for(restitution),
             friction,
-            out: vec![[0.0; 3]; n],
+            out: vec![([0.0; 3], [0.0; 3]); n],
         }
     }
 
@@ -53,15 +55,18 @@ impl DemTerm {
             mass,
             frozen,
             radius,
+            omega,
             ..
         } = &*state;
         let (kn, damping, mu) = (self.kn, self.damping, self.friction);
-        rows(&mut self.out, |i, f| {
+        let spin = |i: usize| omega.get(i).copied().unwrap_or([0.0; 3]);
+        rows(&mut self.out, |i, (f, tq)| {
             *f = [0.0; 3];
+            *tq = [0.0; 3];
             if frozen[i] {
                 return;
             }
-            let (xi, vi, ri, mi) = (pos[i], vel[i], radius[i], mass[i]);
+            let (xi, vi, ri, mi, wi) = (pos[i], vel[i], radius[i], mass[i], spin(i));
             for nb in nl.row(i) {
                 if nb.kernels & bit == 0 {
                     continue;
@@ -79,21 +84,32 @@ impl DemTerm {
                 let v = [vi[0] - vj[0], vi[1] - vj[1], vi[2] - vj[2]];
                 let vn = v[0] * n[0] + v[1] * n[1] + v[2] * n[2];
                 // A wall (frozen) partner is infinitely heavy.
-                let m = if frozen[j] {
-                    mi
-                } else {
-                    mi * mass[j] / (mi + mass[j])
-                };
+                let m = if frozen[j] { mi } else { mi * mass[j] / (mi + mass[j]) };
                 let gamma = damping * (m * kn).sqrt();
                 let fnorm = kn * (reach - r) - gamma * vn;
                 let mut fc = [fnorm * n[0], fnorm * n[1], fnorm * n[2]];
                 if mu > 0.0 {
-                    let vt = [v[0] - vn * n[0], v[1] - vn * n[1], v[2] - vn * n[2]];
+                    // Relative velocity of the two surfaces at the contact.
+                    let wj = spin(j);
+                    let w = [
+                        ri * wi[0] + radius[j] * wj[0],
+                        ri * wi[1] + radius[j] * wj[1],
+                        ri * wi[2] + radius[j] * wj[2],
+                    ];
+                    let wxn = cross(w, n);
+                    let vt = [
+                        v[0] - vn * n[0] - wxn[0],
+                        v[1] - vn * n[1] - wxn[1],
+                        v[2] - vn * n[2] - wxn[2],
+                    ];
                     let s = (vt[0] * vt[0] + vt[1] * vt[1] + vt[2] * vt[2]).sqrt();
                     if s > 0.0 {
                         let ft = (gamma * s).min(mu * fnorm.abs());
+                        let t = [-ft * vt[0] / s, -ft * vt[1] / s, -ft * vt[2] / s];
+                        let nxt = cross(n, t);
                         for c in 0..3 {
-                            fc[c] -= ft * vt[c] / s;
+                            fc[c] += t[c];
+                            tq[c] -= ri * nxt[c];
                         }
                     }
                 }
@@ -102,13 +118,27 @@ impl DemTerm {
                 }
             }
         });
-        let force = &mut state.force;
-        for (i, f) in self.out.iter().enumerate() {
+        let State { force, torque, .. } = state;
+        for (i, (f, t)) in self.out.iter().enumerate() {
             for c in 0..3 {
                 force[i][c] += f[c];
             }
+            if let Some(tq) = torque.get_mut(i) {
+                for c in 0..3 {
+                    tq[c] += t[c];
+                }
+            }
         }
     }
+}
+
+#[inline]
+fn cross(a: V3, b: V3) -> V3 {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
 }
 
 #[cfg(test)]

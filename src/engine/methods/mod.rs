@@ -99,6 +99,11 @@ impl Method {
         }
     }
 
+    /// Whether it turns the particles it touches.
+    pub fn rotates(&self) -> bool {
+        matches!(&self.kind, Kind::Dem(t) if t.friction > 0.0)
+    }
+
     /// Property columns this kernel makes evolve.
     pub fn evolves(&self) -> Option<u32> {
         match &self.kind {
