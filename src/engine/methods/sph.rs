@@ -30,7 +30,8 @@ pub struct SphTerm {
     w: Smoothing,
     /// Tait's B = ρ0 c0² / γ, Pa.
     b: f64,
-    /// Pressure of each particle in the last evaluation, Pa (scratch).
+    /// p/ρ² of each particle in the last evaluation, m⁵/(kg·s²) (scratch):
+    /// computed once per particle, not once per pair.
     pressure: Vec<f64>,
     /// Acceleration of each particle (scratch), m/s².
     out: Vec<V3>,
@@ -89,7 +90,7 @@ impl SphTerm {
             let mut pressure = std::mem::take(&mut self.pressure);
             for (p, &r) in pressure.iter_mut().zip(rho) {
                 // NaN for particles outside the fluid (they carry no density).
-                *p = self.pressure(r);
+                *p = self.pressure(r) / (r * r);
             }
             self.pressure = pressure;
         }
@@ -142,8 +143,10 @@ impl SphTerm {
             if frozen[i] {
                 return;
             }
-            let (xi, vi, ri, pi) = (pos[i], vel[i], rho[i], pr[i]);
-            let pi_r2 = pi / (ri * ri);
+            if !member[i] {
+                return;
+            }
+            let (xi, vi, ri, pi_r2) = (pos[i], vel[i], rho[i], pr[i]);
             let mut acc = [0.0; 3];
             for nb in nl.row(i) {
                 if nb.kernels & bit == 0 {
@@ -161,7 +164,7 @@ impl SphTerm {
                 let vr = v[0] * d[0] + v[1] * d[1] + v[2] * d[2];
                 let mj = mass[j] * inv_t;
                 let rj = rho[j];
-                let mut s = pi_r2 + pr[j] / (rj * rj);
+                let mut s = pi_r2 + pr[j];
                 if p.alpha > 0.0 && vr < 0.0 {
                     let mu = p.h * vr / (r2 + eta2);
                     s -= p.alpha * p.c0 * mu / (0.5 * (ri + rj));
