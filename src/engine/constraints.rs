@@ -11,16 +11,24 @@
 //! R the bond vectors, W the inverse masses (or inverse drag coefficients for
 //! the overdamped integrator), directly: the matrix couples two bonds only
 //! when they share a particle, so with bonds numbered along their chains it
-//! is banded (a ring adds one full row), and a Cholesky factorisation of its
+//! is banded (a ring adds one full row), and an L D Lᵀ factorisation of its
 //! envelope costs O(bonds) for chains. For positions the system is the
 //! linearisation of |s(λ)|² = d² about the previous step's bonds, repeated
 //! until every bond holds to `TOL` (two or three passes); for velocities it
 //! is linear and solved once. A frozen end has weight 0 and does not move.
+//!
+//! Cost: along a chain each row of the factorisation and of the two
+//! substitutions waits for the row before it, so the work is latency-bound.
+//! L D Lᵀ rather than Cholesky takes the square root out of that chain and
+//! leaves one fused multiply-add per row in each substitution (L has a unit
+//! diagonal); the matrix is assembled row by row inside the factorisation,
+//! and the weights of each bond's ends are gathered once per factorisation,
+//! so the passes of SHAKE touch only flat per-bond arrays.
 
 use crate::model::{BondStyle, Model};
 
 use super::geometry::Geometry;
-use super::kernels::V3;
+use super::kernels::{dot, sub, V3};
 
 /// Relative tolerance on bond lengths: |r| = d (1 ± TOL).
 pub const TOL: f64 = 1e-12;
@@ -52,7 +60,7 @@ pub struct NoConvergence {
 /// Where two bonds share a particle: row `k`, column `l` < `k`.
 #[derive(Debug, Clone, Copy)]
 struct Coupling {
-    k: usize,
+    /// The earlier bond (the row is implied by where the coupling is stored).
     l: usize,
     /// The shared particle.
     p: u32,
@@ -67,20 +75,36 @@ pub struct Constraints {
     pub rods: Vec<Rod>,
     /// Outer iterations of the last SHAKE.
     pub last_iterations: usize,
+    /// 1 / (2 d²) per rod, 1/m²: the relative error of |s|² − d² by a multiply.
+    inv_2d2: Vec<f64>,
     /// First column of each row's envelope.
     first: Vec<usize>,
-    /// Start of each row in `env` (row k holds columns first[k]..=k).
+    /// Start of each row's strictly lower part in `low`: row k holds columns
+    /// first[k]..k, so row k ends where row k + 1 starts.
     row: Vec<usize>,
-    /// The envelope of the matrix, then of its Cholesky factor.
-    env: Vec<f64>,
-    /// 1 / L_kk: substitution multiplies, since a division's latency
+    /// The strictly lower envelope of the matrix, then of the unit lower
+    /// factor L (A = L D Lᵀ).
+    low: Vec<f64>,
+    /// 1 / D_kk: substitution multiplies, since a division's latency
     /// serialises along a chain.
-    inv_diag: Vec<f64>,
+    inv_d: Vec<f64>,
+    /// L_k,k−1 (0 where row k starts a new chain): the substitutions' fast path.
+    sub: Vec<f64>,
+    /// Rows whose envelope reaches beyond the column next to the diagonal,
+    /// ascending.
+    wide: Vec<usize>,
+    /// Couplings of row k: `couplings[cstart[k]..cstart[k + 1]]`.
     couplings: Vec<Coupling>,
+    cstart: Vec<usize>,
     live: Vec<bool>,
+    /// Weights of each rod's two ends, both 0 when the rod is not live, so
+    /// that moving the ends needs no test.
+    wt: Vec<[f64; 2]>,
     dir: Vec<V3>,
     x: Vec<f64>,
-    /// The factor in `env` is that of the current positions (left by RATTLE,
+    /// Forward-substitution scratch (L y = b).
+    y: Vec<f64>,
+    /// The factor in `low` is that of the current positions (left by RATTLE,
     /// and exactly what the next SHAKE would build from its old positions).
     cached: bool,
     /// The multipliers of the last SHAKE, a first guess for the next: the
@@ -104,6 +128,12 @@ impl Constraints {
                 BondStyle::Harmonic { .. } => None,
             })
             .collect();
+        Constraints::from_rods(rods)
+    }
+
+    /// The solver for a list of rods (the matrix structure follows from
+    /// which rods share a particle).
+    fn from_rods(rods: Vec<Rod>) -> Constraints {
         let m = rods.len();
         // Bonds at each particle, to find the couplings.
         let mut at: std::collections::BTreeMap<u32, Vec<(usize, f64)>> = Default::default();
@@ -111,7 +141,7 @@ impl Constraints {
             at.entry(r.i).or_default().push((k, 1.0));
             at.entry(r.j).or_default().push((k, -1.0));
         }
-        let mut couplings = Vec::new();
+        let mut by_row: Vec<Vec<Coupling>> = vec![Vec::new(); m];
         let mut first: Vec<usize> = (0..m).collect();
         for (&p, list) in &at {
             for (a, &(k1, s1)) in list.iter().enumerate() {
@@ -120,8 +150,7 @@ impl Constraints {
                     if k == l {
                         continue;
                     }
-                    couplings.push(Coupling {
-                        k,
+                    by_row[k].push(Coupling {
                         l,
                         p,
                         sign: s1 * s2,
@@ -130,24 +159,38 @@ impl Constraints {
                 }
             }
         }
+        let mut cstart = Vec::with_capacity(m + 1);
+        let mut couplings = Vec::new();
+        for row in by_row {
+            cstart.push(couplings.len());
+            couplings.extend(row);
+        }
+        cstart.push(couplings.len());
         let mut row = Vec::with_capacity(m + 1);
         let mut len = 0;
         for (k, &f) in first.iter().enumerate() {
             row.push(len);
-            len += k - f + 1;
+            len += k - f;
         }
         row.push(len);
+        let wide = (0..m).filter(|&k| first[k] + 1 < k).collect();
         Constraints {
+            wide,
+            inv_2d2: rods.iter().map(|r| 0.5 / r.d2).collect(),
             rods,
             last_iterations: 0,
             first,
             row,
-            env: vec![0.0; len],
-            inv_diag: vec![0.0; m],
+            low: vec![0.0; len],
+            inv_d: vec![0.0; m],
+            sub: vec![0.0; m],
             couplings,
+            cstart,
             live: vec![false; m],
+            wt: vec![[0.0; 2]; m],
             dir: vec![[0.0; 3]; m],
             x: vec![0.0; m],
+            y: vec![0.0; m],
             cached: false,
             warm: vec![0.0; m],
         }
@@ -164,118 +207,208 @@ impl Constraints {
         self.warm.iter_mut().for_each(|l| *l = 0.0);
     }
 
-    /// Move the ends of every live rod by multipliers `l` along `dir`
-    /// (`warm`: the step's accumulated multipliers, else the last correction).
-    fn displace(&self, warm: bool, pos: &mut [V3], w: &[f64]) {
-        let l = if warm { &self.warm } else { &self.x };
-        for (k, r) in self.rods.iter().enumerate() {
-            if !self.live[k] || l[k] == 0.0 {
+    /// Move the ends of every rod by the multipliers `l` along `dir`.
+    fn displace(&self, l: &[f64], pos: &mut [V3]) {
+        for (((r, &l), d), &[wi, wj]) in self.rods.iter().zip(l).zip(&self.dir).zip(&self.wt) {
+            if l == 0.0 {
                 continue;
             }
             let (i, j) = (r.i as usize, r.j as usize);
             for c in 0..3 {
-                let d = l[k] * self.dir[k][c];
-                pos[i][c] -= w[i] * d;
-                pos[j][c] += w[j] * d;
+                let s = l * d[c];
+                pos[i][c] -= wi * s;
+                pos[j][c] += wj * s;
             }
         }
     }
 
+    /// Which rods act (their interaction is on and an end can move), and the
+    /// weights of their ends.
     fn select_live(&mut self, w: &[f64], active: &[bool]) {
-        for (k, r) in self.rods.iter().enumerate() {
-            self.live[k] =
-                active[r.interaction as usize] && w[r.i as usize] + w[r.j as usize] > 0.0;
+        for ((r, live), wt) in self.rods.iter().zip(&mut self.live).zip(&mut self.wt) {
+            let (wi, wj) = (w[r.i as usize], w[r.j as usize]);
+            *live = active[r.interaction as usize] && wi + wj > 0.0;
+            *wt = if *live { [wi, wj] } else { [0.0; 2] };
         }
     }
 
-    #[inline]
-    fn at(&self, k: usize, l: usize) -> usize {
-        self.row[k] + (l - self.first[k])
-    }
-
-    /// Assemble 2 R W Rᵀ from `dir` and factor it in place (L Lᵀ). Bonds
-    /// that are not live get an identity row, so their λ is 0.
+    /// Assemble 2 R W Rᵀ from `dir` and factor it in place (L D Lᵀ), row by
+    /// row. Rods that are not live get an identity row, so their λ is 0.
+    /// False when the matrix is not positive definite (degenerate bonds).
     fn factor(&mut self, w: &[f64]) -> bool {
-        self.env.iter_mut().for_each(|x| *x = 0.0);
-        for k in 0..self.rods.len() {
-            let d = self.dir[k];
-            let r = self.rods[k];
-            let a = self.at(k, k);
-            self.env[a] = if self.live[k] {
-                2.0 * (w[r.i as usize] + w[r.j as usize])
-                    * (d[0] * d[0] + d[1] * d[1] + d[2] * d[2])
+        for i in 0..self.rods.len() {
+            let (fi, start) = (self.first[i], self.row[i]);
+            let di = self.dir[i];
+            let mut d = if self.live[i] {
+                let [wi, wj] = self.wt[i];
+                2.0 * (wi + wj) * dot(di, di)
             } else {
                 1.0
             };
-        }
-        for c in &self.couplings {
-            if !(self.live[c.k] && self.live[c.l]) {
-                continue;
+            if fi + 1 == i {
+                // Along a chain: one entry, next to the diagonal.
+                let a = self.coupled(i, w);
+                let l = a * self.inv_d[i - 1];
+                d -= a * l;
+                self.low[start] = l;
+                self.sub[i] = l;
+            } else if fi < i {
+                d = self.factor_wide_row(i, d, w);
+            } else {
+                self.sub[i] = 0.0;
             }
-            let (a, b) = (self.dir[c.k], self.dir[c.l]);
-            let v = 2.0 * c.sign * w[c.p as usize] * (a[0] * b[0] + a[1] * b[1] + a[2] * b[2]);
-            let idx = self.at(c.k, c.l);
-            self.env[idx] += v;
-        }
-        // Envelope Cholesky, row by row: row i holds columns first[i]..=i.
-        let (first, row) = (&self.first, &self.row);
-        for i in 0..self.rods.len() {
-            let fi = first[i];
-            let (done, rest) = self.env.split_at_mut(row[i]);
-            let ri = &mut rest[..=i - fi];
-            for j in fi..=i {
-                let fj = first[j];
-                let from = fi.max(fj);
-                let mut sum = ri[j - fi];
-                if j == i {
-                    for v in &ri[from - fi..j - fi] {
-                        sum -= v * v;
-                    }
-                    if !(sum > 0.0) {
-                        return false;
-                    }
-                    ri[i - fi] = sum.sqrt();
-                    self.inv_diag[i] = 1.0 / ri[i - fi];
-                } else {
-                    let rj = &done[row[j]..row[j + 1]];
-                    for (a, b) in ri[from - fi..j - fi].iter().zip(&rj[from - fj..j - fj]) {
-                        sum -= a * b;
-                    }
-                    ri[j - fi] = sum * self.inv_diag[j];
-                }
+            // Two comparisons: is_finite compiles to a bit classification here.
+            if !(d > 0.0 && d < f64::INFINITY) {
+                return false;
             }
+            self.inv_d[i] = 1.0 / d;
         }
         true
     }
 
-    /// Solve L Lᵀ x = x in place.
+    /// A_i,i−1 of a chain row: the couplings of rod i to rod i − 1.
+    #[inline]
+    fn coupled(&self, i: usize, w: &[f64]) -> f64 {
+        let mut a = 0.0;
+        if self.live[i] && self.live[i - 1] {
+            let (di, dl) = (self.dir[i], self.dir[i - 1]);
+            for c in &self.couplings[self.cstart[i]..self.cstart[i + 1]] {
+                a += 2.0 * c.sign * w[c.p as usize] * dot(di, dl);
+            }
+        }
+        a
+    }
+
+    /// Assemble and factor a row whose envelope is wider than one entry;
+    /// `d` is its diagonal, and D_ii is returned. Rare (one row per ring):
+    /// kept out of line so that the chain rows keep their registers.
+    #[inline(never)]
+    fn factor_wide_row(&mut self, i: usize, mut d: f64, w: &[f64]) -> f64 {
+        let (first, row, live, dir) = (&self.first, &self.row, &self.live, &self.dir);
+        let fi = first[i];
+        let (done, rest) = self.low.split_at_mut(row[i]);
+        let ri = &mut rest[..i - fi];
+        ri.iter_mut().for_each(|v| *v = 0.0);
+        if live[i] {
+            for c in &self.couplings[self.cstart[i]..self.cstart[i + 1]] {
+                if live[c.l] {
+                    ri[c.l - fi] += 2.0 * c.sign * w[c.p as usize] * dot(dir[i], dir[c.l]);
+                }
+            }
+        }
+        // u_ij = A_ij − Σ_k u_ik L_jk over the columns both rows hold; then
+        // L_ij = u_ij / D_j and D_i = A_ii − Σ_j u_ij L_ij.
+        for j in fi..i {
+            let fj = first[j];
+            let from = fi.max(fj);
+            let rj = &done[row[j]..row[j + 1]];
+            let (head, tail) = ri.split_at_mut(j - fi);
+            let mut u = tail[0];
+            for (a, b) in head[from - fi..].iter().zip(&rj[from - fj..]) {
+                u -= a * b;
+            }
+            tail[0] = u;
+        }
+        for (v, &inv) in ri.iter_mut().zip(&self.inv_d[fi..i]) {
+            let l = *v * inv;
+            d -= *v * l;
+            *v = l;
+        }
+        self.sub[i] = ri[i - fi - 1];
+        d
+    }
+
+    /// Solve L D Lᵀ x = x in place. Each row's entry next to the diagonal
+    /// (`sub`) is the one the next row waits for: runs of rows with nothing
+    /// else (chains) go through a loop over flat arrays, and the rest of a
+    /// wide row (a ring's closing bond) is summed off that chain.
     fn substitute(&mut self) {
-        let n = self.rods.len();
-        let (first, row, env, x, inv) = (
-            &self.first,
-            &self.row,
-            &self.env,
-            &mut self.x,
-            &self.inv_diag,
-        );
-        for i in 0..n {
-            let ri = &env[row[i]..row[i + 1]];
-            let fi = first[i];
-            let mut s = x[i];
-            for (l, xk) in ri[..i - fi].iter().zip(&x[fi..i]) {
-                s -= l * xk;
-            }
-            x[i] = s * inv[i];
+        let (first, row, low, sub, inv_d) =
+            (&self.first, &self.row, &self.low, &self.sub, &self.inv_d);
+        let (x, y) = (&mut self.x, &mut self.y);
+        let n = x.len();
+        if n == 0 {
+            return;
         }
-        for i in (0..n).rev() {
-            let ri = &env[row[i]..row[i + 1]];
-            let fi = first[i];
-            let xi = x[i] * inv[i];
-            x[i] = xi;
-            for (l, xk) in ri[..i - fi].iter().zip(&mut x[fi..i]) {
-                *xk -= l * xi;
+        // L y = b, and x = D⁻¹ y beside it.
+        let mut prev = 0.0;
+        let mut lo = 0;
+        for &w in self.wide.iter().chain(std::iter::once(&n)) {
+            let run = x[lo..w]
+                .iter_mut()
+                .zip(&mut y[lo..w])
+                .zip(&sub[lo..w])
+                .zip(&inv_d[lo..w]);
+            for (((xi, yi), &l), &inv) in run {
+                let s = *xi - l * prev;
+                *yi = s;
+                *xi = s * inv;
+                prev = s;
             }
+            if w == n {
+                break;
+            }
+            let mut s = x[w];
+            for (l, yk) in low[row[w]..row[w + 1] - 1].iter().zip(&y[first[w]..w - 1]) {
+                s -= l * yk;
+            }
+            s -= sub[w] * prev;
+            y[w] = s;
+            x[w] = s * inv_d[w];
+            prev = s;
+            lo = w + 1;
         }
+        // Lᵀ x = D⁻¹ y, from the last row: x_i is final when row i is
+        // reached, and goes to the rows it couples to.
+        let mut hi = n - 1;
+        let mut cur = x[hi];
+        for &w in self.wide.iter().rev() {
+            let run = x[w..hi].iter_mut().rev().zip(sub[w + 1..=hi].iter().rev());
+            for (xk, &l) in run {
+                cur = *xk - l * cur;
+                *xk = cur;
+            }
+            for (l, xk) in low[row[w]..row[w + 1] - 1]
+                .iter()
+                .zip(&mut x[first[w]..w - 1])
+            {
+                *xk -= l * cur;
+            }
+            hi = w;
+        }
+        for (xk, &l) in x[..hi].iter_mut().rev().zip(sub[1..=hi].iter().rev()) {
+            cur = *xk - l * cur;
+            *xk = cur;
+        }
+    }
+
+    /// |s|² − d² of every live rod into `x` (0 for the others); returns the
+    /// worst relative error and its rod.
+    fn residuals(&mut self, pos: &[V3], geom: &Geometry) -> (f64, usize) {
+        let mut worst = 0.0f64;
+        let mut worst_rod = 0;
+        for (k, ((r, x), &inv)) in self
+            .rods
+            .iter()
+            .zip(&mut self.x)
+            .zip(&self.inv_2d2)
+            .enumerate()
+        {
+            if !self.live[k] {
+                *x = 0.0;
+                continue;
+            }
+            let s = geom.delta(pos[r.i as usize], pos[r.j as usize]);
+            let g = dot(s, s) - r.d2;
+            let rel = g.abs() * inv;
+            // Written so that a NaN is the worst.
+            if !(rel <= worst) {
+                worst = rel;
+                worst_rod = k;
+            }
+            *x = g;
+        }
+        (worst, worst_rod)
     }
 
     /// SHAKE: move `pos` (unconstrained, after the drift) back onto the
@@ -298,58 +431,45 @@ impl Constraints {
             true
         } else {
             self.select_live(w, active);
-            for (k, r) in self.rods.iter().enumerate() {
-                self.dir[k] = geom.delta(old[r.i as usize], old[r.j as usize]);
+            for (d, r) in self.dir.iter_mut().zip(&self.rods) {
+                *d = geom.delta(old[r.i as usize], old[r.j as usize]);
             }
             self.factor(w)
         };
         self.cached = false;
-        self.displace(true, pos, w);
+        self.displace(&self.warm, pos);
         for it in 0..MAX_ITER {
-            let mut worst = 0.0f64;
-            let mut worst_rod = None;
-            for (k, r) in self.rods.iter().enumerate() {
-                if !self.live[k] {
-                    self.x[k] = 0.0;
-                    continue;
-                }
-                let s = geom.delta(pos[r.i as usize], pos[r.j as usize]);
-                let g = s[0] * s[0] + s[1] * s[1] + s[2] * s[2] - r.d2;
-                let rel = g.abs() / (2.0 * r.d2);
-                if !(rel <= worst) {
-                    worst = rel;
-                    worst_rod = Some(*r);
-                }
-                self.x[k] = g;
-            }
+            let (worst, worst_rod) = self.residuals(pos, geom);
             if worst <= TOL {
                 self.last_iterations = it;
                 // The velocities take the whole displacement at once: the
                 // accumulated multipliers along the same directions.
                 let inv_dt = 1.0 / dt;
                 for (k, r) in self.rods.iter().enumerate() {
-                    if !self.live[k] || self.warm[k] == 0.0 {
+                    let l = self.warm[k] * inv_dt;
+                    if l == 0.0 {
                         continue;
                     }
+                    let ([wi, wj], d) = (self.wt[k], self.dir[k]);
                     let (i, j) = (r.i as usize, r.j as usize);
                     for c in 0..3 {
-                        let d = self.warm[k] * self.dir[k][c] * inv_dt;
-                        vel[i][c] -= w[i] * d;
-                        vel[j][c] += w[j] * d;
+                        let s = l * d[c];
+                        vel[i][c] -= wi * s;
+                        vel[j][c] += wj * s;
                     }
                 }
                 return Ok(());
             }
             if !factored || !worst.is_finite() || it + 1 == MAX_ITER {
                 return Err(NoConvergence {
-                    rod: worst_rod.unwrap_or(self.rods[0]),
+                    rod: self.rods[worst_rod],
                     error: worst,
                 });
             }
             self.substitute();
-            self.displace(false, pos, w);
-            for k in 0..self.rods.len() {
-                self.warm[k] += self.x[k];
+            self.displace(&self.x, pos);
+            for (a, &l) in self.warm.iter_mut().zip(&self.x) {
+                *a += l;
             }
         }
         unreachable!("the loop returns on its last iteration")
@@ -375,9 +495,7 @@ impl Constraints {
             self.dir[k] = d;
             // 2 r·(v_i − v_j) = d|r|²/dt; the matrix carries the factor 2.
             self.x[k] = if self.live[k] {
-                2.0 * (d[0] * (vel[i][0] - vel[j][0])
-                    + d[1] * (vel[i][1] - vel[j][1])
-                    + d[2] * (vel[i][2] - vel[j][2]))
+                2.0 * dot(d, sub(vel[i], vel[j]))
             } else {
                 0.0
             };
@@ -391,27 +509,14 @@ impl Constraints {
         // Positions do not move until the next SHAKE, whose matrix this is.
         self.cached = true;
         self.substitute();
-        for (k, r) in self.rods.iter().enumerate() {
+        self.displace(&self.x, vel);
+        for (k, (r, &inv)) in self.rods.iter().zip(&self.inv_2d2).enumerate() {
             if !self.live[k] {
                 continue;
             }
-            let (i, j) = (r.i as usize, r.j as usize);
-            let l = self.x[k];
-            for c in 0..3 {
-                vel[i][c] -= w[i] * l * self.dir[k][c];
-                vel[j][c] += w[j] * l * self.dir[k][c];
-            }
-        }
-        for (k, r) in self.rods.iter().enumerate() {
-            if !self.live[k] {
-                continue;
-            }
-            let (i, j) = (r.i as usize, r.j as usize);
-            let d = self.dir[k];
-            let rv = d[0] * (vel[i][0] - vel[j][0])
-                + d[1] * (vel[i][1] - vel[j][1])
-                + d[2] * (vel[i][2] - vel[j][2]);
-            let rel = rv.abs() * dt / r.d2;
+            let rv = dot(self.dir[k], sub(vel[r.i as usize], vel[r.j as usize]));
+            // |d|r|/dt| dt / |r| = |r·v| dt / d².
+            let rel = 2.0 * rv.abs() * dt * inv;
             if !(rel <= 1e3 * TOL) {
                 return Err(NoConvergence {
                     rod: *r,
@@ -420,5 +525,72 @@ impl Constraints {
             }
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A ring of 6 rods, a chain of 4 with one frozen end, a star of 3 and a
+    /// ring of 4, random bond vectors: the factorised solve agrees with the
+    /// matrix it factors, wide rows included.
+    #[test]
+    fn the_envelope_solve_inverts_the_coupled_matrix() {
+        let rod = |i, j| Rod {
+            i,
+            j,
+            d2: 1.0,
+            interaction: 0,
+        };
+        let mut rods: Vec<Rod> = (0..6).map(|k| rod(k, (k + 1) % 6)).collect();
+        rods.extend((6..10).map(|k| rod(k, k + 1)));
+        rods.extend((12..15).map(|k| rod(11, k)));
+        rods.extend((15..19).map(|k| rod(k, 15 + (k - 14) % 4)));
+        let mut c = Constraints::from_rods(rods);
+        assert_eq!(
+            c.wide.len(),
+            3,
+            "two ring closures and the star's third rod"
+        );
+        let n = 19;
+        let mut w: Vec<f64> = (0..n).map(|p| 1.0 + 0.1 * p as f64).collect();
+        w[10] = 0.0;
+        c.select_live(&w, &[true]);
+        let mut seed = 7u64;
+        let mut rnd = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for d in &mut c.dir {
+            *d = [rnd(), rnd(), rnd()];
+        }
+        let m = c.rods.len();
+        // The dense matrix, from its definition.
+        let mut a = vec![vec![0.0; m]; m];
+        for k in 0..m {
+            for l in 0..m {
+                let (rk, rl) = (c.rods[k], c.rods[l]);
+                let mut v = 0.0;
+                for (p, sk) in [(rk.i, 1.0), (rk.j, -1.0)] {
+                    for (q, sl) in [(rl.i, 1.0), (rl.j, -1.0)] {
+                        if p == q {
+                            v += 2.0 * sk * sl * w[p as usize] * dot(c.dir[k], c.dir[l]);
+                        }
+                    }
+                }
+                a[k][l] = v;
+            }
+        }
+        let b: Vec<f64> = (0..m).map(|_| rnd()).collect();
+        assert!(c.factor(&w));
+        c.x.copy_from_slice(&b);
+        c.substitute();
+        for k in 0..m {
+            let ax: f64 = (0..m).map(|l| a[k][l] * c.x[l]).sum();
+            assert!((ax - b[k]).abs() < 1e-12, "row {k}: {ax} vs {}", b[k]);
+        }
     }
 }
