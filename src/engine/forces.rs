@@ -11,7 +11,7 @@ use crate::model::{BondStyle, FixStyle, Model, PairStyle, Selection};
 
 use super::geometry::Geometry;
 use super::kernels::{angle::harmonic_angle, bond::harmonic, lj, soft::soft, V3};
-use super::neighbors::{NeighborList, PairTopology, CHUNK, PAR_MIN};
+use super::neighbors::{Neighbor, NeighborList, PairTopology, CHUNK, PAR_MIN};
 use super::state::State;
 
 /// A pair kernel ready to evaluate.
@@ -23,23 +23,50 @@ pub struct PairTerm {
     pub shift: f64,
     /// Model interaction index.
     pub interaction: u32,
+    /// Squared cutoff, m².
+    rc2: f64,
+    /// Soft repulsion: π / r_c, 1/m (the force loop should not divide).
+    k: f64,
+    /// Soft repulsion: A π / r_c, N.
+    ak: f64,
 }
 
 impl PairTerm {
-    /// The force factor alone (the energy costs a cosine the force does not need).
+    /// A kernel with the constants its force needs computed once.
+    pub fn new(style: PairStyle, shift: f64, interaction: u32) -> PairTerm {
+        let rc = style.cutoff();
+        let (k, ak) = match style {
+            PairStyle::Soft { a, rc } => {
+                let k = std::f64::consts::PI / rc;
+                (k, a * k)
+            }
+            PairStyle::LennardJones { .. } => (0.0, 0.0),
+        };
+        PairTerm {
+            style,
+            shift,
+            interaction,
+            rc2: rc * rc,
+            k,
+            ak,
+        }
+    }
+
+    /// The force factor alone (the energy costs a cosine the force does not
+    /// need); bit for bit the factor `eval` returns, so that evaluating the
+    /// energies does not change the trajectory.
     #[inline]
     pub fn force(&self, r2: f64) -> f64 {
         match self.style {
-            PairStyle::Soft { a, rc } => {
-                if r2 >= rc * rc {
+            PairStyle::Soft { rc, .. } => {
+                if r2 >= self.rc2 {
                     return 0.0;
                 }
                 let r = r2.sqrt();
-                let k = std::f64::consts::PI / rc;
                 if r > 1e-12 * rc {
-                    a * k * (k * r).sin() / r
+                    self.ak * ((self.k * r).sin() / r)
                 } else {
-                    a * k * k
+                    self.ak * self.k
                 }
             }
             PairStyle::LennardJones { .. } => self.eval(r2).1,
@@ -135,8 +162,10 @@ pub struct Forces {
     pub angles: Vec<AngleTerm>,
     /// Fixes (freeze fixes are applied to the state instead).
     pub fixes: Vec<FixTerm>,
-    /// Per-particle pair energies of the last evaluation (scratch).
+    /// Pair energy of each mobile particle in the last evaluation (scratch).
     pair_energy: Vec<f64>,
+    /// Pair force on each mobile particle (scratch), N.
+    mobile_force: Vec<V3>,
     /// Particles each tether acts on (to clear `tether_force`).
     tethered: Vec<u32>,
 }
@@ -180,11 +209,7 @@ impl Forces {
                 PairStyle::LennardJones { epsilon, sigma, rc } => lj::shift(epsilon, sigma, rc),
                 PairStyle::Soft { .. } => 0.0,
             };
-            pairs.push(PairTerm {
-                style: p.style,
-                shift,
-                interaction: p.interaction,
-            });
+            pairs.push(PairTerm::new(p.style, shift, p.interaction));
         }
         let mut bonded = vec![Vec::new(); n];
         for b in &model.bonds {
@@ -207,6 +232,7 @@ impl Forces {
             excl_bonded,
             excl_angle,
             kernels: pairs.len(),
+            cutoffs: pairs.iter().map(|p| p.style.cutoff()).collect(),
         };
         let bonds = model
             .bonds
@@ -255,7 +281,8 @@ impl Forces {
                 bonds,
                 angles,
                 fixes,
-                pair_energy: vec![0.0; n],
+                pair_energy: Vec::new(),
+                mobile_force: Vec::new(),
                 tethered,
             },
             topo,
@@ -322,11 +349,14 @@ impl Forces {
             frozen,
             pos0,
             tether_force,
+            mobile,
             ..
         } = state;
-        let (pos, frozen) = (&*pos, &*frozen);
+        let (pos, frozen, mobile) = (&*pos, &*frozen, &*mobile);
 
-        // Pairs: each mobile particle sums its own row, in order.
+        // Pairs: each mobile particle sums its own row, in order, into a
+        // buffer over the mobile particles. Frozen particles need no force:
+        // theirs is never written and stays 0.
         let pairs = &self.pairs;
         let mut pair_mask = 0u16;
         for (k, p) in pairs.iter().enumerate() {
@@ -334,58 +364,39 @@ impl Forces {
                 pair_mask |= 1 << k;
             }
         }
-        let rows = |(chunk, (fc, ec)): (usize, (&mut [V3], &mut [f64]))| {
-            for (k, (f, en)) in fc.iter_mut().zip(ec.iter_mut()).enumerate() {
-                let i = chunk * CHUNK + k;
-                *f = [0.0; 3];
-                *en = 0.0;
-                if frozen[i] {
-                    continue;
-                }
-                let xi = pos[i];
-                let mut acc = [0.0; 3];
-                let mut ei = 0.0;
-                for nb in nl.row(i) {
-                    let mut mask = nb.kernels & pair_mask;
-                    if mask == 0 {
-                        continue;
-                    }
-                    let j = nb.j as usize;
-                    let d = geom.delta(xi, pos[j]);
-                    let r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-                    // A frozen partner has no row: count the whole pair here.
-                    let share = if frozen[j] { 1.0 } else { 0.5 };
-                    while mask != 0 {
-                        let k = mask.trailing_zeros() as usize;
-                        mask &= mask - 1;
-                        let fp = if energy {
-                            let (ep, fp) = pairs[k].eval(r2);
-                            ei += share * ep;
-                            fp
-                        } else {
-                            pairs[k].force(r2)
-                        };
-                        acc[0] += fp * d[0];
-                        acc[1] += fp * d[1];
-                        acc[2] += fp * d[2];
-                    }
-                }
-                *f = acc;
-                *en = ei;
+        self.mobile_force.resize(mobile.len(), [0.0; 3]);
+        self.pair_energy.resize(mobile.len(), 0.0);
+        let rows = |((mc, fc), ec): ((&[u32], &mut [V3]), &mut [f64])| {
+            for ((&i, f), en) in mc.iter().zip(fc).zip(ec) {
+                let row = Row {
+                    pairs,
+                    mask: pair_mask,
+                    pos,
+                    frozen,
+                    geom,
+                };
+                (*f, *en) = if energy {
+                    row.sum::<true>(i as usize, nl.row(i as usize))
+                } else {
+                    row.sum::<false>(i as usize, nl.row(i as usize))
+                };
             }
         };
-        if force.len() < PAR_MIN {
-            force
-                .chunks_mut(CHUNK)
+        if mobile.len() < PAR_MIN {
+            mobile
+                .chunks(CHUNK)
+                .zip(self.mobile_force.chunks_mut(CHUNK))
                 .zip(self.pair_energy.chunks_mut(CHUNK))
-                .enumerate()
                 .for_each(rows);
         } else {
-            force
-                .par_chunks_mut(CHUNK)
+            mobile
+                .par_chunks(CHUNK)
+                .zip(self.mobile_force.par_chunks_mut(CHUNK))
                 .zip(self.pair_energy.par_chunks_mut(CHUNK))
-                .enumerate()
                 .for_each(rows);
+        }
+        for (&i, f) in mobile.iter().zip(&self.mobile_force) {
+            force[i as usize] = *f;
         }
         // Fixed-order sum: the same on any number of threads.
         e.pair = self.pair_energy.iter().sum();
@@ -486,7 +497,79 @@ impl Forces {
     }
 }
 
+/// What one particle's pair sum reads.
+struct Row<'a> {
+    pairs: &'a [PairTerm],
+    /// Kernels that act now (bit k: `pairs[k]`).
+    mask: u16,
+    pos: &'a [V3],
+    frozen: &'a [bool],
+    geom: &'a Geometry,
+}
+
+impl Row<'_> {
+    /// The pair force on particle i (N) from its neighbours, summed in the
+    /// order of the list, and with `ENERGY` its share of the pair energy (J;
+    /// the whole of a pair with a frozen partner, which has no row).
+    #[inline(always)]
+    fn sum<const ENERGY: bool>(&self, i: usize, neighbors: &[Neighbor]) -> (V3, f64) {
+        let xi = self.pos[i];
+        let mut acc = [0.0; 3];
+        let mut ei = 0.0;
+        for nb in neighbors {
+            let mut mask = nb.kernels & self.mask;
+            if mask == 0 {
+                continue;
+            }
+            let j = nb.j as usize;
+            let d = self.geom.delta(xi, self.pos[j]);
+            let r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+            while mask != 0 {
+                let k = mask.trailing_zeros() as usize;
+                mask &= mask - 1;
+                let fp = if ENERGY {
+                    let (ep, fp) = self.pairs[k].eval(r2);
+                    ei += if self.frozen[j] { ep } else { 0.5 * ep };
+                    fp
+                } else {
+                    self.pairs[k].force(r2)
+                };
+                acc[0] += fp * d[0];
+                acc[1] += fp * d[1];
+                acc[2] += fp * d[2];
+            }
+        }
+        (acc, ei)
+    }
+}
+
 #[inline]
 fn add3(a: V3, b: V3) -> V3 {
     [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_force_alone_is_the_force_of_the_energy_evaluation() {
+        let t = PairTerm::new(
+            PairStyle::Soft {
+                a: 5e-15,
+                rc: 3.5e-6,
+            },
+            0.0,
+            0,
+        );
+        for k in 0..=400 {
+            let r = 3.6e-6 * k as f64 / 400.0;
+            let r2 = r * r;
+            assert_eq!(
+                t.force(r2).to_bits(),
+                t.eval(r2).1.to_bits(),
+                "at r = {r:e}"
+            );
+        }
+    }
 }

@@ -8,7 +8,11 @@
 //! excluded (bonded, 1–3) pairs already removed per kernel.
 //!
 //! The list is rebuilt only when some particle has moved more than half the
-//! skin since the last build, so every pair within the cutoff is in it.
+//! skin since the last build, so every pair within the cutoff is in it. A
+//! kernel is kept on an entry only while the pair is within that kernel's
+//! own cutoff plus the skin: a wall particle meets a cilium through a 2 µm
+//! contact, not through the 3.5 µm reach of the widest kernel, and such a
+//! pair could not come within its cutoff before the next build anyway.
 
 use rayon::prelude::*;
 
@@ -40,6 +44,8 @@ pub struct PairTopology {
     pub excl_angle: u16,
     /// Number of kernels (≤ 16).
     pub kernels: usize,
+    /// Cutoff of each kernel, m.
+    pub cutoffs: Vec<f64>,
 }
 
 impl PairTopology {
@@ -183,6 +189,10 @@ impl NeighborList {
             self.rows.resize_with(chunks, Vec::new);
         }
         let reach2 = reach * reach;
+        let mut kernel_reach2 = [0.0f64; 16];
+        for (r2, rc) in kernel_reach2.iter_mut().zip(&topo.cutoffs) {
+            *r2 = (rc + self.skin) * (rc + self.skin);
+        }
         let (cell_start, cell_items, cell_of) = (&self.cell_start, &self.cell_items, &self.cell_of);
         self.rows[..chunks]
             .par_iter_mut()
@@ -205,10 +215,19 @@ impl NeighborList {
                                     continue;
                                 }
                                 let d = geom.delta(pos[i], pos[ju]);
-                                if d[0] * d[0] + d[1] * d[1] + d[2] * d[2] >= reach2 {
+                                let r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+                                if r2 >= reach2 {
                                     continue;
                                 }
-                                let mask = topo.mask(i, ju) & !topo.exclusions(i, j);
+                                let mut mask = topo.mask(i, ju) & !topo.exclusions(i, j);
+                                let mut each = mask;
+                                while each != 0 {
+                                    let k = each.trailing_zeros() as usize;
+                                    each &= each - 1;
+                                    if r2 >= kernel_reach2[k] {
+                                        mask &= !(1 << k);
+                                    }
+                                }
                                 if mask != 0 {
                                     row.push(Neighbor { j, kernels: mask });
                                 }
