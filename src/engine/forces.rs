@@ -10,7 +10,7 @@ use rayon::prelude::*;
 use crate::model::{BondStyle, FixStyle, Model, PairStyle, Selection};
 
 use super::geometry::Geometry;
-use super::kernels::{angle::harmonic_angle, bond::harmonic, lj, soft::soft, V3};
+use super::kernels::{angle::harmonic_angle_uv, bond::harmonic, lj, soft::soft, V3};
 use super::neighbors::{Neighbor, NeighborList, PairTopology, CHUNK, PAR_MIN};
 use super::state::State;
 
@@ -427,11 +427,10 @@ impl Forces {
                 continue;
             }
             let [i, j, l] = a.p.map(|x| x as usize);
-            // Unwrap the outer particles around the vertex for periodic boxes.
+            // The arms as minimum images, for periodic boxes.
             let b = pos[j];
-            let pa = add3(b, geom.delta(pos[i], b));
-            let pc = add3(b, geom.delta(pos[l], b));
-            let (en, f) = harmonic_angle(a.k, a.theta0, pa, b, pc);
+            let (u, v) = (geom.delta(pos[i], b), geom.delta(pos[l], b));
+            let (en, f) = harmonic_angle_uv(a.k, a.theta0, u, v);
             e.angle += en;
             add(force, i, f[0]);
             add(force, j, f[1]);
@@ -541,11 +540,6 @@ impl Row<'_> {
         }
         (acc, ei)
     }
-}
-
-#[inline]
-fn add3(a: V3, b: V3) -> V3 {
-    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
 }
 
 #[cfg(test)]

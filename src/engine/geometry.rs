@@ -180,50 +180,51 @@ impl Grid {
     }
 
     /// The distinct cells adjacent to `cell` (itself included), written to
-    /// `out`; returns how many.
+    /// `out`; returns how many. In z-major order, each axis from −1 to +1.
     pub fn neighbors(&self, cell: usize, out: &mut [usize; 27]) -> usize {
         let c = [
             cell % self.n[0],
             (cell / self.n[0]) % self.n[1],
             cell / (self.n[0] * self.n[1]),
         ];
+        let (xs, nx) = self.adjacent(0, c[0]);
+        let (ys, ny) = self.adjacent(1, c[1]);
+        let (zs, nz) = self.adjacent(2, c[2]);
         let mut m = 0;
-        let range = |k: usize| -> (i64, i64) {
-            if k < self.dim {
-                (-1, 1)
-            } else {
-                (0, 0)
-            }
-        };
-        let (z0, z1) = range(2);
-        let (y0, y1) = range(1);
-        for dz in z0..=z1 {
-            for dy in y0..=y1 {
-                for dx in -1i64..=1 {
-                    let mut idx = [0usize; 3];
-                    let mut ok = true;
-                    for (k, d) in [dx, dy, dz].into_iter().enumerate() {
-                        let x = c[k] as i64 + d;
-                        let n = self.n[k] as i64;
-                        idx[k] = if x >= 0 && x < n {
-                            x as usize
-                        } else if self.wrap[k] {
-                            x.rem_euclid(n) as usize
-                        } else {
-                            ok = false;
-                            0
-                        };
-                    }
-                    if ok {
-                        let id = (idx[2] * self.n[1] + idx[1]) * self.n[0] + idx[0];
-                        if !out[..m].contains(&id) {
-                            out[m] = id;
-                            m += 1;
-                        }
-                    }
+        for &z in &zs[..nz] {
+            for &y in &ys[..ny] {
+                for &x in &xs[..nx] {
+                    out[m] = (z * self.n[1] + y) * self.n[0] + x;
+                    m += 1;
                 }
             }
         }
         m
+    }
+
+    /// The distinct coordinates next to `c` on axis `k` (itself included):
+    /// distinct per axis, so the cells they make are distinct.
+    fn adjacent(&self, k: usize, c: usize) -> ([usize; 3], usize) {
+        if k >= self.dim {
+            return ([c, 0, 0], 1);
+        }
+        let n = self.n[k] as i64;
+        let mut out = [0usize; 3];
+        let mut m = 0;
+        for d in -1i64..=1 {
+            let x = c as i64 + d;
+            let x = if x >= 0 && x < n {
+                x as usize
+            } else if self.wrap[k] {
+                x.rem_euclid(n) as usize
+            } else {
+                continue;
+            };
+            if !out[..m].contains(&x) {
+                out[m] = x;
+                m += 1;
+            }
+        }
+        (out, m)
     }
 }

@@ -194,52 +194,59 @@ impl NeighborList {
             *r2 = (rc + self.skin) * (rc + self.skin);
         }
         let (cell_start, cell_items, cell_of) = (&self.cell_start, &self.cell_items, &self.cell_of);
-        self.rows[..chunks]
-            .par_iter_mut()
-            .zip(self.counts.par_chunks_mut(CHUNK))
-            .enumerate()
-            .for_each(|(chunk, (row, counts))| {
-                row.clear();
-                let mut near = [0usize; 27];
-                for (k, count) in counts.iter_mut().enumerate() {
-                    let i = chunk * CHUNK + k;
-                    let before = row.len();
-                    if !frozen[i] && topo.sides[i] != 0 {
-                        let m = grid.neighbors(cell_of[i] as usize, &mut near);
-                        for &c in &near[..m] {
-                            for &j in
-                                &cell_items[cell_start[c] as usize..cell_start[c + 1] as usize]
-                            {
-                                let ju = j as usize;
-                                if ju == i || topo.sides[ju] == 0 {
-                                    continue;
-                                }
-                                let d = geom.delta(pos[i], pos[ju]);
-                                let r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-                                if r2 >= reach2 {
-                                    continue;
-                                }
-                                let mut mask = topo.mask(i, ju) & !topo.exclusions(i, j);
-                                let mut each = mask;
-                                while each != 0 {
-                                    let k = each.trailing_zeros() as usize;
-                                    each &= each - 1;
-                                    if r2 >= kernel_reach2[k] {
-                                        mask &= !(1 << k);
-                                    }
-                                }
-                                if mask != 0 {
-                                    row.push(Neighbor { j, kernels: mask });
+        let fill = |(chunk, (row, counts)): (usize, (&mut Vec<Neighbor>, &mut [usize]))| {
+            row.clear();
+            let mut near = [0usize; 27];
+            for (k, count) in counts.iter_mut().enumerate() {
+                let i = chunk * CHUNK + k;
+                let before = row.len();
+                if !frozen[i] && topo.sides[i] != 0 {
+                    let m = grid.neighbors(cell_of[i] as usize, &mut near);
+                    for &c in &near[..m] {
+                        for &j in &cell_items[cell_start[c] as usize..cell_start[c + 1] as usize] {
+                            let ju = j as usize;
+                            if ju == i || topo.sides[ju] == 0 {
+                                continue;
+                            }
+                            let d = geom.delta(pos[i], pos[ju]);
+                            let r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+                            if r2 >= reach2 {
+                                continue;
+                            }
+                            let mut mask = topo.mask(i, ju) & !topo.exclusions(i, j);
+                            let mut each = mask;
+                            while each != 0 {
+                                let k = each.trailing_zeros() as usize;
+                                each &= each - 1;
+                                if r2 >= kernel_reach2[k] {
+                                    mask &= !(1 << k);
                                 }
                             }
+                            if mask != 0 {
+                                row.push(Neighbor { j, kernels: mask });
+                            }
                         }
-                        // Cells are visited in a fixed order, but sort so that
-                        // a row does not depend on the grid at all.
-                        row[before..].sort_unstable_by_key(|e| e.j);
                     }
-                    *count = row.len() - before;
+                    // Cells are visited in a fixed order, but sort so that
+                    // a row does not depend on the grid at all.
+                    row[before..].sort_unstable_by_key(|e| e.j);
                 }
-            });
+                *count = row.len() - before;
+            }
+        };
+        if n < PAR_MIN {
+            self.rows[..chunks]
+                .iter_mut()
+                .zip(self.counts.chunks_mut(CHUNK))
+                .enumerate()
+                .for_each(fill);
+        } else {
+            self.rows[..chunks]
+                .par_iter_mut()
+                .zip(self.counts.par_chunks_mut(CHUNK))
+                .enumerate()
+                .for_each(fill);
+        }
         self.start[0] = 0;
         for i in 0..n {
             self.start[i + 1] = self.start[i] + self.counts[i];

@@ -1,16 +1,19 @@
 //! Harmonic angle, eq. 1 of the paper: U = ½ k (θ − θ0)², θ the angle at the
 //! vertex b between b→a and b→c.
 //!
-//! With u = a − b, v = c − b, û, v̂ their directions and θ = atan2(|u×v|, u·v):
+//! With u = a − b, v = c − b, x = |u × v| = |u||v| sin θ, c = u·v and
+//! θ = atan2(x, c):
 //!
-//!   F_a = k (θ − θ0) / s · (v̂ − cos θ û) / |u|
-//!   F_c = k (θ − θ0) / s · (û − cos θ v̂) / |v|
+//!   F_a = k (θ − θ0) / x · (v |u|² − c u) / |u|²
+//!   F_c = k (θ − θ0) / x · (u |v|² − c v) / |v|²
 //!   F_b = −(F_a + F_c)
 //!
-//! where s = |v̂ − cos θ û| = sin θ. The ratio (θ − θ0)/s is formed from two
-//! accurately computed small numbers, so the force stays exact as the joint
-//! straightens (θ → π), where the textbook 1/sin θ form loses precision and
-//! LAMMPS clamps sin θ at 1e-3. At an exactly straight or folded joint the
+//! (the textbook k (θ − θ0) / sin θ · (v̂ − cos θ û) / |u| with the lengths
+//! multiplied through: one square root, for x, and one division). The ratio
+//! (θ − θ0)/x is formed from two accurately computed small numbers, so the
+//! force stays exact as the joint straightens (θ → π), where the textbook
+//! 1/sin θ form loses precision and LAMMPS clamps sin θ at 1e-3: θ − π comes
+//! from atan2 of the same x. At an exactly straight or folded joint the
 //! direction is undefined: with θ0 = θ there the force is zero; otherwise any
 //! perpendicular is a valid subgradient and one is chosen.
 
@@ -19,42 +22,42 @@ use super::{cross, dot, norm, scale, sub, V3};
 /// Energy (J) and forces on a, b, c (N).
 #[inline]
 pub fn harmonic_angle(k: f64, theta0: f64, a: V3, b: V3, c: V3) -> (f64, [V3; 3]) {
-    let u = sub(a, b);
-    let v = sub(c, b);
-    let (lu, lv) = (norm(u), norm(v));
-    if lu == 0.0 || lv == 0.0 {
+    harmonic_angle_uv(k, theta0, sub(a, b), sub(c, b))
+}
+
+/// Energy (J) and forces on a, b, c (N), from the arms u = a − b and
+/// v = c − b (m), which a periodic box gives as minimum images.
+#[inline]
+pub fn harmonic_angle_uv(k: f64, theta0: f64, u: V3, v: V3) -> (f64, [V3; 3]) {
+    let (uu, vv) = (dot(u, u), dot(v, v));
+    if uu == 0.0 || vv == 0.0 {
         return (0.0, [[0.0; 3]; 3]);
     }
-    let uh = scale(u, 1.0 / lu);
-    let vh = scale(v, 1.0 / lv);
-    let cos = dot(uh, vh);
-    let sin = norm(cross(uh, vh));
-    let theta = sin.atan2(cos);
-    let d = theta - theta0;
+    let c = dot(u, v);
+    let x = norm(cross(u, v));
+    let d = x.atan2(c) - theta0;
     let energy = 0.5 * k * d * d;
-    // Perpendicular parts: |wa| = |wc| = sin θ, computed without cancellation
-    // in θ itself.
-    let wa = sub(vh, scale(uh, cos));
-    let wc = sub(uh, scale(vh, cos));
-    let s = norm(wa);
-    let (wa, wc, s) = if s > 0.0 {
-        (wa, wc, s)
+    let (fa, fc) = if x > 0.0 {
+        // The perpendicular parts of v and u, |v|u|² − c u| = |u| x.
+        let t = k * d / (x * uu * vv);
+        let pa = sub(scale(v, uu), scale(u, c));
+        let pc = sub(scale(u, vv), scale(v, c));
+        (scale(pa, t * vv), scale(pc, t * uu))
     } else if d == 0.0 {
         return (energy, [[0.0; 3]; 3]);
     } else {
         // Straight or folded: any perpendicular to u will do; stay in the xy
         // plane when possible so that 2-D scenes keep to their plane.
-        let n = (uh[0] * uh[0] + uh[1] * uh[1]).sqrt();
+        let n = (u[0] * u[0] + u[1] * u[1]).sqrt();
         let p = if n > 0.0 {
-            [-uh[1] / n, uh[0] / n, 0.0]
+            [-u[1] / n, u[0] / n, 0.0]
         } else {
             [1.0, 0.0, 0.0]
         };
-        (p, scale(p, if cos < 0.0 { 1.0 } else { -1.0 }), 1.0)
+        let g = k * d;
+        let toward = if c < 0.0 { 1.0 } else { -1.0 };
+        (scale(p, g / uu.sqrt()), scale(p, toward * g / vv.sqrt()))
     };
-    let g = k * d / s;
-    let fa = scale(wa, g / lu);
-    let fc = scale(wc, g / lv);
     let fb = [-(fa[0] + fc[0]), -(fa[1] + fc[1]), -(fa[2] + fc[2])];
     (energy, [fa, fb, fc])
 }
@@ -115,6 +118,19 @@ mod tests {
             (got - expected).abs() < 1e-9 * expected,
             "{got} vs {expected}"
         );
+        // Closer still, with arms of different lengths: |F_a| = k (π − θ) / |u|.
+        for eps in [1e-3f64, 1e-6, 1e-9, 1e-12] {
+            let a = [-3e-6, 0.0, 0.0];
+            let c = [2e-6 * eps.cos(), 2e-6 * eps.sin(), 0.0];
+            let (_, f) = harmonic_angle(k, std::f64::consts::PI, a, b, c);
+            let expected = k * (std::f64::consts::PI - angle(a, b, c)) / 3e-6;
+            let got = norm(f[0]);
+            let rel = (got - expected).abs() / expected;
+            assert!(
+                rel < 1e-9,
+                "bent by {eps:e}: {got:e} vs {expected:e} ({rel:e})"
+            );
+        }
         // A straight joint at rest feels nothing.
         let (e, f) = harmonic_angle(k, std::f64::consts::PI, a, b, [2e-6, 0.0, 0.0]);
         assert_eq!(e, 0.0);
