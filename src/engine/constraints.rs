@@ -207,17 +207,25 @@ impl Constraints {
         self.warm.iter_mut().for_each(|l| *l = 0.0);
     }
 
-    /// Move the ends of every rod by the multipliers `l` along `dir`.
-    fn displace(&self, l: &[f64], pos: &mut [V3]) {
-        for (((r, &l), d), &[wi, wj]) in self.rods.iter().zip(l).zip(&self.dir).zip(&self.wt) {
-            if l == 0.0 {
-                continue;
-            }
-            let (i, j) = (r.i as usize, r.j as usize);
-            for c in 0..3 {
-                let s = l * d[c];
-                pos[i][c] -= wi * s;
-                pos[j][c] += wj * s;
+    /// Move the ends of the rods by the multipliers `l` along `dir`, times
+    /// `scale`: x_i −= scale · w_i l_k dir_k, x_j += scale · w_j l_k dir_k.
+    /// Even rods first, then odd ones: along a chain, rod k + 1 would
+    /// otherwise read the particle rod k has just written, and that
+    /// store-to-load dependency cost more than the arithmetic.
+    fn move_ends(&self, l: &[f64], scale: f64, out: &mut [V3]) {
+        for parity in 0..2 {
+            let rods = self.rods.iter().zip(l).zip(&self.dir).zip(&self.wt);
+            for (((r, &l), d), &[wi, wj]) in rods.skip(parity).step_by(2) {
+                if l == 0.0 {
+                    continue;
+                }
+                let s = l * scale;
+                let (i, j) = (r.i as usize, r.j as usize);
+                for c in 0..3 {
+                    let t = s * d[c];
+                    out[i][c] -= wi * t;
+                    out[j][c] += wj * t;
+                }
             }
         }
     }
@@ -225,10 +233,15 @@ impl Constraints {
     /// Which rods act (their interaction is on and an end can move), and the
     /// weights of their ends.
     fn select_live(&mut self, w: &[f64], active: &[bool]) {
-        for ((r, live), wt) in self.rods.iter().zip(&mut self.live).zip(&mut self.wt) {
+        let rods = self.rods.iter().zip(&mut self.live).zip(&mut self.wt);
+        for (((r, live), wt), warm) in rods.zip(&mut self.warm) {
             let (wi, wj) = (w[r.i as usize], w[r.j as usize]);
             *live = active[r.interaction as usize] && wi + wj > 0.0;
             *wt = if *live { [wi, wj] } else { [0.0; 2] };
+            // A rod that does not act moves nothing, whatever it last held.
+            if !*live {
+                *warm = 0.0;
+            }
         }
     }
 
@@ -437,27 +450,14 @@ impl Constraints {
             self.factor(w)
         };
         self.cached = false;
-        self.displace(&self.warm, pos);
+        self.move_ends(&self.warm, 1.0, pos);
         for it in 0..MAX_ITER {
             let (worst, worst_rod) = self.residuals(pos, geom);
             if worst <= TOL {
                 self.last_iterations = it;
                 // The velocities take the whole displacement at once: the
                 // accumulated multipliers along the same directions.
-                let inv_dt = 1.0 / dt;
-                for (k, r) in self.rods.iter().enumerate() {
-                    let l = self.warm[k] * inv_dt;
-                    if l == 0.0 {
-                        continue;
-                    }
-                    let ([wi, wj], d) = (self.wt[k], self.dir[k]);
-                    let (i, j) = (r.i as usize, r.j as usize);
-                    for c in 0..3 {
-                        let s = l * d[c];
-                        vel[i][c] -= wi * s;
-                        vel[j][c] += wj * s;
-                    }
-                }
+                self.move_ends(&self.warm, 1.0 / dt, vel);
                 return Ok(());
             }
             if !factored || !worst.is_finite() || it + 1 == MAX_ITER {
@@ -467,7 +467,7 @@ impl Constraints {
                 });
             }
             self.substitute();
-            self.displace(&self.x, pos);
+            self.move_ends(&self.x, 1.0, pos);
             for (a, &l) in self.warm.iter_mut().zip(&self.x) {
                 *a += l;
             }
@@ -509,7 +509,7 @@ impl Constraints {
         // Positions do not move until the next SHAKE, whose matrix this is.
         self.cached = true;
         self.substitute();
-        self.displace(&self.x, vel);
+        self.move_ends(&self.x, 1.0, vel);
         for (k, (r, &inv)) in self.rods.iter().zip(&self.inv_2d2).enumerate() {
             if !self.live[k] {
                 continue;
