@@ -17,7 +17,7 @@
 //! direction is undefined: with θ0 = θ there the force is zero; otherwise any
 //! perpendicular is a valid subgradient and one is chosen.
 
-use super::{cross, dot, norm, scale, sub, V3};
+use super::{atan2_upper, cross, dot, norm, scale, sub, V3};
 
 /// Energy (J) and forces on a, b, c (N).
 #[inline]
@@ -35,7 +35,7 @@ pub fn harmonic_angle_uv(k: f64, theta0: f64, u: V3, v: V3) -> (f64, [V3; 3]) {
     }
     let c = dot(u, v);
     let x = norm(cross(u, v));
-    let d = x.atan2(c) - theta0;
+    let d = atan2_upper(x, c) - theta0;
     let energy = 0.5 * k * d * d;
     let (fa, fc) = if x > 0.0 {
         // The perpendicular parts of v and u, |v|u|² − c u| = |u| x.
