@@ -226,6 +226,7 @@ impl Simulation {
                 pos0[i] = pos[i];
             }
         }
+        sim.old.copy_from_slice(&sim.state.pos);
         sim.apply_switches(0)?;
         sim.nl
             .build(&sim.state.pos, &sim.state.frozen, &sim.topo, &sim.geom);
@@ -379,7 +380,11 @@ impl Simulation {
     pub fn step(&mut self) -> Result<(), EngineError> {
         let dt = self.dt;
         let next = self.step + 1;
-        self.old.copy_from_slice(&self.state.pos);
+        // Frozen particles never move: their old positions stay those of
+        // the start.
+        for &i in &self.state.mobile {
+            self.old[i as usize] = self.state.pos[i as usize];
+        }
         match self.integrator {
             Integrator::Verlet => {
                 // Half kick and drift.
@@ -388,31 +393,24 @@ impl Simulation {
                     vel,
                     force,
                     inv_mass,
+                    mobile,
                     ..
                 } = &mut self.state;
-                let kick_drift = |(((p, v), f), w): KickDriftChunk| {
-                    for k in 0..p.len() {
-                        if w[k] == 0.0 {
-                            continue;
-                        }
-                        for c in 0..3 {
-                            v[k][c] += 0.5 * dt * f[k][c] * w[k];
-                            p[k][c] += dt * v[k][c];
-                        }
-                    }
-                };
                 if pos.len() < PAR_MIN {
-                    pos.chunks_mut(CHUNK)
-                        .zip(vel.chunks_mut(CHUNK))
-                        .zip(force.chunks(CHUNK))
-                        .zip(inv_mass.chunks(CHUNK))
-                        .for_each(kick_drift);
+                    for &i in mobile.iter() {
+                        let i = i as usize;
+                        kick_drift(&mut pos[i], &mut vel[i], force[i], inv_mass[i], dt);
+                    }
                 } else {
                     pos.par_chunks_mut(CHUNK)
                         .zip(vel.par_chunks_mut(CHUNK))
                         .zip(force.par_chunks(CHUNK))
                         .zip(inv_mass.par_chunks(CHUNK))
-                        .for_each(kick_drift);
+                        .for_each(|(((p, v), f), w): KickDriftChunk| {
+                            for k in 0..p.len() {
+                                kick_drift(&mut p[k], &mut v[k], f[k], w[k], dt);
+                            }
+                        });
                 }
             }
             Integrator::Overdamped => {
@@ -420,14 +418,12 @@ impl Simulation {
                     pos,
                     vel,
                     force,
-                    frozen,
+                    mobile,
                     ..
                 } = &mut self.state;
                 let (gamma, flow) = (&self.gamma, &self.flow);
-                for i in 0..pos.len() {
-                    if frozen[i] {
-                        continue;
-                    }
+                for &i in mobile.iter() {
+                    let i = i as usize;
                     for c in 0..3 {
                         vel[i][c] = force[i][c] / gamma[i] + flow[i][c];
                         pos[i][c] += dt * vel[i][c];
@@ -478,20 +474,19 @@ impl Simulation {
                 vel,
                 force,
                 inv_mass,
+                mobile,
                 ..
             } = &mut self.state;
             let kick = |((v, f), w): ((&mut [V3], &[V3]), &[f64])| {
                 for k in 0..v.len() {
-                    for c in 0..3 {
-                        v[k][c] += 0.5 * dt * f[k][c] * w[k];
-                    }
+                    half_kick(&mut v[k], f[k], w[k], dt);
                 }
             };
             if vel.len() < PAR_MIN {
-                vel.chunks_mut(CHUNK)
-                    .zip(force.chunks(CHUNK))
-                    .zip(inv_mass.chunks(CHUNK))
-                    .for_each(kick);
+                for &i in mobile.iter() {
+                    let i = i as usize;
+                    half_kick(&mut vel[i], force[i], inv_mass[i], dt);
+                }
             } else {
                 vel.par_chunks_mut(CHUNK)
                     .zip(force.par_chunks(CHUNK))
@@ -582,6 +577,27 @@ impl Simulation {
                 ((d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt() / r.d2.sqrt() - 1.0).abs()
             })
             .fold(0.0, f64::max)
+    }
+}
+
+/// Half kick of velocity Verlet: v += ½ dt F w, with w = 1/m (m/s).
+#[inline]
+fn half_kick(v: &mut V3, f: V3, w: f64, dt: f64) {
+    for c in 0..3 {
+        v[c] += 0.5 * dt * f[c] * w;
+    }
+}
+
+/// Half kick and drift: v += ½ dt F w, then x += dt v. A particle with
+/// w = 0 (frozen, or without mass) is left alone.
+#[inline]
+fn kick_drift(p: &mut V3, v: &mut V3, f: V3, w: f64, dt: f64) {
+    if w == 0.0 {
+        return;
+    }
+    half_kick(v, f, w, dt);
+    for c in 0..3 {
+        p[c] += dt * v[c];
     }
 }
 
