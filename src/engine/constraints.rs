@@ -14,8 +14,9 @@
 //! is banded (a ring adds one full row), and an L D Lᵀ factorisation of its
 //! envelope costs O(bonds) for chains. For positions the system is the
 //! linearisation of |s(λ)|² = d² about the previous step's bonds, repeated
-//! until every bond holds to `TOL` (two or three passes); for velocities it
-//! is linear and solved once. A frozen end has weight 0 and does not move.
+//! until every bond holds to `TOL` (about two passes, from multipliers
+//! extrapolated from the last steps); for velocities it is linear and solved
+//! once. A frozen end has weight 0 and does not move.
 //!
 //! Cost: along a chain each row of the factorisation and of the two
 //! substitutions waits for the row before it, so the work is latency-bound.
@@ -107,9 +108,15 @@ pub struct Constraints {
     /// The factor in `low` is that of the current positions (left by RATTLE,
     /// and exactly what the next SHAKE would build from its old positions).
     cached: bool,
-    /// The multipliers of the last SHAKE, a first guess for the next: the
-    /// constraint forces change little from step to step.
+    /// The multipliers of the last SHAKE, and during a SHAKE the step's
+    /// accumulated ones, starting from a guess extrapolated from the last
+    /// three steps: the constraint forces vary smoothly from step to step.
     warm: Vec<f64>,
+    /// The multipliers of the two SHAKEs before the last.
+    prev: [Vec<f64>; 2],
+    /// How many of the last SHAKEs have multipliers in `warm` and `prev`
+    /// (reset when the acting rods change).
+    history: usize,
 }
 
 impl Constraints {
@@ -193,6 +200,8 @@ impl Constraints {
             y: vec![0.0; m],
             cached: false,
             warm: vec![0.0; m],
+            prev: [vec![0.0; m], vec![0.0; m]],
+            history: 0,
         }
     }
 
@@ -204,7 +213,31 @@ impl Constraints {
     /// Forget the cached factorisation (the set of acting rods changed).
     pub fn invalidate(&mut self) {
         self.cached = false;
-        self.warm.iter_mut().for_each(|l| *l = 0.0);
+        self.history = 0;
+        for l in self.warm.iter_mut().chain(self.prev.iter_mut().flatten()) {
+            *l = 0.0;
+        }
+    }
+
+    /// Replace `warm` (the last SHAKE's multipliers) by the guess for this
+    /// one: the value at the next step of the polynomial through the last
+    /// three (or as many as there are). Quadratic extrapolation takes the
+    /// first SHAKE pass of the sorter from ~1e-5 to ~1e-6 of the bond
+    /// lengths, 2.1 passes a step instead of 2.4.
+    fn extrapolate(&mut self) {
+        let order = self.history.min(3);
+        let [p1, p2] = &mut self.prev;
+        for ((w, a), b) in self.warm.iter_mut().zip(p1.iter_mut()).zip(p2.iter_mut()) {
+            let last = *w;
+            *w = match order {
+                0 | 1 => last,
+                2 => 2.0 * last - *a,
+                _ => 3.0 * (last - *a) + *b,
+            };
+            *b = *a;
+            *a = last;
+        }
+        self.history += 1;
     }
 
     /// Move the ends of the rods by the multipliers `l` along `dir`, times
@@ -238,7 +271,8 @@ impl Constraints {
             let (wi, wj) = (w[r.i as usize], w[r.j as usize]);
             *live = active[r.interaction as usize] && wi + wj > 0.0;
             *wt = if *live { [wi, wj] } else { [0.0; 2] };
-            // A rod that does not act moves nothing, whatever it last held.
+            // A rod that does not act moves nothing, whatever it last held
+            // (a change of the acting rods also resets the history).
             if !*live {
                 *warm = 0.0;
             }
@@ -450,6 +484,7 @@ impl Constraints {
             self.factor(w)
         };
         self.cached = false;
+        self.extrapolate();
         self.move_ends(&self.warm, 1.0, pos);
         for it in 0..MAX_ITER {
             let (worst, worst_rod) = self.residuals(pos, geom);

@@ -149,7 +149,11 @@ mod tests {
         }
         assert!(worst <= 1, "{worst} ulps");
         for x in [2.0, 1e-300, -1e-300, -3.0, 0.0, -0.0] {
-            assert_eq!(atan2_upper(0.0, x).to_bits(), 0f64.atan2(x).to_bits(), "x = {x}");
+            assert_eq!(
+                atan2_upper(0.0, x).to_bits(),
+                0f64.atan2(x).to_bits(),
+                "x = {x}"
+            );
         }
         assert_eq!(atan2_upper(1.0, 0.0), 1f64.atan2(0.0));
         assert!(atan2_upper(f64::NAN, 1.0).is_nan() && atan2_upper(1.0, f64::NAN).is_nan());
