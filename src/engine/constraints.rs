@@ -69,6 +69,18 @@ struct Coupling {
     sign: f64,
 }
 
+/// Where a row's envelope reaches.
+#[derive(Debug, Clone, Copy)]
+enum Shape {
+    /// Only the diagonal: the first rod of a chain.
+    Start,
+    /// One entry next to the diagonal, from one shared particle `p`
+    /// (`sign` as in `Coupling`), stored at `low[at]`: a rod along a chain.
+    Chain { p: u32, sign: f64, at: usize },
+    /// Anything else (a ring's closing rod, a branch point).
+    Wide,
+}
+
 /// The rigid bonds of a run, with the structure and scratch of the solver.
 #[derive(Debug, Clone, Default)]
 pub struct Constraints {
@@ -94,6 +106,8 @@ pub struct Constraints {
     /// Rows whose envelope reaches beyond the column next to the diagonal,
     /// ascending.
     wide: Vec<usize>,
+    /// The shape of each row.
+    shape: Vec<Shape>,
     /// Couplings of row k: `couplings[cstart[k]..cstart[k + 1]]`.
     couplings: Vec<Coupling>,
     cstart: Vec<usize>,
@@ -180,9 +194,23 @@ impl Constraints {
             len += k - f;
         }
         row.push(len);
-        let wide = (0..m).filter(|&k| first[k] + 1 < k).collect();
+        let shape: Vec<Shape> = (0..m)
+            .map(|k| match &couplings[cstart[k]..cstart[k + 1]] {
+                [] => Shape::Start,
+                [c] if c.l + 1 == k => Shape::Chain {
+                    p: c.p,
+                    sign: c.sign,
+                    at: row[k],
+                },
+                _ => Shape::Wide,
+            })
+            .collect();
+        let wide = (0..m)
+            .filter(|&k| matches!(shape[k], Shape::Wide))
+            .collect();
         Constraints {
             wide,
+            shape,
             inv_2d2: rods.iter().map(|r| 0.5 / r.d2).collect(),
             rods,
             last_iterations: 0,
@@ -283,47 +311,40 @@ impl Constraints {
     /// row. Rods that are not live get an identity row, so their λ is 0.
     /// False when the matrix is not positive definite (degenerate bonds).
     fn factor(&mut self, w: &[f64]) -> bool {
+        // Row i − 1's direction, liveness and 1 / D, which a chain row needs.
+        let mut prev = ([0.0; 3], false, 0.0);
         for i in 0..self.rods.len() {
-            let (fi, start) = (self.first[i], self.row[i]);
-            let di = self.dir[i];
-            let mut d = if self.live[i] {
+            let (di, live) = (self.dir[i], self.live[i]);
+            let mut d = if live {
                 let [wi, wj] = self.wt[i];
                 2.0 * (wi + wj) * dot(di, di)
             } else {
                 1.0
             };
-            if fi + 1 == i {
-                // Along a chain: one entry, next to the diagonal.
-                let a = self.coupled(i, w);
-                let l = a * self.inv_d[i - 1];
-                d -= a * l;
-                self.low[start] = l;
-                self.sub[i] = l;
-            } else if fi < i {
-                d = self.factor_wide_row(i, d, w);
-            } else {
-                self.sub[i] = 0.0;
+            match self.shape[i] {
+                Shape::Chain { p, sign, at } => {
+                    let a = if live && prev.1 {
+                        2.0 * sign * w[p as usize] * dot(di, prev.0)
+                    } else {
+                        0.0
+                    };
+                    let l = a * prev.2;
+                    d -= a * l;
+                    self.low[at] = l;
+                    self.sub[i] = l;
+                }
+                Shape::Start => self.sub[i] = 0.0,
+                Shape::Wide => d = self.factor_wide_row(i, d, w),
             }
             // Two comparisons: is_finite compiles to a bit classification here.
             if !(d > 0.0 && d < f64::INFINITY) {
                 return false;
             }
-            self.inv_d[i] = 1.0 / d;
+            let inv = 1.0 / d;
+            self.inv_d[i] = inv;
+            prev = (di, live, inv);
         }
         true
-    }
-
-    /// A_i,i−1 of a chain row: the couplings of rod i to rod i − 1.
-    #[inline]
-    fn coupled(&self, i: usize, w: &[f64]) -> f64 {
-        let mut a = 0.0;
-        if self.live[i] && self.live[i - 1] {
-            let (di, dl) = (self.dir[i], self.dir[i - 1]);
-            for c in &self.couplings[self.cstart[i]..self.cstart[i + 1]] {
-                a += 2.0 * c.sign * w[c.p as usize] * dot(di, dl);
-            }
-        }
-        a
     }
 
     /// Assemble and factor a row whose envelope is wider than one entry;
