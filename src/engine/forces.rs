@@ -10,7 +10,7 @@ use rayon::prelude::*;
 use crate::model::{BondStyle, FixStyle, Model, PairStyle, Selection};
 
 use super::geometry::Geometry;
-use super::kernels::{angle::harmonic_angle_uv, bond::harmonic, lj, soft::soft, V3};
+use super::kernels::{angle::Arms, bond::harmonic, lj, soft::soft, V3};
 use super::neighbors::{Neighbor, NeighborList, PairTopology, CHUNK, PAR_MIN};
 use super::state::State;
 
@@ -166,6 +166,10 @@ pub struct Forces {
     pair_energy: Vec<f64>,
     /// Pair force on each mobile particle (scratch), N.
     mobile_force: Vec<V3>,
+    /// The arms of each angle, and its bend θ − θ0 (rad), in the last
+    /// evaluation (scratch).
+    arms: Vec<Arms>,
+    bend: Vec<f64>,
     /// Particles each tether acts on (to clear `tether_force`).
     tethered: Vec<u32>,
 }
@@ -283,6 +287,8 @@ impl Forces {
                 fixes,
                 pair_energy: Vec::new(),
                 mobile_force: Vec::new(),
+                arms: Vec::new(),
+                bend: Vec::new(),
                 tethered,
             },
             topo,
@@ -422,15 +428,26 @@ impl Forces {
             add(force, j, [-f * d[0], -f * d[1], -f * d[2]]);
         }
 
-        for a in &self.angles {
+        // Angles in three sweeps (arms, angles, forces): each angle's atan2
+        // is a long chain of dependent operations, and in one loop per
+        // angle the next angle could not start until it had finished.
+        self.arms.resize(self.angles.len(), Arms::default());
+        self.bend.resize(self.angles.len(), 0.0);
+        for (a, arms) in self.angles.iter().zip(&mut self.arms) {
+            let [i, j, l] = a.p.map(|x| x as usize);
+            // The arms as minimum images, for periodic boxes.
+            let b = pos[j];
+            *arms = Arms::new(geom.delta(pos[i], b), geom.delta(pos[l], b));
+        }
+        for ((a, arms), d) in self.angles.iter().zip(&self.arms).zip(&mut self.bend) {
+            *d = arms.angle() - a.theta0;
+        }
+        for ((a, arms), &d) in self.angles.iter().zip(&self.arms).zip(&self.bend) {
             if !active[a.interaction as usize] {
                 continue;
             }
             let [i, j, l] = a.p.map(|x| x as usize);
-            // The arms as minimum images, for periodic boxes.
-            let b = pos[j];
-            let (u, v) = (geom.delta(pos[i], b), geom.delta(pos[l], b));
-            let (en, f) = harmonic_angle_uv(a.k, a.theta0, u, v);
+            let (en, f) = arms.spring(a.k, d);
             e.angle += en;
             add(force, i, f[0]);
             add(force, j, f[1]);

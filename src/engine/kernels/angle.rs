@@ -29,37 +29,87 @@ pub fn harmonic_angle(k: f64, theta0: f64, a: V3, b: V3, c: V3) -> (f64, [V3; 3]
 /// v = c − b (m), which a periodic box gives as minimum images.
 #[inline]
 pub fn harmonic_angle_uv(k: f64, theta0: f64, u: V3, v: V3) -> (f64, [V3; 3]) {
-    let (uu, vv) = (dot(u, u), dot(v, v));
-    if uu == 0.0 || vv == 0.0 {
-        return (0.0, [[0.0; 3]; 3]);
-    }
-    let c = dot(u, v);
-    let x = norm(cross(u, v));
-    let d = atan2_upper(x, c) - theta0;
-    let energy = 0.5 * k * d * d;
-    let (fa, fc) = if x > 0.0 {
-        // The perpendicular parts of v and u, |v|u|² − c u| = |u| x.
-        let t = k * d / (x * uu * vv);
-        let pa = sub(scale(v, uu), scale(u, c));
-        let pc = sub(scale(u, vv), scale(v, c));
-        (scale(pa, t * vv), scale(pc, t * uu))
-    } else if d == 0.0 {
-        return (energy, [[0.0; 3]; 3]);
-    } else {
-        // Straight or folded: any perpendicular to u will do; stay in the xy
-        // plane when possible so that 2-D scenes keep to their plane.
-        let n = (u[0] * u[0] + u[1] * u[1]).sqrt();
-        let p = if n > 0.0 {
-            [-u[1] / n, u[0] / n, 0.0]
+    let arms = Arms::new(u, v);
+    arms.spring(k, arms.angle() - theta0)
+}
+
+/// The arms of an angle, u = a − b and v = c − b (m), with the products its
+/// energy and forces are made of. The engine evaluates many angles in
+/// sweeps (arms, then angles, then forces), so that the long chain of each
+/// atan2 overlaps with other angles' work instead of stalling its own.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Arms {
+    u: V3,
+    v: V3,
+    /// |u|², |v|², m².
+    uu: f64,
+    vv: f64,
+    /// u·v and |u × v|, m².
+    c: f64,
+    x: f64,
+}
+
+impl Arms {
+    /// The arms and their products.
+    #[inline]
+    pub fn new(u: V3, v: V3) -> Arms {
+        // In a plane the cross product is its z part; its norm is then that
+        // part's magnitude exactly, without a square root.
+        let x = if u[2] == 0.0 && v[2] == 0.0 {
+            (u[0] * v[1] - u[1] * v[0]).abs()
         } else {
-            [1.0, 0.0, 0.0]
+            norm(cross(u, v))
         };
-        let g = k * d;
-        let toward = if c < 0.0 { 1.0 } else { -1.0 };
-        (scale(p, g / uu.sqrt()), scale(p, toward * g / vv.sqrt()))
-    };
-    let fb = [-(fa[0] + fc[0]), -(fa[1] + fc[1]), -(fa[2] + fc[2])];
-    (energy, [fa, fb, fc])
+        Arms {
+            u,
+            v,
+            uu: dot(u, u),
+            vv: dot(v, v),
+            c: dot(u, v),
+            x,
+        }
+    }
+
+    /// The angle θ between the arms, rad, in [0, π].
+    #[inline]
+    pub fn angle(&self) -> f64 {
+        atan2_upper(self.x, self.c)
+    }
+
+    /// Energy ½ k d² (J) and forces on a, b, c (N) of a harmonic spring
+    /// bent by d = θ − θ0 (rad); nothing when an arm has no length.
+    #[inline]
+    pub fn spring(&self, k: f64, d: f64) -> (f64, [V3; 3]) {
+        let Arms { u, v, uu, vv, c, x } = *self;
+        if uu == 0.0 || vv == 0.0 {
+            return (0.0, [[0.0; 3]; 3]);
+        }
+        let energy = 0.5 * k * d * d;
+        let (fa, fc) = if x > 0.0 {
+            // The perpendicular parts of v and u, |v|u|² − c u| = |u| x.
+            let t = k * d / (x * uu * vv);
+            let pa = sub(scale(v, uu), scale(u, c));
+            let pc = sub(scale(u, vv), scale(v, c));
+            (scale(pa, t * vv), scale(pc, t * uu))
+        } else if d == 0.0 {
+            return (energy, [[0.0; 3]; 3]);
+        } else {
+            // Straight or folded: any perpendicular to u will do; stay in
+            // the xy plane when possible so that 2-D scenes keep to their
+            // plane.
+            let n = (u[0] * u[0] + u[1] * u[1]).sqrt();
+            let p = if n > 0.0 {
+                [-u[1] / n, u[0] / n, 0.0]
+            } else {
+                [1.0, 0.0, 0.0]
+            };
+            let g = k * d;
+            let toward = if c < 0.0 { 1.0 } else { -1.0 };
+            (scale(p, g / uu.sqrt()), scale(p, toward * g / vv.sqrt()))
+        };
+        let fb = [-(fa[0] + fc[0]), -(fa[1] + fc[1]), -(fa[2] + fc[2])];
+        (energy, [fa, fb, fc])
+    }
 }
 
 /// The angle at b, rad, in [0, π].
