@@ -10,7 +10,11 @@
 //! excluded (bonded, 1–3) pairs already removed per kernel.
 //!
 //! The list is rebuilt only when some particle has moved more than half the
-//! skin since the last build, so every pair within the cutoff is in it.
+//! skin since the last build, so every pair within the cutoff is in it. A
+//! kernel is kept on an entry only while the pair is within that kernel's
+//! own cutoff plus the skin: a wall particle meets a cilium through a 2 µm
+//! contact, not through the 3.5 µm reach of the widest kernel, and such a
+//! pair could not come within its cutoff before the next build anyway.
 
 use rayon::prelude::*;
 
@@ -47,6 +51,8 @@ pub struct PairTopology {
     pub frozen_pairs: u16,
     /// Number of kernels (≤ 16).
     pub kernels: usize,
+    /// Cutoff of each kernel, m.
+    pub cutoffs: Vec<f64>,
 }
 
 impl PairTopology {
@@ -204,55 +210,75 @@ impl NeighborList {
             self.rows.resize_with(chunks, Vec::new);
         }
         let reach2 = reach * reach;
+        let mut kernel_reach2 = [0.0f64; 16];
+        for (r2, rc) in kernel_reach2.iter_mut().zip(&topo.cutoffs) {
+            *r2 = (rc + self.skin) * (rc + self.skin);
+        }
         let (cell_start, cell_items, cell_of) = (&self.cell_start, &self.cell_items, &self.cell_of);
-        self.rows[..chunks]
-            .par_iter_mut()
-            .zip(self.counts.par_chunks_mut(CHUNK))
-            .enumerate()
-            .for_each(|(chunk, (row, counts))| {
-                row.clear();
-                let mut near = [0usize; 27];
-                for (k, count) in counts.iter_mut().enumerate() {
-                    let i = chunk * CHUNK + k;
-                    let before = row.len();
-                    let has_row = if frozen[i] {
-                        topo.member_of(i) & topo.frozen_rows != 0
-                    } else {
-                        topo.sides[i] != 0
-                    };
-                    if has_row {
-                        let m = grid.neighbors(cell_of[i] as usize, &mut near);
-                        for &c in &near[..m] {
-                            for &j in
-                                &cell_items[cell_start[c] as usize..cell_start[c + 1] as usize]
-                            {
-                                let ju = j as usize;
-                                if ju == i || topo.sides[ju] == 0 {
-                                    continue;
-                                }
-                                let d = geom.delta(pos[i], pos[ju]);
-                                if d[0] * d[0] + d[1] * d[1] + d[2] * d[2] >= reach2 {
-                                    continue;
-                                }
-                                let mut mask = topo.mask(i, ju) & !topo.exclusions(i, j);
-                                if frozen[i] {
-                                    mask &= topo.frozen_rows;
-                                    if frozen[ju] {
-                                        mask &= topo.frozen_pairs;
-                                    }
-                                }
-                                if mask != 0 {
-                                    row.push(Neighbor { j, kernels: mask });
+        let fill = |(chunk, (row, counts)): (usize, (&mut Vec<Neighbor>, &mut [usize]))| {
+            row.clear();
+            let mut near = [0usize; 27];
+            for (k, count) in counts.iter_mut().enumerate() {
+                let i = chunk * CHUNK + k;
+                let before = row.len();
+                let has_row = if frozen[i] {
+                    topo.member_of(i) & topo.frozen_rows != 0
+                } else {
+                    topo.sides[i] != 0
+                };
+                if has_row {
+                    let m = grid.neighbors(cell_of[i] as usize, &mut near);
+                    for &c in &near[..m] {
+                        for &j in &cell_items[cell_start[c] as usize..cell_start[c + 1] as usize] {
+                            let ju = j as usize;
+                            if ju == i || topo.sides[ju] == 0 {
+                                continue;
+                            }
+                            let d = geom.delta(pos[i], pos[ju]);
+                            let r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+                            if r2 >= reach2 {
+                                continue;
+                            }
+                            let mut mask = topo.mask(i, ju) & !topo.exclusions(i, j);
+                            if frozen[i] {
+                                mask &= topo.frozen_rows;
+                                if frozen[ju] {
+                                    mask &= topo.frozen_pairs;
                                 }
                             }
+                            let mut each = mask;
+                            while each != 0 {
+                                let k = each.trailing_zeros() as usize;
+                                each &= each - 1;
+                                if r2 >= kernel_reach2[k] {
+                                    mask &= !(1 << k);
+                                }
+                            }
+                            if mask != 0 {
+                                row.push(Neighbor { j, kernels: mask });
+                            }
                         }
-                        // Cells are visited in a fixed order, but sort so that
-                        // a row does not depend on the grid at all.
-                        row[before..].sort_unstable_by_key(|e| e.j);
                     }
-                    *count = row.len() - before;
+                    // Cells are visited in a fixed order, but sort so that
+                    // a row does not depend on the grid at all.
+                    row[before..].sort_unstable_by_key(|e| e.j);
                 }
-            });
+                *count = row.len() - before;
+            }
+        };
+        if n < PAR_MIN {
+            self.rows[..chunks]
+                .iter_mut()
+                .zip(self.counts.chunks_mut(CHUNK))
+                .enumerate()
+                .for_each(fill);
+        } else {
+            self.rows[..chunks]
+                .par_iter_mut()
+                .zip(self.counts.par_chunks_mut(CHUNK))
+                .enumerate()
+                .for_each(fill);
+        }
         self.start[0] = 0;
         for i in 0..n {
             self.start[i + 1] = self.start[i] + self.counts[i];

@@ -131,7 +131,9 @@ impl Transitions {
             1.0 / t.mass
         };
         if state.frozen[i] {
+            // A frozen particle's force is never written again: clear it.
             state.vel[i] = [0.0; 3];
+            state.force[i] = [0.0; 3];
         }
         state.set_inertia(i, geom.dim);
         for &(c, v) in &t.defaults {
