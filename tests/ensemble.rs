@@ -119,8 +119,17 @@ fn a_reduced_case_1_separates_soft_from_rigid_cells() {
     }
     assert_eq!(g.against_decision, g.unrouted);
     assert_eq!(g.confusion.iter().flatten().sum::<usize>(), 20);
-    // The soft cells pass the upper gate.
-    assert_eq!(g.confusion[0][0], 10, "routing {:?}", g.confusion);
+    // The issue: in closed loop, routing error equals classification error
+    // within one cell. Every cell gets into the chamber it is sent to (the
+    // chambers are deep enough for the largest rigid ring), so the only
+    // routing errors are the network's.
+    assert_eq!(g.unrouted, 0, "routing {:?}", g.confusion);
+    let classified_wrong = (r.error_by_population * 20.0).round() as usize;
+    assert!(
+        g.wrong.abs_diff(classified_wrong) <= 1,
+        "{} cells in the wrong chamber, {classified_wrong} misclassified",
+        g.wrong
+    );
     // The figures.
     let fig = dir.join("figures");
     assert_eq!(

@@ -69,11 +69,11 @@ fn param(m: &Model, name: &str) -> f64 {
 fn sorter_has_the_papers_particles_and_cilia() {
     let m = build(&load("scenes/sorter_case1.dmp"), &Realization::default());
     // Paper: 776 / 154 / 44 / 47 / 48; the scene states why roots and gates differ.
-    assert_eq!(count(&m, "wall"), 762);
+    assert_eq!(count(&m, "wall"), 819);
     assert_eq!(count(&m, "cilium"), 154);
     assert_eq!(count(&m, "membrane"), 44);
     assert_eq!(count(&m, "root"), 11);
-    assert_eq!(count(&m, "gate"), 20);
+    assert_eq!(count(&m, "gate"), 30);
     assert!(m.types.iter().find(|t| t.name == "wall").unwrap().frozen);
 
     // 6 cilia up, 5 down, 20 um apart along each wall, roots 2 um off the wall.
@@ -123,7 +123,8 @@ fn sorter_has_the_papers_particles_and_cilia() {
             _ => None,
         })
         .collect();
-    assert_eq!(tethers.len(), 11);
+    // The 11 cilium roots (eq. 4) and the latches of the two gates.
+    assert_eq!(tethers.len(), 13);
     assert!(tethers.iter().all(|&k| close(k, 0.01)));
     match m.pairs[0].style {
         PairStyle::Soft { a, rc } => assert!(close(a, 5e-15) && close(rc, 2e-6)),
@@ -162,7 +163,15 @@ fn sorter_has_the_papers_particles_and_cilia() {
                 .map(|&t| m.interactions[t as usize].name.as_str())
         })
         .collect();
-    assert_eq!(hinges, ["gates.upper.hinge", "gates.lower.hinge"]);
+    assert_eq!(
+        hinges,
+        [
+            "gates.upper.hinge",
+            "gates.upper.latch",
+            "gates.lower.hinge",
+            "gates.lower.latch"
+        ]
+    );
     let e = &m.experiments[0];
     assert_eq!((e.runs, e.train, e.validate), (300, 150, 150));
 }
@@ -303,5 +312,8 @@ fn the_sorter_cases_name_their_chambers() {
         assert_eq!(at(240e-6, 37e-6).as_deref(), Some("soft"), "upper chamber");
         assert_eq!(at(240e-6, 12e-6).as_deref(), Some("rigid"), "lower chamber");
         assert_eq!(at(190e-6, 12e-6), None, "before the gates");
+        // Between the gates and the separator's tip the chambers are not
+        // yet divided: a cell there is in neither.
+        assert_eq!(at(215e-6, 12e-6), None, "in the funnel of the flaps");
     }
 }

@@ -127,8 +127,15 @@ fn constant_network(m: &Model, output: f64) -> dmp::neural::Trained {
 fn the_network_opens_the_gate_it_chooses_and_the_cell_enters_that_chamber() {
     // The output neuron drives the hinge springs inside the time loop:
     // k* < 0.5 opens the upper (soft) gate, otherwise the lower (rigid) one.
-    for (output, upper) in [(0.1, true), (0.9, false)] {
-        let m = sorter("2 fJ", "30 um");
+    // The cells are the hardest to route: the largest and softest, and the
+    // largest and most rigid (a 25 um chamber jammed rigid rings wider than
+    // 30 um at its mouth). d = 32.9 um, not 33: a 22 fJ ring of d >= 32.96 um
+    // wedges between the first two cilia, upstream of the gates.
+    for (k, d, output, upper) in [
+        ("1.8 fJ", "33 um", 0.1, true),
+        ("22 fJ", "32.9 um", 0.9, false),
+    ] {
+        let m = sorter(k, d);
         let cell = cell_particles(&m);
         let mut sim = Simulation::new(&m).unwrap();
         sim.attach(&m, constant_network(&m, output)).unwrap();
@@ -140,11 +147,15 @@ fn the_network_opens_the_gate_it_chooses_and_the_cell_enters_that_chamber() {
             [a[0] + sim.state.pos[i][0], a[1] + sim.state.pos[i][1]]
         });
         let (x, y) = (c[0] / cell.len() as f64, c[1] / cell.len() as f64);
-        assert!(x > 205e-6, "output {output}: the cell stopped at x = {x:e}");
+        // Past the separator's tip (apex_x = 223 um), in the chamber.
+        assert!(
+            x > 223e-6,
+            "k = {k}, d = {d}: the cell stopped at x = {x:e}"
+        );
         assert_eq!(
             y > 25e-6,
             upper,
-            "output {output}: the cell is at y = {y:e}, in the wrong chamber"
+            "k = {k}, d = {d}: the cell is at y = {y:e}, in the wrong chamber"
         );
     }
 }
