@@ -487,7 +487,64 @@ fix accel gravity on wheel { accel (0 m/s^2, -9.81 m/s^2) }
         v / 0.1,
         (v + w * r) / v
     );
-    assert!((v / 0.1 - 2.0 / 3.0).abs() < 0.01 * 2.0 / 3.0, "final speed {v}");
+    assert!(
+        (v / 0.1 - 2.0 / 3.0).abs() < 0.01 * 2.0 / 3.0,
+        "final speed {v}"
+    );
     // Rolling: the contact point is at rest, v = −ωR (ω clockwise).
-    assert!(((v + w * r) / v).abs() < 1e-3, "still slipping: v {v}, ωR {}", w * r);
+    assert!(
+        ((v + w * r) / v).abs() < 1e-3,
+        "still slipping: v {v}, ωR {}",
+        w * r
+    );
+}
+
+#[test]
+fn dem_rolling_resistance_slows_a_rolling_disk_at_the_analytic_rate() {
+    // The disk of the previous test, with rolling resistance μ_r: once it
+    // rolls, the torque μ_r R |F_n| = μ_r R m g against its rotation
+    // decelerates it at μ_r g / (1 + I/mR²) = ⅔ μ_r g (static friction
+    // keeps it rolling).
+    let text = r#"
+scene rolling {
+  dimension 2
+  timestep 0.5 us
+  duration 40 ms
+}
+type disk { mass 1 mg; radius 0.5 mm }
+type ground { mass 1 kg; radius 10 m; frozen }
+particle floor { at (0 m, -10 m); type ground }
+particle wheel { at (0 mm, 0.4995 mm); type disk; velocity (0.1 m/s, 0 m/s) }
+pair dem contact between wheel, floor { kn 1000 N/m; restitution 0.5; friction 0.3; rolling 0.05 }
+fix accel gravity on wheel { accel (0 m/s^2, -9.81 m/s^2) }
+sensor speed { record velocity; of wheel; component x; every 1 ms }
+"#;
+    let src = model::load_str("rolling.dmp", text).unwrap_or_else(|e| panic!("{:?}", e.1));
+    let m = src.build(&realization(0)).unwrap();
+    let s = run(&m);
+    let v = s.signals().find(|g| g.name == "speed").expect("speed");
+    // Rolling from v0 / (3 μ g) ≈ 11 ms on; fit the slope over 20–35 ms.
+    let pts: Vec<(f64, f64)> = v
+        .times
+        .iter()
+        .zip(&v.values)
+        .filter(|(t, _)| (0.02..=0.035).contains(*t))
+        .map(|(t, x)| (*t, *x))
+        .collect();
+    let k = pts.len() as f64;
+    let (mt, mv) = (
+        pts.iter().map(|p| p.0).sum::<f64>() / k,
+        pts.iter().map(|p| p.1).sum::<f64>() / k,
+    );
+    let slope = pts.iter().map(|p| (p.0 - mt) * (p.1 - mv)).sum::<f64>()
+        / pts.iter().map(|p| (p.0 - mt).powi(2)).sum::<f64>();
+    let want = -2.0 / 3.0 * 0.05 * 9.81;
+    println!(
+        "DEM rolling resistance: deceleration {slope:.5} m/s² against {want:.5} ({:+.2} %)",
+        100.0 * (slope / want - 1.0)
+    );
+    assert!(
+        (slope / want - 1.0).abs() < 0.02,
+        "deceleration {slope} against {want}"
+    );
 }

@@ -124,9 +124,10 @@ pub fn summary(file: &str, m: &Model) -> String {
                 kn,
                 restitution,
                 friction,
+                rolling,
                 reach,
             } => format!(
-                "dem kn {} restitution {restitution} friction {friction} (reach {})",
+                "dem kn {} restitution {restitution} friction {friction} rolling {rolling} (reach {})",
                 si(kn, Dimension::STIFFNESS),
                 si(reach, Dimension::LENGTH)
             ),

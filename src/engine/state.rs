@@ -145,7 +145,12 @@ impl State {
 
     /// Half a kick of the angular velocities, ω += ½Δt τ / I.
     pub fn spin_kick(&mut self, half: f64) {
-        for ((w, t), &k) in self.omega.iter_mut().zip(&self.torque).zip(&self.inv_inertia) {
+        for ((w, t), &k) in self
+            .omega
+            .iter_mut()
+            .zip(&self.torque)
+            .zip(&self.inv_inertia)
+        {
             for c in 0..3 {
                 w[c] += half * t[c] * k;
             }

@@ -105,10 +105,12 @@ impl<'a> Builder<'a> {
             None => Some(1.0),
         };
         let friction = self.optional(p, "friction", Dimension::NONE, scope);
+        let rolling = self.optional(p, "rolling", Dimension::NONE, scope);
         Some(PairStyle::Dem {
             kn: kn?,
             restitution: restitution?,
             friction: friction?,
+            rolling: rolling?,
             reach: 0.0,
         })
     }
@@ -312,6 +314,7 @@ impl<'a> Builder<'a> {
                 kn,
                 restitution,
                 friction,
+                rolling,
                 ..
             } => {
                 // Particles may join a side of types later: count the
@@ -346,6 +349,7 @@ impl<'a> Builder<'a> {
                     kn,
                     restitution,
                     friction,
+                    rolling,
                     reach: radius(self, a, &types.0) + radius(self, b, &types.1),
                 })
             }

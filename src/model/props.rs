@@ -74,6 +74,7 @@ pub(super) mod keys {
         "kn",
         "restitution",
         "friction",
+        "rolling",
     ];
     pub const PAIR_CONDUCTION: &[&str] = &["active", "between", "exclude", "conductance", "rc"];
     pub const FIX_LANGEVIN: &[&str] = &["active", "on", "temperature", "gamma"];

@@ -394,6 +394,10 @@ pub enum PairStyle {
         restitution: f64,
         /// Coulomb friction coefficient, dimensionless (≥ 0).
         friction: f64,
+        /// Rolling resistance μ_r, dimensionless (≥ 0): a torque
+        /// μ_r R* |F_n| against the relative rotation, R* = R_i R_j/(R_i + R_j).
+        #[serde(default)]
+        rolling: f64,
         /// Largest contact distance R_i + R_j over the kernel's pairs, m.
         reach: f64,
     },

@@ -19,6 +19,8 @@ pub struct DemTerm {
     damping: f64,
     /// Coulomb coefficient.
     pub friction: f64,
+    /// Rolling resistance μ_r.
+    pub rolling: f64,
     /// Force and torque on each particle (scratch), N and N·m.
     out: Vec<(V3, V3)>,
 }
@@ -33,11 +35,12 @@ pub fn damping_for(e: f64) -> f64 {
 
 impl DemTerm {
     /// Compile for `n` particles.
-    pub fn new(kn: f64, restitution: f64, friction: f64, n: usize) -> DemTerm {
+    pub fn new(kn: f64, restitution: f64, friction: f64, rolling: f64, n: usize) -> DemTerm {
         DemTerm {
             kn,
             damping: damping_for(restitution),
             friction,
+            rolling,
             out: vec![([0.0; 3], [0.0; 3]); n],
         }
     }
@@ -58,7 +61,7 @@ impl DemTerm {
             omega,
             ..
         } = &*state;
-        let (kn, damping, mu) = (self.kn, self.damping, self.friction);
+        let (kn, damping, mu, mu_r) = (self.kn, self.damping, self.friction, self.rolling);
         let spin = |i: usize| omega.get(i).copied().unwrap_or([0.0; 3]);
         rows(&mut self.out, |i, (f, tq)| {
             *f = [0.0; 3];
@@ -84,7 +87,11 @@ impl DemTerm {
                 let v = [vi[0] - vj[0], vi[1] - vj[1], vi[2] - vj[2]];
                 let vn = v[0] * n[0] + v[1] * n[1] + v[2] * n[2];
                 // A wall (frozen) partner is infinitely heavy.
-                let m = if frozen[j] { mi } else { mi * mass[j] / (mi + mass[j]) };
+                let m = if frozen[j] {
+                    mi
+                } else {
+                    mi * mass[j] / (mi + mass[j])
+                };
                 let gamma = damping * (m * kn).sqrt();
                 let fnorm = kn * (reach - r) - gamma * vn;
                 let mut fc = [fnorm * n[0], fnorm * n[1], fnorm * n[2]];
@@ -110,6 +117,21 @@ impl DemTerm {
                         for c in 0..3 {
                             fc[c] += t[c];
                             tq[c] -= ri * nxt[c];
+                        }
+                    }
+                }
+                if mu_r > 0.0 {
+                    // Against the relative rotation, at most μ_r R* |F_n|;
+                    // below that, viscous, so that it stops a rotation
+                    // without reversing it.
+                    let wj = spin(j);
+                    let w = [wi[0] - wj[0], wi[1] - wj[1], wi[2] - wj[2]];
+                    let s = (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]).sqrt();
+                    if s > 0.0 {
+                        let r_eff = ri * radius[j] / (ri + radius[j]);
+                        let m_r = (gamma * r_eff * r_eff * s).min(mu_r * r_eff * fnorm.abs());
+                        for c in 0..3 {
+                            tq[c] -= m_r * w[c] / s;
                         }
                     }
                 }

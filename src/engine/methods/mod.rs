@@ -56,8 +56,9 @@ impl Method {
                 kn,
                 restitution,
                 friction,
+                rolling,
                 ..
-            } => Kind::Dem(dem::DemTerm::new(kn, restitution, friction, n)),
+            } => Kind::Dem(dem::DemTerm::new(kn, restitution, friction, rolling, n)),
             PairStyle::Conduction {
                 conductance,
                 rc,
@@ -101,7 +102,7 @@ impl Method {
 
     /// Whether it turns the particles it touches.
     pub fn rotates(&self) -> bool {
-        matches!(&self.kind, Kind::Dem(t) if t.friction > 0.0)
+        matches!(&self.kind, Kind::Dem(t) if t.friction > 0.0 || t.rolling > 0.0)
     }
 
     /// Property columns this kernel makes evolve.
