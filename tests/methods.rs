@@ -458,26 +458,35 @@ fn sph_dem_and_langevin_do_not_depend_on_the_thread_count() {
     }
 }
 
+/// A disk launched sliding at 0.1 m/s, without spin, on a flat floor (a
+/// frozen disk of radius 10 m), with friction 0.3 and `extra` contact keys.
+fn rolling_scene(duration: &str, extra: &str, sensor: &str) -> String {
+    format!(
+        r#"
+scene rolling {{
+  dimension 2
+  timestep 0.5 us
+  duration {duration}
+}}
+type disk {{ mass 1 mg; radius 0.5 mm }}
+type ground {{ mass 1 kg; radius 10 m; frozen }}
+particle floor {{ at (0 m, -10 m); type ground }}
+particle wheel {{ at (0 mm, 0.4995 mm); type disk; velocity (0.1 m/s, 0 m/s) }}
+pair dem contact between wheel, floor {{ kn 1000 N/m; restitution 0.5; friction 0.3{extra} }}
+fix accel gravity on wheel {{ accel (0 m/s^2, -9.81 m/s^2) }}
+{sensor}
+"#
+    )
+}
+
 #[test]
 fn dem_friction_turns_a_sliding_disk_into_a_rolling_one() {
     // A disk launched sliding (no spin) on a flat floor (a frozen disk of
     // radius 10 m): friction slows it and spins it up until its surface no
     // longer slips. The torque about the contact point is zero throughout,
     // so it then rolls at v0 / (1 + I/mR²) = 2/3 v0, ω = v/R.
-    let text = r#"
-scene rolling {
-  dimension 2
-  timestep 0.5 us
-  duration 20 ms
-}
-type disk { mass 1 mg; radius 0.5 mm }
-type ground { mass 1 kg; radius 10 m; frozen }
-particle floor { at (0 m, -10 m); type ground }
-particle wheel { at (0 mm, 0.4995 mm); type disk; velocity (0.1 m/s, 0 m/s) }
-pair dem contact between wheel, floor { kn 1000 N/m; restitution 0.5; friction 0.3 }
-fix accel gravity on wheel { accel (0 m/s^2, -9.81 m/s^2) }
-"#;
-    let src = model::load_str("rolling.dmp", text).unwrap_or_else(|e| panic!("{:?}", e.1));
+    let text = rolling_scene("20 ms", "", "");
+    let src = model::load_str("rolling.dmp", &text).unwrap_or_else(|e| panic!("{:?}", e.1));
     let m = src.build(&realization(0)).unwrap();
     let s = run(&m);
     let (v, w) = (s.state.vel[1][0], s.state.omega[1][2]);
@@ -505,21 +514,12 @@ fn dem_rolling_resistance_slows_a_rolling_disk_at_the_analytic_rate() {
     // rolls, the torque μ_r R |F_n| = μ_r R m g against its rotation
     // decelerates it at μ_r g / (1 + I/mR²) = ⅔ μ_r g (static friction
     // keeps it rolling).
-    let text = r#"
-scene rolling {
-  dimension 2
-  timestep 0.5 us
-  duration 40 ms
-}
-type disk { mass 1 mg; radius 0.5 mm }
-type ground { mass 1 kg; radius 10 m; frozen }
-particle floor { at (0 m, -10 m); type ground }
-particle wheel { at (0 mm, 0.4995 mm); type disk; velocity (0.1 m/s, 0 m/s) }
-pair dem contact between wheel, floor { kn 1000 N/m; restitution 0.5; friction 0.3; rolling 0.05 }
-fix accel gravity on wheel { accel (0 m/s^2, -9.81 m/s^2) }
-sensor speed { record velocity; of wheel; component x; every 1 ms }
-"#;
-    let src = model::load_str("rolling.dmp", text).unwrap_or_else(|e| panic!("{:?}", e.1));
+    let text = rolling_scene(
+        "40 ms",
+        "; rolling 0.05",
+        "sensor speed { record velocity; of wheel; component x; every 1 ms }",
+    );
+    let src = model::load_str("rolling.dmp", &text).unwrap_or_else(|e| panic!("{:?}", e.1));
     let m = src.build(&realization(0)).unwrap();
     let s = run(&m);
     let v = s.signals().find(|g| g.name == "speed").expect("speed");

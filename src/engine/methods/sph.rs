@@ -20,7 +20,7 @@ use super::super::kernels::smoothing::Smoothing;
 use super::super::kernels::V3;
 use super::super::neighbors::NeighborList;
 use super::super::state::State;
-use super::rows;
+use super::{near, rows};
 
 /// An SPH kernel ready to evaluate.
 #[derive(Debug, Clone)]
@@ -115,19 +115,14 @@ impl SphTerm {
                     return;
                 }
                 let (mut sw, mut sv) = (0.0, [0.0; 3]);
-                for nb in nl.row(i) {
-                    let j = nb.j as usize;
-                    if nb.kernels & bit == 0 || frozen[j] {
+                for (j, _, r2) in near(nl, bit, i, pos, geom, support2) {
+                    if frozen[j] {
                         continue;
                     }
-                    let d = geom.delta(pos[i], pos[j]);
-                    let r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-                    if r2 < support2 {
-                        let wij = w.w(r2.sqrt());
-                        sw += wij;
-                        for c in 0..3 {
-                            sv[c] += wij * vel[j][c];
-                        }
+                    let wij = w.w(r2.sqrt());
+                    sw += wij;
+                    for c in 0..3 {
+                        sv[c] += wij * vel[j][c];
                     }
                 }
                 if sw > 0.0 {
@@ -146,18 +141,9 @@ impl SphTerm {
             if !member[i] {
                 return;
             }
-            let (xi, vi, ri, pi_r2) = (pos[i], vel[i], rho[i], pr[i]);
+            let (vi, ri, pi_r2) = (vel[i], rho[i], pr[i]);
             let mut acc = [0.0; 3];
-            for nb in nl.row(i) {
-                if nb.kernels & bit == 0 {
-                    continue;
-                }
-                let j = nb.j as usize;
-                let d = geom.delta(xi, pos[j]);
-                let r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-                if r2 >= support2 {
-                    continue;
-                }
+            for (j, d, r2) in near(nl, bit, i, pos, geom, support2) {
                 let g = w.grad_over_r(r2.sqrt());
                 let vj = vel[j];
                 let v = [vi[0] - vj[0], vi[1] - vj[1], vi[2] - vj[2]];
@@ -217,17 +203,8 @@ impl SphTerm {
         let inv_t = 1.0 / self.p.thickness;
         rows(&mut self.drho, |i, rate| {
             *rate = 0.0;
-            let (xi, vi) = (pos[i], vel[i]);
-            for nb in nl.row(i) {
-                if nb.kernels & bit == 0 {
-                    continue;
-                }
-                let j = nb.j as usize;
-                let d = geom.delta(xi, pos[j]);
-                let r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-                if r2 >= support2 {
-                    continue;
-                }
+            let vi = vel[i];
+            for (j, d, r2) in near(nl, bit, i, pos, geom, support2) {
                 let vj = vel[j];
                 let vr = (vi[0] - vj[0]) * d[0] + (vi[1] - vj[1]) * d[1] + (vi[2] - vj[2]) * d[2];
                 *rate += mass[j] * inv_t * w.grad_over_r(r2.sqrt()) * vr;
