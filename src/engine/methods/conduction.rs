@@ -6,7 +6,7 @@ use super::super::geometry::Geometry;
 use super::super::kernels::V3;
 use super::super::neighbors::NeighborList;
 use super::super::state::State;
-use super::{near, rows};
+use super::rows;
 
 /// A conduction kernel ready to evaluate.
 #[derive(Debug, Clone)]
@@ -53,8 +53,15 @@ impl ConductionTerm {
         rows(&mut self.out, |i, rate| {
             *rate = 0.0;
             let mut q = 0.0;
-            for (j, _, _) in near(nl, bit, i, pos, geom, rc2) {
-                q += g * (t[j] - t[i]);
+            for nb in nl.row(i) {
+                if nb.kernels & bit == 0 {
+                    continue;
+                }
+                let j = nb.j as usize;
+                let d = geom.delta(pos[i], pos[j]);
+                if d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < rc2 {
+                    q += g * (t[j] - t[i]);
+                }
             }
             if q != 0.0 {
                 *rate = q / (mass[i] * c[i]);

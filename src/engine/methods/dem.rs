@@ -8,7 +8,7 @@ use super::super::geometry::Geometry;
 use super::super::kernels::V3;
 use super::super::neighbors::NeighborList;
 use super::super::state::State;
-use super::{near, rows};
+use super::rows;
 
 /// A DEM contact kernel ready to evaluate.
 #[derive(Debug, Clone)]
@@ -69,8 +69,14 @@ impl DemTerm {
             if frozen[i] {
                 return;
             }
-            let (vi, ri, mi, wi) = (vel[i], radius[i], mass[i], spin(i));
-            for (j, d, r2) in near(nl, bit, i, pos, geom, f64::INFINITY) {
+            let (xi, vi, ri, mi, wi) = (pos[i], vel[i], radius[i], mass[i], spin(i));
+            for nb in nl.row(i) {
+                if nb.kernels & bit == 0 {
+                    continue;
+                }
+                let j = nb.j as usize;
+                let d = geom.delta(xi, pos[j]);
+                let r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
                 let reach = ri + radius[j];
                 if r2 >= reach * reach || r2 == 0.0 {
                     continue;

@@ -123,30 +123,6 @@ impl Method {
     }
 }
 
-/// The partners j of particle i in the kernel with bit `bit` closer than
-/// √`range2`, with the separation x_i − x_j (m) and its square (m²), in the
-/// row's order.
-#[inline]
-pub(crate) fn near<'a>(
-    nl: &'a NeighborList,
-    bit: u16,
-    i: usize,
-    pos: &'a [V3],
-    geom: &'a Geometry,
-    range2: f64,
-) -> impl Iterator<Item = (usize, V3, f64)> + 'a {
-    let xi = pos[i];
-    nl.row(i)
-        .iter()
-        .filter(move |nb| nb.kernels & bit != 0)
-        .filter_map(move |nb| {
-            let j = nb.j as usize;
-            let d = geom.delta(xi, pos[j]);
-            let r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-            (r2 < range2).then_some((j, d, r2))
-        })
-}
-
 /// Evaluate `row(i)` into `out[i]` for every particle, in fixed chunks.
 pub(crate) fn rows<T, F>(out: &mut [T], row: F)
 where

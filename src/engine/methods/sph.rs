@@ -20,7 +20,7 @@ use super::super::kernels::smoothing::Smoothing;
 use super::super::kernels::V3;
 use super::super::neighbors::NeighborList;
 use super::super::state::State;
-use super::{near, rows};
+use super::rows;
 
 /// An SPH kernel ready to evaluate.
 #[derive(Debug, Clone)]
@@ -115,14 +115,19 @@ impl SphTerm {
                     return;
                 }
                 let (mut sw, mut sv) = (0.0, [0.0; 3]);
-                for (j, _, r2) in near(nl, bit, i, pos, geom, support2) {
-                    if frozen[j] {
+                for nb in nl.row(i) {
+                    let j = nb.j as usize;
+                    if nb.kernels & bit == 0 || frozen[j] {
                         continue;
                     }
-                    let wij = w.w(r2.sqrt());
-                    sw += wij;
-                    for c in 0..3 {
-                        sv[c] += wij * vel[j][c];
+                    let d = geom.delta(pos[i], pos[j]);
+                    let r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+                    if r2 < support2 {
+                        let wij = w.w(r2.sqrt());
+                        sw += wij;
+                        for c in 0..3 {
+                            sv[c] += wij * vel[j][c];
+                        }
                     }
                 }
                 if sw > 0.0 {
@@ -141,9 +146,18 @@ impl SphTerm {
             if !member[i] {
                 return;
             }
-            let (vi, ri, pi_r2) = (vel[i], rho[i], pr[i]);
+            let (xi, vi, ri, pi_r2) = (pos[i], vel[i], rho[i], pr[i]);
             let mut acc = [0.0; 3];
-            for (j, d, r2) in near(nl, bit, i, pos, geom, support2) {
+            for nb in nl.row(i) {
+                if nb.kernels & bit == 0 {
+                    continue;
+                }
+                let j = nb.j as usize;
+                let d = geom.delta(xi, pos[j]);
+                let r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+                if r2 >= support2 {
+                    continue;
+                }
                 let g = w.grad_over_r(r2.sqrt());
                 let vj = vel[j];
                 let v = [vi[0] - vj[0], vi[1] - vj[1], vi[2] - vj[2]];
@@ -203,8 +217,17 @@ impl SphTerm {
         let inv_t = 1.0 / self.p.thickness;
         rows(&mut self.drho, |i, rate| {
             *rate = 0.0;
-            let vi = vel[i];
-            for (j, d, r2) in near(nl, bit, i, pos, geom, support2) {
+            let (xi, vi) = (pos[i], vel[i]);
+            for nb in nl.row(i) {
+                if nb.kernels & bit == 0 {
+                    continue;
+                }
+                let j = nb.j as usize;
+                let d = geom.delta(xi, pos[j]);
+                let r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+                if r2 >= support2 {
+                    continue;
+                }
                 let vj = vel[j];
                 let vr = (vi[0] - vj[0]) * d[0] + (vi[1] - vj[1]) * d[1] + (vi[2] - vj[2]) * d[2];
                 *rate += mass[j] * inv_t * w.grad_over_r(r2.sqrt()) * vr;
