@@ -167,7 +167,7 @@ impl Simulation {
             state.enable_rotation(model.scene.dimension);
         }
         let properties = Properties::new(model, &forces.methods);
-        properties.prepare(&mut state, &active_at_start(model));
+        properties.prepare(&mut state, &active);
         let (gamma, flow) = mobility(&forces, &thermostats, n, &active);
         let integrator = model.scene.integrator;
         let weight = match integrator {
@@ -692,10 +692,6 @@ fn mobility(
         }
     }
     (gamma, flow)
-}
-
-fn active_at_start(model: &Model) -> Vec<bool> {
-    model.interactions.iter().map(|i| i.active).collect()
 }
 
 /// Half kick of velocity Verlet: v += ½ dt F w, with w = 1/m (m/s).
