@@ -195,6 +195,11 @@ fn the_bayes_floor_of_the_overlapping_case_is_22_5_percent() {
     let floor =
         experiment::bayes_floor(&src, None, "k_cell", &pops).expect("both populations are uniform");
     assert!((floor - 0.225).abs() < 1e-9, "floor {floor}");
+    // The rule itself: soft below the overlap and in it (where soft's
+    // density 1/0.9 fJ⁻¹ beats rigid's 1/1.0), rigid above it.
+    let rule = experiment::BayesRule::of(&src, None, "k_cell", &pops).expect("uniform");
+    let decide = |k: f64| rule.decide(k * 1e-15);
+    assert_eq!((decide(4.2), decide(4.8), decide(4.96), decide(5.4)), (0, 0, 1, 1));
     // Case 1's populations do not overlap.
     let Ok(src) = model::load(Path::new("scenes/sorter_case1.dmp")) else {
         panic!("case 1 loads")

@@ -17,8 +17,9 @@ use serde_json::{json, Value};
 /// Steps per scene: enough to exercise every interaction and record frames.
 fn steps_for(name: &str, scene_steps: u64) -> u64 {
     match name {
-        // Past the fingerprint's first frames (40 ms = 2000 steps).
-        n if n.starts_with("sorter_case") => 3_000,
+        // Past the fingerprint's first two frames, means over (30, 48] ms
+        // and (48, 66] ms (3 300 steps).
+        n if n.starts_with("sorter_case") => 3_400,
         // Past its switch at 2 ms (40 000 steps); two particles are cheap.
         "tether_switch" => scene_steps,
         // 4 500 particles: enough to see the column start to fall.

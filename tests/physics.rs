@@ -288,3 +288,34 @@ pair soft contact between all, all {{ A 5e-15 J; rc 2 um }}
     assert!(ea > 0.0);
     assert!((ea - eb).abs() <= 1e-12 * ea, "{ea:e} vs {eb:e}");
 }
+
+#[test]
+fn a_mean_sensor_averages_the_steps_of_each_frame_interval() {
+    // A free bead at 1 mm/s: x = v dt n at step n. An instant frame at step
+    // m reads v dt m; a mean frame reads the mean over steps (m − 10, m],
+    // v dt (m − 4.5), except the first (m = 5), which has only steps 0..=5.
+    let m = single(
+        "sensor now { record position; of p; component x; start 5 us; every 10 us; frames 5 }\n\
+         sensor avg { record position; of p; component x; start 5 us; every 10 us; frames 5; sample mean }",
+        "1 us",
+        100,
+    );
+    let mut s = sim(&m);
+    s.run(|_| {}).unwrap();
+    let sig: Vec<_> = s.signals().collect();
+    let (now, avg) = (&sig[0], &sig[1]);
+    assert_eq!((now.frames(), avg.frames()), (5, 5));
+    let step = 1e-3 * 1e-6; // v dt, m
+    for f in 0..5 {
+        let at = 5.0 + 10.0 * f as f64;
+        let mean = if f == 0 { 2.5 } else { at - 4.5 };
+        assert_eq!(now.times[f], avg.times[f]);
+        assert!((now.values[f] - step * at).abs() < 1e-9 * step * at);
+        assert!(
+            (avg.values[f] - step * mean).abs() < 1e-9 * step * mean,
+            "frame {f}: mean {} against {}",
+            avg.values[f],
+            step * mean
+        );
+    }
+}

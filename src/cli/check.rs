@@ -169,6 +169,10 @@ pub fn summary(file: &str, m: &Model) -> String {
             Some(f) => format!("{f} frames"),
             None => "until the end".into(),
         };
+        let frames = match x.sample {
+            crate::model::Sampling::Instant => frames,
+            crate::model::Sampling::Mean => format!("{frames} (means)"),
+        };
         let _ = writeln!(
             s,
             "  sensor     {}: {} of {} particles, {} channels, {frames} every {} from {}{}",

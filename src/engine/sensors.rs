@@ -1,6 +1,6 @@
 //! Sensors: quantities recorded into named signals during a run.
 
-use crate::model::{Reduce, Sensor, SensorComponent, SensorQuantity};
+use crate::model::{Reduce, Sampling, Sensor, SensorComponent, SensorQuantity};
 
 use super::kernels::V3;
 use super::state::State;
@@ -36,6 +36,12 @@ pub struct Recorder {
     pub column: Option<usize>,
     /// The recording.
     pub signal: Signal,
+    /// For `sample mean`: the running sum of the current frame's interval.
+    acc: Vec<f64>,
+    /// Steps summed into `acc`.
+    count: u64,
+    /// One step's values, before they are summed (capacity: the channels).
+    scratch: Vec<f64>,
 }
 
 impl Recorder {
@@ -98,6 +104,9 @@ impl Recorder {
                 times: Vec::with_capacity(frames),
                 values: Vec::with_capacity(frames * sensor.channels),
             },
+            acc: vec![0.0; sensor.channels],
+            count: 0,
+            scratch: Vec::with_capacity(sensor.channels),
         }
     }
 
@@ -106,10 +115,7 @@ impl Recorder {
     pub fn due(&self, n: u64) -> bool {
         n >= self.first
             && (n - self.first).is_multiple_of(self.sensor.every_steps)
-            && self
-                .sensor
-                .frames
-                .is_none_or(|f| (self.signal.times.len() as u64) < f)
+            && !self.complete()
     }
 
     /// Whether every frame has been recorded.
@@ -119,9 +125,45 @@ impl Recorder {
             .is_some_and(|f| self.signal.times.len() as u64 >= f)
     }
 
-    /// Record one frame.
-    pub fn record(&mut self, state: &State, time: f64, dim: usize) {
-        self.signal.times.push(time);
+    /// Observe step `n` (at `time`): record a frame if one is due; for
+    /// `sample mean`, add the step to the current frame's interval first.
+    /// Never allocates.
+    pub fn observe(&mut self, n: u64, state: &State, time: f64, dim: usize) {
+        match self.sensor.sample {
+            Sampling::Instant => {
+                if self.due(n) {
+                    self.signal.times.push(time);
+                    let mut out = std::mem::take(&mut self.signal.values);
+                    self.sample(state, dim, &mut out);
+                    self.signal.values = out;
+                }
+            }
+            Sampling::Mean => {
+                // The interval of the frame at step m is (m − every, m].
+                if self.complete() || n + self.sensor.every_steps <= self.first {
+                    return;
+                }
+                let mut scratch = std::mem::take(&mut self.scratch);
+                scratch.clear();
+                self.sample(state, dim, &mut scratch);
+                for (a, v) in self.acc.iter_mut().zip(&scratch) {
+                    *a += v;
+                }
+                self.scratch = scratch;
+                self.count += 1;
+                if self.due(n) {
+                    self.signal.times.push(time);
+                    let c = self.count as f64;
+                    self.signal.values.extend(self.acc.iter().map(|a| a / c));
+                    self.acc.fill(0.0);
+                    self.count = 0;
+                }
+            }
+        }
+    }
+
+    /// Append one step's values, channel by channel, to `out`.
+    fn sample(&self, state: &State, dim: usize, out: &mut Vec<f64>) {
         let s = &self.sensor;
         let vector = |i: usize| -> V3 {
             match s.quantity {
@@ -155,7 +197,6 @@ impl Recorder {
                 out.push((v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt())
             }
         };
-        let out = &mut self.signal.values;
         match s.reduce {
             Reduce::None => {
                 for &i in &s.of {

@@ -26,7 +26,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use crate::model::SceneSource;
 use crate::neural::Trained;
 
-pub use report::{bayes_floor, markdown, Judged, Report, Routing};
+pub use report::{bayes_floor, markdown, BayesRule, Judged, Report, Routing};
 pub use simulate::{network_hash, simulate, ClosedLoop};
 pub use stream::StageTiming;
 
@@ -326,7 +326,7 @@ pub fn run(
         .map(|r| r.expect("every run is done"))
         .collect();
     let (tr, va) = runs.split_at(train);
-    let floor = bayes_floor(src, opts.seed, &e.target, &pops);
+    let bayes = BayesRule::of(src, opts.seed, &e.target, &pops);
     let report = report::judge(
         &e.name,
         pops,
@@ -334,7 +334,7 @@ pub fn run(
         stages.iter().map(|s| s.stage).collect(),
         tr,
         va,
-        floor,
+        bayes.as_ref(),
     );
     timing.stages = stages;
     let json = serde_json::to_vec_pretty(&report).map_err(std::io::Error::other)?;

@@ -75,6 +75,11 @@ pub struct Report {
     /// the target could reach, when both populations draw it uniformly
     /// (equal priors): half the overlap integral of min(p_soft, p_rigid).
     pub bayes_floor: Option<f64>,
+    /// What that best rule, given each validation cell's true target,
+    /// misclassifies on these validation cells: the floor is an
+    /// expectation, about which a sample of n cells scatters by
+    /// √(f (1 − f) / n) (±3.4 % for f = 22.5 %, n = 150).
+    pub bayes_rule_on_validation: Option<f64>,
     /// Every validation run.
     pub validation: Vec<Judged>,
 }
@@ -87,7 +92,7 @@ pub fn judge(
     stages: Vec<Stage>,
     train: &[RunResult],
     validation: &[RunResult],
-    bayes_floor: Option<f64>,
+    bayes: Option<&BayesRule>,
 ) -> Report {
     let loss = |rs: &[RunResult]| {
         let x: Vec<Vec<f64>> = rs
@@ -105,6 +110,7 @@ pub fn judge(
     let mut confusion = [[0usize; 2]; 2];
     let mut wrong_pop = 0;
     let mut wrong_true = 0;
+    let mut wrong_bayes = 0;
     let closed = !validation.is_empty() && validation.iter().all(|r| r.closed_loop.is_some());
     let routed = closed
         && validation.iter().all(|r| {
@@ -134,6 +140,9 @@ pub fn judge(
             confusion[label][class] += 1;
             wrong_pop += usize::from(class != label);
             wrong_true += usize::from((predicted >= 0.5) != (truth >= 0.5));
+            if let Some(b) = bayes {
+                wrong_bayes += usize::from(b.decide(r.target) != label);
+            }
             let region = r.closed_loop.as_ref().and_then(|c| c.region.clone());
             if routed {
                 let at = region
@@ -167,44 +176,86 @@ pub fn judge(
         error_by_true_target: wrong_true as f64 / n,
         confusion,
         routing: routed.then_some(routing),
-        bayes_floor,
+        bayes_floor: bayes.map(BayesRule::floor),
+        bayes_rule_on_validation: bayes.map(|_| wrong_bayes as f64 / n),
         validation: judged,
     }
 }
 
-/// The Bayes floor of two populations whose target is uniform on an
-/// interval each: with equal priors, the best rule errs on half the overlap
-/// of the two densities, ½ ∫ min(p₁, p₂) dk.
+/// The best classifier of two populations whose target is uniform on an
+/// interval each, given the target alone, with equal priors.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BayesRule {
+    /// Each population's interval (lo, hi), in population order.
+    pub ranges: [(f64, f64); 2],
+}
+
+impl BayesRule {
+    /// The rule of the experiment's two populations, when the scene draws
+    /// the target uniformly for each; `None` otherwise.
+    pub fn of(
+        src: &SceneSource,
+        seed: Option<u64>,
+        target: &str,
+        pops: &[String],
+    ) -> Option<BayesRule> {
+        let mut ranges = Vec::new();
+        for p in pops {
+            let r = Realization {
+                seed,
+                run_index: None,
+                population: Some(p.clone()),
+            };
+            let m = src.build(&r).ok()?;
+            match m
+                .parameters
+                .iter()
+                .find(|q| q.name == target)?
+                .distribution?
+            {
+                crate::model::Distribution::Uniform { lo, hi } if hi > lo => {
+                    ranges.push((lo, hi))
+                }
+                _ => return None,
+            }
+        }
+        let [a, b] = ranges[..] else {
+            return None;
+        };
+        Some(BayesRule { ranges: [a, b] })
+    }
+
+    /// The expected error of the rule: half the overlap of the two
+    /// densities, ½ ∫ min(p₁, p₂) dk.
+    pub fn floor(&self) -> f64 {
+        let [(a0, a1), (b0, b1)] = self.ranges;
+        let overlap = (a1.min(b1) - a0.max(b0)).max(0.0);
+        let density = (1.0 / (a1 - a0)).min(1.0 / (b1 - b0));
+        0.5 * overlap * density
+    }
+
+    /// The population (0 or 1) the rule assigns to target `k`: the one of
+    /// higher density there (the first on a tie, or where neither reaches).
+    pub fn decide(&self, k: f64) -> usize {
+        let density = |(lo, hi): (f64, f64)| {
+            if (lo..=hi).contains(&k) {
+                1.0 / (hi - lo)
+            } else {
+                0.0
+            }
+        };
+        usize::from(density(self.ranges[1]) > density(self.ranges[0]))
+    }
+}
+
+/// The Bayes floor of two uniform populations (see [`BayesRule::floor`]).
 pub fn bayes_floor(
     src: &SceneSource,
     seed: Option<u64>,
     target: &str,
     pops: &[String],
 ) -> Option<f64> {
-    let mut ranges = Vec::new();
-    for p in pops {
-        let r = Realization {
-            seed,
-            run_index: None,
-            population: Some(p.clone()),
-        };
-        let m = src.build(&r).ok()?;
-        match m
-            .parameters
-            .iter()
-            .find(|q| q.name == target)?
-            .distribution?
-        {
-            crate::model::Distribution::Uniform { lo, hi } if hi > lo => ranges.push((lo, hi)),
-            _ => return None,
-        }
-    }
-    let [(a0, a1), (b0, b1)] = ranges[..] else {
-        return None;
-    };
-    let overlap = (a1.min(b1) - a0.max(b0)).max(0.0);
-    let density = (1.0 / (a1 - a0)).min(1.0 / (b1 - b0));
-    Some(0.5 * overlap * density)
+    BayesRule::of(src, seed, target, pops).map(|b| b.floor())
 }
 
 fn pct(x: f64) -> String {
@@ -276,6 +327,14 @@ pub fn markdown(r: &Report) -> String {
         "| Bayes floor by population label | {} |",
         r.bayes_floor.map_or("—".to_string(), pct)
     );
+    if let Some(b) = r.bayes_rule_on_validation {
+        let _ = writeln!(
+            s,
+            "| that best rule, given the true target, on these validation cells | {} ({} of {n}) |",
+            pct(b),
+            wrong(b)
+        );
+    }
     let p = &r.populations;
     let _ = writeln!(
         s,

@@ -95,6 +95,7 @@ pub(super) mod keys {
         "start",
         "component",
         "reduce",
+        "sample",
     ];
     pub const NETWORK: &[&str] = &["normalize", "layer"];
     pub const LAYER: &[&str] = &["from", "size", "activation"];

@@ -806,6 +806,14 @@ impl<'a> Builder<'a> {
             },
             None => Some(Reduce::None),
         };
+        let sample = match p.get(self, "sample") {
+            Some(x) => match self.prop_keyword(x, &["instant", "mean"]) {
+                Some("mean") => Some(Sampling::Mean),
+                Some(_) => Some(Sampling::Instant),
+                None => None,
+            },
+            None => Some(Sampling::Instant),
+        };
         p.finish(self);
         let (
             Some(quantity),
@@ -815,7 +823,8 @@ impl<'a> Builder<'a> {
             Some(start),
             Some(component),
             Some(reduce),
-        ) = (quantity, of, every, frames, start, component, reduce)
+            Some(sample),
+        ) = (quantity, of, every, frames, start, component, reduce, sample)
         else {
             return;
         };
@@ -880,6 +889,7 @@ impl<'a> Builder<'a> {
             quantity,
             component,
             reduce,
+            sample,
             of,
             start,
             every,

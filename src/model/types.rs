@@ -608,6 +608,19 @@ pub enum Reduce {
     Min,
 }
 
+/// What a sensor's frame holds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Sampling {
+    /// The value at the frame's step.
+    Instant,
+    /// The mean over the `every` steps that end at the frame's step (fewer
+    /// for a first frame closer than `every` to the run's start): what an
+    /// integrating instrument reads, and free of the aliasing of a pulse
+    /// shorter than a few frames.
+    Mean,
+}
+
 /// A recorder.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Sensor {
@@ -619,6 +632,8 @@ pub struct Sensor {
     pub component: SensorComponent,
     /// Combination over the particles.
     pub reduce: Reduce,
+    /// Instantaneous frames, or means over each frame's interval.
+    pub sample: Sampling,
     /// Particles read, in channel order.
     pub of: Vec<u32>,
     /// Time of the first frame, s.
