@@ -58,6 +58,10 @@ pub struct Report {
     pub training_stages: Vec<Stage>,
     /// Training loss (the experiment's loss function) after the last epoch.
     pub train_loss: f64,
+    /// With `restarts` > 1: each start's final training loss, in order.
+    pub restart_losses: Vec<f64>,
+    /// The start that was kept (lowest final training loss).
+    pub kept_start: usize,
     /// Mean squared error of the trained network on the normalised
     /// validation targets.
     pub validation_loss: f64,
@@ -171,6 +175,8 @@ pub fn judge(
         populations: pops,
         training_stages: stages,
         train_loss: trained.loss_history.last().copied().unwrap_or(f64::NAN),
+        restart_losses: trained.restart_losses.clone(),
+        kept_start: trained.kept_start,
         validation_loss: loss(validation),
         error_by_population: wrong_pop as f64 / n,
         error_by_true_target: wrong_true as f64 / n,
@@ -281,6 +287,20 @@ pub fn markdown(r: &Report) -> String {
         "| training stages (while simulations ran) | {} |",
         stages.join(", then ")
     );
+    if r.restart_losses.len() > 1 {
+        let losses: Vec<String> = r
+            .restart_losses
+            .iter()
+            .map(|l| format!("{l:.2e}"))
+            .collect();
+        let _ = writeln!(
+            s,
+            "| starts trained (final training losses); the lowest kept | {} ({}); start {} |",
+            r.restart_losses.len(),
+            losses.join(", "),
+            r.kept_start
+        );
+    }
     let _ = writeln!(
         s,
         "| final training loss (the experiment's loss) | {:.4e} |",

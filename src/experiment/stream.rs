@@ -122,6 +122,7 @@ mod tests {
                 },
                 learning_rate: 0.01,
                 loss: Loss::Mse,
+                restarts: 1,
             },
             outcome: None,
         };

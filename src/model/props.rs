@@ -120,6 +120,7 @@ pub(super) mod keys {
         "momentum",
         "optimizer",
         "loss",
+        "restarts",
     ];
 }
 

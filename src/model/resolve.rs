@@ -1521,6 +1521,7 @@ impl<'a> Builder<'a> {
                 },
                 learning_rate: 0.01,
                 loss: Loss::Mse,
+                restarts: 1,
             }),
             [t, ..] => self.training(t, scope),
         };
@@ -1636,6 +1637,10 @@ impl<'a> Builder<'a> {
             },
             None => Some(Loss::Mse),
         };
+        let restarts = match p.get(self, "restarts") {
+            Some(r) => self.prop_count(r, 1, 1000, scope),
+            None => Some(1),
+        };
         p.finish(self);
         Some(Training {
             batch: batch? as usize,
@@ -1643,6 +1648,7 @@ impl<'a> Builder<'a> {
             optimizer: optimizer?,
             learning_rate: lr?,
             loss: loss?,
+            restarts: restarts? as usize,
         })
     }
 }

@@ -795,6 +795,10 @@ pub struct Training {
     pub learning_rate: f64,
     /// Loss.
     pub loss: Loss,
+    /// Networks trained side by side from different initial weights (≥ 1);
+    /// the one with the lowest final training loss is kept, so that one
+    /// start stuck on a plateau (a constant output) does not decide.
+    pub restarts: usize,
 }
 
 /// One population of an experiment: parameter definitions replaced for its runs.

@@ -35,8 +35,14 @@ pub struct Trained {
     pub inputs: MinMax,
     /// Target normalisation (eq. 6), fitted on the training targets.
     pub targets: MinMax,
-    /// Mean loss after each epoch.
+    /// Mean loss after each epoch (of the start that was kept).
     pub loss_history: Vec<f64>,
+    /// With `restarts` > 1: each start's final training loss, in order.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub restart_losses: Vec<f64>,
+    /// The start that was kept (0 without restarts).
+    #[serde(default)]
+    pub kept_start: usize,
 }
 
 impl Trained {
@@ -153,6 +159,7 @@ mod tests {
             },
             learning_rate: 0.05,
             loss: Loss::CrossEntropy,
+            restarts: 1,
         };
         (net, training)
     }
@@ -198,5 +205,37 @@ mod tests {
         std::fs::remove_file(&path).unwrap();
         assert_eq!(a, c, "a saved network loads back the same");
         assert_eq!(a.predict(&[1.0, 0.0]), c.predict(&[1.0, 0.0]));
+    }
+
+    #[test]
+    fn restarts_keep_the_start_with_the_lowest_training_loss() {
+        let (net, training) = xor_net();
+        let xs = vec![
+            vec![0.0, 0.0],
+            vec![0.0, 1.0],
+            vec![1.0, 0.0],
+            vec![1.0, 1.0],
+        ];
+        let ts = vec![vec![0.0], vec![1.0], vec![1.0], vec![0.0]];
+        let short = Training {
+            epochs: 30,
+            ..training
+        };
+        let one = train(&net, &short, Normalize::None, &xs, &ts, 7, "h");
+        let four = Training {
+            restarts: 4,
+            ..short
+        };
+        let best = train(&net, &four, Normalize::None, &xs, &ts, 7, "h");
+        let l = &best.restart_losses;
+        assert_eq!(l.len(), 4);
+        // Start 0 is plain training with the same seed.
+        assert_eq!(l[0], *one.loss_history.last().unwrap());
+        let low = l.iter().copied().fold(f64::INFINITY, f64::min);
+        assert_eq!(*best.loss_history.last().unwrap(), low);
+        assert_eq!(l[best.kept_start], low);
+        // The starts differ (else the choice would mean nothing).
+        assert!(l.iter().any(|&x| x != l[0]), "{l:?}");
+        assert!(one.restart_losses.is_empty());
     }
 }

@@ -59,23 +59,47 @@ pub fn schedule(train: usize, batch: usize, epochs: usize) -> Vec<Stage> {
     out
 }
 
-/// A network being trained, stage after stage.
-pub struct Trainer {
-    name: String,
+/// One start of the network: its weights, optimiser state, shuffling
+/// stream and loss history.
+struct Start {
     mlp: Mlp,
     opt: optim::Optim,
     rng: ChaCha8Rng,
+    history: Vec<f64>,
+}
+
+impl Start {
+    /// The loss after the last epoch (+∞ before any, or if it is NaN), by
+    /// which the kept start is chosen.
+    fn final_loss(&self) -> f64 {
+        match self.history.last() {
+            Some(l) if !l.is_nan() => *l,
+            _ => f64::INFINITY,
+        }
+    }
+}
+
+/// The seed of start `r`: start 0 uses the experiment's seed itself, so
+/// that `restarts 1` is plain training.
+fn start_seed(seed: u64, r: usize) -> u64 {
+    seed.wrapping_add((r as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15))
+}
+
+/// A network being trained, stage after stage, from one or more starts.
+pub struct Trainer {
+    name: String,
+    starts: Vec<Start>,
     loss: LossKind,
     batch: usize,
     input_normalize: Normalize,
     target_normalize: Normalize,
     inputs: MinMax,
     targets: MinMax,
-    history: Vec<f64>,
 }
 
 impl Trainer {
-    /// A fresh network as the scene declares it, weights drawn from `seed`.
+    /// Fresh networks as the scene declares them (`training.restarts` of
+    /// them), weights drawn from `seed` and seeds derived from it.
     pub fn new(
         net: &Network,
         training: &Training,
@@ -84,12 +108,21 @@ impl Trainer {
     ) -> Trainer {
         let sizes: Vec<usize> = net.layers.iter().map(|l| l.size).collect();
         let acts: Vec<_> = net.layers.iter().skip(1).map(|l| l.activation).collect();
-        let mlp = Mlp::new(&sizes, &acts, seed);
-        let opt = optim::Optim::new(training.optimizer, training.learning_rate, &mlp);
+        let starts = (0..training.restarts.max(1))
+            .map(|r| {
+                let seed = start_seed(seed, r);
+                let mlp = Mlp::new(&sizes, &acts, seed);
+                Start {
+                    opt: optim::Optim::new(training.optimizer, training.learning_rate, &mlp),
+                    rng: ChaCha8Rng::seed_from_u64(seed ^ 0x5eed_5eed),
+                    history: Vec::new(),
+                    mlp,
+                }
+            })
+            .collect();
         Trainer {
             name: net.name.clone(),
-            opt,
-            rng: ChaCha8Rng::seed_from_u64(seed ^ 0x5eed_5eed),
+            starts,
             loss: match training.loss {
                 Loss::Mse => LossKind::Mse,
                 Loss::CrossEntropy => LossKind::CrossEntropy,
@@ -99,13 +132,11 @@ impl Trainer {
             target_normalize,
             inputs: MinMax::identity(sizes[0]),
             targets: MinMax::identity(*sizes.last().unwrap_or(&1)),
-            history: Vec::new(),
-            mlp,
         }
     }
 
-    /// Refit the normalisations on these raw samples and train on them for
-    /// `epochs` epochs of shuffled mini-batches.
+    /// Refit the normalisations on these raw samples and train every start
+    /// on them for `epochs` epochs of shuffled mini-batches.
     pub fn stage(&mut self, inputs: &[&[f64]], targets: &[&[f64]], epochs: usize) {
         if self.input_normalize == Normalize::MinMax {
             self.inputs = MinMax::fit(inputs);
@@ -118,27 +149,46 @@ impl Trainer {
         let all_x: Vec<&[f64]> = xs.iter().map(|v| v.as_slice()).collect();
         let all_t: Vec<&[f64]> = ts.iter().map(|v| v.as_slice()).collect();
         let mut order: Vec<usize> = (0..xs.len()).collect();
-        for _ in 0..epochs {
-            order.shuffle(&mut self.rng);
-            for batch in order.chunks(self.batch) {
-                let bx: Vec<&[f64]> = batch.iter().map(|&i| all_x[i]).collect();
-                let bt: Vec<&[f64]> = batch.iter().map(|&i| all_t[i]).collect();
-                let (_, g) = self.mlp.loss_and_grad(&bx, &bt, self.loss);
-                self.opt.update(&mut self.mlp, &g);
+        for st in &mut self.starts {
+            for _ in 0..epochs {
+                order.shuffle(&mut st.rng);
+                for batch in order.chunks(self.batch) {
+                    let bx: Vec<&[f64]> = batch.iter().map(|&i| all_x[i]).collect();
+                    let bt: Vec<&[f64]> = batch.iter().map(|&i| all_t[i]).collect();
+                    let (_, g) = st.mlp.loss_and_grad(&bx, &bt, self.loss);
+                    st.opt.update(&mut st.mlp, &g);
+                }
+                st.history.push(st.mlp.loss(&all_x, &all_t, self.loss));
             }
-            self.history.push(self.mlp.loss(&all_x, &all_t, self.loss));
         }
     }
 
-    /// The trained network, tagged with the scene it was trained on.
+    /// The trained network, tagged with the scene it was trained on: of the
+    /// starts, the one with the lowest final training loss (the first on a
+    /// tie). The validation set plays no part in the choice.
     pub fn finish(self, scene_hash: &str) -> Trained {
+        let restart_losses: Vec<f64> = self.starts.iter().map(Start::final_loss).collect();
+        let kept = (0..self.starts.len())
+            .min_by(|&a, &b| restart_losses[a].total_cmp(&restart_losses[b]))
+            .unwrap_or(0);
+        let best = self
+            .starts
+            .into_iter()
+            .nth(kept)
+            .expect("a trainer has at least one start");
         Trained {
             name: self.name,
             scene_hash: scene_hash.to_string(),
-            mlp: self.mlp,
+            mlp: best.mlp,
             inputs: self.inputs,
             targets: self.targets,
-            loss_history: self.history,
+            loss_history: best.history,
+            restart_losses: if restart_losses.len() > 1 {
+                restart_losses
+            } else {
+                Vec::new()
+            },
+            kept_start: kept,
         }
     }
 }
