@@ -120,6 +120,8 @@ fn constant_network(m: &Model, output: f64) -> dmp::neural::Trained {
         inputs: dmp::neural::MinMax::identity(165),
         targets: dmp::neural::MinMax::identity(1),
         loss_history: vec![],
+        restart_losses: vec![],
+        kept_start: 0,
     }
 }
 
@@ -141,8 +143,8 @@ fn the_network_opens_the_gate_it_chooses_and_the_cell_enters_that_chamber() {
         sim.attach(&m, constant_network(&m, output)).unwrap();
         sim.run(|_| {}).unwrap();
         let fired = sim.brains[0].fired_at.expect("the network fired");
-        // After the fingerprint's last frame (40 ms + 14 × 18 ms).
-        assert_eq!(fired as f64 * m.scene.timestep, 0.292);
+        // After the fingerprint's last frame (48 ms + 14 × 18 ms).
+        assert_eq!(fired as f64 * m.scene.timestep, 0.3);
         let c = cell.iter().fold([0.0; 2], |a, &i| {
             [a[0] + sim.state.pos[i][0], a[1] + sim.state.pos[i][1]]
         });
