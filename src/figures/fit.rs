@@ -28,6 +28,7 @@ pub fn draw(t: &Trained, rs: &[RunResult], what: &str) -> std::io::Result<Vec<u8
             .configure_mesh()
             .light_line_style(WHITE)
             .x_desc("run (in order)")
+            .x_label_formatter(&|x| format!("{}", x.round() as i64))
             .y_desc("k*")
             .label_style(("sans-serif", 14))
             .draw()
