@@ -548,3 +548,48 @@ fn dem_rolling_resistance_slows_a_rolling_disk_at_the_analytic_rate() {
         "deceleration {slope} against {want}"
     );
 }
+
+#[test]
+fn a_particle_that_changes_type_leaves_the_thermostat_and_holds_of_its_old_type() {
+    // Two beads start as `liquid` below the threshold, so both switch to
+    // `ice` after the first step. The bath is written for `liquid`, the
+    // hold for `ice` (empty at the start): after the switch no noise may
+    // reach the beads (they fly free, at constant velocity) and the hold
+    // must set their temperature. The third bead is held as `warm` and
+    // stays in the bath.
+    let text = r#"
+scene t { dimension 2; timestep 1 us; steps 40 }
+type liquid { mass 1e-15 kg; temperature = 250 K }
+type ice { mass 1e-15 kg; temperature = 250 K }
+type warm { mass 1e-15 kg; temperature = 300 K }
+line beads { from (0 um, 0 um); to (10 um, 0 um); count 2; type liquid }
+particle w { at (0 um, 10 um); type warm }
+fix langevin bath on type(liquid) + type(warm) { temperature 300 K; gamma 1e-9 kg/s }
+fix hold cold on type(ice) { temperature = 100 K }
+transition freeze from liquid to ice when temperature < 273 K
+"#;
+    let src = model::load_str("retype.dmp", text).unwrap_or_else(|e| panic!("{:?}", e.1));
+    let m = src
+        .build(&realization(0))
+        .unwrap_or_else(|d| panic!("{}", src.sources.render(&d, false)));
+    let mut s = Simulation::new(&m).unwrap_or_else(|e| panic!("{e}"));
+    let col = m
+        .particles
+        .properties
+        .iter()
+        .position(|c| c.name == "temperature")
+        .expect("a temperature column");
+    s.step().unwrap();
+    s.step().unwrap();
+    let v1: Vec<[f64; 3]> = s.state.vel.clone();
+    for _ in 0..20 {
+        s.step().unwrap();
+    }
+    for i in 0..2 {
+        assert_eq!(s.state.kind[i], 1, "bead {i} is ice");
+        assert_eq!(s.state.vel[i], v1[i], "bead {i} still feels the liquid's bath");
+        assert_eq!(s.state.props[col][i], 100.0, "the ice hold missed bead {i}");
+    }
+    assert_ne!(s.state.vel[2], v1[2], "the warm bead left the bath");
+    assert_eq!(s.state.props[col][2], 300.0);
+}

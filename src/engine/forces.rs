@@ -191,6 +191,16 @@ fn members(s: &Selection, n: usize) -> Vec<u32> {
     }
 }
 
+/// A list written as types is kept sorted, so that particles changing type
+/// can join and leave it by binary search (its order does not matter: each
+/// particle is acted on alone).
+pub(crate) fn sorted_if_typed(mut on: Vec<u32>, types: &Option<Vec<u32>>) -> Vec<u32> {
+    if types.is_some() {
+        on.sort_unstable();
+    }
+    on
+}
+
 impl Forces {
     /// Compile a model's interactions. Returns the forces and the pair
     /// topology the neighbour list needs.
@@ -299,7 +309,7 @@ impl Forces {
                 )
             })
             .map(|f| FixTerm {
-                on: members(&f.on, n),
+                on: sorted_if_typed(members(&f.on, n), &f.on_types),
                 types: f.on_types.clone(),
                 style: f.style,
                 interaction: f.interaction,

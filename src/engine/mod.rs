@@ -399,6 +399,14 @@ impl Simulation {
     /// What particles changing type invalidates: the mobile list, the
     /// constraint weights, the neighbour list's kernel masks.
     fn retyped(&mut self) -> Result<(), EngineError> {
+        // Langevin fixes and holds written as types follow the particles
+        // too (the kernels and other fixes did so in `Transitions::apply`).
+        for &(p, from, to) in &self.transitions.changes {
+            for t in &mut self.thermostats {
+                transitions::follow(&mut t.on, t.types.as_deref(), p, from, to);
+            }
+            self.properties.retype(p, from, to);
+        }
         let s = &mut self.state;
         s.mobile.clear();
         s.mobile

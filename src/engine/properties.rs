@@ -14,6 +14,7 @@ use super::state::State;
 struct Hold {
     interaction: u32,
     on: Vec<u32>,
+    types: Option<Vec<u32>>,
     column: usize,
     value: f64,
 }
@@ -42,10 +43,14 @@ impl Properties {
             .filter_map(|f| match f.style {
                 FixStyle::Hold { property, value } => Some(Hold {
                     interaction: f.interaction,
-                    on: match &f.on {
-                        Selection::All => (0..n).collect(),
-                        Selection::Members(m) => m.clone(),
-                    },
+                    on: super::forces::sorted_if_typed(
+                        match &f.on {
+                            Selection::All => (0..n).collect(),
+                            Selection::Members(m) => m.clone(),
+                        },
+                        &f.on_types,
+                    ),
+                    types: f.on_types.clone(),
                     column: property as usize,
                     value,
                 }),
@@ -53,6 +58,14 @@ impl Properties {
             })
             .collect();
         Properties { evolving, holds }
+    }
+
+    /// Particle `p` changed from type `from` to `to`: holds written as types
+    /// take it in or let it go.
+    pub fn retype(&mut self, p: u32, from: u32, to: u32) {
+        for h in &mut self.holds {
+            super::transitions::follow(&mut h.on, h.types.as_deref(), p, from, to);
+        }
     }
 
     /// Whether anything evolves or is held.

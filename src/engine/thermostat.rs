@@ -22,6 +22,8 @@ pub struct Thermostat {
     pub interaction: u32,
     /// Particles it acts on.
     pub on: Vec<u32>,
+    /// Types whose particles it follows (see `model::Fix::on_types`).
+    pub types: Option<Vec<u32>>,
     /// Temperature, K.
     pub temperature: f64,
     /// Friction per particle, kg/s.
@@ -41,10 +43,14 @@ impl Thermostat {
             .filter_map(|f| match f.style {
                 FixStyle::Langevin { temperature, gamma } => Some(Thermostat {
                     interaction: f.interaction,
-                    on: match &f.on {
-                        Selection::All => (0..n).collect(),
-                        Selection::Members(m) => m.clone(),
-                    },
+                    on: super::forces::sorted_if_typed(
+                        match &f.on {
+                            Selection::All => (0..n).collect(),
+                            Selection::Members(m) => m.clone(),
+                        },
+                        &f.on_types,
+                    ),
+                    types: f.on_types.clone(),
                     temperature,
                     gamma,
                     noise: Noise::new(seed, run, f.interaction),

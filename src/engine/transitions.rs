@@ -37,6 +37,30 @@ pub struct Transitions {
     sides: Vec<(TypeSet, TypeSet)>,
     /// Particle changes so far.
     pub count: u64,
+    /// The changes of the last `apply`: (particle, old type, new type), for
+    /// the thermostats and holds the engine keeps elsewhere.
+    pub changes: Vec<(u32, u32, u32)>,
+}
+
+/// Move particle `p` from type `from` to type `to` in a list `on` written
+/// as `types` (sorted; nothing changes for a list not written as types).
+/// Returns whether `p` joined the list.
+pub fn follow(on: &mut Vec<u32>, types: Option<&[u32]>, p: u32, from: u32, to: u32) -> bool {
+    let Some(types) = types else {
+        return false;
+    };
+    let (was, is) = (types.contains(&from), types.contains(&to));
+    if was && !is {
+        if let Ok(at) = on.binary_search(&p) {
+            on.remove(at);
+        }
+    } else if is && !was {
+        if let Err(at) = on.binary_search(&p) {
+            on.insert(at, p);
+            return true;
+        }
+    }
+    false
 }
 
 impl Transitions {
@@ -72,6 +96,7 @@ impl Transitions {
                 .map(|p| (p.a_types.clone(), p.b_types.clone()))
                 .collect(),
             count: 0,
+            changes: Vec::new(),
         }
     }
 
@@ -91,6 +116,7 @@ impl Transitions {
         active: &[bool],
     ) -> usize {
         let mut changed = 0;
+        self.changes.clear();
         for r in 0..self.rules.len() {
             let rule = &self.rules[r];
             let col = rule.property as usize;
@@ -99,6 +125,7 @@ impl Transitions {
                     && rule.compare.holds(state.props[col][i], rule.threshold)
                 {
                     self.change(i, r, state, forces, topo, geom, active);
+                    self.changes.push((i as u32, rule.from, rule.to));
                     changed += 1;
                 }
             }
@@ -156,16 +183,8 @@ impl Transitions {
         let p = i as u32;
         let mut tethered = false;
         for f in &mut forces.fixes {
-            if let Some(types) = &f.types {
-                let (was, is) = (types.contains(&from), types.contains(&to));
-                if was && !is {
-                    f.on.retain(|&x| x != p);
-                } else if is && !was {
-                    if let Err(at) = f.on.binary_search(&p) {
-                        f.on.insert(at, p);
-                    }
-                    tethered |= matches!(f.style, crate::model::FixStyle::Tether { .. });
-                }
+            if follow(&mut f.on, f.types.as_deref(), p, from, to) {
+                tethered |= matches!(f.style, crate::model::FixStyle::Tether { .. });
             }
         }
         if tethered {
