@@ -150,8 +150,10 @@ fn a_reduced_case_1_separates_soft_from_rigid_cells() {
         let (w, h) = png_size(&fig.join(f));
         assert!(w >= 600 && h >= 150, "{f}: {w} x {h}");
     }
-    let gif = std::fs::read(fig.join("passage_soft.gif")).unwrap();
-    assert!(gif.starts_with(b"GIF89a") && gif.len() > 10_000);
+    for f in ["passage_soft.gif", "passage_rigid.gif"] {
+        let gif = std::fs::read(fig.join(f)).unwrap();
+        assert!(gif.starts_with(b"GIF89a") && gif.len() > 10_000, "{f}");
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }
 

@@ -1,8 +1,8 @@
-//! Figures of an ensemble, drawn into `OUT/figures/` as PNG (and one GIF):
+//! Figures of an ensemble, drawn into `OUT/figures/` as PNG (and two GIFs):
 //! the fingerprints of a soft and a rigid cell (paper Fig. 9), data against
 //! network output over the training and validation runs (Figs. 10, 11), the
 //! loss curve, the device with each cell at the gates (Fig. 12) and the
-//! passage of one cell as an animation.
+//! passage of each of the two cells as an animation.
 //!
 //! Everything is drawn into memory with plotters' bitmap backend and
 //! written atomically; text uses the bundled DejaVu Sans
@@ -78,12 +78,10 @@ pub fn draw(
     )?;
     // The device in closed loop: only when the network drives the physics.
     if nominal.experiments[0].outcome.is_some() {
-        for (i, r) in examples.iter().enumerate() {
+        for r in &examples {
             let p = passage::replay(src, opts.seed, r, &e.trained)?;
             put(&format!("device_{}.png", r.population), p.snapshot()?)?;
-            if i == 0 {
-                put(&format!("passage_{}.gif", r.population), p.animation()?)?;
-            }
+            put(&format!("passage_{}.gif", r.population), p.animation()?)?;
         }
     }
     Ok(written)
