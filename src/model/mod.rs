@@ -103,7 +103,7 @@ impl SceneSource {
         let file = match syntax::parse(&text, id) {
             Ok(f) => f,
             Err(d) => {
-                errors.push(d);
+                errors.extend(d);
                 return;
             }
         };

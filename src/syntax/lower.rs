@@ -14,14 +14,113 @@ use super::Rule;
 /// pathological input from exhausting the stack.
 pub const MAX_NESTING: usize = 64;
 
-/// Parse one file's text. On a syntax error, returns the diagnostic.
-pub fn parse(text: &str, file: FileId) -> Result<File, Diagnostic> {
-    check_brackets(text, file)?;
-    let mut pairs = DmpParser::parse(Rule::file, text).map_err(|e| syntax_error(e, text, file))?;
+/// Syntax errors reported from one file at most; past these the rest of
+/// the file is not read.
+pub const MAX_SYNTAX_ERRORS: usize = 10;
+
+/// Parse one file's text. On syntax errors, returns their diagnostics: after
+/// each, parsing resumes at the next top-level item, so that one reading
+/// reports the errors of every item (up to [`MAX_SYNTAX_ERRORS`]). A bracket
+/// error stops at once, since it leaves no item boundaries to trust.
+pub fn parse(text: &str, file: FileId) -> Result<File, Vec<Diagnostic>> {
+    check_brackets(text, file).map_err(|d| vec![d])?;
+    let mut pairs = match DmpParser::parse(Rule::file, text) {
+        Ok(p) => p,
+        Err(e) => return Err(recover(syntax_error(e, text, file), text, file)),
+    };
     let root = pairs.next().expect("the file rule always yields one pair");
     let lower = Lower { file };
     let items = inner(root).map(|p| lower.item(p)).collect();
     Ok(File { items })
+}
+
+/// After the first error, parse again from the item after the failing one,
+/// with the items before it blanked to spaces (newlines kept), so that
+/// positions stay those of the file; repeat until the rest parses.
+fn recover(first: Diagnostic, text: &str, file: FileId) -> Vec<Diagnostic> {
+    let ends = item_ends(text);
+    let mut errors = vec![first];
+    let mut blanked = text.as_bytes().to_vec();
+    while errors.len() < MAX_SYNTAX_ERRORS {
+        let at = errors.last().map_or(0, |d| d.span.start as usize);
+        // The end of the item that failed (an error at an item's end, such
+        // as a missing value before the newline, belongs to that item).
+        // Text that cannot start an item (a `{` on the next line, a stray
+        // operator) is the failing item's tail: skip it too, or it would be
+        // reported again as an error of its own.
+        let starts_item = |e: usize| {
+            text[e + 1..]
+                .trim_start()
+                .chars()
+                .next()
+                .is_none_or(|c| c.is_alphabetic() || c == '_' || c == '/')
+        };
+        let Some(&end) = ends.iter().find(|&&e| e >= at && starts_item(e)) else {
+            break;
+        };
+        for b in &mut blanked[..=end] {
+            if *b != b'\n' && *b != b'\r' {
+                *b = b' ';
+            }
+        }
+        // Only ASCII bytes were written over whole characters' bytes.
+        let rest = String::from_utf8(blanked.clone()).expect("still UTF-8");
+        match DmpParser::parse(Rule::file, &rest) {
+            Ok(_) => break,
+            Err(e) => {
+                let d = syntax_error(e, &rest, file);
+                if (d.span.start as usize) <= end {
+                    break;
+                }
+                errors.push(d);
+            }
+        }
+    }
+    errors
+}
+
+/// Byte offsets of the separators that end top-level items: a newline or
+/// `;` outside every bracket, string and comment, and not continued by a
+/// `\`. Assumes the brackets balance ([`check_brackets`] ran).
+fn item_ends(text: &str) -> Vec<usize> {
+    let mut ends = Vec::new();
+    let mut depth = 0usize;
+    let mut chars = text.char_indices().peekable();
+    let mut continued = false;
+    while let Some((i, c)) = chars.next() {
+        match c {
+            '"' => {
+                for (_, n) in chars.by_ref() {
+                    if n == '"' || n == '\n' {
+                        break;
+                    }
+                }
+            }
+            '/' if chars.peek().is_some_and(|&(_, n)| n == '/') => {
+                while chars.peek().is_some_and(|&(_, n)| n != '\n') {
+                    chars.next();
+                }
+            }
+            '/' if chars.peek().is_some_and(|&(_, n)| n == '*') => {
+                chars.next();
+                let mut prev = ' ';
+                for (_, n) in chars.by_ref() {
+                    if prev == '*' && n == '/' {
+                        break;
+                    }
+                    prev = n;
+                }
+            }
+            '(' | '[' | '{' => depth += 1,
+            ')' | ']' | '}' => depth = depth.saturating_sub(1),
+            '\n' | ';' if depth == 0 && !continued => ends.push(i),
+            _ => {}
+        }
+        if !c.is_whitespace() || c == '\n' {
+            continued = c == '\\';
+        }
+    }
+    ends
 }
 
 /// Parse a lone expression (a `--set` value).
