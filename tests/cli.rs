@@ -134,7 +134,7 @@ pair soft push between all, all { A 1e-12 J; rc 2 um; exclude bonded }
 #[test]
 fn an_ensemble_killed_midway_resumes_to_the_same_report() {
     // 12 runs of case 1 (6 train, 6 validate in closed loop), one job at a
-    // time; the process is killed (SIGKILL) once a few runs are logged.
+    // time; the process is killed (SIGKILL) once some runs are logged.
     let args = |out: &Path| -> Vec<String> {
         [
             "ensemble",
@@ -156,48 +156,52 @@ fn an_ensemble_killed_midway_resumes_to_the_same_report() {
     let a = dmp(&args(&whole).iter().map(|s| s.as_str()).collect::<Vec<_>>());
     assert!(a.status.success(), "{}", String::from_utf8_lossy(&a.stderr));
 
-    let cut = tmp("ens-cut");
-    let mut child = Command::new(env!("CARGO_BIN_EXE_dmp"))
-        .args(args(&cut))
-        .env("CI", "1")
-        .stdout(std::process::Stdio::null())
-        .stderr(std::process::Stdio::null())
-        .spawn()
-        .expect("dmp starts");
-    let logged = || {
-        std::fs::read_to_string(cut.join("runs.jsonl")).map_or(0, |s| s.lines().count())
-    };
-    let start = std::time::Instant::now();
-    while logged() < 3 {
+    // Killed among the training runs (3 logged), then among the validation
+    // runs (8 logged: these rows carry the trained network's hash).
+    for (k, at) in [3usize, 8].into_iter().enumerate() {
+        let cut = tmp(&format!("ens-cut{k}"));
+        let mut child = Command::new(env!("CARGO_BIN_EXE_dmp"))
+            .args(args(&cut))
+            .env("CI", "1")
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .expect("dmp starts");
+        // Whole rows only: a row cut by the kill is redone.
+        let logged = || {
+            std::fs::read_to_string(cut.join("runs.jsonl"))
+                .map_or(0, |s| s.matches('\n').count())
+        };
+        let start = std::time::Instant::now();
+        while logged() < at {
+            assert!(
+                child.try_wait().expect("child state").is_none(),
+                "the ensemble finished before it could be killed"
+            );
+            assert!(start.elapsed().as_secs() < 300, "no run was logged");
+            std::thread::sleep(std::time::Duration::from_millis(20));
+        }
+        child.kill().expect("kill");
+        child.wait().expect("reaped");
+        let kept = logged();
         assert!(
-            child.try_wait().expect("child state").is_none(),
-            "the ensemble finished before it could be killed"
+            (at..12).contains(&kept),
+            "killed with {kept} runs logged, not midway"
         );
-        assert!(start.elapsed().as_secs() < 300, "no run was logged");
-        std::thread::sleep(std::time::Duration::from_millis(20));
-    }
-    child.kill().expect("kill");
-    child.wait().expect("reaped");
-    // Whole rows only: a row cut by the kill is redone.
-    let kept = std::fs::read_to_string(cut.join("runs.jsonl"))
-        .map_or(0, |s| s.matches('\n').count());
-    assert!(
-        (3..12).contains(&kept),
-        "killed with {kept} runs logged, not midway"
-    );
-    assert!(!cut.join("results.json").exists(), "no report before the end");
+        assert!(!cut.join("results.json").exists(), "no report before the end");
 
-    let mut resumed = args(&cut);
-    resumed.push("--resume".into());
-    let b = dmp(&resumed.iter().map(|s| s.as_str()).collect::<Vec<_>>());
-    assert!(b.status.success(), "{}", String::from_utf8_lossy(&b.stderr));
-    let said = String::from_utf8_lossy(&b.stdout);
-    assert!(
-        said.contains(&format!("{} runs simulated", 12 - kept)),
-        "the resumed ensemble redid runs already logged ({kept} were): {said}"
-    );
-    assert_eq!(read(&whole, "results.json"), read(&cut, "results.json"));
-    assert_eq!(read(&whole, "network.json"), read(&cut, "network.json"));
+        let mut resumed = args(&cut);
+        resumed.push("--resume".into());
+        let b = dmp(&resumed.iter().map(|s| s.as_str()).collect::<Vec<_>>());
+        assert!(b.status.success(), "{}", String::from_utf8_lossy(&b.stderr));
+        let said = String::from_utf8_lossy(&b.stdout);
+        assert!(
+            said.contains(&format!("{} runs simulated", 12 - kept)),
+            "the resumed ensemble redid runs already logged ({kept} were): {said}"
+        );
+        assert_eq!(read(&whole, "results.json"), read(&cut, "results.json"));
+        assert_eq!(read(&whole, "network.json"), read(&cut, "network.json"));
+        let _ = std::fs::remove_dir_all(&cut);
+    }
     let _ = std::fs::remove_dir_all(&whole);
-    let _ = std::fs::remove_dir_all(&cut);
 }

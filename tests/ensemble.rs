@@ -173,6 +173,13 @@ fn an_interrupted_ensemble_resumes_to_the_same_report() {
     let b = ensemble(10, &cut, true, 2);
     assert_eq!(predictions(&a), predictions(&b));
     assert_eq!(a.error_by_population, b.error_by_population);
+    // The cut row was dropped, not run into by the next one: every row of
+    // the resumed log reads back.
+    let log = std::fs::read_to_string(cut.join("runs.jsonl")).unwrap();
+    assert_eq!(log.lines().count(), 10);
+    for l in log.lines() {
+        assert!(serde_json::from_str::<serde_json::Value>(l).is_ok(), "a broken row: {}", &l[..l.len().min(80)]);
+    }
     let _ = std::fs::remove_dir_all(&whole);
     let _ = std::fs::remove_dir_all(&cut);
 }

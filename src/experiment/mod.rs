@@ -239,6 +239,17 @@ pub fn run(
             done[k] = Some(r);
         }
     }
+    // A row cut by an interruption is dropped from the log too, so that the
+    // next row starts on a line of its own instead of running on from it.
+    if let Ok(bytes) = std::fs::read(&log_path) {
+        if bytes.last().is_some_and(|&b| b != b'\n') {
+            let keep = bytes.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+            std::fs::OpenOptions::new()
+                .write(true)
+                .open(&log_path)?
+                .set_len(keep as u64)?;
+        }
+    }
     let file = std::fs::OpenOptions::new()
         .create(true)
         .append(true)
