@@ -177,6 +177,7 @@ impl NeighborList {
     pub fn build(&mut self, pos: &[V3], frozen: &[bool], topo: &PairTopology, geom: &Geometry) {
         let n = pos.len();
         self.builds += 1;
+        let first = self.builds == 1;
         self.reference.copy_from_slice(pos);
         if topo.kernels == 0 || n == 0 {
             self.start.iter_mut().for_each(|s| *s = 0);
@@ -265,6 +266,13 @@ impl NeighborList {
                 }
                 *count = row.len() - before;
             }
+            // The first build leaves room for each row to double, and for
+            // eight entries per particle, so that contacts made later in the
+            // run (a cell meeting the cilia) do not make rebuilds allocate.
+            if first {
+                let room = (2 * row.len()).max(8 * counts.len());
+                row.reserve(room - row.len());
+            }
         };
         if n < PAR_MIN {
             self.rows[..chunks]
@@ -284,6 +292,10 @@ impl NeighborList {
             self.start[i + 1] = self.start[i] + self.counts[i];
         }
         self.entries.clear();
+        if first {
+            let room: usize = self.rows[..chunks].iter().map(|r| r.capacity()).sum();
+            self.entries.reserve(room);
+        }
         for row in &self.rows[..chunks] {
             self.entries.extend_from_slice(row);
         }

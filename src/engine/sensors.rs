@@ -102,11 +102,13 @@ impl Recorder {
                 name: sensor.name.clone(),
                 channels,
                 times: Vec::with_capacity(frames),
-                values: Vec::with_capacity(frames * sensor.channels),
+                // `reduce max|min` folds a second particle's values in
+                // past the end before truncating: one frame of room more.
+                values: Vec::with_capacity((frames + 1) * sensor.channels),
             },
             acc: vec![0.0; sensor.channels],
             count: 0,
-            scratch: Vec::with_capacity(sensor.channels),
+            scratch: Vec::with_capacity(2 * sensor.channels),
         }
     }
 

@@ -22,6 +22,22 @@ pub use mlp::{LossKind, Mlp};
 pub use normalize::MinMax;
 pub use trainer::{schedule, Stage, Trainer};
 
+/// Losses in JSON: a value that is not finite (a diverged start) is written
+/// as `null`, which JSON has for it, and read back as NaN.
+mod finite_or_null {
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    pub fn serialize<S: Serializer>(v: &[f64], s: S) -> Result<S::Ok, S::Error> {
+        let o: Vec<Option<f64>> = v.iter().map(|x| x.is_finite().then_some(*x)).collect();
+        o.serialize(s)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<f64>, D::Error> {
+        let o: Vec<Option<f64>> = Vec::deserialize(d)?;
+        Ok(o.into_iter().map(|x| x.unwrap_or(f64::NAN)).collect())
+    }
+}
+
 /// A trained network with everything needed to use it on new inputs.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Trained {
@@ -36,9 +52,15 @@ pub struct Trained {
     /// Target normalisation (eq. 6), fitted on the training targets.
     pub targets: MinMax,
     /// Mean loss after each epoch (of the start that was kept).
+    #[serde(with = "finite_or_null")]
     pub loss_history: Vec<f64>,
-    /// With `restarts` > 1: each start's final training loss, in order.
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    /// With `restarts` > 1: each start's final training loss, in order (NaN
+    /// for a start that diverged).
+    #[serde(
+        default,
+        skip_serializing_if = "Vec::is_empty",
+        with = "finite_or_null"
+    )]
     pub restart_losses: Vec<f64>,
     /// The start that was kept (0 without restarts).
     #[serde(default)]

@@ -167,10 +167,15 @@ impl Trainer {
     /// starts, the one with the lowest final training loss (the first on a
     /// tie). The validation set plays no part in the choice.
     pub fn finish(self, scene_hash: &str) -> Trained {
-        let restart_losses: Vec<f64> = self.starts.iter().map(Start::final_loss).collect();
+        let rank: Vec<f64> = self.starts.iter().map(Start::final_loss).collect();
         let kept = (0..self.starts.len())
-            .min_by(|&a, &b| restart_losses[a].total_cmp(&restart_losses[b]))
+            .min_by(|&a, &b| rank[a].total_cmp(&rank[b]))
             .unwrap_or(0);
+        let restart_losses: Vec<f64> = self
+            .starts
+            .iter()
+            .map(|s| s.history.last().copied().unwrap_or(f64::NAN))
+            .collect();
         let best = self
             .starts
             .into_iter()
@@ -210,5 +215,55 @@ mod tests {
         // More warm-up stages than epochs: those without an epoch are skipped.
         assert_eq!(pairs(schedule(10, 1, 3)), vec![(4, 1), (7, 1), (10, 3)]);
         assert!(schedule(0, 100, 1000).is_empty());
+    }
+
+    #[test]
+    fn a_diverged_start_is_never_kept_and_its_loss_survives_save_and_load() {
+        use crate::model::{Activation, Layer, Optimizer};
+        let layer = |name: &str, size, activation| Layer {
+            name: name.into(),
+            size,
+            activation,
+            from: None,
+        };
+        let net = Network {
+            name: "n".into(),
+            layers: vec![
+                layer("input", 2, Activation::Linear),
+                layer("hidden", 3, Activation::Logistic),
+                layer("out", 1, Activation::Logistic),
+            ],
+            normalize: Normalize::MinMax,
+        };
+        let training = Training {
+            batch: 2,
+            epochs: 5,
+            optimizer: Optimizer::Adam {
+                beta1: 0.9,
+                beta2: 0.999,
+            },
+            learning_rate: 0.01,
+            loss: Loss::Mse,
+            restarts: 3,
+        };
+        let mut t = Trainer::new(&net, &training, Normalize::MinMax, 1);
+        let xs = [[0.0, 1.0], [1.0, 0.0], [1.0, 1.0]];
+        let ys = [[0.2], [0.7], [0.4]];
+        let x: Vec<&[f64]> = xs.iter().map(|v| v.as_slice()).collect();
+        let y: Vec<&[f64]> = ys.iter().map(|v| v.as_slice()).collect();
+        t.stage(&x, &y, 5);
+        // Start 0 diverged: its loss is NaN, which compares with nothing and
+        // must never win.
+        t.starts[0].history.push(f64::NAN);
+        let trained = t.finish("h");
+        assert_ne!(trained.kept_start, 0);
+        assert!(trained.restart_losses[0].is_nan());
+        let path = std::env::temp_dir().join(format!("dmp-nan-{}.json", std::process::id()));
+        trained.save(&path).unwrap();
+        let back = super::Trained::load(&path).expect("a NaN loss loads back");
+        std::fs::remove_file(&path).unwrap();
+        assert!(back.restart_losses[0].is_nan());
+        assert_eq!(back.restart_losses[1..], trained.restart_losses[1..]);
+        assert_eq!(back.mlp, trained.mlp);
     }
 }

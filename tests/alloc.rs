@@ -1,0 +1,106 @@
+//! The time loop does not allocate: a counting allocator watches the steps
+//! of a run whose sensors use every reduction and both samplings.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use dmp::engine::Simulation;
+use dmp::model::{self, Realization};
+
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+thread_local! {
+    // Only the test's own thread is counted: the harness allocates on its
+    // threads meanwhile.
+    static WATCHED: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+fn count() {
+    if WATCHED.try_with(|w| w.get()).unwrap_or(false) {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+    }
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        count();
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        count();
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+#[test]
+fn stepping_with_sensors_of_every_kind_does_not_allocate() {
+    let mut text = String::from(
+        r#"
+scene s { dimension 2; timestep 1 us; steps 400 }
+type bead { mass 1e-11 kg }
+line beads { from (0 um, 0 um); to (10 um, 0 um); count 6; type bead; velocity (1 mm/s, 0.5 mm/s) }
+fix tether anchor { on beads; k 0.01 N/m }
+fix drag { on beads; gamma 2e-9 kg/s }
+"#,
+    );
+    let mut k = 0;
+    for reduce in ["none", "sum", "mean", "max", "min"] {
+        for sample in ["instant", "mean"] {
+            for (start, every) in [("0 us", "10 us"), ("25 us", "10 us")] {
+                text.push_str(&format!(
+                    "sensor s{k} {{ record tether_force; of beads; component all; reduce {reduce}; sample {sample}; start {start}; every {every} }}\n"
+                ));
+                k += 1;
+            }
+        }
+    }
+    let src = model::load_str("alloc.dmp", &text).unwrap_or_else(|e| panic!("{:?}", e.1));
+    let m = src
+        .build(&Realization::default())
+        .unwrap_or_else(|d| panic!("{}", src.sources.render(&d, false)));
+    let mut sim = Simulation::new(&m).unwrap();
+    // The first steps may size what is sized lazily.
+    for _ in 0..5 {
+        sim.step().unwrap();
+    }
+    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    WATCHED.with(|w| w.set(true));
+    while sim.step_index() < m.scene.steps {
+        sim.step().unwrap();
+    }
+    WATCHED.with(|w| w.set(false));
+    let during = ALLOCATIONS.load(Ordering::Relaxed) - before;
+    assert_eq!(during, 0, "{during} allocations in {} steps", m.scene.steps - 5);
+    let frames: Vec<usize> = sim.signals().map(|s| s.frames()).collect();
+    assert!(frames.iter().all(|&f| f >= 38), "{frames:?}");
+}
+
+#[test]
+fn stepping_the_sorter_does_not_allocate() {
+    let Ok(src) = model::load(std::path::Path::new("scenes/sorter_case1.dmp")) else {
+        panic!("the sorter loads")
+    };
+    let m = src.build(&Realization::default()).unwrap();
+    let mut sim = Simulation::new(&m).unwrap();
+    // Past the first neighbour-list rebuilds, which size the lists.
+    for _ in 0..500 {
+        sim.step().unwrap();
+    }
+    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    WATCHED.with(|w| w.set(true));
+    // The whole passage to the closed gates (no network: nothing switches).
+    while sim.step_index() < m.scene.steps {
+        sim.step().unwrap();
+    }
+    WATCHED.with(|w| w.set(false));
+    let during = ALLOCATIONS.load(Ordering::Relaxed) - before;
+    assert_eq!(during, 0, "{during} allocations in the sorter's steps 500 to the end");
+}
