@@ -580,6 +580,9 @@ transition freeze from liquid to ice when temperature < 273 K
         .position(|c| c.name == "temperature")
         .expect("a temperature column");
     s.step().unwrap();
+    // The hold acts on the step of the switch, not one step later.
+    assert_eq!(s.state.kind[0], 1);
+    assert_eq!(s.state.props[col][0], 100.0);
     s.step().unwrap();
     let v1: Vec<[f64; 3]> = s.state.vel.clone();
     for _ in 0..20 {
@@ -592,4 +595,29 @@ transition freeze from liquid to ice when temperature < 273 K
     }
     assert_ne!(s.state.vel[2], v1[2], "the warm bead left the bath");
     assert_eq!(s.state.props[col][2], 300.0);
+}
+
+#[test]
+fn a_particle_that_takes_a_type_frozen_by_a_fix_stops() {
+    let text = r#"
+scene t { dimension 2; timestep 1 us; steps 20 }
+type liquid { mass 1e-15 kg; temperature = 250 K }
+type solid { mass 1e-15 kg; temperature = 250 K }
+particle p { at (0 um, 0 um); type liquid; velocity (1 mm/s, 0 mm/s) }
+fix freeze on type(solid)
+transition set from liquid to solid when temperature < 273 K
+"#;
+    let src = model::load_str("freeze.dmp", text).unwrap_or_else(|e| panic!("{:?}", e.1));
+    let m = src
+        .build(&realization(0))
+        .unwrap_or_else(|d| panic!("{}", src.sources.render(&d, false)));
+    let mut s = Simulation::new(&m).unwrap_or_else(|e| panic!("{e}"));
+    s.step().unwrap();
+    let at = s.state.pos[0];
+    assert!(at[0] > 0.0, "it moved on its first step, as a liquid");
+    assert!(s.state.frozen[0], "the solid's freeze did not take it");
+    for _ in 0..10 {
+        s.step().unwrap();
+    }
+    assert_eq!(s.state.pos[0], at);
 }

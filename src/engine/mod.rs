@@ -405,7 +405,8 @@ impl Simulation {
             for t in &mut self.thermostats {
                 transitions::follow(&mut t.on, t.types.as_deref(), p, from, to);
             }
-            self.properties.retype(p, from, to);
+            self.properties
+                .retype(p, from, to, &mut self.state, &self.active);
         }
         let s = &mut self.state;
         s.mobile.clear();

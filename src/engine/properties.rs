@@ -61,10 +61,14 @@ impl Properties {
     }
 
     /// Particle `p` changed from type `from` to `to`: holds written as types
-    /// take it in or let it go.
-    pub fn retype(&mut self, p: u32, from: u32, to: u32) {
+    /// take it in, and set its value at once, or let it go.
+    pub fn retype(&mut self, p: u32, from: u32, to: u32, state: &mut State, active: &[bool]) {
         for h in &mut self.holds {
-            super::transitions::follow(&mut h.on, h.types.as_deref(), p, from, to);
+            if super::transitions::follow(&mut h.on, h.types.as_deref(), p, from, to)
+                && active[h.interaction as usize]
+            {
+                state.props[h.column][p as usize] = h.value;
+            }
         }
     }
 

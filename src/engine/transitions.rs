@@ -66,13 +66,24 @@ pub fn follow(on: &mut Vec<u32>, types: Option<&[u32]>, p: u32, from: u32, to: u
 impl Transitions {
     /// Compile the model's transitions.
     pub fn new(model: &Model) -> Transitions {
+        // A `fix freeze` written as types freezes the particles that take
+        // one of them, as the type's own `frozen` flag does (freezing is
+        // set up once: it is not switched).
+        let frozen_by_fix = |k: u32| {
+            model.fixes.iter().any(|f| {
+                matches!(f.style, crate::model::FixStyle::Freeze)
+                    && model.interactions[f.interaction as usize].active
+                    && f.on_types.as_ref().is_some_and(|t| t.contains(&k))
+            })
+        };
         let types = model
             .types
             .iter()
-            .map(|t| TypeInfo {
+            .enumerate()
+            .map(|(k, t)| TypeInfo {
                 mass: t.mass,
                 radius: t.radius,
-                frozen: t.frozen,
+                frozen: t.frozen || frozen_by_fix(k as u32),
                 defaults: t
                     .properties
                     .iter()
