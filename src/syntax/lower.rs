@@ -90,9 +90,13 @@ fn item_ends(text: &str) -> Vec<usize> {
     while let Some((i, c)) = chars.next() {
         match c {
             '"' => {
-                for (_, n) in chars.by_ref() {
-                    if n == '"' || n == '\n' {
-                        break;
+                while let Some((_, n)) = chars.next() {
+                    match n {
+                        '\\' => {
+                            chars.next();
+                        }
+                        '"' | '\n' => break,
+                        _ => {}
                     }
                 }
             }
@@ -890,4 +894,27 @@ fn unescape(s: &str) -> String {
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::item_ends;
+
+    #[test]
+    fn items_end_at_top_level_separators_only() {
+        // Separators inside braces, strings (with an escaped quote) and
+        // comments, and a continued line, end nothing.
+        let text = "a { b; c\n d }\nimport \"x\\\";y\"; e \\\n f // g; h\n/* i;\n */ j\n";
+        let at: Vec<&str> = item_ends(text)
+            .into_iter()
+            .map(|i| &text[i..=i])
+            .collect();
+        let ends: Vec<usize> = item_ends(text);
+        // After `d }`, after the string, at the end of the continued line
+        // (past its comment), and after `j` (past the block comment).
+        assert_eq!(at, vec!["\n", ";", "\n", "\n"], "{ends:?}");
+        assert!(text[ends[2]..].starts_with("\n/*"));
+        assert_eq!(&text[ends[0] - 1..ends[0]], "}");
+        assert_eq!(&text[ends[1] - 1..ends[1]], "\"");
+    }
 }
