@@ -621,3 +621,73 @@ transition set from liquid to solid when temperature < 273 K
     }
     assert_eq!(s.state.pos[0], at);
 }
+
+/// The acoustic energy of the standing wave ρ' ∝ cos kx, v ∝ sin kx in a
+/// periodic box: (c0 a_ρ / ρ0)² + a_v², from the mode's projections.
+fn acoustic_energy(s: &Simulation, col: usize, k: f64, rho0: f64, c0: f64) -> f64 {
+    let n = s.state.len() as f64;
+    let (mut ar, mut av) = (0.0, 0.0);
+    for i in 0..s.state.len() {
+        let x = s.state.pos[i][0];
+        ar += (s.state.props[col][i] - rho0) * (k * x).cos();
+        av += s.state.vel[i][0] * (k * x).sin();
+    }
+    let (ar, av) = (2.0 * ar / n, 2.0 * av / n);
+    (c0 * ar / rho0).powi(2) + av * av
+}
+
+/// Decay rate of the acoustic energy, 1/s, over 10 periods of a standing
+/// wave of wavelength L = 1 mm, c0 = 1 m/s, with density diffusion `delta`.
+fn acoustic_decay(delta: f64) -> f64 {
+    let text = format!(
+        r#"
+scene wave {{ dimension 2; x 0 mm .. 1 mm, periodic; y 0 mm .. 0.2 mm, periodic; timestep 5 us; steps 2000 }}
+param dx = 25 um
+type water {{ mass 1000 kg/m^3 * dx^2 * dx; density = 1000 kg/m^3 }}
+rect fluid {{ from (0.5 * dx, 0.5 * dx); to (1 mm, 0.2 mm); spacing dx; type water; density = 1000 kg/m^3 * (1 + 1e-3 * cos(2 * pi * x / 1 mm)) }}
+pair sph water between fluid {{ h 1.3 * dx; rho0 1000 kg/m^3; c0 1 m/s; exponent 1; thickness dx; delta {delta} }}
+"#
+    );
+    let src = model::load_str("wave.dmp", &text).unwrap_or_else(|e| panic!("{:?}", e.1));
+    let m = src
+        .build(&realization(0))
+        .unwrap_or_else(|d| panic!("{}", src.sources.render(&d, false)));
+    let col = m
+        .particles
+        .properties
+        .iter()
+        .position(|c| c.name == "density")
+        .expect("density");
+    let k = 2.0 * std::f64::consts::PI / 1e-3;
+    let mut s = Simulation::new(&m).unwrap_or_else(|e| panic!("{e}"));
+    // Least squares of ln E against t, sampled every half period.
+    let (mut st, mut sy, mut stt, mut sty, mut n) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    while s.step_index() < m.scene.steps {
+        s.step().unwrap();
+        if s.step_index().is_multiple_of(100) {
+            let (t, y) = (s.time(), acoustic_energy(&s, col, k, 1000.0, 1.0).ln());
+            st += t;
+            sy += y;
+            stt += t * t;
+            sty += t * y;
+            n += 1.0;
+        }
+    }
+    -(n * sty - st * sy) / (n * stt - st * st)
+}
+
+#[test]
+fn density_diffusion_damps_a_sound_wave_at_delta_h_c0_k_squared() {
+    // δ-SPH adds δ h c0 ∇²ρ to the continuity equation, so a standing
+    // wave's acoustic energy decays at D k² with D = δ h c0 (its amplitude
+    // at D k² / 2); without it the scheme (no viscosity) barely damps.
+    let base = acoustic_decay(0.0);
+    let with = acoustic_decay(0.1);
+    let k = 2.0 * std::f64::consts::PI / 1e-3;
+    let want = 0.1 * 1.3 * 25e-6 * 1.0 * k * k;
+    let got = with - base;
+    let err = got / want - 1.0;
+    eprintln!("δ-SPH: energy decay {with:.2}/s against {base:.3}/s without; the diffusion's {got:.2}/s, D k² = {want:.2}/s ({:+.1} %)", 100.0 * err);
+    assert!(base.abs() < 0.05 * want, "the scheme alone damps at {base}/s");
+    assert!(err.abs() < 0.1, "δ-SPH damps at {got}/s, not D k² = {want}/s");
+}

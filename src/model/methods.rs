@@ -32,6 +32,7 @@ impl<'a> Builder<'a> {
         let background = self.optional(p, "background", Dimension::PRESSURE, scope);
         let mu = self.optional(p, "mu", Dimension::VISCOSITY, scope);
         let alpha = self.optional(p, "alpha", Dimension::NONE, scope);
+        let delta = self.optional(p, "delta", Dimension::NONE, scope);
         let kernel = match p.get(self, "kernel") {
             Some(k) => match self.prop_keyword(k, &["wendland", "cubic"])? {
                 "cubic" => SmoothingKernel::Cubic,
@@ -76,6 +77,7 @@ impl<'a> Builder<'a> {
             background: background?,
             mu: mu?,
             alpha: alpha?,
+            delta: delta?,
             thickness: thickness?,
             density: 0,
         }))

@@ -65,6 +65,7 @@ pub(super) mod keys {
         "background",
         "mu",
         "alpha",
+        "delta",
         "thickness",
     ];
     pub const PAIR_DEM: &[&str] = &[

@@ -477,6 +477,11 @@ pub struct Sph {
     pub mu: f64,
     /// Artificial (Monaghan) viscosity α, dimensionless (≥ 0).
     pub alpha: f64,
+    /// δ of the density diffusion of Molteni & Colagrossi (δ-SPH),
+    /// dimensionless (≥ 0; 0.1 is usual): a diffusivity δ h c0 on the
+    /// continuity equation between fluid particles.
+    #[serde(default)]
+    pub delta: f64,
     /// Thickness of a 2-D slab, m: a particle's mass is spread over it,
     /// so that densities stay in kg/m³. 1 in 3-D (unused).
     pub thickness: f64,

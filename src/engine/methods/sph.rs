@@ -5,6 +5,11 @@
 //! dv_i/dt = −Σ_j m_j (p_i/ρ_i² + p_j/ρ_j² + Π_ij) ∇_i W_ij
 //!           + Σ_j m_j (μ_i + μ_j)/(ρ_i ρ_j) · (r_ij · ∇_i W_ij)/(r² + η²) · v_ij,
 //! with Monaghan's artificial viscosity Π_ij and Morris's laminar term.
+//! With `delta` the continuity equation of a fluid particle gains the
+//! density diffusion of Molteni & Colagrossi (2009) from the other fluid
+//! particles, 2 δ h c0 Σ_j (m_j/ρ_j) (ρ_i − ρ_j) (r_ij · ∇_i W_ij)/r², which
+//! tends to δ h c0 ∇²ρ: it damps the high-frequency pressure noise of
+//! weakly compressible SPH and conserves the mass Σ (m_i/ρ_i) ρ_i.
 //! Frozen particles of the set are boundary particles: their density
 //! evolves by the same continuity sum (never below ρ0), and their pressure
 //! pushes the fluid back (dynamic boundary particles); in the viscous term
@@ -211,13 +216,25 @@ impl SphTerm {
         nl: &NeighborList,
         geom: &Geometry,
     ) {
-        let State { vel, mass, .. } = &*state;
+        let State {
+            vel,
+            mass,
+            frozen,
+            props,
+            ..
+        } = &*state;
+        let rho = &props[self.p.density as usize];
         let w = &self.w;
         let support2 = (2.0 * self.p.h) * (2.0 * self.p.h);
         let inv_t = 1.0 / self.p.thickness;
+        // The diffusion acts between fluid particles only (boundary
+        // particles hold their own density law).
+        let diffusion = 2.0 * self.p.delta * self.p.h * self.p.c0;
+        let member = &self.member;
         rows(&mut self.drho, |i, rate| {
             *rate = 0.0;
             let (xi, vi) = (pos[i], vel[i]);
+            let diffuse = diffusion > 0.0 && member[i] && !frozen[i];
             for nb in nl.row(i) {
                 if nb.kernels & bit == 0 {
                     continue;
@@ -230,7 +247,13 @@ impl SphTerm {
                 }
                 let vj = vel[j];
                 let vr = (vi[0] - vj[0]) * d[0] + (vi[1] - vj[1]) * d[1] + (vi[2] - vj[2]) * d[2];
-                *rate += mass[j] * inv_t * w.grad_over_r(r2.sqrt()) * vr;
+                let g = w.grad_over_r(r2.sqrt());
+                let mj = mass[j] * inv_t;
+                *rate += mj * g * vr;
+                if diffuse && member[j] && !frozen[j] {
+                    // (r_ij · ∇_i W_ij)/r² = g.
+                    *rate += diffusion * mj / rho[j] * (rho[i] - rho[j]) * g;
+                }
             }
         });
         let r = &mut state.rates[self.p.density as usize];
