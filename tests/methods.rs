@@ -691,3 +691,58 @@ fn density_diffusion_damps_a_sound_wave_at_delta_h_c0_k_squared() {
     assert!(base.abs() < 0.05 * want, "the scheme alone damps at {base}/s");
     assert!(err.abs() < 0.1, "δ-SPH damps at {got}/s, not D k² = {want}/s");
 }
+
+#[test]
+fn sph_conduction_relaxes_a_temperature_wave_at_alpha_k_squared() {
+    // Cleary–Monaghan conduction tends to κ ∇²T / (ρ c): a temperature
+    // profile T0 + ΔT cos kx in a periodic box decays as exp(−α k² t),
+    // α = κ / (ρ c). The particles carry no force and stay on their lattice.
+    let text = r#"
+scene rod { dimension 2; x 0 mm .. 1 mm, periodic; y 0 mm .. 0.2 mm, periodic; timestep 0.1 ms; steps 1000 }
+param dx = 25 um
+type water { mass 1000 kg/m^3 * dx^2 * dx; density = 1000 kg/m^3; temperature = 300 K; specific_heat = 4186 J/kg/K }
+rect fluid { from (0.5 * dx, 0.5 * dx); to (1 mm, 0.2 mm); spacing dx; type water; temperature = 300 K + 10 K * cos(2 * pi * x / 1 mm) }
+pair conduction heat between fluid { conductivity 0.6 W/m/K; h 1.3 * dx; thickness dx }
+"#;
+    let src = model::load_str("sph_heat.dmp", text).unwrap_or_else(|e| panic!("{:?}", e.1));
+    let m = src
+        .build(&realization(0))
+        .unwrap_or_else(|d| panic!("{}", src.sources.render(&d, false)));
+    let col = m
+        .particles
+        .properties
+        .iter()
+        .position(|c| c.name == "temperature")
+        .expect("temperature");
+    let k = 2.0 * std::f64::consts::PI / 1e-3;
+    let alpha = 0.6 / (1000.0 * 4186.0);
+    let mut s = Simulation::new(&m).unwrap_or_else(|e| panic!("{e}"));
+    let amplitude = |s: &Simulation| {
+        let n = s.state.len() as f64;
+        let a: f64 = (0..s.state.len())
+            .map(|i| (s.state.props[col][i] - 300.0) * (k * s.state.pos[i][0]).cos())
+            .sum();
+        2.0 * a / n
+    };
+    let heat = |s: &Simulation| -> f64 { s.state.props[col].iter().sum() };
+    let (a0, q0) = (amplitude(&s), heat(&s));
+    while s.step_index() < m.scene.steps {
+        s.step().unwrap();
+    }
+    let t = s.time();
+    let rate = (a0 / amplitude(&s)).ln() / t;
+    let want = alpha * k * k;
+    let err = rate / want - 1.0;
+    eprintln!(
+        "SPH conduction: amplitude decay {rate:.4}/s against α k² = {want:.4}/s ({:+.2} %); heat drift {:.1e}",
+        100.0 * err,
+        (heat(&s) - q0) / q0
+    );
+    assert!((a0 - 10.0).abs() < 1e-9, "initial amplitude {a0}");
+    // −4.0 % measured, and −3.8 % at dx / 2: a bias of the discrete
+    // Laplacian at h = 1.3 dx (the η² regularisation is 1.1 points of it),
+    // not a resolution error.
+    assert!(err.abs() < 0.05, "decay {rate}/s, not α k² = {want}/s");
+    // Equal masses and heat capacities: heat is the sum of temperatures.
+    assert!(((heat(&s) - q0) / q0).abs() < 1e-12);
+}

@@ -137,6 +137,12 @@ pub fn summary(file: &str, m: &Model) -> String {
                 "conduction {conductance:e} W/K rc {}",
                 si(rc, Dimension::LENGTH)
             ),
+            PairStyle::SphConduction {
+                conductivity, h, ..
+            } => format!(
+                "SPH conduction {conductivity} W/(m K) h {}",
+                si(h, Dimension::LENGTH)
+            ),
         };
         let _ = writeln!(
             s,

@@ -72,7 +72,10 @@ impl PairTerm {
             }
             PairStyle::LennardJones { .. } => self.eval(r2).1,
             // Not central: evaluated by their own modules, never here.
-            PairStyle::Sph(_) | PairStyle::Dem { .. } | PairStyle::Conduction { .. } => 0.0,
+            PairStyle::Sph(_)
+            | PairStyle::Dem { .. }
+            | PairStyle::Conduction { .. }
+            | PairStyle::SphConduction { .. } => 0.0,
         }
     }
 
@@ -84,7 +87,10 @@ impl PairTerm {
             PairStyle::LennardJones { epsilon, sigma, rc } => {
                 lj::lj(epsilon, sigma, rc, self.shift, r2)
             }
-            PairStyle::Sph(_) | PairStyle::Dem { .. } | PairStyle::Conduction { .. } => (0.0, 0.0),
+            PairStyle::Sph(_)
+            | PairStyle::Dem { .. }
+            | PairStyle::Conduction { .. }
+            | PairStyle::SphConduction { .. } => (0.0, 0.0),
         }
     }
 }
@@ -237,7 +243,7 @@ impl Forces {
             };
             match p.style {
                 PairStyle::Sph(_) => frozen_rows |= 1 << k,
-                PairStyle::Conduction { .. } => {
+                PairStyle::Conduction { .. } | PairStyle::SphConduction { .. } => {
                     frozen_rows |= 1 << k;
                     frozen_pairs |= 1 << k;
                 }

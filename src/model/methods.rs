@@ -13,6 +13,8 @@ use super::types::*;
 
 /// W/K.
 const CONDUCTANCE: Dimension = Dimension([2, 1, -3, 0, -1, 0]);
+/// W/(m·K).
+const CONDUCTIVITY: Dimension = Dimension([1, 1, -3, 0, -1, 0]);
 
 impl<'a> Builder<'a> {
     pub(super) fn sph(&mut self, p: &mut Props<'a>, scope: &Scope) -> Option<PairStyle> {
@@ -40,7 +42,26 @@ impl<'a> Builder<'a> {
             },
             None => SmoothingKernel::Wendland,
         };
-        let thickness = match (self.dim, p.get(self, "thickness")) {
+        let thickness = self.slab(p, scope);
+        Some(PairStyle::Sph(Sph {
+            h: h?,
+            kernel,
+            rho0: rho0?,
+            c0: c0?,
+            exponent: exponent?,
+            background: background?,
+            mu: mu?,
+            alpha: alpha?,
+            delta: delta?,
+            thickness: thickness?,
+            density: 0,
+        }))
+    }
+
+    /// The slab `thickness` of a 2-D SPH kernel (required there, refused
+    /// in 3-D, where it is 1).
+    fn slab(&mut self, p: &mut Props<'a>, scope: &Scope) -> Option<f64> {
+        match (self.dim, p.get(self, "thickness")) {
             (2, Some(t)) => self.prop_positive(t, Dimension::LENGTH, true, scope),
             (2, None) => {
                 self.error(
@@ -67,20 +88,7 @@ impl<'a> Builder<'a> {
                 None
             }
             (_, None) => Some(1.0),
-        };
-        Some(PairStyle::Sph(Sph {
-            h: h?,
-            kernel,
-            rho0: rho0?,
-            c0: c0?,
-            exponent: exponent?,
-            background: background?,
-            mu: mu?,
-            alpha: alpha?,
-            delta: delta?,
-            thickness: thickness?,
-            density: 0,
-        }))
+        }
     }
 
     pub(super) fn dem(&mut self, p: &mut Props<'a>, scope: &Scope) -> Option<PairStyle> {
@@ -118,6 +126,56 @@ impl<'a> Builder<'a> {
     }
 
     pub(super) fn conduction(&mut self, p: &mut Props<'a>, scope: &Scope) -> Option<PairStyle> {
+        // A conductivity makes it the SPH form; a conductance, the lattice.
+        if let Some(k) = p.get(self, "conductivity") {
+            if let Some(c) = p.get(self, "conductance").or_else(|| p.get(self, "rc")) {
+                self.error(
+                    Diagnostic::new(
+                        Code::PropertyConflict,
+                        c.key.span,
+                        "`conductivity` (the SPH form) and `conductance`/`rc` (the lattice form) do not go together",
+                    )
+                    .label("lattice form")
+                    .help("keep `conductivity` with `h`, or `conductance` with `rc`"),
+                );
+                return None;
+            }
+            let conductivity = self.prop_positive(k, CONDUCTIVITY, true, scope);
+            let h = p
+                .require(self, "h", "1.3 mm")
+                .and_then(|x| self.prop_positive(x, Dimension::LENGTH, true, scope));
+            let kernel = match p.get(self, "kernel") {
+                Some(k) => match self.prop_keyword(k, &["wendland", "cubic"])? {
+                    "cubic" => SmoothingKernel::Cubic,
+                    _ => SmoothingKernel::Wendland,
+                },
+                None => SmoothingKernel::Wendland,
+            };
+            let thickness = self.slab(p, scope);
+            return Some(PairStyle::SphConduction {
+                conductivity: conductivity?,
+                h: h?,
+                kernel,
+                thickness: thickness?,
+                temperature: 0,
+                specific_heat: 0,
+                density: 0,
+            });
+        }
+        for key in ["h", "kernel", "thickness"] {
+            if let Some(x) = p.get(self, key) {
+                self.error(
+                    Diagnostic::new(
+                        Code::PropertyConflict,
+                        x.key.span,
+                        format!("`{key}` belongs to the SPH form of `pair conduction`, which `conductivity` selects"),
+                    )
+                    .label("not used by the lattice form")
+                    .help("remove it, or write `conductivity` instead of `conductance` and `rc`"),
+                );
+                return None;
+            }
+        }
         let g = p
             .require(self, "conductance", "1e-3 W/K")
             .and_then(|x| self.prop_positive(x, CONDUCTANCE, true, scope));
@@ -311,6 +369,21 @@ impl<'a> Builder<'a> {
                 rc,
                 temperature: column(self, "temperature", Dimension::TEMPERATURE)?,
                 specific_heat: column(self, "specific_heat", Dimension::SPECIFIC_HEAT)?,
+            }),
+            PairStyle::SphConduction {
+                conductivity,
+                h,
+                kernel,
+                thickness,
+                ..
+            } => Some(PairStyle::SphConduction {
+                conductivity,
+                h,
+                kernel,
+                thickness,
+                temperature: column(self, "temperature", Dimension::TEMPERATURE)?,
+                specific_heat: column(self, "specific_heat", Dimension::SPECIFIC_HEAT)?,
+                density: column(self, "density", Dimension::DENSITY)?,
             }),
             PairStyle::Dem {
                 kn,

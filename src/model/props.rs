@@ -77,7 +77,17 @@ pub(super) mod keys {
         "friction",
         "rolling",
     ];
-    pub const PAIR_CONDUCTION: &[&str] = &["active", "between", "exclude", "conductance", "rc"];
+    pub const PAIR_CONDUCTION: &[&str] = &[
+        "active",
+        "between",
+        "exclude",
+        "conductance",
+        "rc",
+        "conductivity",
+        "h",
+        "kernel",
+        "thickness",
+    ];
     pub const FIX_LANGEVIN: &[&str] = &["active", "on", "temperature", "gamma"];
     pub const FIX_HOLD: &[&str] = &["active", "on", "="];
     pub const TRANSITION: &[&str] = &["bond"];

@@ -413,6 +413,26 @@ pub enum PairStyle {
         /// Index of the `specific_heat` property column (J/(kg·K)).
         specific_heat: u32,
     },
+    /// Heat conduction in the SPH form of Cleary & Monaghan (1999):
+    /// dT_i/dt = (2κ / ρ_i c_i) Σ_j (m_j/ρ_j) (T_i − T_j)
+    /// (r_ij · ∇_i W_ij)/(r² + 0.01 h²), which tends to κ ∇²T / (ρ c) and
+    /// conserves heat pair by pair.
+    SphConduction {
+        /// Thermal conductivity κ, W/(m·K) (> 0).
+        conductivity: f64,
+        /// Smoothing length, m (> 0).
+        h: f64,
+        /// Smoothing kernel.
+        kernel: SmoothingKernel,
+        /// Thickness of a 2-D slab, m (1 in 3-D, unused).
+        thickness: f64,
+        /// Index of the `temperature` property column (K).
+        temperature: u32,
+        /// Index of the `specific_heat` property column (J/(kg·K)).
+        specific_heat: u32,
+        /// Index of the `density` property column (kg/m³).
+        density: u32,
+    },
 }
 
 impl PairStyle {
@@ -424,6 +444,7 @@ impl PairStyle {
             | PairStyle::Dem { reach: rc, .. }
             | PairStyle::Conduction { rc, .. } => rc,
             PairStyle::Sph(s) => s.kernel.support(s.h),
+            PairStyle::SphConduction { kernel, h, .. } => kernel.support(h),
         }
     }
 

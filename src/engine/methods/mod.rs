@@ -35,6 +35,7 @@ enum Kind {
     Sph(sph::SphTerm),
     Dem(dem::DemTerm),
     Conduction(conduction::ConductionTerm),
+    SphConduction(conduction::SphConductionTerm),
 }
 
 impl Method {
@@ -71,6 +72,25 @@ impl Method {
                 specific_heat,
                 n,
             )),
+            PairStyle::SphConduction {
+                conductivity,
+                h,
+                kernel,
+                thickness,
+                temperature,
+                specific_heat,
+                density,
+            } => Kind::SphConduction(conduction::SphConductionTerm {
+                conductivity,
+                w: super::kernels::smoothing::Smoothing::new(kernel, h, model.scene.dimension),
+                support: kernel.support(h),
+                eta2: 0.01 * h * h,
+                inv_thickness: 1.0 / thickness,
+                temperature,
+                specific_heat,
+                density,
+                out: vec![0.0; n],
+            }),
             _ => return Err(format!("pair kernel {k} is central")),
         };
         Ok(Method {
@@ -85,7 +105,7 @@ impl Method {
         match &mut self.kind {
             Kind::Sph(t) => t.apply(self.bit, state, nl, geom),
             Kind::Dem(t) => t.apply(self.bit, state, nl, geom),
-            Kind::Conduction(_) => {}
+            Kind::Conduction(_) | Kind::SphConduction(_) => {}
         }
     }
 
@@ -96,6 +116,7 @@ impl Method {
         match &mut self.kind {
             Kind::Sph(t) => t.rates(self.bit, pos, state, nl, geom),
             Kind::Conduction(t) => t.rates(self.bit, pos, state, nl, geom),
+            Kind::SphConduction(t) => t.rates(self.bit, pos, state, nl, geom),
             Kind::Dem(_) => {}
         }
     }
@@ -110,6 +131,7 @@ impl Method {
         match &self.kind {
             Kind::Sph(t) => Some(t.p.density),
             Kind::Conduction(t) => Some(t.temperature),
+            Kind::SphConduction(t) => Some(t.temperature),
             Kind::Dem(_) => None,
         }
     }
