@@ -78,7 +78,12 @@ fix drag { on beads; gamma 2e-9 kg/s }
     }
     WATCHED.with(|w| w.set(false));
     let during = ALLOCATIONS.load(Ordering::Relaxed) - before;
-    assert_eq!(during, 0, "{during} allocations in {} steps", m.scene.steps - 5);
+    assert_eq!(
+        during,
+        0,
+        "{during} allocations in {} steps",
+        m.scene.steps - 5
+    );
     let frames: Vec<usize> = sim.signals().map(|s| s.frames()).collect();
     assert!(frames.iter().all(|&f| f >= 38), "{frames:?}");
 }
@@ -102,5 +107,8 @@ fn stepping_the_sorter_does_not_allocate() {
     }
     WATCHED.with(|w| w.set(false));
     let during = ALLOCATIONS.load(Ordering::Relaxed) - before;
-    assert_eq!(during, 0, "{during} allocations in the sorter's steps 500 to the end");
+    assert_eq!(
+        during, 0,
+        "{during} allocations in the sorter's steps 500 to the end"
+    );
 }

@@ -169,8 +169,7 @@ fn an_ensemble_killed_midway_resumes_to_the_same_report() {
             .expect("dmp starts");
         // Whole rows only: a row cut by the kill is redone.
         let logged = || {
-            std::fs::read_to_string(cut.join("runs.jsonl"))
-                .map_or(0, |s| s.matches('\n').count())
+            std::fs::read_to_string(cut.join("runs.jsonl")).map_or(0, |s| s.matches('\n').count())
         };
         let start = std::time::Instant::now();
         while logged() < at {
@@ -188,7 +187,10 @@ fn an_ensemble_killed_midway_resumes_to_the_same_report() {
             (at..12).contains(&kept),
             "killed with {kept} runs logged, not midway"
         );
-        assert!(!cut.join("results.json").exists(), "no report before the end");
+        assert!(
+            !cut.join("results.json").exists(),
+            "no report before the end"
+        );
 
         let mut resumed = args(&cut);
         resumed.push("--resume".into());

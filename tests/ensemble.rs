@@ -178,7 +178,11 @@ fn an_interrupted_ensemble_resumes_to_the_same_report() {
     let log = std::fs::read_to_string(cut.join("runs.jsonl")).unwrap();
     assert_eq!(log.lines().count(), 10);
     for l in log.lines() {
-        assert!(serde_json::from_str::<serde_json::Value>(l).is_ok(), "a broken row: {}", &l[..l.len().min(80)]);
+        assert!(
+            serde_json::from_str::<serde_json::Value>(l).is_ok(),
+            "a broken row: {}",
+            &l[..l.len().min(80)]
+        );
     }
     let _ = std::fs::remove_dir_all(&whole);
     let _ = std::fs::remove_dir_all(&cut);
@@ -208,7 +212,10 @@ fn the_bayes_floor_of_the_overlapping_case_is_22_5_percent() {
     // density 1/0.9 fJ⁻¹ beats rigid's 1/1.0), rigid above it.
     let rule = experiment::BayesRule::of(&src, None, "k_cell", &pops).expect("uniform");
     let decide = |k: f64| rule.decide(k * 1e-15);
-    assert_eq!((decide(4.2), decide(4.8), decide(4.96), decide(5.4)), (0, 0, 1, 1));
+    assert_eq!(
+        (decide(4.2), decide(4.8), decide(4.96), decide(5.4)),
+        (0, 0, 1, 1)
+    );
     // Case 1's populations do not overlap.
     let Ok(src) = model::load(Path::new("scenes/sorter_case1.dmp")) else {
         panic!("case 1 loads")

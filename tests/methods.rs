@@ -590,7 +590,10 @@ transition freeze from liquid to ice when temperature < 273 K
     }
     for i in 0..2 {
         assert_eq!(s.state.kind[i], 1, "bead {i} is ice");
-        assert_eq!(s.state.vel[i], v1[i], "bead {i} still feels the liquid's bath");
+        assert_eq!(
+            s.state.vel[i], v1[i],
+            "bead {i} still feels the liquid's bath"
+        );
         assert_eq!(s.state.props[col][i], 100.0, "the ice hold missed bead {i}");
     }
     assert_ne!(s.state.vel[2], v1[2], "the warm bead left the bath");
@@ -688,8 +691,14 @@ fn density_diffusion_damps_a_sound_wave_at_delta_h_c0_k_squared() {
     let got = with - base;
     let err = got / want - 1.0;
     eprintln!("δ-SPH: energy decay {with:.2}/s against {base:.3}/s without; the diffusion's {got:.2}/s, D k² = {want:.2}/s ({:+.1} %)", 100.0 * err);
-    assert!(base.abs() < 0.05 * want, "the scheme alone damps at {base}/s");
-    assert!(err.abs() < 0.1, "δ-SPH damps at {got}/s, not D k² = {want}/s");
+    assert!(
+        base.abs() < 0.05 * want,
+        "the scheme alone damps at {base}/s"
+    );
+    assert!(
+        err.abs() < 0.1,
+        "δ-SPH damps at {got}/s, not D k² = {want}/s"
+    );
 }
 
 #[test]

@@ -219,9 +219,7 @@ impl BayesRule {
                 .find(|q| q.name == target)?
                 .distribution?
             {
-                crate::model::Distribution::Uniform { lo, hi } if hi > lo => {
-                    ranges.push((lo, hi))
-                }
+                crate::model::Distribution::Uniform { lo, hi } if hi > lo => ranges.push((lo, hi)),
                 _ => return None,
             }
         }

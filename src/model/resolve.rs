@@ -824,7 +824,9 @@ impl<'a> Builder<'a> {
             Some(component),
             Some(reduce),
             Some(sample),
-        ) = (quantity, of, every, frames, start, component, reduce, sample)
+        ) = (
+            quantity, of, every, frames, start, component, reduce, sample,
+        )
         else {
             return;
         };

@@ -905,10 +905,7 @@ mod tests {
         // Separators inside braces, strings (with an escaped quote) and
         // comments, and a continued line, end nothing.
         let text = "a { b; c\n d }\nimport \"x\\\";y\"; e \\\n f // g; h\n/* i;\n */ j\n";
-        let at: Vec<&str> = item_ends(text)
-            .into_iter()
-            .map(|i| &text[i..=i])
-            .collect();
+        let at: Vec<&str> = item_ends(text).into_iter().map(|i| &text[i..=i]).collect();
         let ends: Vec<usize> = item_ends(text);
         // After `d }`, after the string, at the end of the continued line
         // (past its comment), and after `j` (past the block comment).
