@@ -40,6 +40,15 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
+/// Allocations made on this thread while `f` runs.
+fn allocations_during(f: impl FnOnce()) -> usize {
+    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    WATCHED.with(|w| w.set(true));
+    f();
+    WATCHED.with(|w| w.set(false));
+    ALLOCATIONS.load(Ordering::Relaxed) - before
+}
+
 #[test]
 fn stepping_with_sensors_of_every_kind_does_not_allocate() {
     let mut text = String::from(
@@ -71,13 +80,11 @@ fix drag { on beads; gamma 2e-9 kg/s }
     for _ in 0..5 {
         sim.step().unwrap();
     }
-    let before = ALLOCATIONS.load(Ordering::Relaxed);
-    WATCHED.with(|w| w.set(true));
-    while sim.step_index() < m.scene.steps {
-        sim.step().unwrap();
-    }
-    WATCHED.with(|w| w.set(false));
-    let during = ALLOCATIONS.load(Ordering::Relaxed) - before;
+    let during = allocations_during(|| {
+        while sim.step_index() < m.scene.steps {
+            sim.step().unwrap();
+        }
+    });
     assert_eq!(
         during,
         0,
@@ -99,14 +106,12 @@ fn stepping_the_sorter_does_not_allocate() {
     for _ in 0..500 {
         sim.step().unwrap();
     }
-    let before = ALLOCATIONS.load(Ordering::Relaxed);
-    WATCHED.with(|w| w.set(true));
     // The whole passage to the closed gates (no network: nothing switches).
-    while sim.step_index() < m.scene.steps {
-        sim.step().unwrap();
-    }
-    WATCHED.with(|w| w.set(false));
-    let during = ALLOCATIONS.load(Ordering::Relaxed) - before;
+    let during = allocations_during(|| {
+        while sim.step_index() < m.scene.steps {
+            sim.step().unwrap();
+        }
+    });
     assert_eq!(
         during, 0,
         "{during} allocations in the sorter's steps 500 to the end"

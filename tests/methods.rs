@@ -33,6 +33,13 @@ fn scene(name: &str, sets: &[(&str, &str)]) -> Model {
         .unwrap_or_else(|d| panic!("{}", src.sources.render(&d, false)))
 }
 
+/// A scene written in the test, built for run 0.
+fn built(name: &str, text: &str) -> Model {
+    let src = model::load_str(name, text).unwrap_or_else(|e| panic!("{:?}", e.1));
+    src.build(&realization(0))
+        .unwrap_or_else(|d| panic!("{}", src.sources.render(&d, false)))
+}
+
 fn run(m: &Model) -> Simulation {
     let mut s = Simulation::new(m).unwrap_or_else(|e| panic!("{e}"));
     s.run(|_| {}).unwrap_or_else(|e| panic!("{e}"));
@@ -568,10 +575,7 @@ fix langevin bath on type(liquid) + type(warm) { temperature 300 K; gamma 1e-9 k
 fix hold cold on type(ice) { temperature = 100 K }
 transition freeze from liquid to ice when temperature < 273 K
 "#;
-    let src = model::load_str("retype.dmp", text).unwrap_or_else(|e| panic!("{:?}", e.1));
-    let m = src
-        .build(&realization(0))
-        .unwrap_or_else(|d| panic!("{}", src.sources.render(&d, false)));
+    let m = built("retype.dmp", text);
     let mut s = Simulation::new(&m).unwrap_or_else(|e| panic!("{e}"));
     let col = m
         .particles
@@ -610,10 +614,7 @@ particle p { at (0 um, 0 um); type liquid; velocity (1 mm/s, 0 mm/s) }
 fix freeze on type(solid)
 transition set from liquid to solid when temperature < 273 K
 "#;
-    let src = model::load_str("freeze.dmp", text).unwrap_or_else(|e| panic!("{:?}", e.1));
-    let m = src
-        .build(&realization(0))
-        .unwrap_or_else(|d| panic!("{}", src.sources.render(&d, false)));
+    let m = built("freeze.dmp", text);
     let mut s = Simulation::new(&m).unwrap_or_else(|e| panic!("{e}"));
     s.step().unwrap();
     let at = s.state.pos[0];
@@ -651,10 +652,7 @@ rect fluid {{ from (0.5 * dx, 0.5 * dx); to (1 mm, 0.2 mm); spacing dx; type wat
 pair sph water between fluid {{ h 1.3 * dx; rho0 1000 kg/m^3; c0 1 m/s; exponent 1; thickness dx; delta {delta} }}
 "#
     );
-    let src = model::load_str("wave.dmp", &text).unwrap_or_else(|e| panic!("{:?}", e.1));
-    let m = src
-        .build(&realization(0))
-        .unwrap_or_else(|d| panic!("{}", src.sources.render(&d, false)));
+    let m = built("wave.dmp", &text);
     let col = m
         .particles
         .properties
@@ -713,10 +711,7 @@ type water { mass 1000 kg/m^3 * dx^2 * dx; density = 1000 kg/m^3; temperature = 
 rect fluid { from (0.5 * dx, 0.5 * dx); to (1 mm, 0.2 mm); spacing dx; type water; temperature = 300 K + 10 K * cos(2 * pi * x / 1 mm) }
 pair conduction heat between fluid { conductivity 0.6 W/m/K; h 1.3 * dx; thickness dx }
 "#;
-    let src = model::load_str("sph_heat.dmp", text).unwrap_or_else(|e| panic!("{:?}", e.1));
-    let m = src
-        .build(&realization(0))
-        .unwrap_or_else(|d| panic!("{}", src.sources.render(&d, false)));
+    let m = built("sph_heat.dmp", text);
     let col = m
         .particles
         .properties

@@ -190,7 +190,8 @@ pub struct Forces {
     pub methods: Vec<Method>,
 }
 
-fn members(s: &Selection, n: usize) -> Vec<u32> {
+/// The particles of a selection of a model of `n` particles.
+pub(crate) fn members(s: &Selection, n: usize) -> Vec<u32> {
     match s {
         Selection::All => (0..n as u32).collect(),
         Selection::Members(m) => m.clone(),

@@ -4,7 +4,7 @@
 //! (under Verlet) half-step velocities; `fix hold` then resets what it
 //! holds.
 
-use crate::model::{FixStyle, Model, Selection};
+use crate::model::{FixStyle, Model};
 
 use super::methods::Method;
 use super::state::State;
@@ -36,7 +36,7 @@ impl Properties {
             .collect();
         evolving.sort_unstable();
         evolving.dedup();
-        let n = model.particles.len() as u32;
+        let n = model.particles.len();
         let holds = model
             .fixes
             .iter()
@@ -44,10 +44,7 @@ impl Properties {
                 FixStyle::Hold { property, value } => Some(Hold {
                     interaction: f.interaction,
                     on: super::forces::sorted_if_typed(
-                        match &f.on {
-                            Selection::All => (0..n).collect(),
-                            Selection::Members(m) => m.clone(),
-                        },
+                        super::forces::members(&f.on, n),
                         &f.on_types,
                     ),
                     types: f.on_types.clone(),

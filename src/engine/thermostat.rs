@@ -7,7 +7,7 @@
 //! with D = k_B T / γ. Under the overdamped integrator the fix is a drag γ
 //! and the Brownian displacement √(2 γ k_B T Δt) ξ / γ_total.
 
-use crate::model::{FixStyle, Model, Selection};
+use crate::model::{FixStyle, Model};
 
 use super::noise::Noise;
 use super::state::State;
@@ -36,7 +36,7 @@ impl Thermostat {
     pub fn compile(model: &Model) -> Vec<Thermostat> {
         let seed = model.realization.seed.unwrap_or(model.scene.seed);
         let run = model.realization.run_index.unwrap_or(0);
-        let n = model.particles.len() as u32;
+        let n = model.particles.len();
         model
             .fixes
             .iter()
@@ -44,10 +44,7 @@ impl Thermostat {
                 FixStyle::Langevin { temperature, gamma } => Some(Thermostat {
                     interaction: f.interaction,
                     on: super::forces::sorted_if_typed(
-                        match &f.on {
-                            Selection::All => (0..n).collect(),
-                            Selection::Members(m) => m.clone(),
-                        },
+                        super::forces::members(&f.on, n),
                         &f.on_types,
                     ),
                     types: f.on_types.clone(),

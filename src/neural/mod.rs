@@ -186,9 +186,8 @@ mod tests {
         (net, training)
     }
 
-    #[test]
-    fn a_small_network_learns_xor() {
-        let (net, training) = xor_net();
+    /// The four XOR cases and their answers.
+    fn xor_data() -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
         let xs = vec![
             vec![0.0, 0.0],
             vec![0.0, 1.0],
@@ -196,6 +195,13 @@ mod tests {
             vec![1.0, 1.0],
         ];
         let ts = vec![vec![0.0], vec![1.0], vec![1.0], vec![0.0]];
+        (xs, ts)
+    }
+
+    #[test]
+    fn a_small_network_learns_xor() {
+        let (net, training) = xor_net();
+        let (xs, ts) = xor_data();
         let t = train(&net, &training, Normalize::None, &xs, &ts, 1, "h");
         for (x, y) in xs.iter().zip(&ts) {
             let p = t.predict(x)[0];
@@ -207,13 +213,7 @@ mod tests {
     #[test]
     fn training_is_reproducible_and_save_load_round_trips() {
         let (net, training) = xor_net();
-        let xs = vec![
-            vec![0.0, 0.0],
-            vec![0.0, 1.0],
-            vec![1.0, 0.0],
-            vec![1.0, 1.0],
-        ];
-        let ts = vec![vec![0.0], vec![1.0], vec![1.0], vec![0.0]];
+        let (xs, ts) = xor_data();
         let short = Training {
             epochs: 50,
             ..training
@@ -232,13 +232,7 @@ mod tests {
     #[test]
     fn restarts_keep_the_start_with_the_lowest_training_loss() {
         let (net, training) = xor_net();
-        let xs = vec![
-            vec![0.0, 0.0],
-            vec![0.0, 1.0],
-            vec![1.0, 0.0],
-            vec![1.0, 1.0],
-        ];
-        let ts = vec![vec![0.0], vec![1.0], vec![1.0], vec![0.0]];
+        let (xs, ts) = xor_data();
         let short = Training {
             epochs: 30,
             ..training
