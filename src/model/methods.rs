@@ -35,13 +35,7 @@ impl<'a> Builder<'a> {
         let mu = self.optional(p, "mu", Dimension::VISCOSITY, scope);
         let alpha = self.optional(p, "alpha", Dimension::NONE, scope);
         let delta = self.optional(p, "delta", Dimension::NONE, scope);
-        let kernel = match p.get(self, "kernel") {
-            Some(k) => match self.prop_keyword(k, &["wendland", "cubic"])? {
-                "cubic" => SmoothingKernel::Cubic,
-                _ => SmoothingKernel::Wendland,
-            },
-            None => SmoothingKernel::Wendland,
-        };
+        let kernel = self.smoothing_kernel(p)?;
         let thickness = self.slab(p, scope);
         Some(PairStyle::Sph(Sph {
             h: h?,
@@ -56,6 +50,17 @@ impl<'a> Builder<'a> {
             thickness: thickness?,
             density: 0,
         }))
+    }
+
+    /// The `kernel` key of an SPH kernel (Wendland unless it says cubic).
+    fn smoothing_kernel(&mut self, p: &mut Props<'a>) -> Option<SmoothingKernel> {
+        match p.get(self, "kernel") {
+            Some(k) => match self.prop_keyword(k, &["wendland", "cubic"])? {
+                "cubic" => Some(SmoothingKernel::Cubic),
+                _ => Some(SmoothingKernel::Wendland),
+            },
+            None => Some(SmoothingKernel::Wendland),
+        }
     }
 
     /// The slab `thickness` of a 2-D SPH kernel (required there, refused
@@ -144,13 +149,7 @@ impl<'a> Builder<'a> {
             let h = p
                 .require(self, "h", "1.3 mm")
                 .and_then(|x| self.prop_positive(x, Dimension::LENGTH, true, scope));
-            let kernel = match p.get(self, "kernel") {
-                Some(k) => match self.prop_keyword(k, &["wendland", "cubic"])? {
-                    "cubic" => SmoothingKernel::Cubic,
-                    _ => SmoothingKernel::Wendland,
-                },
-                None => SmoothingKernel::Wendland,
-            };
+            let kernel = self.smoothing_kernel(p)?;
             let thickness = self.slab(p, scope);
             return Some(PairStyle::SphConduction {
                 conductivity: conductivity?,
