@@ -89,6 +89,20 @@ pub struct Summary {
     pub network_switches: usize,
     /// Each attached network: name, the step it fired at, its output layer.
     pub network_outputs: Vec<(String, Option<u64>, Vec<f64>)>,
+    /// Where the run ended, when the scene's experiment declares an
+    /// `outcome` (the sorter: the chamber the cell is in).
+    pub outcome: Option<OutcomeSummary>,
+}
+
+/// The experiment's outcome as one run reached it.
+#[derive(Debug, Clone, Serialize)]
+pub struct OutcomeSummary {
+    /// The sensor read.
+    pub sensor: String,
+    /// Its last recorded frame.
+    pub last_frame: Vec<f64>,
+    /// The region that frame lies in; `None` for none (or no frame).
+    pub region: Option<String>,
 }
 
 /// Run a model and write its outputs. `progress(step, total)` is called
@@ -179,8 +193,29 @@ pub fn run(
         }
         signals.push((s.name.clone(), s.frames()));
     }
+    let outcome = model
+        .experiments
+        .first()
+        .and_then(|e| e.outcome.as_ref())
+        .map(|o| {
+            let last = sim
+                .signals()
+                .nth(o.sensor as usize)
+                .map(|s| s.values[s.values.len().saturating_sub(s.channels.len())..].to_vec())
+                .unwrap_or_default();
+            OutcomeSummary {
+                sensor: model.sensors[o.sensor as usize].name.clone(),
+                region: if last.is_empty() {
+                    None
+                } else {
+                    o.classify(&last).map(|r| r.name.clone())
+                },
+                last_frame: last,
+            }
+        });
     let steps_done = sim.step_index();
     let mut summary = Summary {
+        outcome,
         status: if failure.is_some() { "failed" } else { "ok" },
         error: failure.as_ref().map(|e| e.to_string()),
         hint: failure.as_ref().map(|e| e.hint().to_string()),
@@ -259,6 +294,7 @@ fn final_state(sim: &Simulation) -> FinalState {
 /// The summary of a run that has not started: what the model says.
 fn base_summary(model: &Model) -> Summary {
     Summary {
+        outcome: None,
         status: "ok",
         error: None,
         hint: None,

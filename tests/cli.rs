@@ -205,5 +205,25 @@ fn an_ensemble_killed_midway_resumes_to_the_same_report() {
         assert_eq!(read(&whole, "network.json"), read(&cut, "network.json"));
         let _ = std::fs::remove_dir_all(&cut);
     }
+    // The trained network sorts one new cell in closed loop, and the run
+    // says which chamber (outcome region) the cell ended in.
+    let one = tmp("ens-one");
+    let net = whole.join("network.json");
+    let r = dmp(&[
+        "run",
+        "scenes/sorter_case1.dmp",
+        "--network",
+        net.to_str().unwrap(),
+        "--no-trajectory",
+        "--out",
+        one.to_str().unwrap(),
+    ]);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let said = String::from_utf8_lossy(&r.stdout);
+    let summary: serde_json::Value = serde_json::from_slice(&read(&one, "summary.json")).unwrap();
+    // The nominal cell is soft (k = 2 fJ): the network opens the upper gate.
+    assert_eq!(summary["outcome"]["region"], "soft", "{said}");
+    assert!(said.contains("lies in region `soft`"), "{said}");
+    let _ = std::fs::remove_dir_all(&one);
     let _ = std::fs::remove_dir_all(&whole);
 }

@@ -143,6 +143,18 @@ pub fn run(a: RunArgs) -> ExitCode {
                         }
                     }
                 }
+                if let Some(o) = &s.outcome {
+                    match &o.region {
+                        Some(r) => println!(
+                            "  outcome: the last frame of `{}` lies in region `{r}`",
+                            o.sensor
+                        ),
+                        None => println!(
+                            "  outcome: the last frame of `{}` lies in no region",
+                            o.sensor
+                        ),
+                    }
+                }
                 if s.network_switches > 0 && s.network_outputs.is_empty() {
                     println!(
                         "  note: {} switch(es) wait for a network output and did not fire (networks are trained by `dmp ensemble`)",
