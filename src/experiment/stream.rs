@@ -83,24 +83,11 @@ pub fn train(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::{Activation, Layer, Loss, Normalize, Optimizer, Population, Training};
+    use crate::model::{Activation, Loss, Normalize, Population};
 
     fn setup() -> (Network, Experiment) {
-        let layer = |name: &str, size, activation| Layer {
-            name: name.into(),
-            size,
-            activation,
-            from: None,
-        };
-        let net = Network {
-            name: "n".into(),
-            layers: vec![
-                layer("input", 3, Activation::Linear),
-                layer("hidden", 2, Activation::Logistic),
-                layer("out", 1, Activation::Logistic),
-            ],
-            normalize: Normalize::MinMax,
-        };
+        let net =
+            crate::neural::fixtures::network([3, 2, 1], Activation::Logistic, Normalize::MinMax);
         let e = Experiment {
             name: "e".into(),
             runs: 50,
@@ -113,17 +100,7 @@ mod tests {
             target: "k".into(),
             target_normalize: Normalize::MinMax,
             network: 0,
-            training: Training {
-                batch: 8,
-                epochs: 40,
-                optimizer: Optimizer::Adam {
-                    beta1: 0.9,
-                    beta2: 0.999,
-                },
-                learning_rate: 0.01,
-                loss: Loss::Mse,
-                restarts: 1,
-            },
+            training: crate::neural::fixtures::adam(8, 40, 0.01, Loss::Mse),
             outcome: None,
         };
         (net, e)

@@ -151,39 +151,57 @@ pub fn train(
     t.finish(scene_hash)
 }
 
+/// Networks and training settings for the unit tests.
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::model::{Activation, Layer, Loss, Optimizer};
+pub(crate) mod fixtures {
+    use crate::model::{Activation, Layer, Loss, Network, Normalize, Optimizer, Training};
 
-    fn xor_net() -> (Network, Training) {
+    /// A linear input layer, one hidden layer and a logistic output, of
+    /// `sizes` neurons.
+    pub fn network(sizes: [usize; 3], hidden: Activation, normalize: Normalize) -> Network {
         let layer = |name: &str, size, activation| Layer {
             name: name.into(),
             size,
             activation,
             from: None,
         };
-        let net = Network {
-            name: "xor".into(),
+        Network {
+            name: "n".into(),
             layers: vec![
-                layer("input", 2, Activation::Linear),
-                layer("hidden", 4, Activation::Tanh),
-                layer("out", 1, Activation::Logistic),
+                layer("input", sizes[0], Activation::Linear),
+                layer("hidden", sizes[1], hidden),
+                layer("out", sizes[2], Activation::Logistic),
             ],
-            normalize: Normalize::None,
-        };
-        let training = Training {
-            batch: 4,
-            epochs: 2000,
+            normalize,
+        }
+    }
+
+    /// Adam (β1 0.9, β2 0.999) from one start.
+    pub fn adam(batch: usize, epochs: usize, learning_rate: f64, loss: Loss) -> Training {
+        Training {
+            batch,
+            epochs,
             optimizer: Optimizer::Adam {
                 beta1: 0.9,
                 beta2: 0.999,
             },
-            learning_rate: 0.05,
-            loss: Loss::CrossEntropy,
+            learning_rate,
+            loss,
             restarts: 1,
-        };
-        (net, training)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{Activation, Loss};
+
+    fn xor_net() -> (Network, Training) {
+        (
+            fixtures::network([2, 4, 1], Activation::Tanh, Normalize::None),
+            fixtures::adam(4, 2000, 0.05, Loss::CrossEntropy),
+        )
     }
 
     /// The four XOR cases and their answers.

@@ -219,32 +219,12 @@ mod tests {
 
     #[test]
     fn a_diverged_start_is_never_kept_and_its_loss_survives_save_and_load() {
-        use crate::model::{Activation, Layer, Optimizer};
-        let layer = |name: &str, size, activation| Layer {
-            name: name.into(),
-            size,
-            activation,
-            from: None,
-        };
-        let net = Network {
-            name: "n".into(),
-            layers: vec![
-                layer("input", 2, Activation::Linear),
-                layer("hidden", 3, Activation::Logistic),
-                layer("out", 1, Activation::Logistic),
-            ],
-            normalize: Normalize::MinMax,
-        };
+        use crate::model::Activation;
+        let net =
+            super::super::fixtures::network([2, 3, 1], Activation::Logistic, Normalize::MinMax);
         let training = Training {
-            batch: 2,
-            epochs: 5,
-            optimizer: Optimizer::Adam {
-                beta1: 0.9,
-                beta2: 0.999,
-            },
-            learning_rate: 0.01,
-            loss: Loss::Mse,
             restarts: 3,
+            ..super::super::fixtures::adam(2, 5, 0.01, Loss::Mse)
         };
         let mut t = Trainer::new(&net, &training, Normalize::MinMax, 1);
         let xs = [[0.0, 1.0], [1.0, 0.0], [1.0, 1.0]];
