@@ -10,7 +10,7 @@ use super::super::kernels::smoothing::Smoothing;
 use super::super::kernels::V3;
 use super::super::neighbors::NeighborList;
 use super::super::state::State;
-use super::rows;
+use super::{add_rates, rows};
 
 /// A conduction kernel ready to evaluate.
 #[derive(Debug, Clone)]
@@ -71,10 +71,7 @@ impl ConductionTerm {
                 *rate = q / (mass[i] * c[i]);
             }
         });
-        let rates = &mut state.rates[self.temperature as usize];
-        for (r, x) in rates.iter_mut().zip(&self.out) {
-            *r += x;
-        }
+        add_rates(&mut state.rates[self.temperature as usize], &self.out);
     }
 }
 
@@ -140,9 +137,6 @@ impl SphConductionTerm {
                 *rate = scale * sum / (rho[i] * c[i]);
             }
         });
-        let rates = &mut state.rates[self.temperature as usize];
-        for (r, x) in rates.iter_mut().zip(&self.out) {
-            *r += x;
-        }
+        add_rates(&mut state.rates[self.temperature as usize], &self.out);
     }
 }

@@ -145,6 +145,13 @@ impl Method {
     }
 }
 
+/// Add one kernel's per-particle rates into a property's rate column.
+fn add_rates(rates: &mut [f64], out: &[f64]) {
+    for (r, x) in rates.iter_mut().zip(out) {
+        *r += x;
+    }
+}
+
 /// Evaluate `row(i)` into `out[i]` for every particle, in fixed chunks.
 pub(crate) fn rows<T, F>(out: &mut [T], row: F)
 where

@@ -25,7 +25,7 @@ use super::super::kernels::smoothing::Smoothing;
 use super::super::kernels::V3;
 use super::super::neighbors::NeighborList;
 use super::super::state::State;
-use super::rows;
+use super::{add_rates, rows};
 
 /// An SPH kernel ready to evaluate.
 #[derive(Debug, Clone)]
@@ -256,10 +256,7 @@ impl SphTerm {
                 }
             }
         });
-        let r = &mut state.rates[self.p.density as usize];
-        for (r, x) in r.iter_mut().zip(&self.drho) {
-            *r += x;
-        }
+        add_rates(&mut state.rates[self.p.density as usize], &self.drho);
     }
 
     /// Boundary particles never fall below the reference density, so that
