@@ -20,6 +20,7 @@ pub mod figures;
 pub mod io;
 pub mod model;
 pub mod neural;
+pub mod potentials;
 pub mod runner;
 pub mod syntax;
 pub mod units;

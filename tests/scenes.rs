@@ -2,6 +2,7 @@
 //! paper describes.
 
 use dmp::model::{self, BondStyle, FixStyle, Model, PairStyle, Realization, SceneSource};
+use dmp::potentials::{angle::Angle, pair::Pair};
 
 fn load(path: &str) -> SceneSource {
     match model::load(std::path::Path::new(path)) {
@@ -127,7 +128,7 @@ fn sorter_has_the_papers_particles_and_cilia() {
     assert_eq!(tethers.len(), 13);
     assert!(tethers.iter().all(|&k| close(k, 0.01)));
     match m.pairs[0].style {
-        PairStyle::Soft { a, rc } => assert!(close(a, 5e-15) && close(rc, 2e-6)),
+        PairStyle::Central(Pair::Soft(s)) => assert!(close(s.a, 5e-15) && close(s.rc, 2e-6)),
         other => panic!("expected the soft repulsion, found {other:?}"),
     }
     // Every cilium angle has the paper's stiffness and a straight rest angle.
@@ -143,7 +144,8 @@ fn sorter_has_the_papers_particles_and_cilia() {
     assert_eq!(clamp.len(), 11 * 14);
     assert!(clamp
         .iter()
-        .all(|a| close(a.k, 2.5e-14) && close(a.theta0, std::f64::consts::PI)));
+        .all(|a| matches!(a.potential, Angle::Harmonic(h)
+            if close(h.k, 2.5e-14) && close(h.theta0, std::f64::consts::PI))));
     // Bonds are rigid, and the cilium ones are 2 um.
     assert!(m
         .bonds

@@ -5,7 +5,7 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use crate::model::{BondStyle, Distribution, FixStyle, Model, PairStyle, Selection, SwitchTrigger};
+use crate::model::{Distribution, FixStyle, Model, PairStyle, Selection, SwitchTrigger};
 use crate::units::Dimension;
 
 /// Check every file; exit 2 if any could not be read, else 1 if any has
@@ -84,15 +84,12 @@ pub fn summary(file: &str, m: &Model) -> String {
     let _ = writeln!(
         s,
         "  bonds      {}",
-        count_line(m.bonds.iter().map(|b| match b.style {
-            BondStyle::Rigid { .. } => "rigid",
-            BondStyle::Harmonic { .. } => "harmonic",
-        }))
+        count_line(m.bonds.iter().map(|b| b.style.name()))
     );
     let _ = writeln!(
         s,
         "  angles     {}",
-        count_line(m.angles.iter().map(|_| "harmonic"))
+        count_line(m.angles.iter().map(|a| a.potential.name()))
     );
     for p in &m.pairs {
         let n = m.particles.len();
@@ -102,17 +99,13 @@ pub fn summary(file: &str, m: &Model) -> String {
             Selection::Members(v) => format!("{} particles", v.len()),
         };
         let what = match p.style {
-            PairStyle::Soft { a, rc } => format!(
-                "soft A {} rc {}",
-                si(a, Dimension::ENERGY),
-                si(rc, Dimension::LENGTH)
-            ),
-            PairStyle::LennardJones { epsilon, sigma, rc } => format!(
-                "lj epsilon {} sigma {} rc {}",
-                si(epsilon, Dimension::ENERGY),
-                si(sigma, Dimension::LENGTH),
-                si(rc, Dimension::LENGTH)
-            ),
+            PairStyle::Central(pot) => {
+                let params = pot.entry().params.iter().zip(pot.values());
+                let values = params
+                    .map(|(p, v)| format!(" {} {}", p.key, si(v, p.dimension)))
+                    .collect::<String>();
+                format!("{}{values}", pot.name())
+            }
             PairStyle::Sph(x) => format!(
                 "sph h {} rho0 {} c0 {} (support {})",
                 si(x.h, Dimension::LENGTH),

@@ -29,7 +29,7 @@
 use crate::model::{BondStyle, Model};
 
 use super::geometry::Geometry;
-use super::kernels::{dot, sub, V3};
+use crate::potentials::vector::{dot, sub, V3};
 
 /// Relative tolerance on bond lengths: |r| = d (1 ± TOL).
 pub const TOL: f64 = 1e-12;
@@ -146,7 +146,7 @@ impl Constraints {
                     d2: r0 * r0,
                     interaction: b.interaction,
                 }),
-                BondStyle::Harmonic { .. } => None,
+                BondStyle::Potential(_) => None,
             })
             .collect();
         Constraints::from_rods(rods)

@@ -10,115 +10,66 @@ use rayon::prelude::*;
 use crate::model::{BondStyle, FixStyle, Model, PairStyle, Selection};
 
 use super::geometry::Geometry;
-use super::kernels::{angle::Arms, bond::harmonic, lj, soft::soft, V3};
 use super::methods::Method;
 use super::neighbors::{Neighbor, NeighborList, PairTopology, CHUNK, PAR_MIN};
 use super::state::State;
+use crate::potentials::angle::{Angle, Arms};
+use crate::potentials::bond::Bond;
+use crate::potentials::vector::V3;
 
 /// A pair kernel ready to evaluate.
 #[derive(Debug, Clone, Copy)]
 pub struct PairTerm {
-    /// The potential.
+    /// The kernel.
     pub style: PairStyle,
-    /// Energy shift at the cutoff (Lennard-Jones).
-    pub shift: f64,
     /// Model interaction index.
     pub interaction: u32,
-    /// Squared cutoff, m².
-    rc2: f64,
-    /// Soft repulsion: π / r_c, 1/m (the force loop should not divide).
-    k: f64,
-    /// Soft repulsion: A π / r_c, N.
-    ak: f64,
 }
 
 impl PairTerm {
-    /// A kernel with the constants its force needs computed once.
-    pub fn new(style: PairStyle, shift: f64, interaction: u32) -> PairTerm {
-        let rc = style.cutoff();
-        let (k, ak) = match style {
-            PairStyle::Soft { a, rc } => {
-                let k = std::f64::consts::PI / rc;
-                (k, a * k)
-            }
-            _ => (0.0, 0.0),
-        };
-        PairTerm {
-            style,
-            shift,
-            interaction,
-            rc2: rc * rc,
-            k,
-            ak,
-        }
-    }
-
-    /// The force factor alone (the energy costs a cosine the force does not
-    /// need); bit for bit the factor `eval` returns, so that evaluating the
-    /// energies does not change the trajectory.
-    #[inline]
+    /// The force factor alone (N/m) of a central kernel, bit for bit the
+    /// factor `eval` returns, so that evaluating the energies does not
+    /// change the trajectory.
+    #[inline(always)]
     pub fn force(&self, r2: f64) -> f64 {
-        match self.style {
-            PairStyle::Soft { rc, .. } => {
-                if r2 >= self.rc2 {
-                    return 0.0;
-                }
-                let r = r2.sqrt();
-                if r > 1e-12 * rc {
-                    self.ak * ((self.k * r).sin() / r)
-                } else {
-                    self.ak * self.k
-                }
-            }
-            PairStyle::LennardJones { .. } => self.eval(r2).1,
+        match &self.style {
+            PairStyle::Central(p) => p.force(r2),
             // Not central: evaluated by their own modules, never here.
-            PairStyle::Sph(_)
-            | PairStyle::Dem { .. }
-            | PairStyle::Conduction { .. }
-            | PairStyle::SphConduction { .. } => 0.0,
+            _ => 0.0,
         }
     }
 
-    /// Energy and force factor at squared distance r2.
-    #[inline]
+    /// Energy (J) and force factor (N/m) of a central kernel at squared
+    /// distance r2.
+    #[inline(always)]
     pub fn eval(&self, r2: f64) -> (f64, f64) {
-        match self.style {
-            PairStyle::Soft { a, rc } => soft(a, rc, r2),
-            PairStyle::LennardJones { epsilon, sigma, rc } => {
-                lj::lj(epsilon, sigma, rc, self.shift, r2)
-            }
-            PairStyle::Sph(_)
-            | PairStyle::Dem { .. }
-            | PairStyle::Conduction { .. }
-            | PairStyle::SphConduction { .. } => (0.0, 0.0),
+        match &self.style {
+            PairStyle::Central(p) => p.eval(r2),
+            _ => (0.0, 0.0),
         }
     }
 }
 
-/// A harmonic bond.
+/// A bond potential between two particles.
 #[derive(Debug, Clone, Copy)]
 pub struct BondTerm {
     /// Ends.
     pub i: u32,
     /// Ends.
     pub j: u32,
-    /// Stiffness, N/m.
-    pub k: f64,
-    /// Rest length, m.
-    pub r0: f64,
+    /// The potential.
+    pub potential: Bond,
     /// Model interaction index.
     pub interaction: u32,
 }
 
-/// A harmonic angle.
+/// An angle potential on a triple.
 #[derive(Debug, Clone, Copy)]
 pub struct AngleTerm {
     /// Outer, vertex, outer.
     pub p: [u32; 3],
-    /// Stiffness, J.
-    pub k: f64,
-    /// Rest angle, rad.
-    pub theta0: f64,
+    /// The potential.
+    pub potential: Angle,
     /// Model interaction index.
     pub interaction: u32,
 }
@@ -178,7 +129,7 @@ pub struct Forces {
     pair_energy: Vec<f64>,
     /// Pair force on each mobile particle (scratch), N.
     mobile_force: Vec<V3>,
-    /// The arms of each angle, and its bend θ − θ0 (rad), in the last
+    /// The arms of each angle, and its angle θ (rad), in the last
     /// evaluation (scratch).
     arms: Vec<Arms>,
     bend: Vec<f64>,
@@ -238,10 +189,6 @@ impl Forces {
             if p.exclude.angles {
                 excl_angle |= 1 << k;
             }
-            let shift = match p.style {
-                PairStyle::LennardJones { epsilon, sigma, rc } => lj::shift(epsilon, sigma, rc),
-                _ => 0.0,
-            };
             match p.style {
                 PairStyle::Sph(_) => frozen_rows |= 1 << k,
                 PairStyle::Conduction { .. } | PairStyle::SphConduction { .. } => {
@@ -255,7 +202,10 @@ impl Forces {
             } else {
                 methods.push(Method::new(model, k, p)?);
             }
-            pairs.push(PairTerm::new(p.style, shift, p.interaction));
+            pairs.push(PairTerm {
+                style: p.style,
+                interaction: p.interaction,
+            });
         }
         let mut bonded = vec![Vec::new(); n];
         for b in &model.bonds {
@@ -286,11 +236,10 @@ impl Forces {
             .bonds
             .iter()
             .filter_map(|b| match b.style {
-                BondStyle::Harmonic { k, r0 } => Some(BondTerm {
+                BondStyle::Potential(potential) => Some(BondTerm {
                     i: b.i,
                     j: b.j,
-                    k,
-                    r0,
+                    potential,
                     interaction: b.interaction,
                 }),
                 BondStyle::Rigid { .. } => None,
@@ -301,8 +250,7 @@ impl Forces {
             .iter()
             .map(|a| AngleTerm {
                 p: [a.i, a.j, a.l],
-                k: a.k,
-                theta0: a.theta0,
+                potential: a.potential,
                 interaction: a.interaction,
             })
             .collect();
@@ -525,7 +473,7 @@ impl Forces {
             }
             let (i, j) = (b.i as usize, b.j as usize);
             let d = geom.delta(pos[i], pos[j]);
-            let (en, f) = harmonic(b.k, b.r0, d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+            let (en, f) = b.potential.eval(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
             e.bond += en;
             add(force, i, [f * d[0], f * d[1], f * d[2]]);
             add(force, j, [-f * d[0], -f * d[1], -f * d[2]]);
@@ -542,15 +490,16 @@ impl Forces {
             let b = pos[j];
             *arms = Arms::new(geom.delta(pos[i], b), geom.delta(pos[l], b));
         }
-        for ((a, arms), d) in self.angles.iter().zip(&self.arms).zip(&mut self.bend) {
-            *d = arms.angle() - a.theta0;
+        for (arms, theta) in self.arms.iter().zip(&mut self.bend) {
+            *theta = arms.angle();
         }
-        for ((a, arms), &d) in self.angles.iter().zip(&self.arms).zip(&self.bend) {
+        for ((a, arms), &theta) in self.angles.iter().zip(&self.arms).zip(&self.bend) {
             if !active[a.interaction as usize] {
                 continue;
             }
             let [i, j, l] = a.p.map(|x| x as usize);
-            let (en, f) = arms.spring(a.k, d);
+            let (en, g) = a.potential.eval(theta);
+            let (en, f) = arms.forces(en, g);
             e.angle += en;
             add(force, i, f[0]);
             add(force, j, f[1]);
@@ -659,31 +608,5 @@ impl Row<'_> {
             }
         }
         (acc, ei)
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn the_force_alone_is_the_force_of_the_energy_evaluation() {
-        let t = PairTerm::new(
-            PairStyle::Soft {
-                a: 5e-15,
-                rc: 3.5e-6,
-            },
-            0.0,
-            0,
-        );
-        for k in 0..=400 {
-            let r = 3.6e-6 * k as f64 / 400.0;
-            let r2 = r * r;
-            assert_eq!(
-                t.force(r2).to_bits(),
-                t.eval(r2).1.to_bits(),
-                "at r = {r:e}"
-            );
-        }
     }
 }

@@ -3,7 +3,7 @@
 
 use crate::model::{Boundary, Scene};
 
-use super::kernels::V3;
+use crate::potentials::vector::V3;
 
 /// The box of a run.
 #[derive(Debug, Clone)]

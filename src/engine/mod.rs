@@ -17,7 +17,6 @@ pub mod constraints;
 pub mod error;
 pub mod forces;
 pub mod geometry;
-pub mod kernels;
 pub mod methods;
 pub mod neighbors;
 pub mod noise;
@@ -36,10 +35,10 @@ pub use error::EngineError;
 pub use forces::Energies;
 pub use sensors::Signal;
 
+use crate::potentials::vector::V3;
 use constraints::Constraints;
 use forces::Forces;
 use geometry::Geometry;
-use kernels::V3;
 use neighbors::{NeighborList, PairTopology, CHUNK, PAR_MIN};
 use properties::Properties;
 use sensors::Recorder;
@@ -641,12 +640,15 @@ impl Simulation {
             });
         }
         for b in &self.forces.bonds {
+            let Some(r0) = b.potential.rest_length() else {
+                continue;
+            };
             if !self.active[b.interaction as usize] {
                 continue;
             }
             let d = self.geom.delta(s.pos[b.i as usize], s.pos[b.j as usize]);
             let r = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
-            let stretch = r / b.r0 - 1.0;
+            let stretch = r / r0 - 1.0;
             if stretch > self.max_stretch {
                 return Err(EngineError::Stretch {
                     step: self.step,

@@ -19,7 +19,7 @@
 use rayon::prelude::*;
 
 use super::geometry::Geometry;
-use super::kernels::V3;
+use crate::potentials::vector::V3;
 
 /// One neighbour of a particle.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -2,8 +2,8 @@
 
 use crate::model::{Reduce, Sampling, Sensor, SensorComponent, SensorQuantity};
 
-use super::kernels::V3;
 use super::state::State;
+use crate::potentials::vector::V3;
 
 /// The frames a sensor has recorded.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]

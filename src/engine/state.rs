@@ -2,7 +2,7 @@
 
 use crate::model::{FixStyle, Model, Selection};
 
-use super::kernels::V3;
+use crate::potentials::vector::V3;
 
 /// Per-particle arrays. Index `i` is the same particle everywhere and the
 /// same as in the model.

@@ -14,6 +14,7 @@ use super::forces::{BondTerm, Forces};
 use super::geometry::Geometry;
 use super::neighbors::PairTopology;
 use super::state::State;
+use crate::potentials::bond::{Bond, Harmonic};
 
 /// The types a kernel side or fix was written with, if only types.
 type TypeSet = Option<Vec<u32>>;
@@ -217,8 +218,10 @@ impl Transitions {
                     forces.bonds.push(BondTerm {
                         i: p,
                         j: j as u32,
-                        k: b.k,
-                        r0: r2.sqrt(),
+                        potential: Bond::Harmonic(Harmonic {
+                            k: b.k,
+                            r0: r2.sqrt(),
+                        }),
                         interaction: b.interaction,
                     });
                     for (x, y) in [(i, j as u32), (j, p)] {

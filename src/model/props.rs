@@ -48,11 +48,6 @@ pub(super) mod keys {
     pub const DISK: &[&str] = &[
         "type", "velocity", "spacing", "lattice", "center", "radius", "diameter", "=",
     ];
-    pub const BOND_RIGID: &[&str] = &["active", "along", "between", "closed", "length"];
-    pub const BOND_HARMONIC: &[&str] = &["active", "along", "between", "closed", "length", "k"];
-    pub const ANGLE: &[&str] = &["active", "along", "between", "closed", "k", "theta0"];
-    pub const PAIR_SOFT: &[&str] = &["active", "between", "exclude", "A", "rc"];
-    pub const PAIR_LJ: &[&str] = &["active", "between", "exclude", "epsilon", "sigma", "rc"];
     pub const PAIR_SPH: &[&str] = &[
         "active",
         "between",
@@ -139,22 +134,18 @@ pub(super) mod keys {
 pub(super) struct Props<'a> {
     body: &'a Body,
     used: Vec<bool>,
-    known: &'static [&'static str],
+    known: Vec<&'static str>,
     /// What the block is, for messages (`ring`, `scene`, …).
     pub what: String,
 }
 
 impl<'a> Props<'a> {
     /// Read `body`, a block that accepts the keys `known` (see [`keys`]).
-    pub fn new(
-        body: &'a Body,
-        what: impl Into<String>,
-        known: &'static [&'static str],
-    ) -> Props<'a> {
+    pub fn new(body: &'a Body, what: impl Into<String>, known: &[&'static str]) -> Props<'a> {
         Props {
             body,
             used: vec![false; body.entries.len()],
-            known,
+            known: known.to_vec(),
             what: what.into(),
         }
     }

@@ -284,13 +284,8 @@ pub struct Bond {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "style", rename_all = "snake_case")]
 pub enum BondStyle {
-    /// U = ½ k (r − r0)²; k in N/m, r0 in m.
-    Harmonic {
-        /// Stiffness, N/m (> 0).
-        k: f64,
-        /// Rest length, m (> 0).
-        r0: f64,
-    },
+    /// A potential of the bond registry ([`crate::potentials::bond`]).
+    Potential(crate::potentials::bond::Bond),
     /// A constraint |r| = r0, m (> 0).
     Rigid {
         /// Length, m.
@@ -298,8 +293,17 @@ pub enum BondStyle {
     },
 }
 
-/// A harmonic angle spring U = ½ k (θ − θ0)² at the middle particle `j`
-/// of `i–j–l` (eq. 1 of the paper).
+impl BondStyle {
+    /// The keyword it was written with (`rigid`, `harmonic`, …).
+    pub fn name(&self) -> &'static str {
+        match self {
+            BondStyle::Potential(p) => p.name(),
+            BondStyle::Rigid { .. } => crate::potentials::bond::RIGID,
+        }
+    }
+}
+
+/// An angle potential at the middle particle `j` of `i–j–l`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Angle {
     /// First outer particle.
@@ -310,10 +314,8 @@ pub struct Angle {
     pub l: u32,
     /// Index into `Model::interactions`.
     pub interaction: u32,
-    /// Stiffness, J per rad² (> 0).
-    pub k: f64,
-    /// Rest angle, rad in [0, π].
-    pub theta0: f64,
+    /// The potential ([`crate::potentials::angle`]).
+    pub potential: crate::potentials::angle::Angle,
 }
 
 /// A set of particles: everyone, or listed members.
@@ -359,26 +361,13 @@ pub struct PairKernel {
     pub b_types: Option<Vec<u32>>,
 }
 
-/// Pair potentials. Each states its energy; the force is its gradient.
+/// Pair kernels: a central potential of the registry, or a particle
+/// method that reads velocities and properties.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "style", rename_all = "snake_case")]
 pub enum PairStyle {
-    /// E = A (1 + cos(π r / rc)) for r < rc (eq. 3).
-    Soft {
-        /// Energy constant, J (> 0).
-        a: f64,
-        /// Cutoff, m (> 0).
-        rc: f64,
-    },
-    /// E = 4ε((σ/r)¹² − (σ/r)⁶) for r < rc, shifted to 0 at rc.
-    LennardJones {
-        /// Well depth, J (> 0).
-        epsilon: f64,
-        /// Length scale, m (> 0).
-        sigma: f64,
-        /// Cutoff, m (> 0).
-        rc: f64,
-    },
+    /// A central potential E(r) ([`crate::potentials::pair`]).
+    Central(crate::potentials::pair::Pair),
     /// Weakly compressible SPH (density by the continuity equation).
     Sph(Sph),
     /// A DEM contact between spheres (disks in 2-D) of the types' radii:
@@ -439,22 +428,17 @@ impl PairStyle {
     /// Interaction range, m.
     pub fn cutoff(&self) -> f64 {
         match *self {
-            PairStyle::Soft { rc, .. }
-            | PairStyle::LennardJones { rc, .. }
-            | PairStyle::Dem { reach: rc, .. }
-            | PairStyle::Conduction { rc, .. } => rc,
+            PairStyle::Central(p) => p.cutoff(),
+            PairStyle::Dem { reach: rc, .. } | PairStyle::Conduction { rc, .. } => rc,
             PairStyle::Sph(s) => s.kernel.support(s.h),
             PairStyle::SphConduction { kernel, h, .. } => kernel.support(h),
         }
     }
 
-    /// Whether the force is central and depends on the distance only
-    /// (soft, Lennard-Jones); the others read velocities and properties.
+    /// Whether the force is central and depends on the distance only; the
+    /// others read velocities and properties.
     pub fn is_central(&self) -> bool {
-        matches!(
-            self,
-            PairStyle::Soft { .. } | PairStyle::LennardJones { .. }
-        )
+        matches!(self, PairStyle::Central(_))
     }
 }
 

@@ -5,10 +5,10 @@
 //! turns both particles, τ = −R n × F_t each.
 
 use super::super::geometry::Geometry;
-use super::super::kernels::V3;
 use super::super::neighbors::NeighborList;
 use super::super::state::State;
 use super::rows;
+use crate::potentials::vector::V3;
 
 /// A DEM contact kernel ready to evaluate.
 #[derive(Debug, Clone)]

@@ -9,6 +9,7 @@
 
 pub mod conduction;
 pub mod dem;
+pub mod smoothing;
 pub mod sph;
 
 use rayon::prelude::*;
@@ -16,9 +17,9 @@ use rayon::prelude::*;
 use crate::model::{Model, PairKernel, PairStyle, Selection};
 
 use super::geometry::Geometry;
-use super::kernels::V3;
 use super::neighbors::{NeighborList, CHUNK, PAR_MIN};
 use super::state::State;
+use crate::potentials::vector::V3;
 
 /// A compiled non-central pair kernel.
 #[derive(Debug, Clone)]
@@ -82,7 +83,7 @@ impl Method {
                 density,
             } => Kind::SphConduction(conduction::SphConductionTerm {
                 conductivity,
-                w: super::kernels::smoothing::Smoothing::new(kernel, h, model.scene.dimension),
+                w: smoothing::Smoothing::new(kernel, h, model.scene.dimension),
                 support: kernel.support(h),
                 eta2: 0.01 * h * h,
                 inv_thickness: 1.0 / thickness,

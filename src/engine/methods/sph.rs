@@ -21,11 +21,11 @@
 use crate::model::Sph;
 
 use super::super::geometry::Geometry;
-use super::super::kernels::smoothing::Smoothing;
-use super::super::kernels::V3;
 use super::super::neighbors::NeighborList;
 use super::super::state::State;
+use super::smoothing::Smoothing;
 use super::{add_rates, rows};
+use crate::potentials::vector::V3;
 
 /// An SPH kernel ready to evaluate.
 #[derive(Debug, Clone)]

@@ -1,36 +1,41 @@
-//! Harmonic angle, eq. 1 of the paper: U = ½ k (θ − θ0)², θ the angle at the
-//! vertex b between b→a and b→c.
+//! Angle potentials: an energy E(θ) of the angle θ at the vertex b between
+//! the arms b→a and b→c of a triple listed by an `angle` statement.
 //!
-//! With u = a − b, v = c − b, x = |u × v| = |u||v| sin θ, c = u·v and
-//! θ = atan2(x, c):
+//! The geometry is shared by every angle potential ([`Arms`]). With
+//! u = a − b, v = c − b, x = |u × v| = |u||v| sin θ, c = u·v,
+//! θ = atan2(x, c) and g = dE/dθ:
 //!
-//!   F_a = k (θ − θ0) / x · (v |u|² − c u) / |u|²
-//!   F_c = k (θ − θ0) / x · (u |v|² − c v) / |v|²
+//!   F_a = g (v |u|² − c u) / (x |u|²)
+//!   F_c = g (u |v|² − c v) / (x |v|²)
 //!   F_b = −(F_a + F_c)
 //!
-//! (the textbook k (θ − θ0) / sin θ · (v̂ − cos θ û) / |u| with the lengths
-//! multiplied through: one square root, for x, and one division). The ratio
-//! (θ − θ0)/x is formed from two accurately computed small numbers, so the
-//! force stays exact as the joint straightens (θ → π), where the textbook
-//! 1/sin θ form loses precision and LAMMPS clamps sin θ at 1e-3: θ − π comes
-//! from atan2 of the same x. At an exactly straight or folded joint the
-//! direction is undefined: with θ0 = θ there the force is zero; otherwise any
-//! perpendicular is a valid subgradient and one is chosen.
+//! (the textbook
+//! g / sin θ · (v̂ − cos θ û) / |u| with the lengths multiplied through: one
+//! square root, for x, and one division). For a harmonic spring g/x is
+//! formed from two accurately computed small numbers, so the force stays
+//! exact as the joint straightens (θ → π), where the 1/sin θ form loses
+//! precision and LAMMPS clamps sin θ at 1e-3. At an exactly straight or
+//! folded joint the direction is undefined: with g = 0 the force is zero;
+//! otherwise any perpendicular is a valid subgradient and one is chosen.
 
-use super::{atan2_upper, cross, dot, norm, scale, sub, V3};
+use super::vector::{atan2_upper, cross, dot, norm, scale, sub, V3};
+use super::{family, Potential};
 
-/// Energy (J) and forces on a, b, c (N).
-#[inline]
-pub fn harmonic_angle(k: f64, theta0: f64, a: V3, b: V3, c: V3) -> (f64, [V3; 3]) {
-    harmonic_angle_uv(k, theta0, sub(a, b), sub(c, b))
+/// An angle potential.
+pub trait AnglePotential: Potential {
+    /// Energy (J) and its derivative dE/dθ (J/rad) at the angle `theta`
+    /// (rad, in [0, π]).
+    fn eval(&self, theta: f64) -> (f64, f64);
 }
 
-/// Energy (J) and forces on a, b, c (N), from the arms u = a − b and
-/// v = c − b (m), which a periodic box gives as minimum images.
-#[inline]
-pub fn harmonic_angle_uv(k: f64, theta0: f64, u: V3, v: V3) -> (f64, [V3; 3]) {
-    let arms = Arms::new(u, v);
-    arms.spring(k, arms.angle() - theta0)
+family! {
+    /// The registry of angle potentials: `angle NAME` in a scene.
+    pub enum Angle: AnglePotential {
+        Harmonic(harmonic::Harmonic),
+    }
+    forward {
+        fn eval(&self, theta: f64) -> (f64, f64);
+    }
 }
 
 /// The arms of an angle, u = a − b and v = c − b (m), with the products its
@@ -76,22 +81,22 @@ impl Arms {
         atan2_upper(self.x, self.c)
     }
 
-    /// Energy ½ k d² (J) and forces on a, b, c (N) of a harmonic spring
-    /// bent by d = θ − θ0 (rad); nothing when an arm has no length.
+    /// The energy and the forces on a, b, c (N) of a potential whose energy
+    /// at this angle is `energy` (J) and whose slope is `g` = dE/dθ
+    /// (J/rad); nothing when an arm has no length.
     #[inline]
-    pub fn spring(&self, k: f64, d: f64) -> (f64, [V3; 3]) {
+    pub fn forces(&self, energy: f64, g: f64) -> (f64, [V3; 3]) {
         let Arms { u, v, uu, vv, c, x } = *self;
         if uu == 0.0 || vv == 0.0 {
             return (0.0, [[0.0; 3]; 3]);
         }
-        let energy = 0.5 * k * d * d;
         let (fa, fc) = if x > 0.0 {
             // The perpendicular parts of v and u, |v|u|² − c u| = |u| x.
-            let t = k * d / (x * uu * vv);
+            let t = g / (x * uu * vv);
             let pa = sub(scale(v, uu), scale(u, c));
             let pc = sub(scale(u, vv), scale(v, c));
             (scale(pa, t * vv), scale(pc, t * uu))
-        } else if d == 0.0 {
+        } else if g == 0.0 {
             return (energy, [[0.0; 3]; 3]);
         } else {
             // Straight or folded: any perpendicular to u will do; stay in
@@ -103,13 +108,19 @@ impl Arms {
             } else {
                 [1.0, 0.0, 0.0]
             };
-            let g = k * d;
             let toward = if c < 0.0 { 1.0 } else { -1.0 };
             (scale(p, g / uu.sqrt()), scale(p, toward * g / vv.sqrt()))
         };
         let fb = [-(fa[0] + fc[0]), -(fa[1] + fc[1]), -(fa[2] + fc[2])];
         (energy, [fa, fb, fc])
     }
+}
+
+/// Energy (J) and forces on a, b, c (N) of `pot` at the triple (a, b, c).
+pub fn evaluate(pot: &Angle, a: V3, b: V3, c: V3) -> (f64, [V3; 3]) {
+    let arms = Arms::new(sub(a, b), sub(c, b));
+    let (e, g) = pot.eval(arms.angle());
+    arms.forces(e, g)
 }
 
 /// The angle at b, rad, in [0, π].
@@ -121,45 +132,30 @@ pub fn angle(a: V3, b: V3, c: V3) -> f64 {
 
 #[cfg(test)]
 mod tests {
-    use super::super::fd::{max_rel_error, Lcg};
+    use super::harmonic::Harmonic;
     use super::*;
+    use crate::potentials::fd::{max_rel_error, Lcg};
 
-    fn energy(k: f64, t0: f64) -> impl Fn(&[V3]) -> f64 {
-        move |x: &[V3]| harmonic_angle(k, t0, x[0], x[1], x[2]).0
+    fn spring(k: f64, theta0: f64) -> Angle {
+        Angle::Harmonic(Harmonic { k, theta0 })
     }
 
-    #[test]
-    fn force_is_minus_the_gradient_at_random_configurations() {
-        let k = 2.5e-14;
-        let mut g = Lcg(11);
-        for t in 0..300 {
-            let three_d = t % 2 == 0;
-            let z = |g: &mut Lcg| if three_d { g.next() * 2e-6 } else { 0.0 };
-            let x: Vec<V3> = (0..3)
-                .map(|_| [g.next() * 4e-6, g.next() * 4e-6, z(&mut g)])
-                .collect();
-            let t0 = g.next() * std::f64::consts::PI;
-            let (_, f) = harmonic_angle(k, t0, x[0], x[1], x[2]);
-            let err = max_rel_error(&energy(k, t0), &f, &x, 1e-13);
-            assert!(
-                err < 1e-6,
-                "relative error {err} at θ = {}",
-                angle(x[0], x[1], x[2])
-            );
-        }
+    fn energy(pot: Angle) -> impl Fn(&[V3]) -> f64 {
+        move |x: &[V3]| evaluate(&pot, x[0], x[1], x[2]).0
     }
 
     #[test]
     fn nearly_straight_joints_keep_their_exact_restoring_force() {
         // A cilium joint bent by 1e-5 rad from straight, rest angle 180°.
         let k = 2.5e-14;
+        let pi = std::f64::consts::PI;
         let eps: f64 = 1e-5;
         let b = [0.0, 0.0, 0.0];
         let a = [-2e-6, 0.0, 0.0];
         let c = [2e-6 * eps.cos(), 2e-6 * eps.sin(), 0.0];
-        let (_, f) = harmonic_angle(k, std::f64::consts::PI, a, b, c);
+        let (_, f) = evaluate(&spring(k, pi), a, b, c);
         let x = [a, b, c];
-        let err = max_rel_error(&energy(k, std::f64::consts::PI), &f, &x, 1e-14);
+        let err = max_rel_error(&energy(spring(k, pi)), &f, &x, 1e-14);
         assert!(err < 1e-6, "relative error {err}");
         // |F_c| = k (π − θ) / |v| exactly.
         let expected = k * eps / 2e-6;
@@ -172,8 +168,8 @@ mod tests {
         for eps in [1e-3f64, 1e-6, 1e-9, 1e-12] {
             let a = [-3e-6, 0.0, 0.0];
             let c = [2e-6 * eps.cos(), 2e-6 * eps.sin(), 0.0];
-            let (_, f) = harmonic_angle(k, std::f64::consts::PI, a, b, c);
-            let expected = k * (std::f64::consts::PI - angle(a, b, c)) / 3e-6;
+            let (_, f) = evaluate(&spring(k, pi), a, b, c);
+            let expected = k * (pi - angle(a, b, c)) / 3e-6;
             let got = norm(f[0]);
             let rel = (got - expected).abs() / expected;
             assert!(
@@ -182,7 +178,7 @@ mod tests {
             );
         }
         // A straight joint at rest feels nothing.
-        let (e, f) = harmonic_angle(k, std::f64::consts::PI, a, b, [2e-6, 0.0, 0.0]);
+        let (e, f) = evaluate(&spring(k, pi), a, b, [2e-6, 0.0, 0.0]);
         assert_eq!(e, 0.0);
         assert!(f.iter().flatten().all(|&x| x == 0.0));
     }
@@ -192,7 +188,7 @@ mod tests {
         let mut g = Lcg(5);
         for _ in 0..50 {
             let x: Vec<V3> = (0..3).map(|_| [g.next(), g.next(), g.next()]).collect();
-            let (_, f) = harmonic_angle(1.0, 1.0, x[0], x[1], x[2]);
+            let (_, f) = evaluate(&spring(1.0, 1.0), x[0], x[1], x[2]);
             for c in 0..3 {
                 assert!((f[0][c] + f[1][c] + f[2][c]).abs() < 1e-12);
             }

@@ -1,0 +1,319 @@
+//! `experiment`: ensembles, populations and training.
+
+use crate::diagnostics::{did_you_mean, Code, Diagnostic};
+use crate::syntax::ast::{self, ExprKind};
+use crate::units::Dimension;
+
+use super::super::build::{Builder, Scope};
+use super::super::props::{keys, Props};
+use super::super::types::*;
+
+impl<'a> Builder<'a> {
+    pub(in crate::model) fn experiment(&mut self, x: &'a ast::Named, scope: &Scope) {
+        let mut p = Props::new(&x.body, "experiment", keys::EXPERIMENT);
+        let runs = p
+            .require(self, "runs", "300")
+            .and_then(|r| self.prop_count(r, 1, 10_000_000, scope));
+        let train = p
+            .require(self, "train", "150")
+            .and_then(|r| self.prop_count(r, 1, 10_000_000, scope));
+        let validate = match p.get(self, "validate") {
+            Some(v) => self.prop_count(v, 0, 10_000_000, scope),
+            None => runs.zip(train).map(|(r, t)| (r - t).max(0)),
+        };
+        let target = p.require(self, "target", "PARAMETER").and_then(|t| {
+            let e = self.one_arg(t)?;
+            match &e.kind {
+                ExprKind::Path(path)
+                    if path
+                        .as_name()
+                        .is_some_and(|n| self.params.contains(&n.name)) =>
+                {
+                    Some(path.head.name.clone())
+                }
+                _ => {
+                    let text = super::super::params::source_text(self.sources, e.span);
+                    let help = did_you_mean(&text, self.params.names(), || {
+                        "the target is a parameter declared with `param`".into()
+                    });
+                    self.error(
+                        Diagnostic::new(
+                            Code::NameUnknown,
+                            e.span,
+                            format!("the target `{text}` is not a parameter"),
+                        )
+                        .label("not a parameter")
+                        .help(help),
+                    );
+                    None
+                }
+            }
+        });
+        let target_normalize = match p.get(self, "normalize") {
+            Some(n) => match self.prop_keyword(n, &["minmax", "none"]) {
+                Some("none") => Normalize::None,
+                _ => Normalize::MinMax,
+            },
+            None => Normalize::MinMax,
+        };
+        let network = match p.get(self, "network") {
+            Some(n) => {
+                let e = self.one_arg(n);
+                e.and_then(|e| {
+                    let text = super::super::params::source_text(self.sources, e.span);
+                    match self.model.networks.iter().position(|n| n.name == text) {
+                        Some(i) => Some(i as u32),
+                        None => {
+                            let names: Vec<&str> = self
+                                .model
+                                .networks
+                                .iter()
+                                .map(|n| n.name.as_str())
+                                .collect();
+                            let help = did_you_mean(&text, names.iter().copied(), || {
+                                "declare it with `network NAME { … }`".into()
+                            });
+                            self.error(
+                                Diagnostic::new(
+                                    Code::NameUnknown,
+                                    e.span,
+                                    format!("unknown network `{text}`"),
+                                )
+                                .label("no such network")
+                                .help(help),
+                            );
+                            None
+                        }
+                    }
+                })
+            }
+            None if self.model.networks.len() == 1 => Some(0),
+            None => {
+                self.error(
+                    Diagnostic::new(
+                        Code::PropertyMissing,
+                        x.name.span,
+                        "this experiment needs `network`",
+                    )
+                    .label("which network is trained?")
+                    .help("add `network NAME`"),
+                );
+                None
+            }
+        };
+        let mut populations = Vec::new();
+        for b in p.blocks("population") {
+            let Some(name) = &b.name else {
+                self.error(
+                    Diagnostic::new(
+                        Code::PropertyMissing,
+                        b.kind.span,
+                        "a population needs a name",
+                    )
+                    .label("unnamed")
+                    .help("write `population soft { … }`"),
+                );
+                continue;
+            };
+            let mut bp = Props::new(&b.body, "population", keys::POPULATION);
+            let mut overrides = Vec::new();
+            for a in bp.assignments() {
+                if !self.params.contains(&a.name.name) {
+                    let help = did_you_mean(&a.name.name, self.params.names(), || {
+                        "a population sets parameters declared with `param`".into()
+                    });
+                    self.error(
+                        Diagnostic::new(
+                            Code::NameUnknown,
+                            a.name.span,
+                            format!("unknown parameter `{}`", a.name.name),
+                        )
+                        .label("not a parameter")
+                        .help(help),
+                    );
+                    continue;
+                }
+                // Checked here, nominally, so `dmp check` catches what a run
+                // of this population would trip on.
+                self.check_override(&a.name, &a.value);
+                overrides.push((
+                    a.name.name.clone(),
+                    super::super::params::source_text(self.sources, a.value.span),
+                ));
+            }
+            bp.finish(self);
+            if populations.iter().any(|q: &Population| q.name == name.name) {
+                self.error(
+                    Diagnostic::new(
+                        Code::NameDuplicate,
+                        name.span,
+                        format!("population `{}` is defined twice", name.name),
+                    )
+                    .label("defined again here")
+                    .help("give each population its own name"),
+                );
+                continue;
+            }
+            populations.push(Population {
+                name: name.name.clone(),
+                overrides,
+            });
+        }
+        let blocks = p.blocks("training");
+        if let Some(extra) = blocks.get(1) {
+            self.error(
+                Diagnostic::new(
+                    Code::PropertyDuplicate,
+                    extra.kind.span,
+                    "an experiment has one `training` block",
+                )
+                .label("a second `training` block")
+                .help("merge the two blocks")
+                .note(blocks[0].kind.span, "the first one"),
+            );
+        }
+        let training = match blocks.as_slice() {
+            [] => Some(Training {
+                batch: 100,
+                epochs: 1000,
+                optimizer: Optimizer::Adam {
+                    beta1: 0.9,
+                    beta2: 0.999,
+                },
+                learning_rate: 0.01,
+                loss: Loss::Mse,
+                restarts: 1,
+            }),
+            [t, ..] => self.training(t, scope),
+        };
+        let outcome = self.outcome_blocks(&mut p, &populations, scope);
+        p.finish(self);
+        let (Some(runs), Some(train), Some(validate), Some(target), Some(network), Some(training)) =
+            (runs, train, validate, target, network, training)
+        else {
+            return;
+        };
+        if train + validate > runs {
+            self.error(
+                Diagnostic::new(
+                    Code::ValueRange,
+                    x.name.span,
+                    format!("train ({train}) + validate ({validate}) exceed the {runs} runs"),
+                )
+                .label("more runs used than made")
+                .help("raise `runs` or lower `train`/`validate`"),
+            );
+            return;
+        }
+        if let Some(prev) = self
+            .model
+            .experiments
+            .iter()
+            .position(|e| e.name == x.name.name)
+        {
+            let prev = self.experiment_spans[prev];
+            self.error(super::super::build::duplicate("experiment", &x.name, prev));
+            return;
+        }
+        self.experiment_spans.push(x.name.span);
+        self.model.experiments.push(Experiment {
+            name: x.name.name.clone(),
+            runs: runs as usize,
+            train: train as usize,
+            validate: validate as usize,
+            populations,
+            target,
+            target_normalize,
+            network,
+            training,
+            outcome,
+        });
+    }
+
+    pub(in crate::model) fn training(
+        &mut self,
+        t: &'a ast::Block,
+        scope: &Scope,
+    ) -> Option<Training> {
+        let mut p = Props::new(&t.body, "training", keys::TRAINING);
+        let batch = match p.get(self, "batch") {
+            Some(b) => self.prop_count(b, 1, 1_000_000, scope),
+            None => Some(100),
+        };
+        let epochs = match p.get(self, "epochs") {
+            Some(b) => self.prop_count(b, 1, 100_000_000, scope),
+            None => Some(1000),
+        };
+        let lr = match p.get(self, "learning_rate") {
+            Some(l) => self.prop_positive(l, Dimension::NONE, true, scope),
+            None => Some(0.01),
+        };
+        let momentum_prop = p.get(self, "momentum");
+        let momentum = match momentum_prop {
+            Some(m) => match self.prop_scalar(m, Dimension::NONE, scope) {
+                Some(x) if !(0.0..1.0).contains(&x) => {
+                    self.error(
+                        Diagnostic::new(
+                            Code::ValueRange,
+                            m.span,
+                            format!("`momentum` must lie in [0, 1), found {x}"),
+                        )
+                        .label("out of range")
+                        .help("typical values are 0.9 or 0.99"),
+                    );
+                    None
+                }
+                x => x,
+            },
+            None => Some(0.0),
+        };
+        let optimizer = match p.get(self, "optimizer") {
+            Some(o) => match self.prop_keyword(o, &["sgd", "adam"]) {
+                Some("sgd") => momentum.map(|m| Optimizer::Sgd { momentum: m }),
+                Some(_) if momentum_prop.is_some() => {
+                    let m = momentum_prop.expect("checked");
+                    self.error(
+                        Diagnostic::new(
+                            Code::PropertyConflict,
+                            m.key.span,
+                            "`momentum` applies to `optimizer sgd` only",
+                        )
+                        .label("not used by adam")
+                        .help("remove it, or use `optimizer sgd`"),
+                    );
+                    None
+                }
+                Some(_) => Some(Optimizer::Adam {
+                    beta1: 0.9,
+                    beta2: 0.999,
+                }),
+                None => None,
+            },
+            None => Some(Optimizer::Adam {
+                beta1: 0.9,
+                beta2: 0.999,
+            }),
+        };
+        let loss = match p.get(self, "loss") {
+            Some(l) => match self.prop_keyword(l, &["mse", "cross_entropy"]) {
+                Some("mse") => Some(Loss::Mse),
+                Some(_) => Some(Loss::CrossEntropy),
+                None => None,
+            },
+            None => Some(Loss::Mse),
+        };
+        let restarts = match p.get(self, "restarts") {
+            Some(r) => self.prop_count(r, 1, 1000, scope),
+            None => Some(1),
+        };
+        p.finish(self);
+        Some(Training {
+            batch: batch? as usize,
+            epochs: epochs? as usize,
+            optimizer: optimizer?,
+            learning_rate: lr?,
+            loss: loss?,
+            restarts: restarts? as usize,
+        })
+    }
+}

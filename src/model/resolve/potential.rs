@@ -1,0 +1,87 @@
+//! The parameters of a registered potential, read from its block against
+//! their declarations ([`crate::potentials::Param`]).
+
+use crate::diagnostics::{Code, Diagnostic};
+use crate::potentials::{Default, Param, Range, Values};
+use crate::syntax::ast;
+
+use super::super::build::{Builder, Scope};
+use super::super::props::Props;
+
+impl<'a> Builder<'a> {
+    /// Every declared parameter of a potential, in declaration order: each
+    /// required one present, each present one of its dimension and range.
+    /// `None` after any error (each reported).
+    pub(in crate::model) fn potential_values(
+        &mut self,
+        p: &mut Props<'a>,
+        params: &'static [Param],
+        scope: &Scope,
+    ) -> Option<Values<'static>> {
+        let mut values = Vec::with_capacity(params.len());
+        let mut ok = true;
+        for param in params {
+            let given = match param.default {
+                Default::Required => p.require(self, param.key, param.example),
+                _ => p.get(self, param.key),
+            };
+            let value = match given {
+                None => None,
+                Some(g) => {
+                    let x = self.param_value(g, param, scope);
+                    ok &= x.is_some();
+                    x
+                }
+            };
+            ok &= given.is_some() || param.default != Default::Required;
+            values.push(value);
+        }
+        ok.then(|| Values::new(params, values))
+    }
+
+    /// One parameter's value, SI, checked against its range.
+    fn param_value(&mut self, g: &ast::Property, param: &Param, scope: &Scope) -> Option<f64> {
+        match param.range {
+            Range::Positive => self.prop_positive(g, param.dimension, true, scope),
+            Range::NonNegative => self.prop_positive(g, param.dimension, false, scope),
+            Range::Multiplicity => self.prop_count(g, 1, 1_000, scope).map(|n| n as f64),
+            Range::Any => self.prop_scalar(g, param.dimension, scope),
+            Range::Angle => {
+                let x = self.prop_scalar(g, param.dimension, scope)?;
+                if param.check(x).is_some() {
+                    self.error(
+                        Diagnostic::new(
+                            Code::ValueRange,
+                            g.span,
+                            format!(
+                                "`{}` must lie in [0, 180] deg, found {:.4} deg",
+                                param.key,
+                                x.to_degrees()
+                            ),
+                        )
+                        .label("out of range")
+                        .help("angles between bonds lie between 0 and 180 deg"),
+                    );
+                    return None;
+                }
+                Some(x)
+            }
+        }
+    }
+
+    /// A potential refused by its own check of its parameters together.
+    pub(in crate::model) fn refused(&mut self, i: &ast::Interaction, why: String) {
+        self.error(
+            Diagnostic::new(
+                Code::ValueRange,
+                i.span,
+                format!(
+                    "this {} {} cannot be built: {why}",
+                    i.kind.name, i.style.name
+                ),
+            )
+            .label("refused")
+            .help("change its parameters as the message says"),
+        );
+    }
+}

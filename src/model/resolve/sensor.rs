@@ -1,0 +1,269 @@
+//! `sensor`: recorders, and references to them.
+
+use crate::diagnostics::{did_you_mean, Code, Diagnostic};
+use crate::syntax::ast::{self, ExprKind};
+use crate::units::Dimension;
+
+use super::super::build::{Builder, Scope};
+use super::super::props::{keys, Props};
+use super::super::select::empty;
+use super::super::types::*;
+use super::*;
+
+impl<'a> Builder<'a> {
+    pub(in crate::model) fn sensor(&mut self, s: &'a ast::Named, scope: &Scope) {
+        self.declared_sensors.insert(qualified(scope, &s.name.name));
+        let mut p = Props::new(&s.body, "sensor", keys::SENSOR);
+        let quantity = p.require(self, "record", "tether_force").and_then(|q| {
+            let e = self.one_arg(q)?;
+            let word = match &e.kind {
+                ExprKind::Path(path) => path.as_name().map(|n| n.name.clone()),
+                _ => None,
+            };
+            let builtin = [
+                "position",
+                "velocity",
+                "force",
+                "tether_force",
+                "kinetic_energy",
+            ];
+            match word.as_deref() {
+                Some("position") => Some(SensorQuantity::Position),
+                Some("velocity") => Some(SensorQuantity::Velocity),
+                Some("force") => Some(SensorQuantity::Force),
+                Some("tether_force") => Some(SensorQuantity::TetherForce),
+                Some("kinetic_energy") => Some(SensorQuantity::KineticEnergy),
+                Some(w) if self.particles.properties.iter().any(|c| c.name == w) => {
+                    Some(SensorQuantity::Property(w.to_string()))
+                }
+                _ => {
+                    let mut names: Vec<String> = builtin.iter().map(|s| s.to_string()).collect();
+                    names.extend(self.particles.properties.iter().map(|c| c.name.clone()));
+                    let w = word.unwrap_or_default();
+                    let help = did_you_mean(&w, names.iter().map(|s| s.as_str()), || {
+                        format!("a sensor records one of {}", names.join(", "))
+                    });
+                    self.error(
+                        Diagnostic::new(
+                            Code::NameUnknown,
+                            e.span,
+                            format!("unknown quantity `{w}`"),
+                        )
+                        .label("cannot record this")
+                        .help(help),
+                    );
+                    None
+                }
+            }
+        });
+        let of = p
+            .require(self, "of", "GROUP")
+            .and_then(|o| self.chain(o, scope))
+            .map(dedupe);
+        let every = p
+            .require(self, "every", "10 ms")
+            .and_then(|e| self.prop_positive(e, Dimension::TIME, true, scope));
+        let frames = match p.get(self, "frames") {
+            Some(f) => self
+                .prop_count(f, 1, 100_000_000, scope)
+                .map(|n| Some(n as u64)),
+            None => Some(None),
+        };
+        let start = match p.get(self, "start") {
+            Some(t) => self.prop_positive(t, Dimension::TIME, false, scope),
+            None => Some(0.0),
+        };
+        let vector = matches!(
+            quantity,
+            Some(
+                SensorQuantity::Position
+                    | SensorQuantity::Velocity
+                    | SensorQuantity::Force
+                    | SensorQuantity::TetherForce
+            )
+        );
+        let component = match p.get(self, "component") {
+            Some(c) if vector => match self.prop_keyword(c, &["x", "y", "z", "magnitude", "all"]) {
+                Some("x") => Some(SensorComponent::X),
+                Some("y") => Some(SensorComponent::Y),
+                Some("z") if self.dim == 3 => Some(SensorComponent::Z),
+                Some("z") => {
+                    self.error(
+                        Diagnostic::new(Code::ValueKind, c.span, "a 2-D scene has no z component")
+                            .label("z in 2-D"),
+                    );
+                    None
+                }
+                Some("all") => Some(SensorComponent::All),
+                Some(_) => Some(SensorComponent::Magnitude),
+                None => None,
+            },
+            Some(c) => {
+                self.error(
+                    Diagnostic::new(
+                        Code::ValueKind,
+                        c.span,
+                        "a scalar quantity has no components",
+                    )
+                    .label("not a vector quantity"),
+                );
+                None
+            }
+            None => Some(if vector {
+                SensorComponent::Magnitude
+            } else {
+                SensorComponent::X
+            }),
+        };
+        let reduce = match p.get(self, "reduce") {
+            Some(r) => match self.prop_keyword(r, &["none", "sum", "mean", "max", "min"]) {
+                Some("sum") => Some(Reduce::Sum),
+                Some("mean") => Some(Reduce::Mean),
+                Some("max") => Some(Reduce::Max),
+                Some("min") => Some(Reduce::Min),
+                Some(_) => Some(Reduce::None),
+                None => None,
+            },
+            None => Some(Reduce::None),
+        };
+        let sample = match p.get(self, "sample") {
+            Some(x) => match self.prop_keyword(x, &["instant", "mean"]) {
+                Some("mean") => Some(Sampling::Mean),
+                Some(_) => Some(Sampling::Instant),
+                None => None,
+            },
+            None => Some(Sampling::Instant),
+        };
+        p.finish(self);
+        let (
+            Some(quantity),
+            Some(of),
+            Some(every),
+            Some(frames),
+            Some(start),
+            Some(component),
+            Some(reduce),
+            Some(sample),
+        ) = (
+            quantity, of, every, frames, start, component, reduce, sample,
+        )
+        else {
+            return;
+        };
+        if of.is_empty() {
+            self.error(empty(s.name.span, "this sensor reads an empty group"));
+            return;
+        }
+        let per = if component == SensorComponent::All {
+            self.dim
+        } else {
+            1
+        };
+        let channels = per * if reduce == Reduce::None { of.len() } else { 1 };
+        let dt = self.model.scene.timestep;
+        let every_steps = (every / dt).round().max(1.0) as u64;
+        // What is recorded: a whole number of steps.
+        let every = every_steps as f64 * dt;
+        if let SensorQuantity::Property(name) = &quantity {
+            let carries = |t: &ParticleType| t.properties.iter().any(|q| &q.name == name);
+            if let Some(&i) = of
+                .iter()
+                .find(|&&i| !carries(&self.types[self.particles.kind[i as usize] as usize]))
+            {
+                let tname = self.types[self.particles.kind[i as usize] as usize]
+                    .name
+                    .clone();
+                self.error(
+                    Diagnostic::new(Code::ValueKind, s.name.span, format!("sensor `{}` reads `{name}`, which type `{tname}` does not carry", s.name.name))
+                        .label("some particles lack the property")
+                        .help(format!("declare `{name} = …` in type `{tname}`, or read only particles that carry it")),
+                );
+                return;
+            }
+        }
+        let dimension = match &quantity {
+            SensorQuantity::Position => Dimension::LENGTH,
+            SensorQuantity::Velocity => Dimension::VELOCITY,
+            SensorQuantity::Force | SensorQuantity::TetherForce => Dimension::FORCE,
+            SensorQuantity::KineticEnergy => Dimension::ENERGY,
+            SensorQuantity::Property(n) => self
+                .particles
+                .properties
+                .iter()
+                .find(|c| &c.name == n)
+                .map_or(Dimension::NONE, |c| c.dimension),
+        };
+        let (name, _) = self.name_of(scope, Some(&s.name), "sensor", s.span);
+        if self.model.sensors.iter().any(|x| x.name == name) {
+            self.error(
+                Diagnostic::new(
+                    Code::NameDuplicate,
+                    s.name.span,
+                    format!("sensor `{name}` is defined twice"),
+                )
+                .label("defined again here")
+                .help("give each sensor its own name"),
+            );
+            return;
+        }
+        self.model.sensors.push(Sensor {
+            name,
+            quantity,
+            component,
+            reduce,
+            sample,
+            of,
+            start,
+            every,
+            every_steps,
+            frames,
+            channels,
+            dimension,
+        });
+    }
+
+    pub(in crate::model) fn sensor_ref(&mut self, f: &ast::Property, scope: &Scope) -> Option<u32> {
+        let e = self.one_arg(f)?;
+        let name = match &e.kind {
+            ExprKind::Path(p) => Some(super::super::params::source_text(self.sources, p.span)),
+            _ => None,
+        };
+        let Some(name) = name else {
+            self.error(
+                Diagnostic::new(
+                    Code::ValueKind,
+                    e.span,
+                    format!("`{}` takes a sensor name", f.key.name),
+                )
+                .label("not a name"),
+            );
+            return None;
+        };
+        let local = qualified(scope, &name);
+        let found = self
+            .model
+            .sensors
+            .iter()
+            .position(|s| s.name == local)
+            .or_else(|| self.model.sensors.iter().position(|s| s.name == name));
+        match found {
+            Some(i) => Some(i as u32),
+            None => {
+                let names: Vec<&str> = self.model.sensors.iter().map(|s| s.name.as_str()).collect();
+                let help = did_you_mean(&name, names.iter().copied(), || {
+                    "declare it with `sensor NAME { record …; of …; every …; frames … }`".into()
+                });
+                self.error(
+                    Diagnostic::new(
+                        Code::NameUnknown,
+                        e.span,
+                        format!("unknown sensor `{name}`"),
+                    )
+                    .label("no such sensor")
+                    .help(help),
+                );
+                None
+            }
+        }
+    }
+}

@@ -1,0 +1,240 @@
+//! `switch`: interactions turned on or off, and references to neurons.
+
+use crate::diagnostics::{did_you_mean, Code, Diagnostic};
+use crate::syntax::ast::{self, Expr, ExprKind};
+use crate::units::Dimension;
+
+use super::super::build::{Builder, Scope};
+use super::super::groups::{matches, Key, PatKey};
+use super::super::types::*;
+use super::*;
+
+impl<'a> Builder<'a> {
+    pub(in crate::model) fn switch(&mut self, s: &'a ast::Switch, scope: &Scope) {
+        let mut pat = vec![PatKey::Name(s.target.head.name.clone())];
+        for seg in &s.target.segments {
+            pat.push(match seg {
+                ast::Segment::Field(n) => PatKey::Name(n.name.clone()),
+                ast::Segment::AnyField(_) => PatKey::AnyName,
+                ast::Segment::Index(e) => match self.eval_integer(e, scope) {
+                    Some(i) => PatKey::Index(i),
+                    None => return,
+                },
+                ast::Segment::AnyIndex(_) => PatKey::AnyIndex,
+            });
+        }
+        // Inside the current instance first, then from the top.
+        let mut candidates = Vec::new();
+        if !scope.prefix.is_empty() {
+            let mut rel: Vec<PatKey> = scope
+                .prefix
+                .iter()
+                .map(|k| match k {
+                    Key::Name(n) => PatKey::Name(n.clone()),
+                    Key::Index(i) => PatKey::Index(*i),
+                })
+                .collect();
+            rel.extend_from_slice(&pat);
+            candidates.push(rel);
+        }
+        candidates.push(pat);
+        let targets: Vec<u32> = candidates
+            .iter()
+            .map(|pat| {
+                self.interaction_keys
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, k)| matches(pat, k))
+                    .map(|(i, _)| i as u32)
+                    .collect::<Vec<u32>>()
+            })
+            .find(|t| !t.is_empty())
+            .unwrap_or_default();
+        if targets.is_empty() {
+            let names: Vec<&str> = self
+                .model
+                .interactions
+                .iter()
+                .map(|i| i.name.as_str())
+                .collect();
+            let text = super::super::params::source_text(self.sources, s.target.span);
+            let help = did_you_mean(&text, names.iter().copied(), || {
+                "name the interaction: `angle harmonic hinge { … }`".into()
+            });
+            self.error(
+                Diagnostic::new(
+                    Code::NameUnknown,
+                    s.target.span,
+                    format!("no interaction matches `{text}`"),
+                )
+                .label("nothing to switch")
+                .help(help),
+            );
+            return;
+        }
+        let trigger = match &s.trigger {
+            ast::Trigger::At(t) => {
+                let Some(time) = self.eval_scalar(t, Dimension::TIME, scope) else {
+                    return;
+                };
+                if time < 0.0 {
+                    self.error(
+                        Diagnostic::new(
+                            Code::ValueRange,
+                            t.span,
+                            "a switch time cannot be negative",
+                        )
+                        .label("negative"),
+                    );
+                    return;
+                }
+                let step = (time / self.model.scene.timestep).round() as u64;
+                SwitchTrigger::At { time, step }
+            }
+            ast::Trigger::When { lhs, cmp, rhs } => {
+                let Some((network, layer, neuron)) = self.neuron_ref(lhs, scope) else {
+                    return;
+                };
+                let Some(threshold) = self.eval_scalar(rhs, Dimension::NONE, scope) else {
+                    return;
+                };
+                SwitchTrigger::When {
+                    network,
+                    layer,
+                    neuron,
+                    compare: *cmp,
+                    threshold,
+                }
+            }
+        };
+        self.model.switches.push(SwitchRule {
+            targets,
+            on: s.on,
+            trigger,
+        });
+    }
+
+    /// `net.layer` or `net.layer[i]`.
+    pub(in crate::model) fn neuron_ref(
+        &mut self,
+        e: &Expr,
+        scope: &Scope,
+    ) -> Option<(u32, u32, u32)> {
+        let bad = |b: &mut Builder| {
+            b.error(
+                Diagnostic::new(
+                    Code::ValueKind,
+                    e.span,
+                    "a switch condition reads a neuron: `network.layer` or `network.layer[i]`",
+                )
+                .label("not a neuron")
+                .help("write e.g. `when classifier.output < 0.5`"),
+            );
+            None
+        };
+        let ExprKind::Path(p) = &e.kind else {
+            return bad(self);
+        };
+        // `a.b.net.layer[i]`: the last name is the layer, everything before
+        // it the network's path.
+        let (layer, index, net_segments) = match p.segments.as_slice() {
+            [rest @ .., ast::Segment::Field(l)] => (l, None, rest),
+            [rest @ .., ast::Segment::Field(l), ast::Segment::Index(i)] => (l, Some(i), rest),
+            _ => return bad(self),
+        };
+        let mut net_name = p.head.name.clone();
+        for seg in net_segments {
+            match seg {
+                ast::Segment::Field(n) => {
+                    net_name.push('.');
+                    net_name.push_str(&n.name);
+                }
+                ast::Segment::Index(i) => {
+                    let k = self.eval_integer(i, scope)?;
+                    net_name.push_str(&format!("[{k}]"));
+                }
+                _ => return bad(self),
+            }
+        }
+        let local = qualified(scope, &net_name);
+        let found = self
+            .model
+            .networks
+            .iter()
+            .position(|n| n.name == local)
+            .or_else(|| self.model.networks.iter().position(|n| n.name == net_name));
+        let Some(net) = found else {
+            let names: Vec<&str> = self
+                .model
+                .networks
+                .iter()
+                .map(|n| n.name.as_str())
+                .collect();
+            let help = did_you_mean(&net_name, names.iter().copied(), || {
+                "declare it with `network NAME { … }`".into()
+            });
+            self.error(
+                Diagnostic::new(
+                    Code::NameUnknown,
+                    p.head.span,
+                    format!("unknown network `{net_name}`"),
+                )
+                .label("no such network")
+                .help(help),
+            );
+            return None;
+        };
+        let layers = &self.model.networks[net].layers;
+        let Some(li) = layers.iter().position(|l| l.name == layer.name) else {
+            let names: Vec<String> = layers.iter().map(|l| l.name.clone()).collect();
+            let help = did_you_mean(&layer.name, names.iter().map(|s| s.as_str()), || {
+                format!("its layers are {}", names.join(", "))
+            });
+            self.error(
+                Diagnostic::new(
+                    Code::NameUnknown,
+                    layer.span,
+                    format!("network `{}` has no layer `{}`", p.head.name, layer.name),
+                )
+                .label("no such layer")
+                .help(help),
+            );
+            return None;
+        };
+        let size = layers[li].size;
+        let neuron = match index {
+            Some(i) => {
+                let k = self.eval_integer(i, scope)?;
+                if k < 0 || k as usize >= size {
+                    self.error(
+                        Diagnostic::new(
+                            Code::ValueRange,
+                            i.span,
+                            format!(
+                                "layer `{}` has {size} neurons; index {k} is out of range",
+                                layer.name
+                            ),
+                        )
+                        .label("out of range"),
+                    );
+                    return None;
+                }
+                k as u32
+            }
+            None if size == 1 => 0,
+            None => {
+                self.error(
+                    Diagnostic::new(
+                        Code::SelectorNotOne,
+                        p.span,
+                        format!("layer `{}` has {size} neurons; say which", layer.name),
+                    )
+                    .label("which neuron?")
+                    .help(format!("write `{}.{}[0]`", p.head.name, layer.name)),
+                );
+                return None;
+            }
+        };
+        Some((net as u32, li as u32, neuron))
+    }
+}
