@@ -34,6 +34,8 @@ impl Dimension {
     pub const STIFFNESS: Dimension = Dimension([0, 1, -2, 0, 0, 0]);
     pub const DAMPING: Dimension = Dimension([0, 1, -1, 0, 0, 0]);
     pub const DENSITY: Dimension = Dimension([-3, 1, 0, 0, 0, 0]);
+    /// 1/m.
+    pub const INVERSE_LENGTH: Dimension = Dimension([-1, 0, 0, 0, 0, 0]);
     pub const AREA: Dimension = Dimension([2, 0, 0, 0, 0, 0]);
     pub const VOLUME: Dimension = Dimension([3, 0, 0, 0, 0, 0]);
     pub const HEAT_CAPACITY: Dimension = Dimension([2, 1, -2, 0, -1, 0]);
