@@ -19,6 +19,7 @@ pub mod angle;
 pub mod bond;
 pub mod pair;
 pub mod param;
+pub mod reference;
 pub mod vector;
 
 #[cfg(test)]

@@ -1,0 +1,69 @@
+//! The language reference's tables of registered potentials, written from
+//! the registries so that the reference cannot drift from what the model
+//! accepts. `tests/reference.rs` checks that `grammar/README.md` holds them
+//! verbatim (and rewrites them with `DMP_BLESS=1`).
+
+use super::angle::Angle;
+use super::bond::{self, Bond};
+use super::pair::Pair;
+use super::{Default, Entry, Param, Range};
+use crate::units::format_quantity;
+
+/// One section of the reference: the family keyword and its tables, in
+/// registration order.
+pub fn tables() -> Vec<(&'static str, String)> {
+    let mut bonds = style(
+        "bond",
+        bond::RIGID,
+        bond::RIGID_FORMULA,
+        bond::RIGID_PARAMS,
+        "each pair's initial distance",
+    );
+    bonds += &family("bond", Bond::REGISTRY, "each pair's initial distance");
+    vec![
+        ("bond", bonds),
+        (
+            "angle",
+            family("angle", Angle::REGISTRY, "each triple's initial angle"),
+        ),
+        ("pair", family("pair", Pair::REGISTRY, "")),
+    ]
+}
+
+fn family<T>(kind: &str, registry: &'static [Entry<T>], rest: &str) -> String {
+    registry
+        .iter()
+        .map(|e| style(kind, e.name, e.formula, e.params, rest))
+        .collect()
+}
+
+fn style(kind: &str, name: &str, formula: &str, params: &[Param], rest: &str) -> String {
+    let mut s =
+        format!("**`{kind} {name}`**: {formula}.\n\n| key | value | default |\n|---|---|---|\n");
+    for p in params {
+        let what = match p.dimension.name() {
+            _ if p.range == Range::Angle => "angle".to_string(),
+            Some(n) => n.to_string(),
+            None if p.dimension.is_none() => "number".to_string(),
+            None => format!("quantity in {}", p.dimension.unit()),
+        };
+        let range = match p.range {
+            Range::Any => String::new(),
+            Range::Positive => " > 0".into(),
+            Range::NonNegative => " ≥ 0".into(),
+            Range::Angle => " in [0, 180] deg".into(),
+            Range::Multiplicity => ", a whole number ≥ 1".into(),
+        };
+        let default = match p.default {
+            Default::Required => "required".to_string(),
+            Default::Value(x) => format_quantity(x, p.dimension),
+            Default::Rest => rest.to_string(),
+            Default::Computed(how) => how.to_string(),
+        };
+        s += &format!(
+            "| `{}` | {what}{range}: {} (e.g. `{}`) | {default} |\n",
+            p.key, p.doc, p.example
+        );
+    }
+    s + "\n"
+}
