@@ -27,6 +27,7 @@ family! {
     pub enum Pair: CentralPair {
         Soft(soft::Soft),
         Lj(lj::LennardJones),
+        Morse(morse::Morse),
     }
     forward {
         fn cutoff(&self) -> f64;
