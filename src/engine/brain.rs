@@ -4,9 +4,9 @@
 //! switches wired to its outputs (`switch … when net.layer[i] < x`) act on
 //! the physics from the next force evaluation on.
 
+use crate::model::Compare;
 use crate::model::{Model, SwitchTrigger};
 use crate::neural::Trained;
-use crate::syntax::ast::Compare;
 
 use super::EngineError;
 

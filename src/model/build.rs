@@ -819,3 +819,16 @@ fn duplicate_group(name: &Ident, path: &[Key]) -> Diagnostic {
     .label("defined again here")
     .help("give each group, generator and instance its own name")
 }
+
+/// The IR holds its own comparison, so that it imports nothing from the syntax.
+impl From<crate::syntax::ast::Compare> for super::Compare {
+    fn from(c: crate::syntax::ast::Compare) -> super::Compare {
+        use crate::syntax::ast::Compare as C;
+        match c {
+            C::Less => super::Compare::Less,
+            C::LessEq => super::Compare::LessEq,
+            C::Greater => super::Compare::Greater,
+            C::GreaterEq => super::Compare::GreaterEq,
+        }
+    }
+}

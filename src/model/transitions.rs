@@ -211,7 +211,7 @@ impl<'a> Builder<'a> {
             from,
             to,
             property: column as u32,
-            compare: t.cmp,
+            compare: t.cmp.into(),
             threshold,
             bond,
         });

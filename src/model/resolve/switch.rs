@@ -102,7 +102,7 @@ impl<'a> Builder<'a> {
                     network,
                     layer,
                     neuron,
-                    compare: *cmp,
+                    compare: (*cmp).into(),
                     threshold,
                 }
             }

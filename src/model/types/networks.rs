@@ -1,0 +1,149 @@
+//! Networks, switches and training settings.
+
+use serde::{Deserialize, Serialize};
+
+use super::*;
+
+/// Neuron activation functions.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Activation {
+    /// 1 / (1 + e^−x)
+    Logistic,
+    /// tanh x
+    Tanh,
+    /// max(0, x)
+    Relu,
+    /// x
+    Linear,
+}
+
+/// A layer of neurons.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Layer {
+    /// Layer name.
+    pub name: String,
+    /// Number of neurons (≥ 1).
+    pub size: usize,
+    /// Activation (ignored for an input layer).
+    pub activation: Activation,
+    /// For the input layer: index of the sensor whose frames feed it.
+    pub from: Option<u32>,
+}
+
+/// Input or target normalisation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Normalize {
+    /// Raw values.
+    None,
+    /// (x − min) / (max − min) over the training set (eq. 5, eq. 6).
+    MinMax,
+}
+
+/// A fully connected feed-forward network whose first layer reads a sensor.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Network {
+    /// Network name.
+    pub name: String,
+    /// Layers, input first.
+    pub layers: Vec<Layer>,
+    /// Input normalisation.
+    pub normalize: Normalize,
+}
+
+impl Network {
+    /// `165-3-1`.
+    pub fn shape(&self) -> String {
+        self.layers
+            .iter()
+            .map(|l| l.size.to_string())
+            .collect::<Vec<_>>()
+            .join("-")
+    }
+}
+
+/// When a switch fires.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum SwitchTrigger {
+    /// At a time.
+    At {
+        /// Time, s.
+        time: f64,
+        /// The step at which it takes effect.
+        step: u64,
+    },
+    /// When a network output crosses a threshold (evaluated when the network
+    /// fires).
+    When {
+        /// Network index.
+        network: u32,
+        /// Layer index.
+        layer: u32,
+        /// Neuron index in the layer.
+        neuron: u32,
+        /// Comparison `output cmp threshold`.
+        compare: Compare,
+        /// Threshold.
+        threshold: f64,
+    },
+}
+
+/// Switch interactions on or off.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SwitchRule {
+    /// Interactions affected.
+    pub targets: Vec<u32>,
+    /// `true` switches on.
+    pub on: bool,
+    /// When.
+    pub trigger: SwitchTrigger,
+}
+
+/// Optimisers.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Optimizer {
+    /// Mini-batch gradient descent with momentum.
+    Sgd {
+        /// Momentum in [0, 1).
+        momentum: f64,
+    },
+    /// Adam.
+    Adam {
+        /// First-moment decay.
+        beta1: f64,
+        /// Second-moment decay.
+        beta2: f64,
+    },
+}
+
+/// Loss functions.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Loss {
+    /// Mean squared error.
+    Mse,
+    /// Binary cross-entropy.
+    CrossEntropy,
+}
+
+/// Training settings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Training {
+    /// Mini-batch size (≥ 1).
+    pub batch: usize,
+    /// Epochs (≥ 1).
+    pub epochs: usize,
+    /// Optimiser.
+    pub optimizer: Optimizer,
+    /// Learning rate (> 0).
+    pub learning_rate: f64,
+    /// Loss.
+    pub loss: Loss,
+    /// Networks trained side by side from different initial weights (≥ 1);
+    /// the one with the lowest final training loss is kept, so that one
+    /// start stuck on a plateau (a constant output) does not decide.
+    pub restarts: usize,
+}
