@@ -254,6 +254,21 @@ impl<'a> Props<'a> {
                 continue;
             }
             let (key, span) = match e {
+                // A key the block takes, in the wrong form: a value where a
+                // block is read, or a block where a value is.
+                Entry::Property(p) if BLOCKS.contains(&p.key.name.as_str()) => {
+                    if self.known.contains(&p.key.name.as_str()) {
+                        b.error(wrong_form(&p.key.name, p.key.span, &self.what, true));
+                    }
+                    continue;
+                }
+                Entry::Block(bl)
+                    if self.known.contains(&bl.kind.name.as_str())
+                        && !BLOCKS.contains(&bl.kind.name.as_str()) =>
+                {
+                    b.error(wrong_form(&bl.kind.name, bl.kind.span, &self.what, false));
+                    continue;
+                }
                 Entry::Property(p) if self.known.contains(&p.key.name.as_str()) => continue,
                 Entry::Block(bl) if self.known.contains(&bl.kind.name.as_str()) => continue,
                 Entry::Assign(_) if self.known.contains(&"=") => continue,
@@ -289,6 +304,44 @@ impl<'a> Props<'a> {
                 .help(help),
             );
         }
+    }
+}
+
+/// The keys read as nested blocks (`key [name] { … }`); every other key
+/// takes values.
+const BLOCKS: &[&str] = &[
+    "layer",
+    "population",
+    "training",
+    "outcome",
+    "region",
+    "bond",
+];
+
+/// A key written as a block that takes a value (`flow { … }`), or as a
+/// value where it opens a block (`layer 5`).
+fn wrong_form(key: &str, span: crate::syntax::Span, what: &str, is_block: bool) -> Diagnostic {
+    if is_block {
+        Diagnostic::new(
+            Code::ValueKind,
+            span,
+            format!("`{key}` opens a block in this {what}, but is given values here"),
+        )
+        .label("not a block")
+        .help(match key {
+            "layer" | "population" | "region" => {
+                format!("write `{key} NAME {{ … }}` with its entries inside the braces")
+            }
+            _ => format!("write `{key} {{ … }}` with its entries inside the braces"),
+        })
+    } else {
+        Diagnostic::new(
+            Code::ValueKind,
+            span,
+            format!("`{key}` takes values in this {what}, not a block"),
+        )
+        .label("a block")
+        .help(format!("write `{key} VALUE` without braces"))
     }
 }
 

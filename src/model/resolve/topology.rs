@@ -269,7 +269,21 @@ impl<'a> Builder<'a> {
                         .collect(),
                 )
             }
-            (None, Some(b)) => Some(vec![self.singles(b, n, scope)?]),
+            (None, Some(b)) => {
+                if let Some(c) = p.get(self, "closed") {
+                    self.error(
+                        Diagnostic::new(
+                            Code::PropertyConflict,
+                            c.key.span,
+                            format!("`closed` wraps a chain given by `along`; this {} is given by `between`", p.what),
+                        )
+                        .label("nothing to close")
+                        .help("remove `closed`, or list the chain with `along`")
+                        .note(b.key.span, "the particles are listed here"),
+                    );
+                }
+                Some(vec![self.singles(b, n, scope)?])
+            }
             (None, None) => {
                 p.get(self, "closed");
                 self.error(
