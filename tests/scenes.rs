@@ -2,7 +2,7 @@
 //! paper describes.
 
 use dmp::model::{self, BondStyle, FixStyle, Model, PairStyle, Realization, SceneSource};
-use dmp::potentials::{angle::Angle, pair::Pair};
+use dmp::potentials::{angle::Angle, fixes::Fix, pair::Pair};
 
 fn load(path: &str) -> SceneSource {
     match model::load(std::path::Path::new(path)) {
@@ -120,7 +120,7 @@ fn sorter_has_the_papers_particles_and_cilia() {
         .fixes
         .iter()
         .filter_map(|f| match f.style {
-            FixStyle::Tether { k } => Some(k),
+            FixStyle::Body(Fix::Tether(t)) => Some(t.k),
             _ => None,
         })
         .collect();

@@ -5,7 +5,7 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use crate::model::{Distribution, FixStyle, Model, PairStyle, Selection, SwitchTrigger};
+use crate::model::{Distribution, Model, PairStyle, Selection, SwitchTrigger};
 use crate::units::Dimension;
 
 /// Check every file; exit 2 if any could not be read, else 1 if any has
@@ -153,15 +153,7 @@ pub fn summary(file: &str, m: &Model) -> String {
     let _ = writeln!(
         s,
         "  fixes      {}",
-        count_line(m.fixes.iter().map(|f| match f.style {
-            FixStyle::Tether { .. } => "tether",
-            FixStyle::Drag { .. } => "drag",
-            FixStyle::Force { .. } => "force",
-            FixStyle::Accel { .. } => "accel",
-            FixStyle::Freeze => "freeze",
-            FixStyle::Langevin { .. } => "langevin",
-            FixStyle::Hold { .. } => "hold",
-        }))
+        count_line(m.fixes.iter().map(|f| f.style.name()))
     );
     for x in &m.sensors {
         let frames = match x.frames {

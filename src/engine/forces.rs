@@ -15,6 +15,7 @@ use super::neighbors::{Neighbor, NeighborList, PairTopology, CHUNK, PAR_MIN};
 use super::state::State;
 use crate::potentials::angle::{Angle, Arms};
 use crate::potentials::bond::Bond;
+use crate::potentials::fixes::Fix;
 use crate::potentials::vector::V3;
 
 /// A pair kernel ready to evaluate.
@@ -74,6 +75,16 @@ pub struct AngleTerm {
     pub interaction: u32,
 }
 
+impl FixTerm {
+    /// The one-body force, if this fix is one.
+    pub fn body(&self) -> Option<&Fix> {
+        match &self.style {
+            FixStyle::Body(f) => Some(f),
+            _ => None,
+        }
+    }
+}
+
 /// A one-body fix over a list of particles.
 #[derive(Debug, Clone)]
 pub struct FixTerm {
@@ -98,7 +109,7 @@ pub struct Energies {
     pub bond: f64,
     /// Angle springs.
     pub angle: f64,
-    /// Tethers.
+    /// One-body fixes (tethers).
     pub tether: f64,
 }
 
@@ -272,7 +283,7 @@ impl Forces {
             .collect();
         let mut tethered: Vec<u32> = fixes
             .iter()
-            .filter(|f| matches!(f.style, FixStyle::Tether { .. }))
+            .filter(|f| matches!(f.style, FixStyle::Body(b) if b.recorded()))
             .flat_map(|f| f.on.iter().copied())
             .collect();
         tethered.sort_unstable();
@@ -322,7 +333,7 @@ impl Forces {
         let mut gamma = vec![0.0; n];
         let mut flow = vec![[0.0; 3]; n];
         for f in &self.fixes {
-            if let FixStyle::Drag { gamma: g, flow: u } = f.style {
+            if let Some((g, u)) = f.body().and_then(|b| b.drag()) {
                 if active[f.interaction as usize] {
                     for &i in &f.on {
                         let i = i as usize;
@@ -513,52 +524,31 @@ impl Forces {
             if !active[fx.interaction as usize] {
                 continue;
             }
-            match fx.style {
-                FixStyle::Tether { k } => {
-                    for &i in &fx.on {
-                        let i = i as usize;
-                        let d = geom.delta(pos[i], pos0[i]);
-                        let f = [-k * d[0], -k * d[1], -k * d[2]];
-                        e.tether += 0.5 * k * (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-                        let t = &mut tether_force[i];
-                        t[0] += f[0];
-                        t[1] += f[1];
-                        t[2] += f[2];
-                        add(force, i, f);
-                    }
+            let Some(body) = fx.body() else {
+                continue;
+            };
+            // The overdamped integrator treats a drag as the particles'
+            // mobility instead.
+            if !with_drag && body.drag().is_some() {
+                continue;
+            }
+            let (anchored, recorded) = (body.anchored(), body.recorded());
+            for &i in &fx.on {
+                let i = i as usize;
+                let offset = if anchored {
+                    geom.delta(pos[i], pos0[i])
+                } else {
+                    [0.0; 3]
+                };
+                let (en, f) = body.force(offset, vel[i], mass[i]);
+                e.tether += en;
+                if recorded {
+                    let t = &mut tether_force[i];
+                    t[0] += f[0];
+                    t[1] += f[1];
+                    t[2] += f[2];
                 }
-                FixStyle::Drag { gamma, flow } if with_drag => {
-                    for &i in &fx.on {
-                        let i = i as usize;
-                        let v = vel[i];
-                        add(
-                            force,
-                            i,
-                            [
-                                -gamma * (v[0] - flow[0]),
-                                -gamma * (v[1] - flow[1]),
-                                -gamma * (v[2] - flow[2]),
-                            ],
-                        );
-                    }
-                }
-                FixStyle::Drag { .. } => {}
-                FixStyle::Force { force: f } => {
-                    for &i in &fx.on {
-                        add(force, i as usize, f);
-                    }
-                }
-                FixStyle::Accel { accel } => {
-                    for &i in &fx.on {
-                        let m = mass[i as usize];
-                        add(
-                            force,
-                            i as usize,
-                            [m * accel[0], m * accel[1], m * accel[2]],
-                        );
-                    }
-                }
-                FixStyle::Freeze | FixStyle::Langevin { .. } | FixStyle::Hold { .. } => {}
+                add(force, i, f);
             }
         }
         e

@@ -196,7 +196,7 @@ impl Transitions {
         let mut tethered = false;
         for f in &mut forces.fixes {
             if follow(&mut f.on, f.types.as_deref(), p, from, to) {
-                tethered |= matches!(f.style, crate::model::FixStyle::Tether { .. });
+                tethered |= matches!(f.style, crate::model::FixStyle::Body(b) if b.recorded());
             }
         }
         if tethered {

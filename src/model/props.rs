@@ -87,11 +87,6 @@ pub(super) mod keys {
     pub const FIX_HOLD: &[&str] = &["active", "on", "="];
     pub const TRANSITION: &[&str] = &["bond"];
     pub const TRANSITION_BOND: &[&str] = &["k", "within", "with"];
-    pub const FIX_TETHER: &[&str] = &["active", "on", "k"];
-    pub const FIX_DRAG: &[&str] = &["active", "on", "gamma", "flow"];
-    pub const FIX_STOKES: &[&str] = &["active", "on", "mu", "diameter", "flow"];
-    pub const FIX_FORCE: &[&str] = &["active", "on", "force"];
-    pub const FIX_ACCEL: &[&str] = &["active", "on", "accel"];
     pub const FIX_FREEZE: &[&str] = &["active", "on"];
     pub const SENSOR: &[&str] = &[
         "record",

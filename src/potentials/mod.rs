@@ -17,6 +17,7 @@
 
 pub mod angle;
 pub mod bond;
+pub mod fixes;
 pub mod pair;
 pub mod param;
 pub mod reference;
@@ -65,8 +66,8 @@ pub trait Potential: Sized + Copy {
     const PARAMS: &'static [Param];
     /// Build from values read against [`Self::PARAMS`].
     fn build(v: &Values) -> Result<Self, String>;
-    /// The parameters' values (SI), in the order of [`Self::PARAMS`], for
-    /// summaries and exports.
+    /// The parameters' values (SI), in the order of [`Self::PARAMS`], one
+    /// number per scalar and three per vector, for summaries and exports.
     fn values(&self) -> Vec<f64>;
     /// Typical instances, for the generic tests.
     fn examples() -> Vec<Self>;
@@ -188,13 +189,9 @@ mod tests {
     /// `values()` follows the order of `PARAMS`: building from them gives
     /// the same values back.
     fn check_round_trip<T>(e: &Entry<T>, values: Vec<f64>, values_of: impl Fn(&T) -> Vec<f64>) {
-        assert_eq!(
-            values.len(),
-            e.params.len(),
-            "{}: values() and PARAMS",
-            e.name
-        );
-        let v = Values::new(e.params, values.iter().map(|&x| Some(x)).collect());
+        let slots: usize = e.params.iter().map(|p| if p.vector { 3 } else { 1 }).sum();
+        assert_eq!(values.len(), slots, "{}: values() and PARAMS", e.name);
+        let v = Values::from_flat(e.params, &values).on_members(1);
         let built = (e.build)(&v).expect("builds from its own values");
         assert_eq!(values_of(&built), values, "{}", e.name);
     }
@@ -299,6 +296,37 @@ mod tests {
                         e.name,
                         angle::angle(x[0], x[1], x[2])
                     );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn every_fix_is_minus_the_gradient_of_its_energy_where_it_has_one() {
+        use super::fixes::Fix;
+        let mut g = Lcg(29);
+        for e in Fix::REGISTRY {
+            let examples = (e.examples)();
+            assert!(!examples.is_empty(), "{} has no example", e.name);
+            for p in examples {
+                check_round_trip(e, p.values(), Fix::values);
+                for _ in 0..100 {
+                    let x = vec![[g.next() - 0.5, g.next() - 0.5, g.next() - 0.5]];
+                    let v = [g.next() - 0.5, g.next() - 0.5, g.next() - 0.5];
+                    let (en, f) = p.force(x[0], v, 1e-12);
+                    if !p.anchored() {
+                        // Nothing depends on where the particle is.
+                        assert_eq!(p.force([9.0; 3], v, 1e-12), (en, f), "{}", e.name);
+                        continue;
+                    }
+                    let energy = |x: &[V3]| p.force(x[0], v, 1e-12).0;
+                    let err = max_rel_error(&energy, &[f], &x, 1e-7);
+                    assert!(err < 1e-6, "{}: relative error {err}", e.name);
+                }
+                if let Some((gamma, flow)) = p.drag() {
+                    // A drag is linear: no force at the flow's velocity.
+                    assert_eq!(p.force([0.0; 3], flow, 1.0).1, [0.0; 3], "{}", e.name);
+                    assert!(gamma > 0.0);
                 }
             }
         }

@@ -22,6 +22,9 @@ pub struct Param {
     pub range: Range,
     /// A value with its unit, used in "add `k 0.2 N/m`" hints.
     pub example: &'static str,
+    /// A vector (2 or 3 components, rotated with the component that places
+    /// it) rather than a scalar.
+    pub vector: bool,
     /// What it is, for the reference (one phrase).
     pub doc: &'static str,
 }
@@ -71,6 +74,27 @@ impl Param {
             default: Default::Required,
             range,
             example,
+            vector: false,
+            doc,
+        }
+    }
+
+    /// A vector parameter, zero when absent (a flow, a force, an
+    /// acceleration).
+    pub const fn vector(
+        key: &'static str,
+        dimension: Dimension,
+        default: Default,
+        example: &'static str,
+        doc: &'static str,
+    ) -> Param {
+        Param {
+            key,
+            dimension,
+            default,
+            range: Range::Any,
+            example,
+            vector: true,
             doc,
         }
     }
@@ -90,6 +114,7 @@ impl Param {
             default,
             range,
             example,
+            vector: false,
             doc,
         }
     }
@@ -120,24 +145,31 @@ impl Param {
 }
 
 /// The values read for a potential's parameters, in the order of its
-/// declaration, and the rest value of the tuple it is built for.
+/// declaration (a scalar in the first of three slots, a vector in all
+/// three), the rest value of the tuple it is built for, and the number of
+/// particles it acts on.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Values<'a> {
     params: &'a [Param],
-    values: Vec<Option<f64>>,
+    values: Vec<Option<[f64; 3]>>,
     rest: f64,
+    members: usize,
 }
 
 impl<'a> Values<'a> {
     /// Values for `params`: `values[k]` for `params[k]`, `None` where the
     /// key was not given (defaults are applied here).
-    pub fn new(params: &'a [Param], values: Vec<Option<f64>>) -> Values<'a> {
+    pub fn new(params: &'a [Param], values: Vec<Option<[f64; 3]>>) -> Values<'a> {
         debug_assert_eq!(params.len(), values.len());
         let values = params
             .iter()
             .zip(values)
             .map(|(p, v)| match (v, p.default) {
-                (None, Default::Value(x)) => Some(x),
+                (None, Default::Value(x)) => Some([
+                    x,
+                    if p.vector { x } else { 0.0 },
+                    if p.vector { x } else { 0.0 },
+                ]),
                 (v, _) => v,
             })
             .collect();
@@ -145,7 +177,25 @@ impl<'a> Values<'a> {
             params,
             values,
             rest: f64::NAN,
+            members: 0,
         }
+    }
+
+    /// Values from a flat list, as [`crate::potentials::Potential::values`]
+    /// writes them: one number per scalar, three per vector.
+    pub fn from_flat(params: &'a [Param], flat: &[f64]) -> Values<'a> {
+        let mut at = 0;
+        let values = params
+            .iter()
+            .map(|p| {
+                let n = if p.vector { 3 } else { 1 };
+                let mut v = [0.0; 3];
+                v[..n].copy_from_slice(&flat[at..at + n]);
+                at += n;
+                Some(v)
+            })
+            .collect();
+        Values::new(params, values)
     }
 
     /// The same values for a tuple whose rest length, angle or dihedral is
@@ -157,17 +207,40 @@ impl<'a> Values<'a> {
         }
     }
 
-    /// The value of `key`, SI; `None` when it was not given and has no
-    /// fixed default. Keys are the declared ones (checked in debug builds).
-    pub fn get(&self, key: &str) -> Option<f64> {
+    /// The same values for a fix acting on `n` particles.
+    pub fn on_members(&self, n: usize) -> Values<'a> {
+        Values {
+            members: n,
+            ..self.clone()
+        }
+    }
+
+    /// The number of particles a fix acts on (0 when not a fix).
+    pub fn members(&self) -> usize {
+        self.members
+    }
+
+    fn slot(&self, key: &str) -> Option<[f64; 3]> {
         let k = self.params.iter().position(|p| p.key == key);
         debug_assert!(k.is_some(), "`{key}` is not declared");
         k.and_then(|k| self.values[k])
     }
 
+    /// The value of a scalar `key`, SI; `None` when it was not given and
+    /// has no fixed default. Keys are the declared ones (checked in debug
+    /// builds).
+    pub fn get(&self, key: &str) -> Option<f64> {
+        self.slot(key).map(|v| v[0])
+    }
+
     /// The value of a key that is required or has a fixed default.
     pub fn value(&self, key: &str) -> f64 {
         self.get(key).unwrap_or(f64::NAN)
+    }
+
+    /// The value of a vector `key`, SI (zero when absent).
+    pub fn vector(&self, key: &str) -> [f64; 3] {
+        self.slot(key).unwrap_or([0.0; 3])
     }
 
     /// The value of `key`, or the tuple's rest value when it was not given.

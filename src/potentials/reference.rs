@@ -5,6 +5,7 @@
 
 use super::angle::Angle;
 use super::bond::{self, Bond};
+use super::fixes::Fix;
 use super::pair::Pair;
 use super::{Default, Entry, Param, Range};
 use crate::units::format_quantity;
@@ -27,6 +28,7 @@ pub fn tables() -> Vec<(&'static str, String)> {
             family("angle", Angle::REGISTRY, "each triple's initial angle"),
         ),
         ("pair", family("pair", Pair::REGISTRY, "")),
+        ("fix", family("fix", Fix::REGISTRY, "")),
     ]
 }
 
@@ -47,6 +49,7 @@ fn style(kind: &str, name: &str, formula: &str, params: &[Param], rest: &str) ->
             None if p.dimension.is_none() => "number".to_string(),
             None => format!("quantity in {}", p.dimension.unit()),
         };
+        let what = if p.vector { format!("{what} vector") } else { what };
         let range = match p.range {
             Range::Any => String::new(),
             Range::Positive => " > 0".into(),

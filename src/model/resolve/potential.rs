@@ -27,10 +27,18 @@ impl<'a> Builder<'a> {
             };
             let value = match given {
                 None => None,
+                Some(g) if param.vector => {
+                    // Directions turn with the component that places them.
+                    let v = self
+                        .prop_vector(g, param.dimension, scope)
+                        .map(|v| scope.transform.direction(v));
+                    ok &= v.is_some();
+                    v
+                }
                 Some(g) => {
                     let x = self.param_value(g, param, scope);
                     ok &= x.is_some();
-                    x
+                    x.map(|x| [x, 0.0, 0.0])
                 }
             };
             ok &= given.is_some() || param.default != Default::Required;

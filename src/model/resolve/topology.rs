@@ -11,6 +11,7 @@ use super::super::props::{keys, Props};
 use super::super::types::*;
 use crate::potentials::angle::Angle;
 use crate::potentials::bond::{self, Bond};
+use crate::potentials::fixes::Fix;
 use crate::potentials::pair::Pair;
 use crate::potentials::{Entry, Param};
 
@@ -306,6 +307,9 @@ const BONDED: &[&str] = &["active", "along", "between", "closed"];
 /// Keys every pair kernel takes besides its potential's.
 const PAIRED: &[&str] = &["active", "between", "exclude"];
 
+/// Keys every one-body fix takes besides its force's.
+const FIXED: &[&str] = &["active", "on"];
+
 /// The keys an interaction of `kind` and `style` accepts, if the style exists.
 fn schema(kind: &str, style: &str) -> Option<Vec<&'static str>> {
     let with = |common: &[&'static str], params: &'static [Param]| {
@@ -323,12 +327,8 @@ fn schema(kind: &str, style: &str) -> Option<Vec<&'static str>> {
         ("pair", s) => with(PAIRED, Entry::find(Pair::REGISTRY, s)?.params),
         ("fix", "langevin") => keys::FIX_LANGEVIN.to_vec(),
         ("fix", "hold") => keys::FIX_HOLD.to_vec(),
-        ("fix", "tether") => keys::FIX_TETHER.to_vec(),
-        ("fix", "drag") => keys::FIX_DRAG.to_vec(),
-        ("fix", "stokes") => keys::FIX_STOKES.to_vec(),
-        ("fix", "force") => keys::FIX_FORCE.to_vec(),
-        ("fix", "accel") => keys::FIX_ACCEL.to_vec(),
         ("fix", "freeze") => keys::FIX_FREEZE.to_vec(),
+        ("fix", s) => with(FIXED, Entry::find(Fix::REGISTRY, s)?.params),
         _ => return None,
     })
 }
@@ -345,8 +345,9 @@ pub(in crate::model) fn styles(kind: &str) -> Vec<&'static str> {
             .into_iter()
             .chain(["sph", "dem", "conduction"])
             .collect(),
-        _ => vec![
-            "tether", "drag", "stokes", "force", "accel", "freeze", "langevin", "hold",
-        ],
+        _ => Entry::names(Fix::REGISTRY)
+            .into_iter()
+            .chain(["freeze", "langevin", "hold"])
+            .collect(),
     }
 }

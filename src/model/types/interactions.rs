@@ -286,28 +286,8 @@ pub struct Fix {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "style", rename_all = "snake_case")]
 pub enum FixStyle {
-    /// F = −k (r − r_initial) on each particle (eq. 4); k in N/m.
-    Tether {
-        /// Stiffness, N/m (> 0).
-        k: f64,
-    },
-    /// F = −γ (v − u) on each particle; γ in kg/s, flow velocity u in m/s.
-    Drag {
-        /// Per-particle damping, kg/s (> 0).
-        gamma: f64,
-        /// Velocity of the surrounding liquid, m/s.
-        flow: [f64; 3],
-    },
-    /// Constant force on each particle, N.
-    Force {
-        /// Force vector.
-        force: [f64; 3],
-    },
-    /// Constant acceleration (F = m a) on each particle, m/s².
-    Accel {
-        /// Acceleration vector.
-        accel: [f64; 3],
-    },
+    /// A one-body force of the fix registry ([`crate::potentials::fixes`]).
+    Body(crate::potentials::fixes::Fix),
     /// The particles never move.
     Freeze,
     /// Langevin thermostat at temperature T (K) with friction γ (kg/s):
@@ -330,4 +310,16 @@ pub enum FixStyle {
         /// Value held, SI.
         value: f64,
     },
+}
+
+impl FixStyle {
+    /// The keyword it was written with (`tether`, `freeze`, …).
+    pub fn name(&self) -> &'static str {
+        match self {
+            FixStyle::Body(f) => f.name(),
+            FixStyle::Freeze => "freeze",
+            FixStyle::Langevin { .. } => "langevin",
+            FixStyle::Hold { .. } => "hold",
+        }
+    }
 }
