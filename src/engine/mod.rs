@@ -13,22 +13,23 @@
 //! is split in fixed chunks.
 
 pub mod brain;
-pub mod constraints;
 pub mod error;
 pub mod forces;
 pub mod geometry;
+pub mod integrators;
+pub mod langevin;
 pub mod methods;
 pub mod neighbors;
 pub mod noise;
 pub mod properties;
+pub mod rigid;
 pub mod sensors;
 pub mod state;
-pub mod thermostat;
 pub mod transitions;
 
 use rayon::prelude::*;
 
-use crate::model::{BondStyle, Integrator, Model, SwitchTrigger};
+use crate::model::{BondStyle, Model, SwitchTrigger};
 
 pub use brain::Brain;
 pub use error::EngineError;
@@ -36,18 +37,16 @@ pub use forces::Energies;
 pub use sensors::Signal;
 
 use crate::potentials::vector::V3;
-use constraints::Constraints;
 use forces::Forces;
 use geometry::Geometry;
-use neighbors::{NeighborList, PairTopology, CHUNK, PAR_MIN};
+use integrators::{Integrator, Phase};
+use langevin::Langevin;
+use neighbors::{NeighborList, PairTopology, CHUNK};
 use properties::Properties;
+use rigid::RigidBonds;
 use sensors::Recorder;
 use state::State;
-use thermostat::Thermostat;
 use transitions::Transitions;
-
-/// One chunk of positions, velocities, forces and inverse masses.
-type KickDriftChunk<'a> = (((&'a mut [V3], &'a mut [V3]), &'a [V3]), &'a [f64]);
 
 /// Counters a run reports.
 #[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
@@ -81,18 +80,12 @@ pub struct Simulation {
     forces: Forces,
     topo: PairTopology,
     nl: NeighborList,
-    rods: Constraints,
+    rigid: RigidBonds,
     /// Whether each model interaction acts now.
     pub active: Vec<bool>,
     schedule: Vec<Scheduled>,
     next_switch: usize,
     integrator: Integrator,
-    /// Drag coefficient per particle (overdamped integrator), kg/s.
-    gamma: Vec<f64>,
-    /// Flow velocity per particle (overdamped integrator), m/s.
-    flow: Vec<V3>,
-    /// Constraint weights: 1/m (Verlet) or 1/γ (overdamped).
-    weight: Vec<f64>,
     recorders: Vec<Recorder>,
     step: u64,
     dt: f64,
@@ -112,7 +105,7 @@ pub struct Simulation {
     /// Trained networks driving switches.
     pub brains: Vec<Brain>,
     /// Langevin fixes.
-    thermostats: Vec<Thermostat>,
+    baths: Vec<Langevin>,
     /// Properties that evolve, and holds.
     properties: Properties,
     /// Changes of type.
@@ -145,7 +138,7 @@ impl Simulation {
             }
         }
         let nl = NeighborList::new(n, cutoff, skin);
-        let rods = Constraints::new(model);
+        let rigid = RigidBonds::new(model);
         let active: Vec<bool> = model.interactions.iter().map(|i| i.active).collect();
         let mut schedule: Vec<Scheduled> = model
             .switches
@@ -161,29 +154,13 @@ impl Simulation {
             .collect();
         // Stable: switches at the same step apply in the order written.
         schedule.sort_by_key(|s| s.step);
-        let thermostats = Thermostat::compile(model);
-        if forces.rotates() && model.scene.integrator == Integrator::Verlet {
+        let baths = Langevin::compile(model);
+        if forces.rotates() && model.scene.integrator == crate::model::Integrator::Verlet {
             state.enable_rotation(model.scene.dimension);
         }
         let properties = Properties::new(model, &forces.methods);
         properties.prepare(&mut state, &active);
-        let (gamma, flow) = mobility(&forces, &thermostats, n, &active);
-        let integrator = model.scene.integrator;
-        let weight = match integrator {
-            Integrator::Verlet => state.inv_mass.clone(),
-            Integrator::Overdamped => {
-                if let Some(i) = (0..n).find(|&i| !state.frozen[i] && gamma[i] <= 0.0) {
-                    return Err(EngineError::Setup(format!(
-                        "the overdamped integrator moves particles at v = F/γ, but particle {i} has no drag; give every mobile particle a `fix drag`"
-                    )));
-                }
-                gamma
-                    .iter()
-                    .zip(&state.frozen)
-                    .map(|(&g, &f)| if f { 0.0 } else { 1.0 / g })
-                    .collect()
-            }
-        };
+        let integrator = Integrator::new(model, &state, &forces, &baths, &active)?;
         let property_names: Vec<String> = model
             .particles
             .properties
@@ -218,14 +195,11 @@ impl Simulation {
             forces,
             topo,
             nl,
-            rods,
+            rigid,
             active,
             schedule,
             next_switch: 0,
             integrator,
-            gamma,
-            flow,
-            weight,
             recorders,
             step: 0,
             dt: model.scene.timestep,
@@ -239,7 +213,7 @@ impl Simulation {
             dim: model.scene.dimension,
             stats: Stats::default(),
             brains: Vec::new(),
-            thermostats,
+            baths,
             properties,
             transitions: Transitions::new(model),
             rebuild: false,
@@ -333,7 +307,7 @@ impl Simulation {
 
     /// Evaluate the forces; with `energy`, also the potential energies.
     fn compute_forces(&mut self, energy: bool) {
-        let with_drag = self.integrator == Integrator::Verlet;
+        let with_drag = self.integrator.drag_as_force();
         self.potential = self.forces.compute(
             &mut self.state,
             &self.nl,
@@ -370,29 +344,14 @@ impl Simulation {
 
     /// What a change of the acting interactions invalidates.
     fn switched(&mut self) -> Result<(), EngineError> {
-        self.rods.invalidate();
-        if self.integrator == Integrator::Overdamped {
-            // A drag switched off or on changes the mobility, and the
-            // constraint weights 1/γ with it.
-            let (g, f) = mobility(
-                &self.forces,
-                &self.thermostats,
-                self.state.len(),
-                &self.active,
-            );
-            if let Some(&i) = self.state.mobile.iter().find(|&&i| g[i as usize] <= 0.0) {
-                return Err(EngineError::Setup(format!(
-                    "at step {}, a switch left particle {i} without drag, which the overdamped integrator needs",
-                    self.step
-                )));
-            }
-            for &i in &self.state.mobile {
-                self.weight[i as usize] = 1.0 / g[i as usize];
-            }
-            self.gamma = g;
-            self.flow = f;
-        }
-        Ok(())
+        self.rigid.invalidate();
+        self.integrator.switched(
+            &self.state,
+            &self.forces,
+            &self.baths,
+            &self.active,
+            self.step,
+        )
     }
 
     /// What particles changing type invalidates: the mobile list, the
@@ -401,7 +360,7 @@ impl Simulation {
         // Langevin fixes and holds written as types follow the particles
         // too (the kernels and other fixes did so in `Transitions::apply`).
         for &(p, from, to) in &self.transitions.changes {
-            for t in &mut self.thermostats {
+            for t in &mut self.baths {
                 transitions::follow(&mut t.on, t.types.as_deref(), p, from, to);
             }
             self.properties
@@ -411,9 +370,7 @@ impl Simulation {
         s.mobile.clear();
         s.mobile
             .extend((0..s.len() as u32).filter(|&i| !s.frozen[i as usize]));
-        if self.integrator == Integrator::Verlet {
-            self.weight.copy_from_slice(&self.state.inv_mass);
-        }
+        self.integrator.retyped(&self.state);
         self.rebuild = true;
         self.stats.transitions = self.transitions.count;
         self.switched()
@@ -430,68 +387,24 @@ impl Simulation {
         Ok(())
     }
 
-    /// Advance one step.
+    /// Advance one step: a fixed list of phases.
     pub fn step(&mut self) -> Result<(), EngineError> {
-        let dt = self.dt;
         let next = self.step + 1;
         // Frozen particles never move: their old positions stay those of
         // the start.
         for &i in &self.state.mobile {
             self.old[i as usize] = self.state.pos[i as usize];
         }
-        match self.integrator {
-            Integrator::Verlet => {
-                self.thermostat_half(0);
-                self.state.spin_kick(0.5 * dt);
-                // Half kick and drift.
-                let State {
-                    pos,
-                    vel,
-                    force,
-                    inv_mass,
-                    mobile,
-                    ..
-                } = &mut self.state;
-                if pos.len() < PAR_MIN {
-                    for &i in mobile.iter() {
-                        let i = i as usize;
-                        kick_drift(&mut pos[i], &mut vel[i], force[i], inv_mass[i], dt);
-                    }
-                } else {
-                    pos.par_chunks_mut(CHUNK)
-                        .zip(vel.par_chunks_mut(CHUNK))
-                        .zip(force.par_chunks(CHUNK))
-                        .zip(inv_mass.par_chunks(CHUNK))
-                        .for_each(|(((p, v), f), w): KickDriftChunk| {
-                            for k in 0..p.len() {
-                                kick_drift(&mut p[k], &mut v[k], f[k], w[k], dt);
-                            }
-                        });
-                }
-            }
-            Integrator::Overdamped => {
-                let State {
-                    pos,
-                    vel,
-                    force,
-                    mobile,
-                    ..
-                } = &mut self.state;
-                let (gamma, flow) = (&self.gamma, &self.flow);
-                for &i in mobile.iter() {
-                    let i = i as usize;
-                    for c in 0..3 {
-                        vel[i][c] = force[i][c] / gamma[i] + flow[i][c];
-                        pos[i][c] += dt * vel[i][c];
-                    }
-                }
-                for t in &self.thermostats {
-                    if self.active[t.interaction as usize] {
-                        t.kick_overdamped(&mut self.state, &self.gamma, dt, self.step, self.dim);
-                    }
-                }
-            }
-        }
+        // 1. Move the particles from the last forces.
+        let phase = Phase {
+            baths: &self.baths,
+            active: &self.active,
+            dt: self.dt,
+            step: self.step,
+            dim: self.dim,
+        };
+        self.integrator.advance(&mut self.state, &phase);
+        // 2. Properties that kernels make evolve, and holds.
         if self.properties.any() {
             self.forces.rates(
                 &self.old,
@@ -501,8 +414,9 @@ impl Simulation {
                 &self.active,
             );
             self.properties
-                .advance(&mut self.state, dt, &self.active, &self.forces.methods);
+                .advance(&mut self.state, self.dt, &self.active, &self.forces.methods);
         }
+        // 3. Changes of model.
         if !self.transitions.is_empty()
             && self.transitions.apply(
                 &mut self.state,
@@ -514,25 +428,8 @@ impl Simulation {
         {
             self.retyped()?;
         }
-        if !self.rods.is_empty() {
-            let State { pos, vel, .. } = &mut self.state;
-            self.rods
-                .shake(
-                    pos,
-                    &self.old,
-                    vel,
-                    &self.weight,
-                    dt,
-                    &self.geom,
-                    &self.active,
-                )
-                .map_err(|e| self.constraint_error(next, e))?;
-            self.stats.max_constraint_iterations = self
-                .stats
-                .max_constraint_iterations
-                .max(self.rods.last_iterations);
-            self.stats.constraint_iterations += self.rods.last_iterations as u64;
-        }
+        // 4. Rigid bonds (SHAKE) and the box's walls.
+        self.shake(next)?;
         if self.geom.confines() {
             let State {
                 pos, vel, mobile, ..
@@ -542,6 +439,7 @@ impl Simulation {
                 self.geom.confine(&mut pos[i], &mut vel[i]);
             }
         }
+        // 5. Switches due, neighbours, new forces.
         self.step = next;
         self.apply_switches(next)?;
         if std::mem::take(&mut self.rebuild)
@@ -553,52 +451,66 @@ impl Simulation {
                 .build(&self.state.pos, &self.state.frozen, &self.topo, &self.geom);
         }
         self.compute_forces(false);
-        if self.integrator == Integrator::Verlet {
-            let State {
-                vel,
-                force,
-                inv_mass,
-                mobile,
-                ..
-            } = &mut self.state;
-            let kick = |((v, f), w): ((&mut [V3], &[V3]), &[f64])| {
-                for k in 0..v.len() {
-                    half_kick(&mut v[k], f[k], w[k], dt);
-                }
-            };
-            if vel.len() < PAR_MIN {
-                for &i in mobile.iter() {
-                    let i = i as usize;
-                    half_kick(&mut vel[i], force[i], inv_mass[i], dt);
-                }
-            } else {
-                vel.par_chunks_mut(CHUNK)
-                    .zip(force.par_chunks(CHUNK))
-                    .zip(inv_mass.par_chunks(CHUNK))
-                    .for_each(kick);
-            }
-            self.state.spin_kick(0.5 * dt);
-            self.thermostat_half(1);
-            if !self.rods.is_empty() {
-                let State { pos, vel, .. } = &mut self.state;
-                self.rods
-                    .rattle(pos, vel, &self.weight, dt, &self.geom, &self.active)
-                    .map_err(|e| self.constraint_error(next, e))?;
-            }
-        }
+        // 6. Finish the step: the second half kick and RATTLE. The baths'
+        // noise of this half counts the step reached.
+        let phase = Phase {
+            baths: &self.baths,
+            active: &self.active,
+            dt: self.dt,
+            step: self.step,
+            dim: self.dim,
+        };
+        self.integrator.complete(&mut self.state, &phase);
+        self.rattle(next)?;
         self.stats.neighbor_builds = self.nl.builds;
+        // 7. Guards, sensors, networks and the switches they drive.
         self.guard()?;
         self.record()?;
         Ok(())
     }
 
-    /// Half a step of every active Langevin fix (Verlet).
-    fn thermostat_half(&mut self, phase: u64) {
-        for t in &self.thermostats {
-            if self.active[t.interaction as usize] {
-                t.half_step(&mut self.state, 0.5 * self.dt, self.step, phase, self.dim);
-            }
+    /// Hold the rigid bonds' lengths after the drift (SHAKE).
+    fn shake(&mut self, next: u64) -> Result<(), EngineError> {
+        if self.rigid.is_empty() {
+            return Ok(());
         }
+        let State { pos, vel, .. } = &mut self.state;
+        self.rigid
+            .shake(
+                pos,
+                &self.old,
+                vel,
+                self.integrator.weights(),
+                self.dt,
+                &self.geom,
+                &self.active,
+            )
+            .map_err(|e| constraint_error(&self.names, next, e))?;
+        self.stats.max_constraint_iterations = self
+            .stats
+            .max_constraint_iterations
+            .max(self.rigid.last_iterations);
+        self.stats.constraint_iterations += self.rigid.last_iterations as u64;
+        Ok(())
+    }
+
+    /// Hold the rigid bonds' length rates after the last kick (RATTLE;
+    /// under velocity Verlet only).
+    fn rattle(&mut self, next: u64) -> Result<(), EngineError> {
+        if self.rigid.is_empty() || !self.integrator.rattles() {
+            return Ok(());
+        }
+        let State { pos, vel, .. } = &mut self.state;
+        self.rigid
+            .rattle(
+                pos,
+                vel,
+                self.integrator.weights(),
+                self.dt,
+                &self.geom,
+                &self.active,
+            )
+            .map_err(|e| constraint_error(&self.names, next, e))
     }
 
     /// Run until the scene's step count, calling `each` after every step.
@@ -608,16 +520,6 @@ impl Simulation {
             each(self);
         }
         Ok(())
-    }
-
-    fn constraint_error(&self, step: u64, e: constraints::NoConvergence) -> EngineError {
-        EngineError::Constraint {
-            step,
-            i: e.rod.i as usize,
-            j: e.rod.j as usize,
-            interaction: self.names[e.rod.interaction as usize].clone(),
-            error: e.error,
-        }
     }
 
     /// Stop on a non-finite state or an over-stretched bond.
@@ -665,7 +567,7 @@ impl Simulation {
 
     /// Whether the model's rigid bonds hold (largest relative length error).
     pub fn max_rod_error(&self) -> f64 {
-        self.rods
+        self.rigid
             .rods
             .iter()
             .map(|r| {
@@ -678,49 +580,14 @@ impl Simulation {
     }
 }
 
-/// Per-particle drag coefficient, kg/s, and the flow it drags towards, from
-/// the active drag and Langevin fixes (the overdamped integrator's mobility).
-fn mobility(
-    forces: &Forces,
-    thermostats: &[Thermostat],
-    n: usize,
-    active: &[bool],
-) -> (Vec<f64>, Vec<V3>) {
-    let (mut gamma, mut flow) = forces.drag(n, active);
-    for t in thermostats {
-        if active[t.interaction as usize] {
-            for &i in &t.on {
-                let i = i as usize;
-                // The bath is at rest: the γ-weighted mean flow shrinks.
-                let g = gamma[i] + t.gamma;
-                for c in 0..3 {
-                    flow[i][c] *= gamma[i] / g;
-                }
-                gamma[i] = g;
-            }
-        }
-    }
-    (gamma, flow)
-}
-
-/// Half kick of velocity Verlet: v += ½ dt F w, with w = 1/m (m/s).
-#[inline]
-fn half_kick(v: &mut V3, f: V3, w: f64, dt: f64) {
-    for c in 0..3 {
-        v[c] += 0.5 * dt * f[c] * w;
-    }
-}
-
-/// Half kick and drift: v += ½ dt F w, then x += dt v. A particle with
-/// w = 0 (frozen, or without mass) is left alone.
-#[inline]
-fn kick_drift(p: &mut V3, v: &mut V3, f: V3, w: f64, dt: f64) {
-    if w == 0.0 {
-        return;
-    }
-    half_kick(v, f, w, dt);
-    for c in 0..3 {
-        p[c] += dt * v[c];
+/// A constraint that did not converge, as the run's error.
+fn constraint_error(names: &[String], step: u64, e: rigid::NoConvergence) -> EngineError {
+    EngineError::Constraint {
+        step,
+        i: e.rod.i as usize,
+        j: e.rod.j as usize,
+        interaction: names[e.rod.interaction as usize].clone(),
+        error: e.error,
     }
 }
 

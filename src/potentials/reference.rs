@@ -49,7 +49,11 @@ fn style(kind: &str, name: &str, formula: &str, params: &[Param], rest: &str) ->
             None if p.dimension.is_none() => "number".to_string(),
             None => format!("quantity in {}", p.dimension.unit()),
         };
-        let what = if p.vector { format!("{what} vector") } else { what };
+        let what = if p.vector {
+            format!("{what} vector")
+        } else {
+            what
+        };
         let range = match p.range {
             Range::Any => String::new(),
             Range::Positive => " > 0".into(),

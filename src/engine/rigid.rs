@@ -83,7 +83,7 @@ enum Shape {
 
 /// The rigid bonds of a run, with the structure and scratch of the solver.
 #[derive(Debug, Clone, Default)]
-pub struct Constraints {
+pub struct RigidBonds {
     /// All rods.
     pub rods: Vec<Rod>,
     /// Outer iterations of the last SHAKE.
@@ -133,9 +133,9 @@ pub struct Constraints {
     history: usize,
 }
 
-impl Constraints {
+impl RigidBonds {
     /// The rigid bonds of a model.
-    pub fn new(model: &Model) -> Constraints {
+    pub fn new(model: &Model) -> RigidBonds {
         let rods: Vec<Rod> = model
             .bonds
             .iter()
@@ -149,12 +149,12 @@ impl Constraints {
                 BondStyle::Potential(_) => None,
             })
             .collect();
-        Constraints::from_rods(rods)
+        RigidBonds::from_rods(rods)
     }
 
     /// The solver for a list of rods (the matrix structure follows from
     /// which rods share a particle).
-    fn from_rods(rods: Vec<Rod>) -> Constraints {
+    fn from_rods(rods: Vec<Rod>) -> RigidBonds {
         let m = rods.len();
         // Bonds at each particle, to find the couplings.
         let mut at: std::collections::BTreeMap<u32, Vec<(usize, f64)>> = Default::default();
@@ -208,7 +208,7 @@ impl Constraints {
         let wide = (0..m)
             .filter(|&k| matches!(shape[k], Shape::Wide))
             .collect();
-        Constraints {
+        RigidBonds {
             wide,
             shape,
             inv_2d2: rods.iter().map(|r| 0.5 / r.d2).collect(),
@@ -603,7 +603,7 @@ mod tests {
         rods.extend((6..10).map(|k| rod(k, k + 1)));
         rods.extend((12..15).map(|k| rod(11, k)));
         rods.extend((15..19).map(|k| rod(k, 15 + (k - 14) % 4)));
-        let mut c = Constraints::from_rods(rods);
+        let mut c = RigidBonds::from_rods(rods);
         assert_eq!(
             c.wide.len(),
             3,

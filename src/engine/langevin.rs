@@ -1,4 +1,4 @@
-//! The Langevin thermostat.
+//! `fix langevin`: the Langevin bath.
 //!
 //! Under velocity Verlet, each step begins and ends with half a step of the
 //! exact Ornstein–Uhlenbeck process dv = −(γ/m) v dt + √(2γ k_B T)/m dW:
@@ -17,7 +17,7 @@ pub const K_B: f64 = 1.380_649e-23;
 
 /// One Langevin fix, compiled.
 #[derive(Debug, Clone)]
-pub struct Thermostat {
+pub struct Langevin {
     /// Model interaction index.
     pub interaction: u32,
     /// Particles it acts on.
@@ -31,9 +31,9 @@ pub struct Thermostat {
     noise: Noise,
 }
 
-impl Thermostat {
+impl Langevin {
     /// The Langevin fixes of a model, with noise streams of this run.
-    pub fn compile(model: &Model) -> Vec<Thermostat> {
+    pub fn compile(model: &Model) -> Vec<Langevin> {
         let seed = model.realization.seed.unwrap_or(model.scene.seed);
         let run = model.realization.run_index.unwrap_or(0);
         let n = model.particles.len();
@@ -41,7 +41,7 @@ impl Thermostat {
             .fixes
             .iter()
             .filter_map(|f| match f.style {
-                FixStyle::Langevin { temperature, gamma } => Some(Thermostat {
+                FixStyle::Langevin { temperature, gamma } => Some(Langevin {
                     interaction: f.interaction,
                     on: super::forces::sorted_if_typed(
                         super::forces::members(&f.on, n),
