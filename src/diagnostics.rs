@@ -7,12 +7,12 @@
 //! `file:line:col: error[code]: message` for tests and CI logs.
 
 use std::fmt;
-use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use miette::{LabeledSpan, NamedSource, SourceCode};
 
-use crate::syntax::{FileId, Span};
+use crate::source::Span;
+pub use crate::source::{SourceFile, Sources};
 
 /// The class of a diagnostic. Its [`Code::as_str`] is stable and is what the
 /// bad-scene corpus asserts.
@@ -140,72 +140,7 @@ impl Diagnostic {
     }
 }
 
-/// One source file.
-#[derive(Debug, Clone)]
-pub struct SourceFile {
-    /// Canonical path, used to detect import cycles.
-    pub path: PathBuf,
-    /// Name shown in reports (the path as given or as imported).
-    pub name: String,
-    /// The text.
-    pub text: Arc<str>,
-}
-
-/// Every file read while loading a scene.
-#[derive(Debug, Clone, Default)]
-pub struct Sources {
-    files: Vec<SourceFile>,
-}
-
 impl Sources {
-    /// An empty set.
-    pub fn new() -> Sources {
-        Sources::default()
-    }
-
-    /// Add a file and return its id.
-    pub fn add(&mut self, path: PathBuf, name: String, text: impl Into<Arc<str>>) -> FileId {
-        self.files.push(SourceFile {
-            path,
-            name,
-            text: text.into(),
-        });
-        FileId((self.files.len() - 1) as u32)
-    }
-
-    /// The file with this id.
-    pub fn get(&self, id: FileId) -> &SourceFile {
-        &self.files[id.0 as usize]
-    }
-
-    /// The id of an already loaded file.
-    pub fn find(&self, path: &Path) -> Option<FileId> {
-        self.files
-            .iter()
-            .position(|f| f.path == path)
-            .map(|i| FileId(i as u32))
-    }
-
-    /// All files, in the order they were read.
-    pub fn files(&self) -> &[SourceFile] {
-        &self.files
-    }
-
-    /// 1-based line and column (in characters) of a byte offset.
-    pub fn line_col(&self, file: FileId, offset: u32) -> (usize, usize) {
-        let text = &self.get(file).text;
-        let offset = (offset as usize).min(text.len());
-        let before = &text[..floor_char_boundary(text, offset)];
-        let line = before.matches('\n').count() + 1;
-        let col = before
-            .rfind('\n')
-            .map_or(before, |nl| &before[nl + 1..])
-            .chars()
-            .count()
-            + 1;
-        (line, col)
-    }
-
     /// `file:line:col: error[code]: message`, one line, for logs and tests.
     pub fn plain(&self, d: &Diagnostic) -> String {
         let (line, col) = self.line_col(d.span.file, d.span.start);
@@ -246,13 +181,6 @@ impl Sources {
         }
         out
     }
-}
-
-fn floor_char_boundary(s: &str, mut i: usize) -> usize {
-    while i > 0 && !s.is_char_boundary(i) {
-        i -= 1;
-    }
-    i
 }
 
 /// A diagnostic bound to its source text, ready for miette.

@@ -22,5 +22,6 @@ pub mod model;
 pub mod neural;
 pub mod potentials;
 pub mod runner;
+pub mod source;
 pub mod syntax;
 pub mod units;

@@ -36,9 +36,14 @@ fn ensemble_with(runs: usize, dir: &Path, resume: bool, jobs: usize, figures: bo
         .num_threads(jobs)
         .build()
         .unwrap();
-    pool.install(|| experiment::run(&source(), &opts, |_, _| {}))
-        .unwrap_or_else(|e| panic!("{e}"))
-        .report
+    let src = source();
+    let e = pool
+        .install(|| experiment::run(&src, &opts, |_, _| {}))
+        .unwrap_or_else(|e| panic!("{e}"));
+    if figures {
+        dmp::figures::draw(&src, &opts, &e).unwrap_or_else(|e| panic!("{e}"));
+    }
+    e.report
 }
 
 fn predictions(r: &Report) -> Vec<(u64, f64, Option<String>)> {
@@ -255,7 +260,7 @@ fn a_corrupt_row_in_the_log_is_redone_and_a_malformed_network_is_refused() {
         serde_json::from_slice(&std::fs::read(dir.join("network.json")).unwrap()).unwrap();
     net["mlp"]["biases"][1] = serde_json::json!([]);
     std::fs::write(dir.join("bad.json"), net.to_string()).unwrap();
-    assert!(dmp::neural::Trained::load(&dir.join("bad.json")).is_err());
+    assert!(dmp::io::network::load(&dir.join("bad.json")).is_err());
     let _ = std::fs::remove_dir_all(&dir);
 }
 

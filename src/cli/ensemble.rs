@@ -98,6 +98,18 @@ pub fn run(a: EnsembleArgs) -> ExitCode {
     if let Some(b) = bar {
         b.finish_and_clear();
     }
+    // The figures replay runs through the experiment, so they are drawn
+    // here, after it.
+    let result = result.and_then(|mut e| {
+        if opts.figures {
+            let start = std::time::Instant::now();
+            e.figures = crate::figures::draw(&src, &opts, &e)?;
+            e.timing.figures = start.elapsed().as_secs_f64();
+            e.timing.total += e.timing.figures;
+            experiment::write_timing(&opts, &e.timing)?;
+        }
+        Ok(e)
+    });
     match result {
         Ok(e) => {
             print!("{}", experiment::markdown(&e.report));

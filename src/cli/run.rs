@@ -66,7 +66,7 @@ pub fn run(a: RunArgs) -> ExitCode {
     let out = a.out.clone().unwrap_or_else(|| runner::default_out(&model));
     let mut networks = Vec::new();
     for p in &a.network {
-        match crate::neural::Trained::load(p) {
+        match crate::io::network::load(p) {
             Ok(t) => {
                 if t.scene_hash != model.scene.hash {
                     eprintln!(

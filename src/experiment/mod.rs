@@ -60,7 +60,7 @@ pub struct EnsembleOptions {
     pub seed: Option<u64>,
     /// Reuse the runs already in `out/runs.jsonl`.
     pub resume: bool,
-    /// Draw the figures into `out/figures/`.
+    /// Draw the figures into `out/figures/` (the CLI does, after the run).
     pub figures: bool,
 }
 
@@ -303,7 +303,7 @@ pub fn run(
     timing.training_runs = sims_end.duration_since(clock).as_secs_f64();
     timing.training_tail = sims_end.elapsed().as_secs_f64();
     timing.training = stages.iter().map(|s| s.seconds).sum();
-    trained.save(&opts.out.join("network.json"))?;
+    crate::io::network::save(&trained, &opts.out.join("network.json"))?;
 
     // Validation runs: with an outcome, in closed loop with the trained
     // network; rows made with another network are redone.
@@ -358,13 +358,15 @@ pub fn run(
         timing,
         figures: vec![],
     };
-    if opts.figures {
-        let start = Instant::now();
-        ensemble.figures = crate::figures::draw(src, opts, &ensemble)?;
-        ensemble.timing.figures = start.elapsed().as_secs_f64();
-    }
     ensemble.timing.total = clock.elapsed().as_secs_f64();
-    let json = serde_json::to_vec_pretty(&ensemble.timing).map_err(std::io::Error::other)?;
-    crate::io::atomic::write(&opts.out.join("timing.json"), &json)?;
+    write_timing(opts, &ensemble.timing)?;
     Ok(ensemble)
+}
+
+/// Write `timing.json` (again, once the figures are drawn: the caller
+/// draws them, since figures replay runs through this module).
+pub fn write_timing(opts: &EnsembleOptions, timing: &Timing) -> Result<(), EnsembleError> {
+    let json = serde_json::to_vec_pretty(timing).map_err(std::io::Error::other)?;
+    crate::io::atomic::write(&opts.out.join("timing.json"), &json)?;
+    Ok(())
 }

@@ -73,19 +73,16 @@ impl Trained {
         self.mlp.forward(&self.inputs.apply(raw))
     }
 
-    /// Write as JSON (atomically).
-    pub fn save(&self, path: &std::path::Path) -> std::io::Result<()> {
-        let json = serde_json::to_vec_pretty(self).map_err(std::io::Error::other)?;
-        crate::io::atomic::write(path, &json)
+    /// The network as JSON (what `network.json` holds); the caller writes
+    /// it (`crate::io::network`).
+    pub fn to_json(&self) -> Vec<u8> {
+        serde_json::to_vec_pretty(self).expect("a network serialises (non-finite losses as null)")
     }
 
-    /// Read from JSON.
-    pub fn load(path: &std::path::Path) -> std::io::Result<Trained> {
-        let bytes = std::fs::read(path)?;
-        let t: Trained = serde_json::from_slice(&bytes)
-            .map_err(|e| std::io::Error::new(std::io::ErrorKind::InvalidData, e))?;
-        t.validate()
-            .map_err(|e| std::io::Error::new(std::io::ErrorKind::InvalidData, e))?;
+    /// A network from its JSON, checked to be consistent.
+    pub fn from_json(bytes: &[u8]) -> Result<Trained, String> {
+        let t: Trained = serde_json::from_slice(bytes).map_err(|e| e.to_string())?;
+        t.validate()?;
         Ok(t)
     }
 
@@ -240,8 +237,8 @@ mod tests {
         let b = train(&net, &short, Normalize::MinMax, &xs, &ts, 7, "h");
         assert_eq!(a, b, "same seed, same network");
         let path = std::env::temp_dir().join(format!("dmp-net-{}.json", std::process::id()));
-        a.save(&path).unwrap();
-        let c = Trained::load(&path).unwrap();
+        std::fs::write(&path, a.to_json()).unwrap();
+        let c = Trained::from_json(&std::fs::read(&path).unwrap()).unwrap();
         std::fs::remove_file(&path).unwrap();
         assert_eq!(a, c, "a saved network loads back the same");
         assert_eq!(a.predict(&[1.0, 0.0]), c.predict(&[1.0, 0.0]));

@@ -239,8 +239,9 @@ mod tests {
         assert_ne!(trained.kept_start, 0);
         assert!(trained.restart_losses[0].is_nan());
         let path = std::env::temp_dir().join(format!("dmp-nan-{}.json", std::process::id()));
-        trained.save(&path).unwrap();
-        let back = super::Trained::load(&path).expect("a NaN loss loads back");
+        std::fs::write(&path, trained.to_json()).unwrap();
+        let back = super::Trained::from_json(&std::fs::read(&path).unwrap())
+            .expect("a NaN loss loads back");
         std::fs::remove_file(&path).unwrap();
         assert!(back.restart_losses[0].is_nan());
         assert_eq!(back.restart_losses[1..], trained.restart_losses[1..]);

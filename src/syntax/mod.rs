@@ -6,10 +6,9 @@
 
 pub mod ast;
 mod lower;
-mod span;
 
+pub use crate::source::{FileId, Span};
 pub use lower::{parse, parse_expr, MAX_NESTING};
-pub use span::{FileId, Span};
 
 pub(crate) use generated::{DmpParser, Rule};
 
