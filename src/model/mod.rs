@@ -7,11 +7,13 @@
 
 mod build;
 mod eval;
+mod generators;
 mod geometry;
 mod groups;
 mod methods;
 mod outcome;
 mod params;
+mod placement;
 mod props;
 mod resolve;
 mod scene;

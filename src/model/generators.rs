@@ -1,0 +1,514 @@
+//! Geometry generators: `particle`, `line`, `polyline`, `ring`, `rect`,
+//! `disk` (and `box`, `sphere` in 3-D): particles placed by a rule.
+
+use crate::diagnostics::{Code, Diagnostic};
+use crate::syntax::ast::{self, Arg};
+use crate::units::Dimension;
+
+use super::build::{Builder, Scope, MAX_PARTICLES};
+
+use super::geometry::{self, Lattice};
+use super::groups::Key;
+use super::props::{keys, Props};
+use super::value::Value;
+
+/// Names a per-particle expression reads as the particle's coordinates.
+const COORDINATES: &[&str] = &["x", "y", "z"];
+
+impl<'a> Builder<'a> {
+    pub(super) fn generator(&mut self, g: &'a ast::Generator, scope: &Scope) {
+        let kind = g.kind.name.as_str();
+        let schema = match kind {
+            "particle" => keys::PARTICLE,
+            "line" => keys::LINE,
+            "polyline" => keys::POLYLINE,
+            "ring" => keys::RING,
+            "rect" => keys::RECT,
+            _ => keys::DISK,
+        };
+        let mut p = Props::new(&g.body, kind, schema);
+        if self.reserved_group_name(&g.name) {
+            p.abandon();
+            return;
+        }
+        let mut path = scope.prefix.clone();
+        path.push(Key::Name(g.name.name.clone()));
+        if self.groups.exists(&path) {
+            self.error(
+                Diagnostic::new(
+                    Code::NameDuplicate,
+                    g.name.span,
+                    format!(
+                        "group `{}` is defined twice",
+                        super::groups::PathDisplay(&path)
+                    ),
+                )
+                .label("defined again here")
+                .help("give each generator its own name; inside a `for`, make it part of a component placed `as name[i]`"),
+            );
+            p.abandon();
+            return;
+        }
+        let ty = p
+            .require(self, "type", "NAME")
+            .and_then(|t| self.prop_type(t));
+        let velocity_prop = p.get(self, "velocity");
+        let p_velocity = velocity_prop.and_then(|v| match v.args.as_slice() {
+            [ast::Arg::Expr(e)] => Some(e),
+            _ => None,
+        });
+        let velocity = match velocity_prop {
+            // A field is checked at the origin here, then evaluated per particle.
+            Some(v) if p_velocity.is_some_and(|e| e.mentions(COORDINATES)) => {
+                let at = self.at_point(scope, [0.0; 3]);
+                self.prop_vector(v, Dimension::VELOCITY, &at)
+            }
+            Some(v) => self.prop_vector(v, Dimension::VELOCITY, scope),
+            None => Some([0.0; 3]),
+        };
+        let points = match kind {
+            "particle" => p
+                .require(self, "at", "(0 um, 0 um)")
+                .and_then(|a| self.prop_vector(a, Dimension::LENGTH, scope))
+                .map(|a| vec![a]),
+            "line" => self.gen_line(&mut p, scope),
+            "polyline" => self.gen_polyline(&mut p, scope),
+            "ring" => self.gen_ring(&mut p, scope),
+            "rect" | "disk" => self.gen_fill(&mut p, kind, scope),
+            _ => unreachable!("the grammar admits only known generators"),
+        };
+        let overrides: Vec<_> = p.assignments();
+        p.finish(self);
+        let (Some(ty), Some(points), Some(velocity)) = (ty, points, velocity) else {
+            self.poisoned.push(path);
+            return;
+        };
+        if points.is_empty() {
+            self.poisoned.push(path.clone());
+            self.error(
+                Diagnostic::new(
+                    Code::GroupEmpty,
+                    g.name.span,
+                    format!("`{}` makes no particles", g.name.name),
+                )
+                .label("empty")
+                .help("check its count, spacing or size"),
+            );
+            return;
+        }
+        if self.particles.len() + points.len() > MAX_PARTICLES {
+            self.error(
+                Diagnostic::new(
+                    Code::Limit,
+                    g.span,
+                    format!("the scene would hold more than {MAX_PARTICLES} particles"),
+                )
+                .label("too many particles")
+                .help("use a larger spacing or a smaller count"),
+            );
+            return;
+        }
+        let world: Vec<[f64; 3]> = points.iter().map(|&q| scope.transform.point(q)).collect();
+        let vel = scope.transform.direction(velocity);
+        let ids = self.add_particles(&path, ty, &world, vel);
+        // A velocity that reads x, y, z is a field: evaluated per particle
+        // at its position in the generator's own frame.
+        if let Some(v) = p_velocity.filter(|v| v.mentions(COORDINATES)) {
+            for (k, &q) in points.iter().enumerate() {
+                let at = self.at_point(scope, q);
+                let Some(u) = self.eval_vector(v, Dimension::VELOCITY, &at) else {
+                    break;
+                };
+                self.particles.velocity[ids[k] as usize] = scope.transform.direction(u);
+            }
+        }
+        if kind == "ring" {
+            self.rings.insert(path.clone());
+        }
+        for a in overrides {
+            let field = a.value.mentions(COORDINATES);
+            let first = if field {
+                self.at_point(scope, points[0])
+            } else {
+                scope.clone()
+            };
+            let Some((v, d)) = self.eval_any_scalar(&a.value, &first) else {
+                continue;
+            };
+            let carried = self.types[ty as usize]
+                .properties
+                .iter()
+                .find(|q| q.name == a.name.name)
+                .map(|q| q.dimension);
+            match carried {
+                None => {
+                    let tname = self.types[ty as usize].name.clone();
+                    self.error(
+                        Diagnostic::new(
+                            Code::NameUnknown,
+                            a.name.span,
+                            format!("type `{tname}` carries no property `{}`", a.name.name),
+                        )
+                        .label("not carried")
+                        .help(format!(
+                            "declare it in the type: `type {tname} {{ {} = … }}`",
+                            a.name.name
+                        )),
+                    );
+                }
+                Some(dim) if dim != d => {
+                    self.error(super::eval::mismatch(a.value.span, dim, d, ""))
+                }
+                Some(_) => {
+                    if let Some(col) = self
+                        .particles
+                        .properties
+                        .iter_mut()
+                        .find(|c| c.name == a.name.name)
+                    {
+                        for &i in &ids {
+                            col.values[i as usize] = v;
+                        }
+                    }
+                    if field {
+                        let c = self
+                            .particles
+                            .properties
+                            .iter()
+                            .position(|c| c.name == a.name.name);
+                        for (k, &q) in points.iter().enumerate().skip(1) {
+                            let at = self.at_point(scope, q);
+                            let Some(x) = self.eval_scalar(&a.value, d, &at) else {
+                                break;
+                            };
+                            if let Some(c) = c {
+                                self.particles.properties[c].values[ids[k] as usize] = x;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    pub(super) fn count_or_spacing(
+        &mut self,
+        p: &mut Props<'a>,
+        length: Option<f64>,
+        scope: &Scope,
+    ) -> Option<(Option<usize>, Option<f64>)> {
+        let count = p.get(self, "count");
+        let spacing = p.get(self, "spacing");
+        match (count, spacing) {
+            (Some(c), Some(s)) if length.is_some() => {
+                self.conflict(c, s);
+                None
+            }
+            (c, s) => {
+                let c = match c {
+                    Some(c) => Some(self.prop_count(c, 1, MAX_PARTICLES as i64, scope)? as usize),
+                    None => None,
+                };
+                let s = match s {
+                    Some(s) => Some(self.prop_positive(s, Dimension::LENGTH, true, scope)?),
+                    None => None,
+                };
+                if c.is_none() && s.is_none() {
+                    self.error(
+                        Diagnostic::new(
+                            Code::PropertyMissing,
+                            p.head(),
+                            format!("this {} needs `count` or `spacing`", p.what),
+                        )
+                        .label("how many particles?")
+                        .help("add `count 10` or `spacing 2 um`"),
+                    );
+                    return None;
+                }
+                Some((c, s))
+            }
+        }
+    }
+
+    pub(super) fn limit_count(&mut self, n: f64, p: &Props<'a>) -> Option<usize> {
+        if n.is_nan() || n > MAX_PARTICLES as f64 {
+            self.error(
+                Diagnostic::new(
+                    Code::Limit,
+                    p.head(),
+                    format!(
+                        "this {} would make more than {MAX_PARTICLES} particles",
+                        p.what
+                    ),
+                )
+                .label("too many particles")
+                .help("use a larger spacing"),
+            );
+            return None;
+        }
+        Some(n as usize)
+    }
+
+    pub(super) fn gen_line(&mut self, p: &mut Props<'a>, scope: &Scope) -> Option<Vec<[f64; 3]>> {
+        let from = p
+            .require(self, "from", "(0 um, 0 um)")
+            .and_then(|f| self.prop_vector(f, Dimension::LENGTH, scope));
+        let to = p.get(self, "to");
+        let dir = p.get(self, "direction");
+        match (to, dir) {
+            (Some(t), Some(d)) => {
+                self.conflict(t, d);
+                None
+            }
+            (Some(t), None) => {
+                let to = self.prop_vector(t, Dimension::LENGTH, scope);
+                let from = from?;
+                let to = to?;
+                let len = geometry::distance(from, to);
+                let (count, spacing) = self.count_or_spacing(p, Some(len), scope)?;
+                match (count, spacing) {
+                    (Some(n), _) => Some(geometry::line_between(from, to, n)),
+                    (None, Some(s)) => {
+                        let n = self.limit_count(geometry::count_for_spacing(len, s), p)?;
+                        let dir = if len > 0.0 {
+                            [
+                                (to[0] - from[0]) / len,
+                                (to[1] - from[1]) / len,
+                                (to[2] - from[2]) / len,
+                            ]
+                        } else {
+                            [0.0; 3]
+                        };
+                        Some(geometry::line_along(from, dir, s, n))
+                    }
+                    (None, None) => None,
+                }
+            }
+            (None, Some(d)) => {
+                let dir = self.prop_vector(d, Dimension::NONE, scope);
+                let (count, spacing) = self.count_or_spacing(p, None, scope)?;
+                let (from, dir) = (from?, dir?);
+                let norm = (dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]).sqrt();
+                if norm == 0.0 {
+                    self.error(
+                        Diagnostic::new(Code::ValueRange, d.span, "the direction is zero")
+                            .label("zero vector"),
+                    );
+                    return None;
+                }
+                let unit = [dir[0] / norm, dir[1] / norm, dir[2] / norm];
+                let (Some(n), Some(s)) = (count, spacing) else {
+                    self.error(
+                        Diagnostic::new(Code::PropertyMissing, p.head(), "a line with a `direction` needs both `count` and `spacing`")
+                            .label("incomplete line")
+                            .help("add `count 14` and `spacing 2 um`, or give `to` instead of `direction`"),
+                    );
+                    return None;
+                };
+                Some(geometry::line_along(from, unit, s, n))
+            }
+            (None, None) => {
+                self.error(
+                    Diagnostic::new(
+                        Code::PropertyMissing,
+                        p.head(),
+                        "a line needs `to` or `direction`",
+                    )
+                    .label("where does it go?")
+                    .help("add `to (10 um, 0 um)` or `direction (1, 0)`"),
+                );
+                None
+            }
+        }
+    }
+
+    pub(super) fn gen_polyline(
+        &mut self,
+        p: &mut Props<'a>,
+        scope: &Scope,
+    ) -> Option<Vec<[f64; 3]>> {
+        let points = p.require(self, "points", "(0 um, 0 um), (10 um, 0 um)");
+        let spacing = p
+            .require(self, "spacing", "1 um")
+            .and_then(|s| self.prop_positive(s, Dimension::LENGTH, true, scope));
+        let closed = p
+            .get(self, "closed")
+            .and_then(|c| self.prop_flag(c, scope))
+            .unwrap_or(false);
+        let points = points?;
+        let mut verts = Vec::new();
+        for a in &points.args {
+            match a {
+                Arg::Expr(e) => verts.push(self.eval_vector(e, Dimension::LENGTH, scope)?),
+                Arg::Range(_, _, s) => {
+                    self.error(
+                        Diagnostic::new(Code::ValueKind, *s, "`points` takes vectors, not a range")
+                            .label("a range"),
+                    );
+                    return None;
+                }
+            }
+        }
+        if verts.len() < 2 {
+            self.error(
+                Diagnostic::new(
+                    Code::PropertyArity,
+                    points.span,
+                    "a polyline needs at least two points",
+                )
+                .label("one point")
+                .help("list the vertices separated by commas"),
+            );
+            return None;
+        }
+        let spacing = spacing?;
+        let total: f64 = verts
+            .windows(2)
+            .map(|w| geometry::distance(w[0], w[1]))
+            .sum();
+        self.limit_count(total / spacing + 2.0, p)?;
+        Some(geometry::polyline(&verts, spacing, closed))
+    }
+
+    pub(super) fn gen_ring(&mut self, p: &mut Props<'a>, scope: &Scope) -> Option<Vec<[f64; 3]>> {
+        let center = match p.get(self, "center") {
+            Some(c) => self.prop_vector(c, Dimension::LENGTH, scope),
+            None => Some([0.0; 3]),
+        };
+        let radius = self.radius_or_diameter(p, scope);
+        let phase = match p.get(self, "phase") {
+            Some(a) => self.prop_scalar(a, Dimension::NONE, scope),
+            None => Some(0.0),
+        };
+        let (count, spacing) = self.count_or_spacing(p, Some(0.0), scope)?;
+        let (center, r, phase) = (center?, radius?, phase?);
+        let n = match (count, spacing) {
+            (Some(n), _) => n,
+            (None, Some(s)) => self.limit_count((std::f64::consts::TAU * r / s).round(), p)?,
+            (None, None) => return None,
+        };
+        if n < 3 {
+            self.error(
+                Diagnostic::new(
+                    Code::ValueRange,
+                    p.head(),
+                    format!("a ring needs at least 3 particles, this one has {n}"),
+                )
+                .label("too few")
+                .help("raise `count` or lower `spacing`"),
+            );
+            return None;
+        }
+        Some(geometry::ring(center, r, n, phase))
+    }
+
+    /// A scope in which `x`, `y`, `z` are the coordinates of point `q`, m.
+    pub(super) fn at_point(&self, scope: &Scope, q: [f64; 3]) -> Scope {
+        let mut vars = std::collections::HashMap::new();
+        for (name, x) in COORDINATES.iter().zip(q) {
+            vars.insert(name.to_string(), Value::Scalar(x, Dimension::LENGTH));
+        }
+        std::rc::Rc::new(super::build::Frame {
+            vars,
+            parent: Some(scope.clone()),
+            prefix: scope.prefix.clone(),
+            transform: scope.transform,
+            placing: scope.placing.clone(),
+        })
+    }
+
+    pub(super) fn radius_or_diameter(&mut self, p: &mut Props<'a>, scope: &Scope) -> Option<f64> {
+        let r = p.get(self, "radius");
+        let d = p.get(self, "diameter");
+        match (r, d) {
+            (Some(r), Some(d)) => {
+                self.conflict(r, d);
+                None
+            }
+            (Some(r), None) => self.prop_positive(r, Dimension::LENGTH, true, scope),
+            (None, Some(d)) => self
+                .prop_positive(d, Dimension::LENGTH, true, scope)
+                .map(|d| d / 2.0),
+            (None, None) => {
+                self.error(
+                    Diagnostic::new(
+                        Code::PropertyMissing,
+                        p.head(),
+                        format!("this {} needs `diameter` or `radius`", p.what),
+                    )
+                    .label("how large?")
+                    .help("add `diameter 30 um`"),
+                );
+                None
+            }
+        }
+    }
+
+    pub(super) fn gen_fill(
+        &mut self,
+        p: &mut Props<'a>,
+        kind: &str,
+        scope: &Scope,
+    ) -> Option<Vec<[f64; 3]>> {
+        let spacing = p
+            .require(self, "spacing", "1 um")
+            .and_then(|s| self.prop_positive(s, Dimension::LENGTH, true, scope));
+        let lattice = match p.get(self, "lattice") {
+            Some(l) => match self.prop_keyword(l, &["square", "hex"])? {
+                "hex" if self.dim == 3 => {
+                    self.error(
+                        Diagnostic::new(Code::ValueKind, l.span, "the hex lattice is 2-D only")
+                            .label("hex in 3-D")
+                            .help("use `lattice square`"),
+                    );
+                    return None;
+                }
+                "hex" => Lattice::Hex,
+                _ => Lattice::Square,
+            },
+            None => Lattice::Square,
+        };
+        let dim = self.dim;
+        if kind == "rect" {
+            let from = p
+                .require(self, "from", "(0 um, 0 um)")
+                .and_then(|f| self.prop_vector(f, Dimension::LENGTH, scope));
+            let to = p
+                .require(self, "to", "(10 um, 10 um)")
+                .and_then(|t| self.prop_vector(t, Dimension::LENGTH, scope));
+            let (from, to, s) = (from?, to?, spacing?);
+            let lo = [from[0].min(to[0]), from[1].min(to[1]), from[2].min(to[2])];
+            let hi = [from[0].max(to[0]), from[1].max(to[1]), from[2].max(to[2])];
+            let pts = geometry::fill(lo, hi, s, lattice, dim, MAX_PARTICLES, |_| true);
+            self.filled(pts, p)
+        } else {
+            let center = match p.get(self, "center") {
+                Some(c) => self.prop_vector(c, Dimension::LENGTH, scope),
+                None => Some([0.0; 3]),
+            };
+            let r = self.radius_or_diameter(p, scope);
+            let (c, r, s) = (center?, r?, spacing?);
+            let lo = [c[0] - r, c[1] - r, if dim == 3 { c[2] - r } else { c[2] }];
+            let hi = [c[0] + r, c[1] + r, if dim == 3 { c[2] + r } else { c[2] }];
+            let tol = 1e-9 * s;
+            let pts = geometry::fill(lo, hi, s, lattice, dim, MAX_PARTICLES, |q| {
+                geometry::distance(q, c) <= r + tol
+            });
+            self.filled(pts, p)
+        }
+    }
+
+    pub(super) fn filled(
+        &mut self,
+        pts: Option<Vec<[f64; 3]>>,
+        p: &Props<'a>,
+    ) -> Option<Vec<[f64; 3]>> {
+        match pts {
+            Some(v) => Some(v),
+            None => {
+                self.limit_count(f64::INFINITY, p);
+                None
+            }
+        }
+    }
+}
