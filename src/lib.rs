@@ -18,6 +18,7 @@ pub mod engine;
 pub mod experiment;
 pub mod figures;
 pub mod io;
+pub mod limit;
 pub mod model;
 pub mod neural;
 pub mod runner;

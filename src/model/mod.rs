@@ -25,8 +25,10 @@ use std::path::{Path, PathBuf};
 use crate::diagnostics::{Code, Diagnostic, Sources};
 use crate::syntax::{self, ast, FileId, Span};
 
+pub use build::{MAX_DEPTH as MAX_COMPONENT_DEPTH, MAX_ITERATIONS, MAX_PARTICLES};
 pub use geometry::Transform;
 pub use params::fnv1a;
+pub use scene::MAX_STEPS;
 pub use types::*;
 pub use value::Value;
 

@@ -18,6 +18,14 @@ pub const MAX_NESTING: usize = 64;
 /// the file is not read.
 pub const MAX_SYNTAX_ERRORS: usize = 10;
 
+/// Deepest expression tree accepted, in operations: the operators of one
+/// bracket level plus the deepest bracketed part inside it (`1 + 1 + … + 1`
+/// with 300 terms is 300 deep). Every pass over an expression (evaluation,
+/// selection, cloning, dropping) recurses along it, so this bound is what
+/// keeps them within a thread's default 2 MiB stack whatever the input; a
+/// deeper expression is a `dmp::limit` diagnostic at its span.
+pub const MAX_EXPR_DEPTH: usize = 256;
+
 /// Parse one file's text. On syntax errors, returns their diagnostics: after
 /// each, parsing resumes at the next top-level item, so that one reading
 /// reports the errors of every item (up to [`MAX_SYNTAX_ERRORS`]). A bracket
@@ -29,8 +37,9 @@ pub fn parse(text: &str, file: FileId) -> Result<File, Vec<Diagnostic>> {
         Err(e) => return Err(recover(syntax_error(e, text, file), text, file)),
     };
     let root = pairs.next().expect("the file rule always yields one pair");
-    let lower = Lower { file };
+    let lower = Lower::new(file);
     let items = inner(root).map(|p| lower.item(p)).collect();
+    lower.finish()?;
     Ok(File { items })
 }
 
@@ -139,7 +148,10 @@ pub fn parse_expr(text: &str, file: FileId) -> Result<Expr, Diagnostic> {
         .into_inner()
         .next()
         .expect("expr_only holds an expression");
-    Ok(Lower { file }.expr(e))
+    let lower = Lower::new(file);
+    let e = lower.expr(e);
+    lower.finish().map_err(|mut d| d.remove(0))?;
+    Ok(e)
 }
 
 /// Bracket balance, string termination and nesting depth, checked before
@@ -384,6 +396,46 @@ fn join_or(items: &[&str]) -> String {
 
 struct Lower {
     file: FileId,
+    /// Expressions refused for their depth ([`MAX_EXPR_DEPTH`]).
+    errors: std::cell::RefCell<Vec<Diagnostic>>,
+    /// Whether an enclosing expression's depth was checked already (its
+    /// bound covers every expression inside it).
+    checked: std::cell::Cell<bool>,
+}
+
+/// An upper bound on the depth of the tree an `expr` pair lowers to:
+/// its operators, plus the primary holding the deepest expression (a
+/// primary is one level, plus what it holds). Walks the pairs without
+/// building anything; it recurses only through brackets, which
+/// [`MAX_NESTING`] bounds.
+fn depth_bound(p: &Pair<'_, Rule>) -> usize {
+    let mut ops = 0;
+    let mut deepest = 0;
+    for c in p.clone().into_inner() {
+        match c.as_rule() {
+            Rule::add
+            | Rule::sub
+            | Rule::mul
+            | Rule::div
+            | Rule::pow
+            | Rule::plusminus
+            | Rule::neg => ops += 1,
+            _ => deepest = deepest.max(1 + inner_depth(&c)),
+        }
+    }
+    ops + deepest
+}
+
+/// The depth of the deepest expression inside a pair (0 for none).
+fn inner_depth(p: &Pair<'_, Rule>) -> usize {
+    p.clone()
+        .into_inner()
+        .map(|c| match c.as_rule() {
+            Rule::expr => depth_bound(&c),
+            _ => inner_depth(&c),
+        })
+        .max()
+        .unwrap_or(0)
 }
 
 /// Keyword tokens carry no information once the rule that holds them matched.
@@ -425,6 +477,24 @@ fn inner(p: Pair<'_, Rule>) -> impl Iterator<Item = Pair<'_, Rule>> {
 }
 
 impl Lower {
+    fn new(file: FileId) -> Lower {
+        Lower {
+            file,
+            errors: Default::default(),
+            checked: Default::default(),
+        }
+    }
+
+    /// The expressions refused while lowering, if any.
+    fn finish(self) -> Result<(), Vec<Diagnostic>> {
+        let errors = self.errors.into_inner();
+        if errors.is_empty() {
+            Ok(())
+        } else {
+            Err(errors)
+        }
+    }
+
     fn span(&self, p: &Pair<'_, Rule>) -> Span {
         let s = p.as_span();
         Span::new(self.file, s.start(), s.end())
@@ -789,6 +859,37 @@ impl Lower {
 
     fn expr(&self, p: Pair<'_, Rule>) -> Expr {
         debug_assert_eq!(p.as_rule(), Rule::expr);
+        if !self.checked.get() {
+            // Checked before the Pratt parser runs: it recurses along
+            // chains of `^` and of prefix `-`, and the tree it builds is
+            // as deep as the bound says.
+            let depth = depth_bound(&p);
+            if depth > MAX_EXPR_DEPTH {
+                let span = self.span(&p);
+                self.errors.borrow_mut().push(
+                    Diagnostic::new(
+                        Code::Limit,
+                        span,
+                        format!(
+                            "this expression nests {depth} operations deep, more than {MAX_EXPR_DEPTH}"
+                        ),
+                    )
+                    .label("too deep")
+                    .help("split it: give its parts names with `param` or `let` and combine those"),
+                );
+                return Expr {
+                    kind: ExprKind::Number {
+                        value: 0.0,
+                        unit: None,
+                    },
+                    span,
+                };
+            }
+            self.checked.set(true);
+            let e = self.expr(p);
+            self.checked.set(false);
+            return e;
+        }
         let pratt = pratt();
         self.pratt(p.into_inner(), &pratt)
     }
@@ -851,16 +952,21 @@ impl Lower {
                 ExprKind::Call { name, args }
             }
             Rule::path => ExprKind::Path(self.path(p)),
-            Rule::vector => ExprKind::Vector(p.into_inner().map(|e| self.expr(e)).collect()),
             Rule::paren => {
-                // The span takes in the parentheses.
-                let inner = p
-                    .into_inner()
-                    .next()
-                    .expect("parenthesis holds an expression");
-                let mut e = self.expr(inner);
-                e.span = span;
-                return e;
+                let mut it = p.into_inner();
+                let first = self.expr(it.next().expect("parenthesis holds an expression"));
+                match it.next() {
+                    // A vector: its span is the parenthesised whole.
+                    Some(rest) => ExprKind::Vector(
+                        std::iter::once(first)
+                            .chain(rest.into_inner().map(|e| self.expr(e)))
+                            .collect(),
+                    ),
+                    None => {
+                        // The span takes in the parentheses.
+                        return Expr { span, ..first };
+                    }
+                }
             }
             Rule::expr => return self.expr(p),
             r => unreachable!("rule {r:?} is not a primary"),

@@ -8,7 +8,7 @@ pub mod ast;
 mod lower;
 mod span;
 
-pub use lower::{parse, parse_expr, MAX_NESTING};
+pub use lower::{parse, parse_expr, MAX_EXPR_DEPTH, MAX_NESTING};
 pub use span::{FileId, Span};
 
 pub(crate) use generated::{DmpParser, Rule};

@@ -1,0 +1,74 @@
+//! Every size and count `dmp` accepts, in one place.
+//!
+//! A scene or a command line that asks for more than one of these is refused
+//! with a message naming the limit (code `dmp::limit` in a scene, exit code 2
+//! on the command line), before anything is allocated for it. The limits are
+//! far above what any shipped scene needs; they exist so that a typo or a
+//! hostile input ends in an error rather than an abort.
+//!
+//! The scene limits enforced by the model builder are re-exported here so
+//! that this module lists them all.
+
+pub use crate::model::{MAX_COMPONENT_DEPTH, MAX_ITERATIONS, MAX_PARTICLES, MAX_STEPS};
+pub use crate::syntax::{MAX_EXPR_DEPTH, MAX_NESTING};
+
+/// Most runs in one ensemble (`--runs`, and the experiment's `runs`, which
+/// the scene checks against the same number).
+pub const MAX_RUNS: usize = 10_000_000;
+
+/// Most worker threads (`--threads`, `--jobs`). Each costs a stack
+/// ([`WORKER_STACK`]), so this also bounds the memory they take.
+pub const MAX_THREADS: usize = 1024;
+
+/// Deepest chain of `group x = …` selections that use each other (each
+/// resolved while the one using it waits). Longer chains are a
+/// `dmp::limit` diagnostic at the group where the chain passes the limit.
+pub const MAX_GROUP_DEPTH: usize = 256;
+
+/// Values (f64) a sensor reserves when a run starts. A sensor's buffer holds
+/// all its frames; a run whose frames fit in this (every shipped scene) never
+/// allocates in its time loop, and a longer recording grows as its frames
+/// arrive instead of being sized from the duration. 1 Mi values = 8 MiB.
+pub const SENSOR_RESERVE_VALUES: usize = 1 << 20;
+
+/// Most values (f64) one sensor may hold: 2^28 values = 2 GiB. A run that
+/// would record more stops with an error (its outputs kept), as it does when
+/// the memory runs out earlier.
+pub const MAX_SENSOR_VALUES: usize = 1 << 28;
+
+/// Stack size of the threads that check, build and run scenes, bytes.
+/// Expressions and selections are bounded in depth ([`MAX_EXPR_DEPTH`],
+/// [`MAX_GROUP_DEPTH`]) so that they fit the default 2 MiB stack; this is
+/// margin, not what makes deep inputs safe.
+pub const WORKER_STACK: usize = 16 << 20;
+
+/// Whether `n` lies in `lo..=hi`; otherwise the message a user sees for
+/// the option `what` (`--runs`, …).
+pub fn count(what: &str, n: u64, lo: u64, hi: u64) -> Result<u64, String> {
+    if n < lo {
+        Err(format!("{what} must be at least {lo}, not {n}"))
+    } else if n > hi {
+        Err(format!("{what} is at most {hi}, not {n}"))
+    } else {
+        Ok(n)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn counts_outside_their_limits_are_refused_with_the_limit_named() {
+        assert_eq!(count("--runs", 5, 1, 10), Ok(5));
+        let low = count("--runs", 0, 1, 10).unwrap_err();
+        assert!(low.contains("at least 1"), "{low}");
+        let high = count("--runs", u64::MAX, 1, MAX_RUNS as u64).unwrap_err();
+        assert!(high.contains("10000000"), "{high}");
+    }
+
+    #[test]
+    fn the_sensor_reserve_lies_below_the_sensor_limit() {
+        const { assert!(SENSOR_RESERVE_VALUES < MAX_SENSOR_VALUES) };
+    }
+}
