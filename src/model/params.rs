@@ -4,12 +4,19 @@
 //! Each parameter draws from its own random stream, seeded from the scene
 //! seed, the run index and the parameter's name, so a value depends on
 //! nothing else: adding a parameter never changes another's draw.
+//!
+//! A parameter's dependencies are evaluated before it, walking the graph
+//! with an explicit stack: a chain of any length (`p1 = p0 + 1`, `p2 = p1 +
+//! 1`, …, written in either order) takes no stack depth, and lookups go
+//! through a hash index, so a scene of n parameters checks in O(n).
+
+use std::collections::HashMap;
 
 use rand::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use crate::diagnostics::{did_you_mean, Code, Diagnostic, Sources};
-use crate::syntax::ast::{Expr, Ident};
+use crate::syntax::ast::{Expr, ExprKind, Ident, Segment};
 use crate::syntax::Span;
 
 use super::build::Builder;
@@ -94,6 +101,8 @@ fn stream_seed(seed: u64, run: u64, name: &str) -> u64 {
 #[derive(Debug)]
 pub(super) struct Params<'a> {
     slots: Vec<Slot<'a>>,
+    /// Slot of each name.
+    by_name: HashMap<String, usize>,
     realization: Realization,
     /// The seed in force (the realization's, or the scene's).
     pub seed: u64,
@@ -105,6 +114,7 @@ impl<'a> Params<'a> {
     pub fn new(realization: Realization) -> Params<'a> {
         Params {
             slots: vec![],
+            by_name: HashMap::new(),
             seed: realization.seed.unwrap_or(0),
             realization,
             stack: vec![],
@@ -112,7 +122,7 @@ impl<'a> Params<'a> {
     }
 
     fn index(&self, name: &str) -> Option<usize> {
-        self.slots.iter().position(|s| s.name.name == name)
+        self.by_name.get(name).copied()
     }
 
     /// Declare a parameter; on a duplicate, returns the first one's span.
@@ -120,6 +130,7 @@ impl<'a> Params<'a> {
         if let Some(i) = self.index(&name.name) {
             return Err(self.slots[i].name.span);
         }
+        self.by_name.insert(name.name.clone(), self.slots.len());
         self.slots.push(Slot {
             name: name.clone(),
             expr,
@@ -190,22 +201,105 @@ impl<'a> Builder<'a> {
     /// first use. `None` after reporting an error.
     pub(super) fn param(&mut self, name: &Ident) -> Option<Value> {
         let i = self.params.index(&name.name)?;
+        if matches!(self.params.slots[i].state, State::Pending) {
+            self.dependencies_first(i);
+        }
+        self.param_at(i, name)
+    }
+
+    /// Evaluate the pending parameters slot `root` uses, deepest first, so
+    /// that evaluating each finds what it reads already done. A use of a
+    /// parameter whose own dependencies are still being walked closes a
+    /// cycle: it is reported here, once, and that parameter fails.
+    fn dependencies_first(&mut self, root: usize) {
+        // Each entry: a slot and the uses of other parameters still to
+        // visit, in the order evaluation would meet them (reversed, to pop).
+        let mut walk: Vec<(usize, Vec<(usize, Ident)>)> = vec![(root, self.uses(root))];
+        let mut walking = std::collections::HashSet::from([root]);
+        while let Some((slot, uses)) = walk.last_mut() {
+            let slot = *slot;
+            let Some((dep, at)) = uses.pop() else {
+                walk.pop();
+                walking.remove(&slot);
+                if slot != root {
+                    let name = self.params.slots[slot].name.clone();
+                    self.param_at(slot, &name);
+                }
+                continue;
+            };
+            if walking.contains(&dep) {
+                if matches!(self.params.slots[dep].state, State::Pending) {
+                    self.cycle(dep, &at);
+                }
+            } else if matches!(self.params.slots[dep].state, State::Pending) {
+                walking.insert(dep);
+                let next = self.uses(dep);
+                walk.push((dep, next));
+            }
+        }
+    }
+
+    /// The parameters slot `i`'s definition (and, when overridden, the
+    /// scene's own definition, which is evaluated for its dimension) reads,
+    /// last first.
+    fn uses(&self, i: usize) -> Vec<(usize, Ident)> {
+        let slot = &self.params.slots[i];
+        let mut out = Vec::new();
+        let mut todo: Vec<&Expr> = vec![slot.original];
+        if slot.overridden {
+            todo.push(slot.expr);
+        }
+        // Depth-first, left to right: the order evaluation reads names in.
+        while let Some(e) = todo.pop() {
+            match &e.kind {
+                ExprKind::Number { .. } | ExprKind::Bool(_) | ExprKind::Str(_) => {}
+                ExprKind::Path(p) => {
+                    if let Some(n) = p.as_name() {
+                        if let Some(j) = self.params.index(&n.name) {
+                            out.push((j, n.clone()));
+                        }
+                    }
+                    for seg in p.segments.iter().rev() {
+                        if let Segment::Index(x) = seg {
+                            todo.push(x);
+                        }
+                    }
+                }
+                ExprKind::Call { args, .. } => todo.extend(args.iter().rev().map(|a| &a.value)),
+                ExprKind::Vector(v) => todo.extend(v.iter().rev()),
+                ExprKind::Neg(x) => todo.push(x),
+                ExprKind::Binary { lhs, rhs, .. } => todo.extend([&**rhs, &**lhs]),
+                ExprKind::PlusMinus { center, spread } => todo.extend([&**spread, &**center]),
+            }
+        }
+        out.reverse();
+        out
+    }
+
+    /// Report that the use `at` of slot `i` closes a cycle, and fail it.
+    fn cycle(&mut self, i: usize, at: &Ident) {
+        let def = self.params.slots[i].name.span;
+        self.error(
+            Diagnostic::new(
+                Code::ParamCycle,
+                at.span,
+                format!("parameter `{}` depends on itself", at.name),
+            )
+            .label("used here while it is being defined")
+            .help("break the cycle: one of the parameters must not use the other")
+            .note(def, "defined here"),
+        );
+        self.params.slots[i].state = State::Failed;
+    }
+
+    /// The value of slot `i`, evaluating its definition if it is pending
+    /// (`name` is the use that asks, for a cycle's report).
+    fn param_at(&mut self, i: usize, name: &Ident) -> Option<Value> {
         match self.params.slots[i].state.clone() {
             State::Done(v) => return Some(v),
             State::Failed => return None,
             State::Evaluating => {
-                let def = self.params.slots[i].name.span;
-                self.error(
-                    Diagnostic::new(
-                        Code::ParamCycle,
-                        name.span,
-                        format!("parameter `{}` depends on itself", name.name),
-                    )
-                    .label("used here while it is being defined")
-                    .help("break the cycle: one of the parameters must not use the other")
-                    .note(def, "defined here"),
-                );
-                self.params.slots[i].state = State::Failed;
+                self.cycle(i, name);
                 return None;
             }
             State::Pending => {}
@@ -303,9 +397,11 @@ impl<'a> Builder<'a> {
 
     /// Evaluate the parameters nothing referred to, so their errors show.
     pub(super) fn evaluate_unused_params(&mut self) {
-        let names: Vec<Ident> = self.params.slots.iter().map(|s| s.name.clone()).collect();
-        for n in names {
-            self.param(&n);
+        for i in 0..self.params.slots.len() {
+            if matches!(self.params.slots[i].state, State::Pending) {
+                let name = self.params.slots[i].name.clone();
+                self.param(&name);
+            }
         }
     }
 }
