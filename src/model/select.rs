@@ -275,7 +275,28 @@ impl<'a> Builder<'a> {
                     self.aliases[k].state < 2 && super::groups::matches(&c, &self.aliases[k].path)
                 })
                 .collect();
+            // Resolving a selection waits on the ones it uses: a chain of
+            // them is a chain of stack frames, so its length is bounded.
+            let resolving = self.aliases.iter().filter(|a| a.state == 1).count();
             for k in pending {
+                if self.aliases[k].state == 0 && resolving >= crate::limit::MAX_GROUP_DEPTH {
+                    let a = &self.aliases[k];
+                    let d = Diagnostic::new(
+                        Code::Limit,
+                        a.name,
+                        format!(
+                            "group `{}` is reached through more than {} selections that use each other",
+                            super::groups::PathDisplay(&a.path),
+                            crate::limit::MAX_GROUP_DEPTH
+                        ),
+                    )
+                    .label("too deep a chain of groups")
+                    .help("select the particles of this group directly, or from a group nearer the start of the chain");
+                    // Failed: the groups that use it report nothing more.
+                    self.aliases[k].state = 2;
+                    self.error(d);
+                    continue;
+                }
                 self.resolve_alias(k);
             }
             let nodes = self.groups.select(&c);
