@@ -12,6 +12,10 @@
 pub use crate::model::{MAX_COMPONENT_DEPTH, MAX_ITERATIONS, MAX_PARTICLES, MAX_STEPS};
 pub use crate::syntax::{MAX_EXPR_DEPTH, MAX_NESTING};
 
+/// Largest scene file read (each file, imports included), bytes. Checking
+/// is linear in the size; this keeps one reading within memory.
+pub const MAX_SOURCE_BYTES: u64 = 64 << 20;
+
 /// Most runs in one ensemble (`--runs`, and the experiment's `runs`, which
 /// the scene checks against the same number).
 pub const MAX_RUNS: usize = 10_000_000;

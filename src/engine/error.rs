@@ -51,6 +51,18 @@ pub enum EngineError {
         /// Limit, %.
         limit: f64,
     },
+    /// A sensor's recording cannot grow.
+    #[error("step {step}: sensor `{sensor}` cannot record more than the {frames} frames it holds ({why})")]
+    SensorFull {
+        /// Step.
+        step: u64,
+        /// Sensor name.
+        sensor: String,
+        /// Frames recorded.
+        frames: usize,
+        /// Why not (the allocator's error or the limit).
+        why: String,
+    },
 }
 
 impl EngineError {
@@ -64,6 +76,9 @@ impl EngineError {
             EngineError::Constraint { .. } => {
                 "the constraint moved too far in one step: try a smaller `timestep` or weaker forces on the chain"
             }
+            EngineError::SensorFull { .. } => {
+                "record less: a longer `every`, a `frames` count, or fewer particles in `of`"
+            }
         }
     }
 
@@ -73,7 +88,8 @@ impl EngineError {
             EngineError::Setup(_) => None,
             EngineError::NonFinite { step, .. }
             | EngineError::Constraint { step, .. }
-            | EngineError::Stretch { step, .. } => Some(*step),
+            | EngineError::Stretch { step, .. }
+            | EngineError::SensorFull { step, .. } => Some(*step),
         }
     }
 }

@@ -1,6 +1,9 @@
 //! Sensors: quantities recorded into named signals during a run.
 
+use crate::limit::{MAX_SENSOR_VALUES, SENSOR_RESERVE_VALUES};
 use crate::model::{Reduce, Sampling, Sensor, SensorComponent, SensorQuantity};
+
+use super::error::EngineError;
 
 use super::kernels::V3;
 use super::state::State;
@@ -45,8 +48,11 @@ pub struct Recorder {
 }
 
 impl Recorder {
-    /// A recorder for a sensor of a run of `steps` steps of `dt`, preallocated
-    /// so that recording never allocates.
+    /// A recorder for a sensor of a run of `steps` steps of `dt`. It
+    /// reserves room for the frames the run can record, up to
+    /// [`SENSOR_RESERVE_VALUES`] values, so that recording allocates nothing
+    /// when they fit; past that the buffer grows as frames arrive (amortised
+    /// doubling), never sized from the duration.
     pub fn new(
         sensor: &Sensor,
         dim: usize,
@@ -60,7 +66,11 @@ impl Recorder {
         } else {
             0
         };
-        let frames = sensor.frames.map_or(possible, |f| f.min(possible)) as usize;
+        let frames = sensor.frames.map_or(possible, |f| f.min(possible));
+        let width = sensor.channels.max(1);
+        // One frame more than reserved: `reduce max|min` folds a second
+        // particle's values in past the end before truncating.
+        let frames = frames.min(((SENSOR_RESERVE_VALUES / width).max(2) - 1) as u64) as usize;
         let axes = ["x", "y", "z"];
         let mut channels = Vec::with_capacity(sensor.channels);
         let comps: Vec<&str> = match sensor.component {
@@ -102,8 +112,6 @@ impl Recorder {
                 name: sensor.name.clone(),
                 channels,
                 times: Vec::with_capacity(frames),
-                // `reduce max|min` folds a second particle's values in
-                // past the end before truncating: one frame of room more.
                 values: Vec::with_capacity((frames + 1) * sensor.channels),
             },
             acc: vec![0.0; sensor.channels],
@@ -127,13 +135,50 @@ impl Recorder {
             .is_some_and(|f| self.signal.times.len() as u64 >= f)
     }
 
+    /// Room for one more frame (and the scratch frame of a max/min fold):
+    /// nothing to do while the reserve lasts, amortised growth past it, and
+    /// an error, not an abort, when the memory or [`MAX_SENSOR_VALUES`]
+    /// runs out.
+    fn room(&mut self, n: u64) -> Result<(), EngineError> {
+        let width = self.sensor.channels;
+        let values = &self.signal.values;
+        if values.capacity() - values.len() >= 2 * width
+            && self.signal.times.capacity() > self.signal.times.len()
+        {
+            return Ok(());
+        }
+        let full = |r: &Recorder, why: String| EngineError::SensorFull {
+            step: n,
+            sensor: r.sensor.name.clone(),
+            frames: r.signal.times.len(),
+            why,
+        };
+        if self.signal.values.len() + 2 * width > MAX_SENSOR_VALUES {
+            let why = format!("a sensor holds at most {MAX_SENSOR_VALUES} values");
+            return Err(full(self, why));
+        }
+        let grown = self
+            .signal
+            .values
+            .try_reserve(2 * width)
+            .and_then(|()| self.signal.times.try_reserve(1));
+        grown.map_err(|e| full(self, e.to_string()))
+    }
+
     /// Observe step `n` (at `time`): record a frame if one is due; for
     /// `sample mean`, add the step to the current frame's interval first.
-    /// Never allocates.
-    pub fn observe(&mut self, n: u64, state: &State, time: f64, dim: usize) {
+    /// Allocates nothing while the frames fit the reserve ([`Self::new`]).
+    pub fn observe(
+        &mut self,
+        n: u64,
+        state: &State,
+        time: f64,
+        dim: usize,
+    ) -> Result<(), EngineError> {
         match self.sensor.sample {
             Sampling::Instant => {
                 if self.due(n) {
+                    self.room(n)?;
                     self.signal.times.push(time);
                     let mut out = std::mem::take(&mut self.signal.values);
                     self.sample(state, dim, &mut out);
@@ -143,7 +188,7 @@ impl Recorder {
             Sampling::Mean => {
                 // The interval of the frame at step m is (m − every, m].
                 if self.complete() || n + self.sensor.every_steps <= self.first {
-                    return;
+                    return Ok(());
                 }
                 let mut scratch = std::mem::take(&mut self.scratch);
                 scratch.clear();
@@ -154,6 +199,7 @@ impl Recorder {
                 self.scratch = scratch;
                 self.count += 1;
                 if self.due(n) {
+                    self.room(n)?;
                     self.signal.times.push(time);
                     let c = self.count as f64;
                     self.signal.values.extend(self.acc.iter().map(|a| a / c));
@@ -162,6 +208,7 @@ impl Recorder {
                 }
             }
         }
+        Ok(())
     }
 
     /// Append one step's values, channel by channel, to `out`.
