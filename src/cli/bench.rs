@@ -14,7 +14,8 @@ use crate::model::{self, Model, Realization};
 #[derive(Debug, clap::Args)]
 pub struct BenchArgs {
     /// Soft-disk sizes (particles); 0 skips them.
-    #[arg(long, value_delimiter = ',', default_values_t = [10_000usize, 100_000, 1_000_000])]
+    #[arg(long, value_delimiter = ',', default_values_t = [10_000usize, 100_000, 1_000_000],
+          value_parser = super::count(0, crate::limit::MAX_PARTICLES))]
     sizes: Vec<usize>,
     /// Timed repetitions per case; the median is reported.
     #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u16).range(1..))]
@@ -23,7 +24,8 @@ pub struct BenchArgs {
     #[arg(long, default_value = "scenes/sorter_case1.dmp")]
     sorter: PathBuf,
     /// SPH dam-break sizes (fluid particles); 0 or none skips them.
-    #[arg(long, value_delimiter = ',', default_values_t = [10_000usize, 100_000])]
+    #[arg(long, value_delimiter = ',', default_values_t = [10_000usize, 100_000],
+          value_parser = super::count(0, crate::limit::MAX_PARTICLES))]
     sph_sizes: Vec<usize>,
     /// The SPH dam break to time (its `dx` is set for each size).
     #[arg(long, default_value = "scenes/dam_break.dmp")]

@@ -11,12 +11,12 @@ use crate::experiment::{self, EnsembleOptions};
 pub struct EnsembleArgs {
     /// Scene file with an `experiment`.
     file: PathBuf,
-    /// Runs in all (default: the experiment's); train and validate keep
-    /// their proportions.
-    #[arg(long)]
+    /// Runs in all (default: the experiment's; at most 1e7); train and
+    /// validate keep their proportions.
+    #[arg(long, value_parser = super::count(1, crate::limit::MAX_RUNS))]
     runs: Option<usize>,
-    /// Simulations at once (default: all cores).
-    #[arg(long)]
+    /// Simulations at once (default: all cores; at most 1024).
+    #[arg(long, value_parser = super::count(1, crate::limit::MAX_THREADS))]
     jobs: Option<usize>,
     /// Output folder (default: out/<scene>/<experiment>).
     #[arg(long)]

@@ -105,6 +105,12 @@ pub fn main() -> ExitCode {
     }
 }
 
+/// A parser for a count option in `lo..=hi` (see [`crate::limit`]): a value
+/// outside is refused by clap with the range named, exit code 2.
+fn count(lo: u64, hi: usize) -> clap::builder::RangedU64ValueParser<usize> {
+    clap::builder::RangedU64ValueParser::<usize>::new().range(lo..=hi as u64)
+}
+
 /// Split `NAME=VALUE` arguments.
 fn parse_sets(set: &[String]) -> Result<Vec<(String, String)>, String> {
     set.iter()

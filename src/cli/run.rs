@@ -28,11 +28,11 @@ pub struct RunArgs {
     /// Population of the scene's experiment.
     #[arg(long)]
     population: Option<String>,
-    /// Run this many steps instead of the scene's.
-    #[arg(long)]
+    /// Run this many steps instead of the scene's (at most 1e12).
+    #[arg(long, value_parser = clap::value_parser!(u64).range(0..=crate::limit::MAX_STEPS))]
     steps: Option<u64>,
-    /// Worker threads (default: all cores).
-    #[arg(long)]
+    /// Worker threads (default: all cores; at most 1024).
+    #[arg(long, value_parser = super::count(1, crate::limit::MAX_THREADS))]
     threads: Option<usize>,
     /// Write no trajectory.
     #[arg(long)]

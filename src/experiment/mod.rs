@@ -219,6 +219,12 @@ pub fn run(
         )));
     }
     let total = opts.runs.unwrap_or(e.runs);
+    if !(1..=crate::limit::MAX_RUNS).contains(&total) {
+        return Err(EnsembleError::Setup(format!(
+            "an ensemble makes 1 to {} runs, not {total}",
+            crate::limit::MAX_RUNS
+        )));
+    }
     let train = (total * e.train).div_ceil(e.runs.max(1)).min(total);
     let validate = (total - train).min((total * e.validate).div_ceil(e.runs.max(1)));
     let needed = train + validate;

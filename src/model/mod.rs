@@ -55,9 +55,37 @@ pub enum LoadError {
     Invalid(Box<SceneSource>, Vec<Diagnostic>),
 }
 
+/// Read a scene file's text: a regular file (a FIFO or a device could block
+/// or never end), at most [`crate::limit::MAX_SOURCE_BYTES`] long, in UTF-8.
+fn read_source(path: &Path) -> std::io::Result<String> {
+    use std::io::{Error, ErrorKind};
+    // `metadata` follows symbolic links and opens nothing, so a FIFO is
+    // refused before a read could block on it.
+    let meta = std::fs::metadata(path)?;
+    if !meta.is_file() {
+        let what = if meta.is_dir() {
+            "a folder"
+        } else {
+            "not a regular file (a FIFO, socket or device)"
+        };
+        return Err(Error::new(ErrorKind::InvalidInput, format!("it is {what}")));
+    }
+    if meta.len() > crate::limit::MAX_SOURCE_BYTES {
+        return Err(Error::new(
+            ErrorKind::FileTooLarge,
+            format!(
+                "it is {} bytes long; a scene file is at most {} bytes",
+                meta.len(),
+                crate::limit::MAX_SOURCE_BYTES
+            ),
+        ));
+    }
+    std::fs::read_to_string(path)
+}
+
 /// Read a scene file and its imports.
 pub fn load(path: &Path) -> Result<SceneSource, LoadError> {
-    let text = std::fs::read_to_string(path).map_err(|e| LoadError::Io(path.to_path_buf(), e))?;
+    let text = read_source(path).map_err(|e| LoadError::Io(path.to_path_buf(), e))?;
     let mut src = SceneSource {
         sources: Sources::new(),
         files: vec![],
@@ -142,13 +170,14 @@ impl SceneSource {
                 // Already read: its items are taken once.
                 continue;
             }
-            let text = match std::fs::read_to_string(&target) {
+            let text = match read_source(&target) {
                 Ok(t) => t,
                 Err(e) => {
                     let why = match e.kind() {
                         std::io::ErrorKind::NotFound => "no such file".to_string(),
                         std::io::ErrorKind::PermissionDenied => "permission denied".to_string(),
                         std::io::ErrorKind::InvalidData => "it is not UTF-8 text".to_string(),
+                        // Not a regular file, or too large: the message says which.
                         _ => e.to_string(),
                     };
                     errors.push(
