@@ -1,7 +1,10 @@
 //! One run of a model with its outputs: the trajectory, the recorded signals
-//! and `summary.json`, each written atomically. A run that fails keeps what
-//! it computed: the trajectory and signals up to the failure are written and
-//! the summary says why it stopped.
+//! and `summary.json`, each written atomically. A run that fails or is
+//! interrupted (SIGINT, SIGTERM) keeps what it computed: the trajectory and
+//! signals up to that step are written and the summary says why it stopped.
+//! An output that cannot be written is an error of its own ([`RunError::Output`]),
+//! never a run reported as done; the output folder is locked for the run
+//! ([`crate::io::lock`]).
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -9,8 +12,59 @@ use std::time::Instant;
 use serde::Serialize;
 
 use crate::engine::{Energies, EngineError, Simulation, Stats};
+use crate::interrupt;
+use crate::io::lock::{FolderLock, LockError};
 use crate::io::{atomic, csv, xyz};
 use crate::model::Model;
+use crate::provenance::Provenance;
+
+/// Why a run did not end as planned.
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    /// The engine stopped it (a blow-up, a setup the engine refuses).
+    #[error(transparent)]
+    Engine(#[from] EngineError),
+    /// An output could not be written: the path and the OS error.
+    #[error("could not write an output: {0}")]
+    Output(String),
+    /// SIGINT or SIGTERM.
+    #[error("interrupted by {} at step {step}", interrupt::name(*.signal))]
+    Interrupted {
+        /// The signal.
+        signal: i32,
+        /// The last step done.
+        step: u64,
+    },
+    /// Another process writes into the output folder, or it cannot be made.
+    #[error(transparent)]
+    Lock(#[from] LockError),
+}
+
+impl RunError {
+    /// The exit code `dmp` gives: 1 for a run the engine stopped, 2 for an
+    /// output or folder that cannot be written, 128 + the signal for an
+    /// interruption.
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            RunError::Engine(_) => 1,
+            RunError::Output(_) | RunError::Lock(_) => 2,
+            RunError::Interrupted { signal, .. } => (128 + signal).clamp(0, 255) as u8,
+        }
+    }
+
+    /// What to try.
+    pub fn hint(&self) -> &'static str {
+        match self {
+            RunError::Engine(e) => e.hint(),
+            RunError::Output(_)
+            | RunError::Lock(LockError::Folder { .. } | LockError::Io { .. }) => {
+                "choose an --out folder that can be written, with room on its disk"
+            }
+            RunError::Interrupted { .. } => "run it again to compute the rest",
+            RunError::Lock(LockError::Held { .. }) => "one dmp at a time writes into a folder",
+        }
+    }
+}
 
 /// How to run.
 #[derive(Debug, Clone, Default)]
@@ -23,6 +77,9 @@ pub struct RunOptions {
     pub no_trajectory: bool,
     /// Trained networks to drive the scene's `when` switches.
     pub networks: Vec<crate::neural::Trained>,
+    /// What the run is made from (for `summary.json`); without it, the
+    /// model's hash and seed, and no overrides.
+    pub provenance: Option<Provenance>,
 }
 
 /// Statistics of the final state of the mobile particles.
@@ -43,12 +100,14 @@ pub struct FinalState {
 /// What `summary.json` holds.
 #[derive(Debug, Clone, Serialize)]
 pub struct Summary {
-    /// `ok` or `failed`.
+    /// `ok`, `failed` or `interrupted`.
     pub status: &'static str,
     /// Why the run stopped early.
     pub error: Option<String>,
     /// What to try.
     pub hint: Option<String>,
+    /// What the run was made from.
+    pub provenance: Provenance,
     /// Scene name.
     pub scene: String,
     /// Hash of the scene's source.
@@ -111,15 +170,22 @@ pub fn run(
     model: &Model,
     opts: &RunOptions,
     mut progress: impl FnMut(u64, u64),
-) -> Result<Summary, Box<(Summary, EngineError)>> {
+) -> Result<Summary, Box<(Summary, RunError)>> {
+    let fail = |summary: Summary, e: RunError| Err(Box::new((summary, e)));
+    let base = || base_summary(model, opts);
+    // Locked before anything is written, and for as long as anything is.
+    let _lock = match FolderLock::acquire(&opts.out) {
+        Ok(l) => l,
+        Err(e) => return fail(base(), e.into()),
+    };
     let start_model = model;
     let mut sim = match Simulation::new(model) {
         Ok(s) => s,
-        Err(e) => return Err(Box::new((empty_summary(model, &e), e))),
+        Err(e) => return stopped_before_start(model, opts, e.into()),
     };
     for t in &opts.networks {
         if let Err(e) = sim.attach(model, t.clone()) {
-            return Err(Box::new((empty_summary(model, &e), e)));
+            return stopped_before_start(model, opts, e.into());
         }
     }
     let total = opts.steps.unwrap_or(model.scene.steps);
@@ -132,10 +198,7 @@ pub fn run(
     let mut traj = match traj_every {
         Some(_) => match atomic::AtomicFile::create(&traj_path) {
             Ok(f) => Some(f),
-            Err(e) => {
-                let err = EngineError::Setup(format!("cannot write {}: {e}", traj_path.display()));
-                return Err(Box::new((empty_summary(model, &err), err)));
-            }
+            Err(e) => return stopped_before_start(model, opts, RunError::Output(e.to_string())),
         },
         None => None,
     };
@@ -150,7 +213,7 @@ pub fn run(
                     sim.step_index(),
                     sim.time(),
                 ) {
-                    *io_error = Some(e.to_string());
+                    *io_error = Some(format!("{}: {e}", traj_path.display()));
                 }
             }
         };
@@ -158,8 +221,13 @@ pub fn run(
     let e0 = sim.energies();
     let clock = Instant::now();
     let mut failure = None;
+    let mut interrupted = None;
     let report_every = (total / 200).max(100);
-    while sim.step_index() < total {
+    while sim.step_index() < total && io_error.is_none() {
+        if let Some(sig) = interrupt::requested() {
+            interrupted = Some(sig);
+            break;
+        }
         if let Err(e) = sim.step() {
             failure = Some(e);
             break;
@@ -176,10 +244,13 @@ pub fn run(
     }
     progress(sim.step_index(), total);
     let wall = clock.elapsed().as_secs_f64();
-    // Keep what was computed, also when the run failed.
+    // Keep what was computed, also when the run failed or was interrupted.
     if let Some(f) = traj {
-        if let Err(e) = f.commit() {
-            io_error = Some(e.to_string());
+        // A failed write has already lost frames: the file is not kept.
+        if io_error.is_none() {
+            if let Err(e) = f.commit() {
+                io_error = Some(e.to_string());
+            }
         }
     }
     let mut signals = Vec::new();
@@ -188,7 +259,7 @@ pub fn run(
         if csv::write_signal(&mut bytes, s).is_ok() {
             let path = opts.out.join("signals").join(format!("{}.csv", s.name));
             if let Err(e) = atomic::write(&path, &bytes) {
-                io_error = Some(format!("{}: {e}", path.display()));
+                io_error.get_or_insert(e.to_string());
             }
         }
         signals.push((s.name.clone(), s.frames()));
@@ -214,11 +285,24 @@ pub fn run(
             }
         });
     let steps_done = sim.step_index();
+    let error: Option<RunError> = match (io_error, failure, interrupted) {
+        (Some(io), _, _) => Some(RunError::Output(io)),
+        (None, Some(e), _) => Some(RunError::Engine(e)),
+        (None, None, Some(signal)) => Some(RunError::Interrupted {
+            signal,
+            step: steps_done,
+        }),
+        (None, None, None) => None,
+    };
     let mut summary = Summary {
         outcome,
-        status: if failure.is_some() { "failed" } else { "ok" },
-        error: failure.as_ref().map(|e| e.to_string()),
-        hint: failure.as_ref().map(|e| e.hint().to_string()),
+        status: match &error {
+            None => "ok",
+            Some(RunError::Interrupted { .. }) => "interrupted",
+            Some(_) => "failed",
+        },
+        error: error.as_ref().map(|e| e.to_string()),
+        hint: error.as_ref().map(|e| e.hint().to_string()),
         steps_planned: total,
         steps_done,
         time: sim.time(),
@@ -244,18 +328,50 @@ pub fn run(
                 )
             })
             .collect(),
-        ..base_summary(model)
+        ..base()
     };
-    if let Some(e) = io_error {
-        summary.status = "failed";
-        summary.error = Some(format!("could not write an output: {e}"));
-    }
-    let json = serde_json::to_vec_pretty(&summary).unwrap_or_default();
-    let _ = atomic::write(&opts.out.join("summary.json"), &json);
-    match failure {
-        Some(e) => Err(Box::new((summary, e))),
+    let error = match write_summary(opts, &summary) {
+        Ok(()) => error,
+        Err(e) => {
+            let e = RunError::Output(e);
+            summary.status = "failed";
+            summary.error = Some(e.to_string());
+            Some(e)
+        }
+    };
+    match error {
+        Some(e) => fail(summary, e),
         None => Ok(summary),
     }
+}
+
+fn write_summary(opts: &RunOptions, summary: &Summary) -> Result<(), String> {
+    let json = serde_json::to_vec_pretty(summary).map_err(|e| e.to_string())?;
+    atomic::write(&opts.out.join("summary.json"), &json).map_err(|e| e.to_string())
+}
+
+/// A run that stopped before its first step: its summary is written (an
+/// output error replacing the first error if it cannot be).
+fn stopped_before_start(
+    model: &Model,
+    opts: &RunOptions,
+    e: RunError,
+) -> Result<Summary, Box<(Summary, RunError)>> {
+    let mut summary = Summary {
+        status: "failed",
+        error: Some(e.to_string()),
+        hint: Some(e.hint().to_string()),
+        ..base_summary(model, opts)
+    };
+    let e = match write_summary(opts, &summary) {
+        Ok(()) => e,
+        Err(io) => {
+            let io = RunError::Output(io);
+            summary.error = Some(format!("{e}; and {io}"));
+            io
+        }
+    };
+    Err(Box::new((summary, e)))
 }
 
 fn final_state(sim: &Simulation) -> FinalState {
@@ -292,15 +408,22 @@ fn final_state(sim: &Simulation) -> FinalState {
 }
 
 /// The summary of a run that has not started: what the model says.
-fn base_summary(model: &Model) -> Summary {
+fn base_summary(model: &Model, opts: &RunOptions) -> Summary {
+    let seed = model.realization.seed.unwrap_or(model.scene.seed);
     Summary {
+        provenance: opts.provenance.clone().unwrap_or_else(|| Provenance {
+            dmp_version: env!("CARGO_PKG_VERSION").to_string(),
+            scene_hash: model.scene.hash.clone(),
+            seed,
+            overrides: vec![],
+        }),
         outcome: None,
         status: "ok",
         error: None,
         hint: None,
         scene: model.scene.name.clone(),
         hash: model.scene.hash.clone(),
-        seed: model.realization.seed.unwrap_or(model.scene.seed),
+        seed,
         run_index: model.realization.run_index,
         population: model.realization.population.clone(),
         particles: model.particles.len(),
@@ -324,16 +447,6 @@ fn base_summary(model: &Model) -> Summary {
         signals: vec![],
         network_switches: crate::engine::network_switches(model),
         network_outputs: vec![],
-    }
-}
-
-/// The summary of a run that failed before its first step.
-fn empty_summary(model: &Model, e: &EngineError) -> Summary {
-    Summary {
-        status: "failed",
-        error: Some(e.to_string()),
-        hint: Some(e.hint().to_string()),
-        ..base_summary(model)
     }
 }
 

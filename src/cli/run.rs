@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use crate::model::Realization;
-use crate::runner::{self, RunOptions};
+use crate::runner::{self, RunError, RunOptions};
 
 /// Arguments of `dmp run`.
 #[derive(Debug, clap::Args)]
@@ -84,14 +84,24 @@ pub fn run(a: RunArgs) -> ExitCode {
             }
         }
     }
+    let seed = a.seed.unwrap_or(model.scene.seed);
     let opts = RunOptions {
         out: out.clone(),
         steps: a.steps,
         no_trajectory: a.no_trajectory,
         networks,
+        provenance: Some(crate::provenance::Provenance::of(&src, seed)),
     };
+    if let Err(e) = crate::interrupt::install() {
+        eprintln!("error: cannot catch SIGINT and SIGTERM: {e}");
+        return ExitCode::from(2);
+    }
     let threads = a.threads.unwrap_or(0);
-    let pool = match rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
+    let pool = match rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .stack_size(crate::limit::WORKER_STACK)
+        .build()
+    {
         Ok(p) => p,
         Err(e) => {
             eprintln!("error: cannot start {threads} threads: {e}");
@@ -166,16 +176,36 @@ pub fn run(a: RunArgs) -> ExitCode {
         }
         Err(failure) => {
             let (s, e) = *failure;
-            let report = miette::Report::msg(e.to_string()).wrap_err(format!(
-                "{}: the run stopped at step {} of {}; what it computed is in {}",
-                a.file.display(),
-                s.steps_done,
-                s.steps_planned,
-                out.display()
-            ));
-            eprintln!("{report:?}");
+            let code = e.exit_code();
+            match &e {
+                RunError::Engine(_) => {
+                    let report = miette::Report::msg(e.to_string()).wrap_err(format!(
+                        "{}: the run stopped at step {} of {}; what it computed is in {}",
+                        a.file.display(),
+                        s.steps_done,
+                        s.steps_planned,
+                        out.display()
+                    ));
+                    eprintln!("{report:?}");
+                }
+                RunError::Interrupted { signal, .. } => eprintln!(
+                    "{}: interrupted by {} at step {} of {}; what it computed is in {}",
+                    a.file.display(),
+                    crate::interrupt::name(*signal),
+                    s.steps_done,
+                    s.steps_planned,
+                    out.display()
+                ),
+                RunError::Output(_) | RunError::Lock(_) => match &s.error {
+                    // The summary says what else went wrong, if anything.
+                    Some(all) if s.steps_done > 0 => {
+                        eprintln!("error: {}: {all}", a.file.display())
+                    }
+                    _ => eprintln!("error: {}: {e}", a.file.display()),
+                },
+            }
             eprintln!("  help: {}", e.hint());
-            ExitCode::from(1)
+            ExitCode::from(code)
         }
     }
 }

@@ -1,4 +1,8 @@
 //! Atomic file writes.
+//!
+//! Every error names the file it concerns (`PATH: OS error`), so that a
+//! caller can report it as it is; and no temporary file outlives a failed
+//! or abandoned write.
 
 use std::fs::{self, File};
 use std::io::{self, BufWriter, Write};
@@ -18,13 +22,13 @@ impl AtomicFile {
     pub fn create(target: &Path) -> io::Result<AtomicFile> {
         if let Some(dir) = target.parent() {
             if !dir.as_os_str().is_empty() {
-                fs::create_dir_all(dir)?;
+                fs::create_dir_all(dir).map_err(|e| at(dir, e))?;
             }
         }
         let mut name = target.file_name().unwrap_or_default().to_os_string();
         name.push(format!(".tmp{}", std::process::id()));
         let temp = target.with_file_name(name);
-        let file = File::create(&temp)?;
+        let file = File::create(&temp).map_err(|e| at(target, e))?;
         Ok(AtomicFile {
             target: target.to_path_buf(),
             temp,
@@ -37,13 +41,15 @@ impl AtomicFile {
         self.writer.as_mut().expect("present until commit")
     }
 
-    /// Flush, sync and rename into place.
+    /// Flush, sync and rename into place. On failure the temporary file is
+    /// removed and the target left as it was.
     pub fn commit(mut self) -> io::Result<()> {
-        let mut w = self.writer.take().expect("present until commit");
-        w.flush()?;
-        w.get_ref().sync_all()?;
-        drop(w);
-        fs::rename(&self.temp, &self.target)
+        let w = self.writer.take().expect("present until commit");
+        let done = finish(w, &self.temp, &self.target);
+        if done.is_err() {
+            let _ = fs::remove_file(&self.temp);
+        }
+        done.map_err(|e| at(&self.target, e))
     }
 }
 
@@ -55,10 +61,22 @@ impl Drop for AtomicFile {
     }
 }
 
+fn finish(mut w: BufWriter<File>, temp: &Path, target: &Path) -> io::Result<()> {
+    w.flush()?;
+    w.get_ref().sync_all()?;
+    drop(w);
+    fs::rename(temp, target)
+}
+
+/// `e` with the path it concerns in its message (same kind).
+pub fn at(path: &Path, e: io::Error) -> io::Error {
+    io::Error::new(e.kind(), format!("{}: {e}", path.display()))
+}
+
 /// Write a whole file atomically.
 pub fn write(target: &Path, bytes: &[u8]) -> io::Result<()> {
     let mut f = AtomicFile::create(target)?;
-    f.writer().write_all(bytes)?;
+    f.writer().write_all(bytes).map_err(|e| at(target, e))?;
     f.commit()
 }
 
@@ -82,6 +100,30 @@ mod tests {
             1,
             "the temporary file is gone"
         );
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_write_that_cannot_be_made_names_the_path_and_leaves_no_temporary_file() {
+        let dir = std::env::temp_dir().join(format!("dmp-atomic-fail-{}", std::process::id()));
+        let _ = fs::remove_dir_all(&dir);
+        fs::create_dir_all(&dir).unwrap();
+        // The target's folder is a regular file.
+        let blocker = dir.join("out");
+        fs::write(&blocker, b"a file").unwrap();
+        let e = write(&blocker.join("summary.json"), b"{}").unwrap_err();
+        assert!(e.to_string().contains("out"), "{e}");
+        // The target is a folder: the rename fails after the temporary
+        // file was written, and it is removed.
+        let folder = dir.join("summary.json");
+        fs::create_dir_all(folder.join("inside")).unwrap();
+        let e = write(&folder, b"{}").unwrap_err();
+        assert!(e.to_string().contains("summary.json"), "{e}");
+        let left: Vec<_> = fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        assert_eq!(left.len(), 2, "only `out` and `summary.json`: {left:?}");
         fs::remove_dir_all(&dir).unwrap();
     }
 }

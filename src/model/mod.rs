@@ -232,7 +232,15 @@ impl SceneSource {
         }
     }
 
-    /// A hash of every file's text, in load order.
+    /// The `--set` overrides as given, `NAME=VALUE`.
+    pub fn override_texts(&self) -> Vec<String> {
+        self.overrides
+            .iter()
+            .map(|(n, e)| format!("{}={}", n.name, self.sources.get(e.span.file).text))
+            .collect()
+    }
+
+    /// A hash of every file's text, in load order, and of the overrides.
     pub fn hash(&self) -> String {
         let mut bytes = Vec::new();
         for id in &self.order {
