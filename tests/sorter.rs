@@ -122,6 +122,7 @@ fn constant_network(m: &Model, output: f64) -> dmp::neural::Trained {
         loss_history: vec![],
         restart_losses: vec![],
         kept_start: 0,
+        provenance: None,
     }
 }
 

@@ -66,8 +66,13 @@ pub fn run(a: EnsembleArgs) -> ExitCode {
         resume: a.resume,
         figures: !a.no_figures,
     };
+    if let Err(e) = crate::interrupt::install() {
+        eprintln!("error: cannot catch SIGINT and SIGTERM: {e}");
+        return ExitCode::from(2);
+    }
     let pool = match rayon::ThreadPoolBuilder::new()
         .num_threads(a.jobs.unwrap_or(0))
+        .stack_size(crate::limit::WORKER_STACK)
         .build()
     {
         Ok(p) => p,
@@ -100,6 +105,9 @@ pub fn run(a: EnsembleArgs) -> ExitCode {
     }
     match result {
         Ok(e) => {
+            if let Some(note) = e.resumed.as_ref().and_then(|r| r.note()) {
+                eprintln!("warning: {note}");
+            }
             print!("{}", experiment::markdown(&e.report));
             let t = &e.timing;
             println!(
@@ -124,13 +132,21 @@ pub fn run(a: EnsembleArgs) -> ExitCode {
         }
         Err(e) => {
             eprintln!("error: {e}");
-            if !matches!(e, experiment::EnsembleError::Setup(_)) {
-                eprintln!(
-                    "  help: finished runs are kept in {}; run again with --resume",
-                    out.join("runs.jsonl").display()
-                );
+            let log = out.join("runs.jsonl");
+            match &e {
+                experiment::EnsembleError::Run { .. } | experiment::EnsembleError::Io(_) => {
+                    eprintln!(
+                        "  help: finished runs are kept in {}; run again with --resume",
+                        log.display()
+                    )
+                }
+                experiment::EnsembleError::Interrupted { .. } => eprintln!(
+                    "  help: the runs finished before the interruption are kept in {}; run again with --resume",
+                    log.display()
+                ),
+                _ => {}
             }
-            ExitCode::from(1)
+            ExitCode::from(e.exit_code())
         }
     }
 }

@@ -6,7 +6,9 @@
 //! Run `i` belongs to population `i mod P` and is built from (seed, i,
 //! population), so it is the same whichever thread runs it and whenever.
 //! Each finished run is appended to `runs.jsonl` and flushed to disk before
-//! the next is recorded; `--resume` reads that file and redoes nothing. The
+//! the next is recorded, with its provenance (the dmp version, the scene's
+//! hash, the seed, the overrides); `--resume` reads that file and redoes
+//! nothing, and refuses a log made from anything else. The
 //! trainer takes the training runs in run-index order with a schedule fixed
 //! by counts ([`crate::neural::schedule`]), so the report depends only on
 //! the runs' results, never on `--jobs` or the order runs finish in.
@@ -23,8 +25,11 @@ use std::time::Instant;
 use serde::{Deserialize, Serialize};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
+use crate::interrupt;
+use crate::io::lock::{FolderLock, LockError};
 use crate::model::SceneSource;
 use crate::neural::Trained;
+use crate::provenance::Provenance;
 
 pub use report::{bayes_floor, markdown, BayesRule, Judged, Report, Routing};
 pub use simulate::{network_hash, simulate, ClosedLoop};
@@ -35,6 +40,11 @@ pub use stream::StageTiming;
 /// ended.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RunResult {
+    /// What the run was made from; a row made from anything else is not
+    /// resumed (a row without one reads as the default, which matches
+    /// nothing).
+    #[serde(default)]
+    pub provenance: Provenance,
     /// Run index.
     pub run: u64,
     /// Population name.
@@ -101,6 +111,8 @@ pub struct Ensemble {
     pub timing: Timing,
     /// Figures written.
     pub figures: Vec<PathBuf>,
+    /// What `--resume` made of the log.
+    pub resumed: Option<Resumed>,
 }
 
 /// Why an ensemble failed.
@@ -120,16 +132,183 @@ pub enum EnsembleError {
     /// Reading or writing the results failed.
     #[error("{0}")]
     Io(#[from] std::io::Error),
+    /// `--resume` onto a log made from something else.
+    #[error("cannot resume from {}: {why}", .log.display())]
+    Foreign {
+        /// The log.
+        log: PathBuf,
+        /// How many rows, which lines, and the difference.
+        why: String,
+    },
+    /// Another process writes into the output folder, or it cannot be made.
+    #[error(transparent)]
+    Lock(#[from] LockError),
+    /// SIGINT or SIGTERM.
+    #[error("interrupted by {}", interrupt::name(*.signal))]
+    Interrupted {
+        /// The signal.
+        signal: i32,
+    },
 }
 
-fn read_done(path: &Path) -> Vec<RunResult> {
-    let Ok(text) = std::fs::read_to_string(path) else {
-        return vec![];
+impl EnsembleError {
+    /// The exit code `dmp ensemble` gives: 1 for a scene or a run that
+    /// failed, 2 for a log, folder or file that cannot be used, 128 + the
+    /// signal for an interruption.
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            EnsembleError::Setup(_) | EnsembleError::Run { .. } => 1,
+            EnsembleError::Io(_) | EnsembleError::Foreign { .. } | EnsembleError::Lock(_) => 2,
+            EnsembleError::Interrupted { signal } => (128 + signal).clamp(0, 255) as u8,
+        }
+    }
+}
+
+/// What `--resume` made of the log.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct Resumed {
+    /// Rows kept.
+    pub kept: usize,
+    /// 1-based lines that could not be read (not UTF-8, not a row, cut
+    /// short) or do not fit this ensemble (a run index beyond it, another
+    /// population, a fingerprint of another size): redone, and dropped from
+    /// the log.
+    pub redone_lines: Vec<usize>,
+}
+
+impl Resumed {
+    /// One line for the user, if anything was redone.
+    pub fn note(&self) -> Option<String> {
+        (!self.redone_lines.is_empty()).then(|| {
+            format!(
+                "{} row{} of runs.jsonl could not be used and {} redone (line{} {}); {} kept",
+                self.redone_lines.len(),
+                if self.redone_lines.len() == 1 {
+                    ""
+                } else {
+                    "s"
+                },
+                if self.redone_lines.len() == 1 {
+                    "is"
+                } else {
+                    "are"
+                },
+                if self.redone_lines.len() == 1 {
+                    ""
+                } else {
+                    "s"
+                },
+                lines(&self.redone_lines),
+                self.kept
+            )
+        })
+    }
+}
+
+/// `3, 9, 17` (the first ten, then how many more).
+fn lines(ls: &[usize]) -> String {
+    let mut s: Vec<String> = ls.iter().take(10).map(|l| l.to_string()).collect();
+    if ls.len() > 10 {
+        s.push(format!("and {} more", ls.len() - 10));
+    }
+    s.join(", ")
+}
+
+/// Read the log for `--resume`: the rows of this ensemble by run index, and
+/// what was dropped. Rows of another provenance refuse the whole log; rows
+/// that cannot be read or do not fit are redone. The log is rewritten with
+/// the kept rows only, so that the next row starts on a line of its own and
+/// the dropped ones are not met again.
+fn read_log(
+    path: &Path,
+    now: &Provenance,
+    fits: impl Fn(&RunResult) -> bool,
+    needed: usize,
+) -> Result<(Vec<Option<RunResult>>, Resumed), EnsembleError> {
+    let mut done: Vec<Option<RunResult>> = vec![None; needed];
+    let mut resumed = Resumed::default();
+    let bytes = match std::fs::read(path) {
+        Ok(b) => b,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok((done, resumed)),
+        Err(e) => return Err(crate::io::atomic::at(path, e).into()),
     };
-    // A line cut short by an interruption is simply redone.
-    text.lines()
-        .filter_map(|l| serde_json::from_str(l).ok())
-        .collect()
+    let mut kept_lines: Vec<&[u8]> = Vec::new();
+    let mut foreign: Vec<usize> = Vec::new();
+    let mut why = None;
+    let mut segments = bytes.split(|&b| b == b'\n').peekable();
+    let mut line = 0;
+    while let Some(seg) = segments.next() {
+        line += 1;
+        // The text after the last newline: empty, or a row cut short.
+        let last = segments.peek().is_none();
+        if seg.iter().all(u8::is_ascii_whitespace) {
+            continue;
+        }
+        let row = (!last)
+            .then(|| std::str::from_utf8(seg).ok())
+            .flatten()
+            .and_then(|t| serde_json::from_str::<RunResult>(t).ok());
+        let Some(r) = row else {
+            resumed.redone_lines.push(line);
+            continue;
+        };
+        if let Some(d) = now.difference(&r.provenance) {
+            foreign.push(line);
+            why.get_or_insert(d);
+            continue;
+        }
+        let k = r.run as usize;
+        if k < needed && fits(&r) {
+            // A later row of the same run (a validation run redone with a
+            // new network) replaces the earlier.
+            done[k] = Some(r);
+            kept_lines.push(seg);
+        } else {
+            resumed.redone_lines.push(line);
+        }
+    }
+    if !foreign.is_empty() {
+        return Err(EnsembleError::Foreign {
+            log: path.to_path_buf(),
+            why: format!(
+                "{} row{} (line{} {}) {}; run without --resume to start over, or choose another --out",
+                foreign.len(),
+                if foreign.len() == 1 { "" } else { "s" },
+                if foreign.len() == 1 { "" } else { "s" },
+                lines(&foreign),
+                why.unwrap_or_default()
+                    .replacen("it was", if foreign.len() == 1 { "was" } else { "were" }, 1)
+                    .replacen("it records", if foreign.len() == 1 { "records" } else { "record" }, 1)
+            ),
+        });
+    }
+    resumed.kept = done.iter().filter(|d| d.is_some()).count();
+    if !resumed.redone_lines.is_empty() {
+        let mut text = Vec::with_capacity(bytes.len());
+        for l in kept_lines {
+            text.extend_from_slice(l);
+            text.push(b'\n');
+        }
+        crate::io::atomic::write(path, &text)?;
+    }
+    Ok((done, resumed))
+}
+
+/// What `summary.json` of an ensemble holds: how it ended, from what.
+#[derive(Debug, Clone, Serialize)]
+pub struct EnsembleSummary {
+    /// `ok`, `failed` or `interrupted`.
+    pub status: &'static str,
+    /// Why it stopped early.
+    pub error: Option<String>,
+    /// What it was made from.
+    pub provenance: Provenance,
+    /// Runs the ensemble needs (training and validation).
+    pub runs_needed: usize,
+    /// Runs in `runs.jsonl` when it ended.
+    pub runs_logged: usize,
+    /// What `--resume` made of the log.
+    pub resumed: Option<Resumed>,
 }
 
 /// The durable log of finished runs, shared by the workers.
@@ -139,6 +318,11 @@ struct Log {
 }
 
 impl Log {
+    /// Rows in the log.
+    fn logged(&self) -> usize {
+        self.file.lock().map_or(0, |g| g.1)
+    }
+
     fn append(
         &self,
         r: &RunResult,
@@ -177,6 +361,14 @@ fn in_order(
                 if k >= todo.len() {
                     break;
                 }
+                if let Some(signal) = interrupt::requested() {
+                    failed
+                        .lock()
+                        .expect("no worker panics")
+                        .get_or_insert(EnsembleError::Interrupted { signal });
+                    next.store(todo.len(), Ordering::Relaxed);
+                    break;
+                }
                 match f(todo[k]) {
                     Ok(r) => out.lock().expect("no worker panics").push(r),
                     Err(e) => {
@@ -195,12 +387,58 @@ fn in_order(
     }
 }
 
-/// Run the scene's (first) experiment. `progress(done, total)` is called as
-/// runs finish.
+/// What an ensemble knew when it ended, for its summary.
+#[derive(Default)]
+struct Ending {
+    /// The folder's lock, once ours, released after the summary.
+    lock: Option<FolderLock>,
+    /// Whether the log was taken (a refused `--resume` writes nothing).
+    started: bool,
+    provenance: Provenance,
+    needed: usize,
+    logged: usize,
+    resumed: Option<Resumed>,
+}
+
+/// Run the scene's (first) experiment. `progress(done, total)` is called
+/// as runs finish. The output folder is locked meanwhile; however it ends
+/// (but on a lock held by another), `summary.json` says how, and from what.
 pub fn run(
     src: &SceneSource,
     opts: &EnsembleOptions,
     progress: impl Fn(usize, usize) + Sync,
+) -> Result<Ensemble, EnsembleError> {
+    let mut ending = Ending::default();
+    let result = run_locked(src, opts, progress, &mut ending);
+    if ending.lock.is_some() && ending.started {
+        let summary = EnsembleSummary {
+            status: match &result {
+                Ok(_) => "ok",
+                Err(EnsembleError::Interrupted { .. }) => "interrupted",
+                Err(_) => "failed",
+            },
+            error: result.as_ref().err().map(|e| e.to_string()),
+            provenance: ending.provenance.clone(),
+            runs_needed: ending.needed,
+            runs_logged: ending.logged,
+            resumed: ending.resumed.clone(),
+        };
+        let json = serde_json::to_vec_pretty(&summary).map_err(std::io::Error::other)?;
+        let written = crate::io::atomic::write(&opts.out.join("summary.json"), &json);
+        // The first error is the one to report; a summary that cannot be
+        // written is one only when all else went well.
+        if let (Ok(_), Err(e)) = (&result, written) {
+            return Err(e.into());
+        }
+    }
+    result
+}
+
+fn run_locked(
+    src: &SceneSource,
+    opts: &EnsembleOptions,
+    progress: impl Fn(usize, usize) + Sync,
+    ending: &mut Ending,
 ) -> Result<Ensemble, EnsembleError> {
     let clock = Instant::now();
     let nominal = src
@@ -228,44 +466,43 @@ pub fn run(
     let train = (total * e.train).div_ceil(e.runs.max(1)).min(total);
     let validate = (total - train).min((total * e.validate).div_ceil(e.runs.max(1)));
     let needed = train + validate;
-    std::fs::create_dir_all(&opts.out)?;
+    let lock = FolderLock::acquire(&opts.out)?;
+    let seed = opts.seed.unwrap_or(nominal.scene.seed);
+    let provenance = Provenance::of(src, seed);
+    *ending = Ending {
+        lock: Some(lock),
+        provenance: provenance.clone(),
+        needed,
+        ..Ending::default()
+    };
     let log_path = opts.out.join("runs.jsonl");
     if !opts.resume && log_path.exists() {
-        std::fs::remove_file(&log_path)?;
+        std::fs::remove_file(&log_path).map_err(|e| crate::io::atomic::at(&log_path, e))?;
     }
     let pops: Vec<String> = e.populations.iter().map(|p| p.name.clone()).collect();
     let net = &nominal.networks[e.network as usize];
     let input = net.layers[0].size;
     // A row that does not fit this experiment (another population order, a
     // fingerprint of another size) is redone, not trusted.
-    let mut done: Vec<Option<RunResult>> = vec![None; needed];
-    for r in read_done(&log_path) {
-        let k = r.run as usize;
-        if k < needed && r.fingerprint.len() == input && r.population == pops[k % pops.len()] {
-            done[k] = Some(r);
-        }
-    }
-    // A row cut by an interruption is dropped from the log too, so that the
-    // next row starts on a line of its own instead of running on from it.
-    if let Ok(bytes) = std::fs::read(&log_path) {
-        if bytes.last().is_some_and(|&b| b != b'\n') {
-            let keep = bytes.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
-            std::fs::OpenOptions::new()
-                .write(true)
-                .open(&log_path)?
-                .set_len(keep as u64)?;
-        }
-    }
+    let (mut done, resumed) = read_log(
+        &log_path,
+        &provenance,
+        |r| r.fingerprint.len() == input && r.population == pops[r.run as usize % pops.len()],
+        needed,
+    )?;
+    let reused = resumed.kept;
+    ending.started = true;
+    ending.logged = reused;
+    ending.resumed = opts.resume.then_some(resumed);
     let file = std::fs::OpenOptions::new()
         .create(true)
         .append(true)
-        .open(&log_path)?;
-    let reused = done.iter().filter(|d| d.is_some()).count();
+        .open(&log_path)
+        .map_err(|e| crate::io::atomic::at(&log_path, e))?;
     let log = Log {
         file: Mutex::new((file, reused)),
         total: needed,
     };
-    let seed = opts.seed.unwrap_or(nominal.scene.seed);
     let pop_of = |i: u64| pops[i as usize % pops.len()].as_str();
     let mut timing = Timing {
         threads: rayon::current_num_threads(),
@@ -296,16 +533,18 @@ pub fn run(
         let trained = trainer.join().expect("the trainer does not panic");
         (fresh.map(|f| (f, sims_end)), trained)
     });
+    ending.logged = log.logged();
     let (fresh, sims_end) = fresh?;
     for r in fresh {
         let k = r.run as usize;
         done[k] = Some(r);
     }
-    let Some((trained, stages)) = trained else {
+    let Some((mut trained, stages)) = trained else {
         return Err(EnsembleError::Setup(
             "the trainer did not get every training run".into(),
         ));
     };
+    trained.provenance = Some(provenance.clone());
     timing.training_runs = sims_end.duration_since(clock).as_secs_f64();
     timing.training_tail = sims_end.elapsed().as_secs_f64();
     timing.training = stages.iter().map(|s| s.seconds).sum();
@@ -332,7 +571,9 @@ pub fn run(
         let r = simulate(src, opts.seed, i, pop_of(i), network, |_, _| {})?;
         log.append(&r, &progress)?;
         Ok(r)
-    })?;
+    });
+    ending.logged = log.logged();
+    let fresh = fresh?;
     for r in fresh {
         let k = r.run as usize;
         done[k] = Some(r);
@@ -363,6 +604,7 @@ pub fn run(
         runs,
         timing,
         figures: vec![],
+        resumed: ending.resumed.clone(),
     };
     if opts.figures {
         let start = Instant::now();

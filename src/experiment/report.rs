@@ -46,6 +46,8 @@ pub struct Routing {
 /// The report of an ensemble.
 #[derive(Debug, Clone, Serialize)]
 pub struct Report {
+    /// What the results were made from.
+    pub provenance: crate::provenance::Provenance,
     /// Experiment name.
     pub experiment: String,
     /// Runs used for training and validation.
@@ -169,6 +171,7 @@ pub fn judge(
     let n = judged.len().max(1) as f64;
     routing.error = routing.wrong as f64 / n;
     Report {
+        provenance: trained.provenance.clone().unwrap_or_default(),
         experiment: name.to_string(),
         train: train.len(),
         validate: judged.len(),

@@ -8,6 +8,7 @@ use super::{EnsembleError, RunResult};
 use crate::engine::Simulation;
 use crate::model::{Model, Realization, SceneSource};
 use crate::neural::Trained;
+use crate::provenance::Provenance;
 
 /// What a validation run did with the network in its time loop.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -87,6 +88,9 @@ pub fn simulate(
     let frames = m.sensors[sensor].frames.unwrap_or(0) as usize;
     each(&m, &sim);
     while sim.step_index() < m.scene.steps {
+        if let Some(signal) = crate::interrupt::requested() {
+            return Err(EnsembleError::Interrupted { signal });
+        }
         sim.step().map_err(engine_error(run))?;
         each(&m, &sim);
         if network.is_none()
@@ -142,6 +146,7 @@ pub fn simulate(
         }
     };
     Ok(RunResult {
+        provenance: Provenance::of(src, seed.unwrap_or(m.scene.seed)),
         run,
         population: population.to_string(),
         target,

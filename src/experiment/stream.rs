@@ -109,6 +109,7 @@ mod tests {
     fn run(i: u64) -> RunResult {
         let x = i as f64;
         RunResult {
+            provenance: Default::default(),
             run: i,
             population: "p".into(),
             target: (x * 0.37).sin(),

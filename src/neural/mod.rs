@@ -65,6 +65,9 @@ pub struct Trained {
     /// The start that was kept (0 without restarts).
     #[serde(default)]
     pub kept_start: usize,
+    /// What it was trained from (set by `dmp ensemble`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub provenance: Option<crate::provenance::Provenance>,
 }
 
 impl Trained {

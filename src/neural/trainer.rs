@@ -188,6 +188,7 @@ impl Trainer {
             inputs: self.inputs,
             targets: self.targets,
             loss_history: best.history,
+            provenance: None,
             restart_losses: if restart_losses.len() > 1 {
                 restart_losses
             } else {
