@@ -51,6 +51,21 @@ pub enum EngineError {
         /// Limit, %.
         limit: f64,
     },
+    /// A particle moved too far in one step (the guard that works in
+    /// periodic boxes too, [`super::guard`]).
+    #[error("step {step}: particle {particle} ({path}) moved {moved:.3e} m in one step, more than half the interaction range ({limit:.3e} m)")]
+    Jump {
+        /// Step.
+        step: u64,
+        /// Particle index.
+        particle: usize,
+        /// The particle's innermost group.
+        path: String,
+        /// How far it moved, m.
+        moved: f64,
+        /// The largest move allowed, m.
+        limit: f64,
+    },
     /// A sensor's recording cannot grow.
     #[error("step {step}: sensor `{sensor}` cannot record more than the {frames} frames it holds ({why})")]
     SensorFull {
@@ -70,7 +85,7 @@ impl EngineError {
     pub fn hint(&self) -> &'static str {
         match self {
             EngineError::Setup(_) => "change the scene as the message says",
-            EngineError::NonFinite { .. } | EngineError::Stretch { .. } => {
+            EngineError::NonFinite { .. } | EngineError::Stretch { .. } | EngineError::Jump { .. } => {
                 "the run blew up: try a smaller `timestep`, softer springs, or larger masses"
             }
             EngineError::Constraint { .. } => {
@@ -89,6 +104,7 @@ impl EngineError {
             EngineError::NonFinite { step, .. }
             | EngineError::Constraint { step, .. }
             | EngineError::Stretch { step, .. }
+            | EngineError::Jump { step, .. }
             | EngineError::SensorFull { step, .. } => Some(*step),
         }
     }

@@ -17,6 +17,7 @@ pub mod constraints;
 pub mod error;
 pub mod forces;
 pub mod geometry;
+pub mod guard;
 pub mod kernels;
 pub mod methods;
 pub mod neighbors;
@@ -120,6 +121,8 @@ pub struct Simulation {
     transitions: Transitions,
     /// The neighbour list must be rebuilt (a particle changed type).
     rebuild: bool,
+    /// Stops a particle that jumps too far in one step.
+    step_guard: Option<guard::StepGuard>,
 }
 
 impl Simulation {
@@ -244,6 +247,7 @@ impl Simulation {
             properties,
             transitions: Transitions::new(model),
             rebuild: false,
+            step_guard: guard::StepGuard::new(cutoff),
         };
         // Positions outside a periodic or reflecting box are brought in
         // first: the minimum image assumes every particle is inside.
@@ -621,8 +625,27 @@ impl Simulation {
         }
     }
 
-    /// Stop on a non-finite state or an over-stretched bond.
-    fn guard(&self) -> Result<(), EngineError> {
+    /// Largest one-step move of a particle so far, as a fraction of the
+    /// interaction range (`None` without pair interactions).
+    pub fn max_step_fraction(&self) -> Option<f64> {
+        self.step_guard.as_ref().map(|g| g.worst)
+    }
+
+    /// Stop on a non-finite state, an over-stretched bond or a particle
+    /// that jumped too far in one step ([`guard`]).
+    fn guard(&mut self) -> Result<(), EngineError> {
+        if let Some(g) = &mut self.step_guard {
+            let s = &self.state;
+            if let Some(j) = g.check(&self.old, &s.pos, &s.mobile, &self.geom) {
+                return Err(EngineError::Jump {
+                    step: self.step,
+                    particle: j.particle,
+                    path: self.particle_paths[j.particle].clone(),
+                    moved: j.moved,
+                    limit: g.limit,
+                });
+            }
+        }
         let s = &self.state;
         let bad = s.mobile.iter().map(|&i| i as usize).find(|&i| {
             s.pos[i].iter().any(|x| !x.is_finite()) || s.vel[i].iter().any(|x| !x.is_finite())
