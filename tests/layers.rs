@@ -8,10 +8,11 @@ use std::path::Path;
 /// The layers, bottom first; modules on one line are peers that do not
 /// use each other.
 const LAYERS: &[&[&str]] = &[
-    &["units", "source"],
+    &["units", "source", "limit", "interrupt"],
     &["potentials", "diagnostics"],
     &["syntax"],
     &["model"],
+    &["provenance"],
     &["neural"],
     &["engine"],
     &["io"],

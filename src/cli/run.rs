@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use crate::model::Realization;
-use crate::runner::{self, RunOptions};
+use crate::runner::{self, RunError, RunOptions};
 
 /// Arguments of `dmp run`.
 #[derive(Debug, clap::Args)]
@@ -28,11 +28,11 @@ pub struct RunArgs {
     /// Population of the scene's experiment.
     #[arg(long)]
     population: Option<String>,
-    /// Run this many steps instead of the scene's.
-    #[arg(long)]
+    /// Run this many steps instead of the scene's (at most 1e12).
+    #[arg(long, value_parser = clap::value_parser!(u64).range(0..=crate::limit::MAX_STEPS))]
     steps: Option<u64>,
-    /// Worker threads (default: all cores).
-    #[arg(long)]
+    /// Worker threads (default: all cores; at most 1024).
+    #[arg(long, value_parser = super::count(1, crate::limit::MAX_THREADS))]
     threads: Option<usize>,
     /// Write no trajectory.
     #[arg(long)]
@@ -84,14 +84,24 @@ pub fn run(a: RunArgs) -> ExitCode {
             }
         }
     }
+    let seed = a.seed.unwrap_or(model.scene.seed);
     let opts = RunOptions {
         out: out.clone(),
         steps: a.steps,
         no_trajectory: a.no_trajectory,
         networks,
+        provenance: Some(crate::provenance::Provenance::of(&src, seed)),
     };
+    if let Err(e) = crate::interrupt::install() {
+        eprintln!("error: cannot catch SIGINT and SIGTERM: {e}");
+        return ExitCode::from(2);
+    }
     let threads = a.threads.unwrap_or(0);
-    let pool = match rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
+    let pool = match rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .stack_size(crate::limit::WORKER_STACK)
+        .build()
+    {
         Ok(p) => p,
         Err(e) => {
             eprintln!("error: cannot start {threads} threads: {e}");
@@ -166,16 +176,36 @@ pub fn run(a: RunArgs) -> ExitCode {
         }
         Err(failure) => {
             let (s, e) = *failure;
-            let report = miette::Report::msg(e.to_string()).wrap_err(format!(
-                "{}: the run stopped at step {} of {}; what it computed is in {}",
-                a.file.display(),
-                s.steps_done,
-                s.steps_planned,
-                out.display()
-            ));
-            eprintln!("{report:?}");
+            let code = e.exit_code();
+            match &e {
+                RunError::Engine(_) => {
+                    let report = miette::Report::msg(e.to_string()).wrap_err(format!(
+                        "{}: the run stopped at step {} of {}; what it computed is in {}",
+                        a.file.display(),
+                        s.steps_done,
+                        s.steps_planned,
+                        out.display()
+                    ));
+                    eprintln!("{report:?}");
+                }
+                RunError::Interrupted { signal, .. } => eprintln!(
+                    "{}: interrupted by {} at step {} of {}; what it computed is in {}",
+                    a.file.display(),
+                    crate::interrupt::name(*signal),
+                    s.steps_done,
+                    s.steps_planned,
+                    out.display()
+                ),
+                RunError::Output(_) | RunError::Lock(_) => match &s.error {
+                    // The summary says what else went wrong, if anything.
+                    Some(all) if s.steps_done > 0 => {
+                        eprintln!("error: {}: {all}", a.file.display())
+                    }
+                    _ => eprintln!("error: {}: {e}", a.file.display()),
+                },
+            }
             eprintln!("  help: {}", e.hint());
-            ExitCode::from(1)
+            ExitCode::from(code)
         }
     }
 }

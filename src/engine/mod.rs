@@ -16,6 +16,7 @@ pub mod brain;
 pub mod error;
 pub mod forces;
 pub mod geometry;
+pub mod guard;
 pub mod integrators;
 pub mod langevin;
 pub mod methods;
@@ -112,6 +113,8 @@ pub struct Simulation {
     transitions: Transitions,
     /// The neighbour list must be rebuilt (a particle changed type).
     rebuild: bool,
+    /// Stops a particle that jumps too far in one step.
+    step_guard: Option<guard::StepGuard>,
 }
 
 impl Simulation {
@@ -217,6 +220,7 @@ impl Simulation {
             properties,
             transitions: Transitions::new(model),
             rebuild: false,
+            step_guard: guard::StepGuard::new(cutoff),
         };
         // Positions outside a periodic or reflecting box are brought in
         // first: the minimum image assumes every particle is inside.
@@ -322,7 +326,7 @@ impl Simulation {
     fn record(&mut self) -> Result<(), EngineError> {
         let t = self.time();
         for r in &mut self.recorders {
-            r.observe(self.step, &self.state, t, self.dim);
+            r.observe(self.step, &self.state, t, self.dim)?;
         }
         // A network fires once, as soon as its sensor is complete.
         let mut fired = Vec::new();
@@ -522,8 +526,27 @@ impl Simulation {
         Ok(())
     }
 
-    /// Stop on a non-finite state or an over-stretched bond.
-    fn guard(&self) -> Result<(), EngineError> {
+    /// Largest one-step move of a particle so far, as a fraction of the
+    /// interaction range (`None` without pair interactions).
+    pub fn max_step_fraction(&self) -> Option<f64> {
+        self.step_guard.as_ref().map(|g| g.worst)
+    }
+
+    /// Stop on a non-finite state, an over-stretched bond or a particle
+    /// that jumped too far in one step ([`guard`]).
+    fn guard(&mut self) -> Result<(), EngineError> {
+        if let Some(g) = &mut self.step_guard {
+            let s = &self.state;
+            if let Some(j) = g.check(&self.old, &s.pos, &s.mobile, &self.geom) {
+                return Err(EngineError::Jump {
+                    step: self.step,
+                    particle: j.particle,
+                    path: self.particle_paths[j.particle].clone(),
+                    moved: j.moved,
+                    limit: g.limit,
+                });
+            }
+        }
         let s = &self.state;
         let bad = s.mobile.iter().map(|&i| i as usize).find(|&i| {
             s.pos[i].iter().any(|x| !x.is_finite()) || s.vel[i].iter().any(|x| !x.is_finite())

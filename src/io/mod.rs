@@ -4,5 +4,6 @@
 
 pub mod atomic;
 pub mod csv;
+pub mod lock;
 pub mod network;
 pub mod xyz;

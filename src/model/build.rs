@@ -20,13 +20,6 @@ use super::params::Params;
 use super::types::*;
 use super::value::Value;
 
-/// At most this many particles in one scene.
-pub const MAX_PARTICLES: usize = 10_000_000;
-/// At most this many loop iterations and placements in one scene.
-pub const MAX_ITERATIONS: usize = 1_000_000;
-/// Deepest nesting of component placements.
-pub const MAX_DEPTH: usize = 32;
-
 /// A lexical frame: local bindings, the instance path and the transform.
 #[derive(Debug)]
 pub(super) struct Frame {

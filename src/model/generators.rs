@@ -5,7 +5,8 @@ use crate::diagnostics::{Code, Diagnostic};
 use crate::syntax::ast::{self, Arg};
 use crate::units::Dimension;
 
-use super::build::{Builder, Scope, MAX_PARTICLES};
+use super::build::{Builder, Scope};
+use crate::limit::MAX_PARTICLES;
 
 use super::geometry::{self, Lattice};
 use super::groups::Key;

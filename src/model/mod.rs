@@ -27,6 +27,7 @@ use std::path::{Path, PathBuf};
 use crate::diagnostics::{Code, Diagnostic, Sources};
 use crate::syntax::{self, ast, FileId, Span};
 
+pub use crate::limit::{MAX_COMPONENT_DEPTH, MAX_ITERATIONS, MAX_PARTICLES, MAX_STEPS};
 pub use geometry::Transform;
 pub use params::fnv1a;
 pub use types::*;
@@ -55,9 +56,37 @@ pub enum LoadError {
     Invalid(Box<SceneSource>, Vec<Diagnostic>),
 }
 
+/// Read a scene file's text: a regular file (a FIFO or a device could block
+/// or never end), at most [`crate::limit::MAX_SOURCE_BYTES`] long, in UTF-8.
+fn read_source(path: &Path) -> std::io::Result<String> {
+    use std::io::{Error, ErrorKind};
+    // `metadata` follows symbolic links and opens nothing, so a FIFO is
+    // refused before a read could block on it.
+    let meta = std::fs::metadata(path)?;
+    if !meta.is_file() {
+        let what = if meta.is_dir() {
+            "a folder"
+        } else {
+            "not a regular file (a FIFO, socket or device)"
+        };
+        return Err(Error::new(ErrorKind::InvalidInput, format!("it is {what}")));
+    }
+    if meta.len() > crate::limit::MAX_SOURCE_BYTES {
+        return Err(Error::new(
+            ErrorKind::FileTooLarge,
+            format!(
+                "it is {} bytes long; a scene file is at most {} bytes",
+                meta.len(),
+                crate::limit::MAX_SOURCE_BYTES
+            ),
+        ));
+    }
+    std::fs::read_to_string(path)
+}
+
 /// Read a scene file and its imports.
 pub fn load(path: &Path) -> Result<SceneSource, LoadError> {
-    let text = std::fs::read_to_string(path).map_err(|e| LoadError::Io(path.to_path_buf(), e))?;
+    let text = read_source(path).map_err(|e| LoadError::Io(path.to_path_buf(), e))?;
     let mut src = SceneSource {
         sources: Sources::new(),
         files: vec![],
@@ -142,13 +171,14 @@ impl SceneSource {
                 // Already read: its items are taken once.
                 continue;
             }
-            let text = match std::fs::read_to_string(&target) {
+            let text = match read_source(&target) {
                 Ok(t) => t,
                 Err(e) => {
                     let why = match e.kind() {
                         std::io::ErrorKind::NotFound => "no such file".to_string(),
                         std::io::ErrorKind::PermissionDenied => "permission denied".to_string(),
                         std::io::ErrorKind::InvalidData => "it is not UTF-8 text".to_string(),
+                        // Not a regular file, or too large: the message says which.
                         _ => e.to_string(),
                     };
                     errors.push(
@@ -203,7 +233,15 @@ impl SceneSource {
         }
     }
 
-    /// A hash of every file's text, in load order.
+    /// The `--set` overrides as given, `NAME=VALUE`.
+    pub fn override_texts(&self) -> Vec<String> {
+        self.overrides
+            .iter()
+            .map(|(n, e)| format!("{}={}", n.name, self.sources.get(e.span.file).text))
+            .collect()
+    }
+
+    /// A hash of every file's text, in load order, and of the overrides.
     pub fn hash(&self) -> String {
         let mut bytes = Vec::new();
         for id in &self.order {

@@ -13,6 +13,7 @@ use super::build::*;
 use super::geometry::Transform;
 use super::groups::Key;
 use super::value::Value;
+use crate::limit::MAX_ITERATIONS;
 
 impl<'a> Builder<'a> {
     pub(super) fn place(&mut self, p: &'a ast::Place, scope: &Scope) {
@@ -32,7 +33,9 @@ impl<'a> Builder<'a> {
             );
             return;
         };
-        if scope.placing.len() >= MAX_DEPTH || scope.placing.contains(&comp.name.name) {
+        if scope.placing.len() >= crate::limit::MAX_COMPONENT_DEPTH
+            || scope.placing.contains(&comp.name.name)
+        {
             self.error(
                 Diagnostic::new(
                     Code::ComponentRecursion,

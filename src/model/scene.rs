@@ -5,9 +5,8 @@ use crate::syntax::ast::{self, Arg, Property};
 use crate::units::Dimension;
 
 use super::build::{Builder, Scope};
+use crate::limit::MAX_STEPS;
 
-/// At most this many time steps in one run.
-pub const MAX_STEPS: u64 = 1_000_000_000_000;
 use super::props::{keys, Props};
 use super::types::*;
 

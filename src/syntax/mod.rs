@@ -8,7 +8,7 @@ pub mod ast;
 mod lower;
 
 pub use crate::source::{FileId, Span};
-pub use lower::{parse, parse_expr, MAX_NESTING};
+pub use lower::{parse, parse_expr, MAX_EXPR_DEPTH, MAX_NESTING};
 
 pub(crate) use generated::{DmpParser, Rule};
 
