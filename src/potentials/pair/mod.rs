@@ -28,6 +28,7 @@ family! {
         Soft(soft::Soft),
         Lj(lj::LennardJones),
         Morse(morse::Morse),
+        Wca(wca::Wca),
     }
     forward {
         fn cutoff(&self) -> f64;
