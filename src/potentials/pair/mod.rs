@@ -29,6 +29,7 @@ family! {
         Lj(lj::LennardJones),
         Morse(morse::Morse),
         Wca(wca::Wca),
+        Yukawa(yukawa::Yukawa),
     }
     forward {
         fn cutoff(&self) -> f64;
