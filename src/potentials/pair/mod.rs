@@ -30,6 +30,7 @@ family! {
         Morse(morse::Morse),
         Wca(wca::Wca),
         Yukawa(yukawa::Yukawa),
+        Gauss(gauss::Gauss),
     }
     forward {
         fn cutoff(&self) -> f64;
