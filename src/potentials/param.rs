@@ -170,6 +170,12 @@ impl<'a> Values<'a> {
         self.get(key).unwrap_or(f64::NAN)
     }
 
+    /// The tuple's rest value (its initial length, angle or dihedral; m or
+    /// rad), NaN when the values are not for a tuple.
+    pub fn rest(&self) -> f64 {
+        self.rest
+    }
+
     /// The value of `key`, or the tuple's rest value when it was not given.
     pub fn or_rest(&self, key: &str) -> f64 {
         self.get(key).unwrap_or(self.rest)

@@ -37,7 +37,13 @@ impl<'a> Builder<'a> {
                 self.particles.position[b as usize],
             );
             let at_rest = values.at_rest(r);
-            let r0 = at_rest.or_rest("length");
+            // The rest length, or the initial one for a potential without
+            // (FENE).
+            let r0 = if params.iter().any(|p| p.key == "length") {
+                at_rest.or_rest("length")
+            } else {
+                r
+            };
             if r0 <= 0.0 || a == b {
                 self.error(
                     Diagnostic::new(

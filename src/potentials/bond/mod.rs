@@ -42,6 +42,7 @@ family! {
     /// The registry of bond potentials: `bond NAME` in a scene.
     pub enum Bond: BondPotential {
         Harmonic(harmonic::Harmonic),
+        Fene(fene::Fene),
     }
     forward {
         fn eval(&self, r2: f64) -> (f64, f64);
