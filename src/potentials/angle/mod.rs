@@ -32,6 +32,7 @@ family! {
     /// The registry of angle potentials: `angle NAME` in a scene.
     pub enum Angle: AnglePotential {
         Harmonic(harmonic::Harmonic),
+        Cosine(cosine::Cosine),
     }
     forward {
         fn eval(&self, theta: f64) -> (f64, f64);
