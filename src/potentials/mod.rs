@@ -17,6 +17,7 @@
 
 pub mod angle;
 pub mod bond;
+pub mod dihedral;
 pub mod pair;
 pub mod param;
 pub mod reference;
@@ -161,6 +162,7 @@ mod tests {
     //! against the values it reports.
     use super::angle::{self, Angle};
     use super::bond::Bond;
+    use super::dihedral::{self, Dihedral};
     use super::fd::{max_rel_error, Lcg};
     use super::pair::Pair;
     use super::vector::{scale as times, sub, V3};
@@ -298,6 +300,44 @@ mod tests {
                         "{}: relative error {err} at θ = {}",
                         e.name,
                         angle::angle(x[0], x[1], x[2])
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn every_dihedral_potential_is_minus_the_gradient_of_its_energy() {
+        let mut g = Lcg(31);
+        for e in Dihedral::REGISTRY {
+            let examples = (e.examples)();
+            assert!(!examples.is_empty(), "{} has no example", e.name);
+            for p in examples {
+                check_round_trip(e, p.values(), Dihedral::values);
+                assert_eq!(p.name(), e.name);
+                // A typical force, N: the largest slope dE/dφ over the box
+                // size. Errors are relative to it or to the configuration's
+                // largest force, whichever is larger (near an extremum of
+                // E(φ) the forces vanish and the difference quotient's
+                // rounding would dominate).
+                let typical = (0..360)
+                    .map(|k| p.eval(-std::f64::consts::PI + k as f64 * 0.0175).1.abs())
+                    .fold(0.0, f64::max)
+                    / 4e-6;
+                for _ in 0..300 {
+                    let x: Vec<V3> = (0..4)
+                        .map(|_| [g.next() * 4e-6, g.next() * 4e-6, g.next() * 4e-6])
+                        .collect();
+                    let (en, f) = dihedral::evaluate(&p, x[0], x[1], x[2], x[3]);
+                    assert!(en.is_finite(), "{}", e.name);
+                    let energy = |x: &[V3]| dihedral::evaluate(&p, x[0], x[1], x[2], x[3]).0;
+                    let local = f.iter().flatten().fold(0f64, |m, f| m.max(f.abs()));
+                    let err = fd_error(&energy, &f, &x, 1e-13, local.max(typical));
+                    assert!(
+                        err < 1e-6,
+                        "{}: relative error {err} at φ = {}",
+                        e.name,
+                        dihedral::dihedral(x[0], x[1], x[2], x[3])
                     );
                 }
             }

@@ -54,6 +54,9 @@ pub enum Range {
     Angle,
     /// A whole number ≥ 1 (a multiplicity).
     Multiplicity,
+    /// Any angle, rad, taken modulo 2π (a torsion or a phase; the potential
+    /// reduces it into (−π, π]).
+    Phase,
 }
 
 impl Param {
@@ -104,6 +107,7 @@ impl Param {
                 Range::NonNegative => x >= 0.0,
                 Range::Angle => (0.0..=std::f64::consts::PI + 1e-12).contains(&x),
                 Range::Multiplicity => x >= 1.0 && x.fract() == 0.0,
+                Range::Phase => true,
             };
         if ok {
             None
@@ -114,6 +118,7 @@ impl Param {
                 Range::NonNegative => "non-negative",
                 Range::Angle => "an angle in [0, 180] deg",
                 Range::Multiplicity => "a whole number of at least 1",
+                Range::Phase => "a finite angle",
             })
         }
     }

@@ -5,6 +5,7 @@
 
 use super::angle::Angle;
 use super::bond::{self, Bond};
+use super::dihedral::Dihedral;
 use super::pair::Pair;
 use super::{Default, Entry, Param, Range};
 use crate::units::format_quantity;
@@ -26,6 +27,14 @@ pub fn tables() -> Vec<(&'static str, String)> {
             "angle",
             family("angle", Angle::REGISTRY, "each triple's initial angle"),
         ),
+        (
+            "dihedral",
+            family(
+                "dihedral",
+                Dihedral::REGISTRY,
+                "each quadruple's initial torsion",
+            ),
+        ),
         ("pair", family("pair", Pair::REGISTRY, "")),
     ]
 }
@@ -42,7 +51,7 @@ fn style(kind: &str, name: &str, formula: &str, params: &[Param], rest: &str) ->
         format!("**`{kind} {name}`**: {formula}.\n\n| key | value | default |\n|---|---|---|\n");
     for p in params {
         let what = match p.dimension.name() {
-            _ if p.range == Range::Angle => "angle".to_string(),
+            _ if matches!(p.range, Range::Angle | Range::Phase) => "angle".to_string(),
             Some(n) => n.to_string(),
             None if p.dimension.is_none() => "number".to_string(),
             None => format!("quantity in {}", p.dimension.unit()),
@@ -53,6 +62,7 @@ fn style(kind: &str, name: &str, formula: &str, params: &[Param], rest: &str) ->
             Range::NonNegative => " ≥ 0".into(),
             Range::Angle => " in [0, 180] deg".into(),
             Range::Multiplicity => ", a whole number ≥ 1".into(),
+            Range::Phase => ", any (taken modulo 360 deg)".into(),
         };
         let default = match p.default {
             Default::Required => "required".to_string(),

@@ -45,7 +45,7 @@ impl<'a> Builder<'a> {
             Range::Positive => self.prop_positive(g, param.dimension, true, scope),
             Range::NonNegative => self.prop_positive(g, param.dimension, false, scope),
             Range::Multiplicity => self.prop_count(g, 1, 1_000, scope).map(|n| n as f64),
-            Range::Any => self.prop_scalar(g, param.dimension, scope),
+            Range::Any | Range::Phase => self.prop_scalar(g, param.dimension, scope),
             Range::Angle => {
                 let x = self.prop_scalar(g, param.dimension, scope)?;
                 if param.check(x).is_some() {
