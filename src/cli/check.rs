@@ -91,6 +91,14 @@ pub fn summary(file: &str, m: &Model) -> String {
         "  angles     {}",
         count_line(m.angles.iter().map(|a| a.potential.name()))
     );
+    // Torsions exist in 3-D only.
+    if sc.dimension == 3 {
+        let _ = writeln!(
+            s,
+            "  dihedrals  {}",
+            count_line(m.dihedrals.iter().map(|d| d.potential.name()))
+        );
+    }
     for p in &m.pairs {
         let n = m.particles.len();
         let side = |x: &Selection| match x {

@@ -135,6 +135,7 @@ impl<'a> Builder<'a> {
                 interactions: vec![],
                 bonds: vec![],
                 angles: vec![],
+                dihedrals: vec![],
                 pairs: vec![],
                 fixes: vec![],
                 sensors: vec![],

@@ -3,6 +3,7 @@
 
 mod angle;
 mod bond;
+mod dihedral;
 mod experiment;
 mod fix;
 mod network;

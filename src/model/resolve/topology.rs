@@ -11,6 +11,7 @@ use super::super::props::{keys, Props};
 use super::super::types::*;
 use crate::potentials::angle::Angle;
 use crate::potentials::bond::{self, Bond};
+use crate::potentials::dihedral::Dihedral;
 use crate::potentials::pair::Pair;
 use crate::potentials::{Entry, Param};
 
@@ -223,6 +224,7 @@ impl<'a> Builder<'a> {
         match kind {
             "bond" => self.bond(i, &mut p, scope, active),
             "angle" => self.angle(i, &mut p, scope, active),
+            "dihedral" => self.dihedral(i, &mut p, scope, active),
             "pair" => self.pair(i, &mut p, scope, active),
             _ => self.fix(i, &mut p, scope, active),
         }
@@ -303,6 +305,7 @@ fn schema(kind: &str, style: &str) -> Option<Vec<&'static str>> {
         ("bond", bond::RIGID) => with(BONDED, bond::RIGID_PARAMS),
         ("bond", s) => with(BONDED, Entry::find(Bond::REGISTRY, s)?.params),
         ("angle", s) => with(BONDED, Entry::find(Angle::REGISTRY, s)?.params),
+        ("dihedral", s) => with(BONDED, Entry::find(Dihedral::REGISTRY, s)?.params),
         ("pair", "sph") => keys::PAIR_SPH.to_vec(),
         ("pair", "dem") => keys::PAIR_DEM.to_vec(),
         ("pair", "conduction") => keys::PAIR_CONDUCTION.to_vec(),
@@ -327,6 +330,7 @@ pub(in crate::model) fn styles(kind: &str) -> Vec<&'static str> {
             .chain(Entry::names(Bond::REGISTRY))
             .collect(),
         "angle" => Entry::names(Angle::REGISTRY),
+        "dihedral" => Entry::names(Dihedral::REGISTRY),
         "pair" => Entry::names(Pair::REGISTRY)
             .into_iter()
             .chain(["sph", "dem", "conduction"])

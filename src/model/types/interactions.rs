@@ -1,5 +1,5 @@
-//! Interactions: bonds, angles, pair kernels and fixes, as the model
-//! holds them.
+//! Interactions: bonds, angles, dihedrals, pair kernels and fixes, as the
+//! model holds them.
 
 use serde::{Deserialize, Serialize};
 
@@ -11,6 +11,8 @@ pub enum InteractionKind {
     Bond,
     /// `angle`.
     Angle,
+    /// `dihedral`.
+    Dihedral,
     /// `pair`.
     Pair,
     /// `fix`.
@@ -80,6 +82,24 @@ pub struct Angle {
     pub interaction: u32,
     /// The potential ([`crate::potentials::angle`]).
     pub potential: crate::potentials::angle::Angle,
+}
+
+/// A dihedral potential on the torsion of the chain `i–j–k–l` (the angle
+/// between the planes (i, j, k) and (j, k, l), IUPAC sign; 3-D only).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Dihedral {
+    /// First particle.
+    pub i: u32,
+    /// Second particle (first of the central bond).
+    pub j: u32,
+    /// Third particle (second of the central bond).
+    pub k: u32,
+    /// Fourth particle.
+    pub l: u32,
+    /// Index into `Model::interactions`.
+    pub interaction: u32,
+    /// The potential ([`crate::potentials::dihedral`]).
+    pub potential: crate::potentials::dihedral::Dihedral,
 }
 
 /// A set of particles: everyone, or listed members.

@@ -37,12 +37,16 @@ pub struct Model {
     pub particles: Particles,
     /// Named groups (generators, instances, `group` statements), by path.
     pub groups: Vec<Group>,
-    /// Every bond/angle/pair/fix statement instance; switches act on these.
+    /// Every bond/angle/dihedral/pair/fix statement instance; switches act
+    /// on these.
     pub interactions: Vec<Interaction>,
     /// Two-body bonded interactions.
     pub bonds: Vec<Bond>,
     /// Three-body angle springs.
     pub angles: Vec<Angle>,
+    /// Four-body torsion potentials (3-D scenes).
+    #[serde(default)]
+    pub dihedrals: Vec<Dihedral>,
     /// Non-bonded pair kernels found by neighbour search.
     pub pairs: Vec<PairKernel>,
     /// One-body fixes.
