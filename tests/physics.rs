@@ -1,6 +1,7 @@
 #![allow(clippy::needless_range_loop)]
 //! The engine against analytic results: energy conservation, momentum,
-//! drag decay, tether oscillation, rigid bonds, switches and determinism.
+//! drag decay, tether oscillation, rigid bonds, switches, determinism and
+//! 3-D chains with angle and dihedral potentials.
 //! Run in release (`cargo test --release`); each test states its bound.
 
 use dmp::engine::Simulation;
@@ -317,5 +318,146 @@ fn a_mean_sensor_averages_the_steps_of_each_frame_interval() {
             avg.values[f],
             step * mean
         );
+    }
+}
+
+/// A twisted 3-D chain of 16 beads with bonds, angles and both dihedral
+/// styles, set moving.
+fn twisted_chain(steps: u64, dt_us: f64) -> String {
+    format!(
+        r#"
+scene twist {{
+  dimension 3
+  timestep {dt_us} us
+  steps {steps}
+}}
+type bead {{ mass 1e-11 kg }}
+component turn(t = 0) {{
+  particle p {{
+    at (1 um * cos(t), 1 um * sin(t), 0.5 um * t)
+    velocity (3 mm/s * cos(3 * t), 3 mm/s * sin(5 * t), 3 mm/s * cos(7 * t))
+    type bead
+  }}
+}}
+for i in 0 .. 16 {{ place turn(t = 0.9 * i) as chain[i] }}
+bond harmonic backbone along chain {{ k 2e-2 N/m }}
+angle cosine bend along chain {{ k 1e-16 J }}
+dihedral harmonic twist along chain {{ k 1e-16 J }}
+dihedral cosine stagger along chain {{ k 5e-17 J; n 3 }}
+"#
+    )
+}
+
+#[test]
+fn nve_twisted_chain_with_angles_and_dihedrals_conserves_energy() {
+    // Bonds: ω = sqrt(2k/m) = 6.3e4 rad/s, 0.1 us steps: ω dt = 0.006;
+    // 2e5 steps are 200 bond periods. Angles and dihedrals are softer
+    // (k/b² ≈ 1e-4 N/m, ω ≈ 3e3 rad/s: some ten periods). The twist and
+    // the bends are at rest at the start; the threefold torsion is not.
+    let m = model(&twisted_chain(200_000, 0.1));
+    assert_eq!(m.dihedrals.len(), 26);
+    let mut s = sim(&m);
+    let e = s.energies();
+    let e0 = e.total();
+    let mut series = Vec::new();
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    s.run(|s| {
+        if s.step_index() % 100 == 0 {
+            let e = s.energies();
+            lo = lo.min(e.dihedral);
+            hi = hi.max(e.dihedral);
+            series.push(e.total());
+        }
+    })
+    .unwrap();
+    let worst = series.iter().map(|e| (e - e0).abs()).fold(0.0, f64::max) / e0;
+    let tenth = series.len() / 10;
+    let mean = |s: &[f64]| s.iter().sum::<f64>() / s.len() as f64;
+    let drift = (mean(&series[series.len() - tenth..]) - mean(&series[..tenth])).abs() / e0;
+    eprintln!(
+        "NVE chain: E0 = {e0:.3e} J (dihedral {:.3e} J, ranging {lo:.3e} to {hi:.3e}), \
+         2e5 steps: max |E - E0|/E0 = {worst:.3e}, drift {drift:.3e}",
+        e.dihedral
+    );
+    // The torsions do work: their energy swings by a good part of E0.
+    assert!(hi - lo > 0.05 * e0, "the dihedrals hardly move");
+    assert!(worst < 1e-4, "energy fluctuates by {worst:e} (bound 1e-4)");
+    assert!(
+        drift < 1e-6,
+        "energy drifts by {drift:e} over 2e5 steps (bound 1e-6)"
+    );
+}
+
+#[test]
+fn torsion_oscillators_ring_at_their_analytic_frequencies() {
+    // Three anchors fixed, the fourth bead held by two rods on a circle of
+    // radius ρ = 1 um about the central bond: the torque −dE/dφ turns it, so
+    // m ρ² φ̈ = −k (φ − φ0) (harmonic, ω = sqrt(k / m ρ²) = 100 rad/s) and
+    // = −k n² (φ − φ_min) for small swings of the cosine (ω = 300 rad/s for
+    // n = 3). Both start at their minimum φ = 60 deg with a swing of 0.01
+    // rad; 2000 steps per period of the faster, 10 periods of the slower.
+    let (omega_h, omega_c) = (100.0, 300.0);
+    let dt = 2.0 * std::f64::consts::PI / omega_c / 2000.0;
+    let steps = (10.0 * 2.0 * std::f64::consts::PI / omega_h / dt) as u64;
+    let v = |omega: f64| 0.01 * 1e-6 * omega * 1e6; // um/s
+    let m = model(&format!(
+        r#"
+scene torsion {{
+  dimension 3
+  timestep {dt} s
+  steps {steps}
+}}
+type anchor {{ mass 1e-11 kg; frozen }}
+type bead {{ mass 1e-11 kg }}
+component oscillator(v = 0 um/s) {{
+  particle i {{ at (1 um, 0 um, 0 um); type anchor }}
+  particle j {{ at (0 um, 0 um, 0 um); type anchor }}
+  particle k {{ at (0 um, 0 um, 1 um); type anchor }}
+  particle l {{ at (0.5 um, sqrt(3) / 2 * 1 um, 2 um); type bead; velocity (-sqrt(3) / 2 * v, 0.5 * v, 0 um/s) }}
+  // Two rods to the axis hold l on its circle (else it drifts outwards).
+  bond rigid between j, l
+  bond rigid between k, l
+}}
+place oscillator(v = {vh} um/s) as h
+place oscillator(v = {vc} um/s) as c at (10 um, 0 um, 0 um)
+dihedral harmonic spring between h.i, h.j, h.k, h.l {{ k 1e-19 J }}
+dihedral cosine threefold between c.i, c.j, c.k, c.l {{ k 1e-19 J; n 3 }}
+"#,
+        vh = v(omega_h),
+        vc = v(omega_c),
+    ));
+    let mut s = sim(&m);
+    let phi = |s: &Simulation, o: usize| {
+        let x = |p: usize| s.state.pos[4 * o + p];
+        dmp::potentials::dihedral::dihedral(x(0), x(1), x(2), x(3)) - std::f64::consts::PI / 3.0
+    };
+    // Upward zero crossings of φ − 60°, interpolated, for each oscillator.
+    let mut crossings = [Vec::new(), Vec::new()];
+    let mut prev = [(0.0, 0.0); 2];
+    s.run(|s| {
+        for o in 0..2 {
+            let y = phi(s, o);
+            if prev[o].1 < 0.0 && y >= 0.0 {
+                let t = prev[o].0 + (s.time() - prev[o].0) * (-prev[o].1) / (y - prev[o].1);
+                crossings[o].push(t);
+            }
+            prev[o] = (s.time(), y);
+        }
+    })
+    .unwrap();
+    // The cosine is a pendulum in n φ: its swing of n × 0.01 rad lowers
+    // the frequency by (0.03)²/16.
+    let omega_c = omega_c * (1.0 - 0.03f64.powi(2) / 16.0);
+    for (o, omega) in [(0, omega_h), (1, omega_c)] {
+        let c = &crossings[o];
+        let n = c.len() - 1;
+        let measured = 2.0 * std::f64::consts::PI * n as f64 / (c[n] - c[0]);
+        let rel = (measured - omega).abs() / omega;
+        eprintln!(
+            "torsion {}: ω = {measured:.6} rad/s against {omega} ({rel:.2e}, {n} periods)",
+            ["harmonic", "cosine n = 3"][o]
+        );
+        assert!(n >= 9);
+        assert!(rel < 1e-5, "frequency off by {rel:e}");
     }
 }

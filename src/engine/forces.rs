@@ -5,6 +5,8 @@
 //! no lookups in the time loop). Each carries the index of its model
 //! interaction, whose `active` flag a switch may flip during the run.
 
+mod dihedrals;
+
 use rayon::prelude::*;
 
 use crate::model::{BondStyle, FixStyle, Model, PairStyle, Selection};
@@ -16,6 +18,7 @@ use super::state::State;
 use crate::potentials::angle::{Angle, Arms};
 use crate::potentials::bond::Bond;
 use crate::potentials::vector::V3;
+pub use dihedrals::DihedralTerm;
 
 /// A pair kernel ready to evaluate.
 #[derive(Debug, Clone, Copy)]
@@ -98,6 +101,8 @@ pub struct Energies {
     pub bond: f64,
     /// Angle springs.
     pub angle: f64,
+    /// Dihedrals.
+    pub dihedral: f64,
     /// Tethers.
     pub tether: f64,
 }
@@ -105,7 +110,7 @@ pub struct Energies {
 impl Energies {
     /// Sum of the potential energies.
     pub fn potential(&self) -> f64 {
-        self.pair + self.bond + self.angle + self.tether
+        self.pair + self.bond + self.angle + self.dihedral + self.tether
     }
 
     /// Kinetic plus potential.
@@ -123,6 +128,8 @@ pub struct Forces {
     pub bonds: Vec<BondTerm>,
     /// Angles.
     pub angles: Vec<AngleTerm>,
+    /// Dihedrals.
+    pub dihedrals: Vec<DihedralTerm>,
     /// Fixes (freeze fixes are applied to the state instead).
     pub fixes: Vec<FixTerm>,
     /// Pair energy of each mobile particle in the last evaluation (scratch).
@@ -282,6 +289,7 @@ impl Forces {
                 pairs,
                 bonds,
                 angles,
+                dihedrals: dihedrals::compile(model),
                 fixes,
                 pair_energy: Vec::new(),
                 mobile_force: Vec::new(),
@@ -505,6 +513,7 @@ impl Forces {
             add(force, j, f[1]);
             add(force, l, f[2]);
         }
+        e.dihedral = dihedrals::apply(&self.dihedrals, pos, force, frozen, geom, active);
 
         for &i in &self.tethered {
             tether_force[i as usize] = [0.0; 3];
