@@ -117,3 +117,35 @@ fn stepping_the_sorter_does_not_allocate() {
         "{during} allocations in the sorter's steps 500 to the end"
     );
 }
+
+#[test]
+fn stepping_a_chain_with_angles_and_dihedrals_does_not_allocate() {
+    let text = r#"
+scene s { dimension 3; timestep 0.1 us; steps 400 }
+type bead { mass 1e-11 kg }
+component turn(t = 0) {
+  particle p { at (1 um * cos(t), 1 um * sin(t), 0.5 um * t); type bead; velocity (1 mm/s * cos(3 * t), 0 mm/s, 0 mm/s) }
+}
+for i in 0 .. 8 { place turn(t = 0.9 * i) as chain[i] }
+bond fene backbone along chain { K 2e-2 N/m; R0 2 um }
+angle cosine bend along chain { k 1e-16 J }
+dihedral harmonic twist along chain { k 1e-16 J }
+dihedral cosine stagger along chain { k 5e-17 J; n 3 }
+sensor ends { record position; of chain[0], chain[7]; every 1 us }
+"#;
+    let src = model::load_str("alloc.dmp", text).unwrap_or_else(|e| panic!("{:?}", e.1));
+    let m = src
+        .build(&Realization::default())
+        .unwrap_or_else(|d| panic!("{}", src.sources.render(&d, false)));
+    assert_eq!(m.dihedrals.len(), 10);
+    let mut sim = Simulation::new(&m).unwrap();
+    for _ in 0..5 {
+        sim.step().unwrap();
+    }
+    let during = allocations_during(|| {
+        while sim.step_index() < m.scene.steps {
+            sim.step().unwrap();
+        }
+    });
+    assert_eq!(during, 0, "{during} allocations");
+}
