@@ -33,3 +33,43 @@ fn the_reference_lists_every_registered_potential_with_its_keys() {
         );
     }
 }
+
+#[test]
+fn every_parameter_example_is_a_quantity_of_its_dimension() {
+    // The examples are what the reference and the "add `k 0.2 N/m`" hints
+    // show: each must parse and have its parameter's dimension.
+    use dmp::potentials::{angle::Angle, bond::Bond, dihedral::Dihedral, pair::Pair, Param};
+    let mut params: Vec<(&str, &Param)> = Vec::new();
+    for (name, ps) in Bond::REGISTRY
+        .iter()
+        .map(|e| (e.name, e.params))
+        .chain(Angle::REGISTRY.iter().map(|e| (e.name, e.params)))
+        .chain(Dihedral::REGISTRY.iter().map(|e| (e.name, e.params)))
+        .chain(Pair::REGISTRY.iter().map(|e| (e.name, e.params)))
+        .chain([("rigid", dmp::potentials::bond::RIGID_PARAMS)])
+    {
+        params.extend(ps.iter().map(|p| (name, p)));
+    }
+    let mut text = String::from("scene s { dimension 2; timestep 1 us; steps 1 }\n");
+    for (k, (_, p)) in params.iter().enumerate() {
+        text += &format!("param p{k} = {}\n", p.example);
+    }
+    let src = dmp::model::load_str("examples.dmp", &text)
+        .unwrap_or_else(|e| panic!("{}", e.0.sources.render(&e.1, false)));
+    let m = src
+        .build(&dmp::model::Realization::default())
+        .unwrap_or_else(|d| panic!("{}", src.sources.render(&d, false)));
+    for (k, (name, p)) in params.iter().enumerate() {
+        let got = &m.parameters[k];
+        assert_eq!(
+            got.dimension, p.dimension,
+            "{name}: `{}`'s example `{}` has the wrong dimension",
+            p.key, p.example
+        );
+        assert!(
+            p.check(got.value[0]).is_none(),
+            "{name}: `{}` example out of range",
+            p.key
+        );
+    }
+}

@@ -53,7 +53,7 @@ impl Potential for Morse {
             "alpha",
             Dimension::INVERSE_LENGTH,
             Range::Positive,
-            "2 /um",
+            "2 um^-1",
             "inverse width α",
         ),
         Param::required("r0", Dimension::LENGTH, Range::Positive, "1 um", "position r0 of the minimum"),
