@@ -57,6 +57,9 @@ pub enum Range {
     Angle,
     /// A whole number ≥ 1 (a multiplicity).
     Multiplicity,
+    /// Any angle, rad, taken modulo 2π (a torsion or a phase; the potential
+    /// reduces it into (−π, π]).
+    Phase,
 }
 
 impl Param {
@@ -129,6 +132,7 @@ impl Param {
                 Range::NonNegative => x >= 0.0,
                 Range::Angle => (0.0..=std::f64::consts::PI + 1e-12).contains(&x),
                 Range::Multiplicity => x >= 1.0 && x.fract() == 0.0,
+                Range::Phase => true,
             };
         if ok {
             None
@@ -139,6 +143,7 @@ impl Param {
                 Range::NonNegative => "non-negative",
                 Range::Angle => "an angle in [0, 180] deg",
                 Range::Multiplicity => "a whole number of at least 1",
+                Range::Phase => "a finite angle",
             })
         }
     }
@@ -241,6 +246,12 @@ impl<'a> Values<'a> {
     /// The value of a vector `key`, SI (zero when absent).
     pub fn vector(&self, key: &str) -> [f64; 3] {
         self.slot(key).unwrap_or([0.0; 3])
+    }
+
+    /// The tuple's rest value (its initial length, angle or dihedral; m or
+    /// rad), NaN when the values are not for a tuple.
+    pub fn rest(&self) -> f64 {
+        self.rest
     }
 
     /// The value of `key`, or the tuple's rest value when it was not given.

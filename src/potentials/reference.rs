@@ -5,6 +5,7 @@
 
 use super::angle::Angle;
 use super::bond::{self, Bond};
+use super::dihedral::Dihedral;
 use super::fixes::Fix;
 use super::pair::Pair;
 use super::{Default, Entry, Param, Range};
@@ -27,6 +28,14 @@ pub fn tables() -> Vec<(&'static str, String)> {
             "angle",
             family("angle", Angle::REGISTRY, "each triple's initial angle"),
         ),
+        (
+            "dihedral",
+            family(
+                "dihedral",
+                Dihedral::REGISTRY,
+                "each quadruple's initial torsion",
+            ),
+        ),
         ("pair", family("pair", Pair::REGISTRY, "")),
         ("fix", family("fix", Fix::REGISTRY, "")),
     ]
@@ -44,7 +53,7 @@ fn style(kind: &str, name: &str, formula: &str, params: &[Param], rest: &str) ->
         format!("**`{kind} {name}`**: {formula}.\n\n| key | value | default |\n|---|---|---|\n");
     for p in params {
         let what = match p.dimension.name() {
-            _ if p.range == Range::Angle => "angle".to_string(),
+            _ if matches!(p.range, Range::Angle | Range::Phase) => "angle".to_string(),
             Some(n) => n.to_string(),
             None if p.dimension.is_none() => "number".to_string(),
             None => format!("quantity in {}", p.dimension.unit()),
@@ -60,6 +69,7 @@ fn style(kind: &str, name: &str, formula: &str, params: &[Param], rest: &str) ->
             Range::NonNegative => " ≥ 0".into(),
             Range::Angle => " in [0, 180] deg".into(),
             Range::Multiplicity => ", a whole number ≥ 1".into(),
+            Range::Phase => ", any (taken modulo 360 deg)".into(),
         };
         let default = match p.default {
             Default::Required => "required".to_string(),

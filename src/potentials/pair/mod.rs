@@ -28,6 +28,9 @@ family! {
         Soft(soft::Soft),
         Lj(lj::LennardJones),
         Morse(morse::Morse),
+        Wca(wca::Wca),
+        Yukawa(yukawa::Yukawa),
+        Gauss(gauss::Gauss),
     }
     forward {
         fn cutoff(&self) -> f64;
