@@ -34,6 +34,8 @@ impl Dimension {
     pub const STIFFNESS: Dimension = Dimension([0, 1, -2, 0, 0, 0]);
     pub const DAMPING: Dimension = Dimension([0, 1, -1, 0, 0, 0]);
     pub const DENSITY: Dimension = Dimension([-3, 1, 0, 0, 0, 0]);
+    /// J·m: the strength of a Coulomb-like potential A/r.
+    pub const ENERGY_LENGTH: Dimension = Dimension([3, 1, -2, 0, 0, 0]);
     /// 1/m.
     pub const INVERSE_LENGTH: Dimension = Dimension([-1, 0, 0, 0, 0, 0]);
     pub const AREA: Dimension = Dimension([2, 0, 0, 0, 0, 0]);
@@ -157,6 +159,8 @@ const NAMED: &[(Dimension, &str, &str)] = &[
     (Dimension::DIFFUSIVITY, "diffusivity", "m^2/s"),
     (Dimension::CHARGE, "charge", "C"),
     (Dimension::VOLTAGE, "voltage", "V"),
+    (Dimension::INVERSE_LENGTH, "inverse length", "1/m"),
+    (Dimension::ENERGY_LENGTH, "energy times length", "J*m"),
 ];
 
 impl fmt::Display for Dimension {

@@ -290,7 +290,7 @@ fn rule_name(rule: Rule) -> Option<&'static str> {
         kw_when => "`when`",
         compare => "a comparison (`<`, `<=`, `>`, `>=`)",
         generator_kind => "a generator (`particle`, `line`, `ring`, …)",
-        interaction_kind => "`bond`, `angle`, `pair` or `fix`",
+        interaction_kind => "`bond`, `angle`, `dihedral`, `pair` or `fix`",
         kw_as => "`as`",
         kw_in => "`in`",
         _ => return None,

@@ -14,9 +14,6 @@ use super::CentralPair;
 use crate::potentials::{Param, Potential, Range, Values};
 use crate::units::Dimension;
 
-/// Energy times length, J·m: the dimension of the strength A.
-const ENERGY_LENGTH: Dimension = Dimension([3, 1, -2, 0, 0, 0]);
-
 /// The screened Coulomb interaction.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Yukawa {
@@ -50,7 +47,7 @@ impl Potential for Yukawa {
     const PARAMS: &'static [Param] = &[
         Param::required(
             "A",
-            ENERGY_LENGTH,
+            Dimension::ENERGY_LENGTH,
             Range::Any,
             "1e-27 J*m",
             "strength A, energy × length (A > 0 repels)",
