@@ -35,6 +35,10 @@ pub const MAX_EXPR_DEPTH: usize = 256;
 /// is linear in the size; this keeps one reading within memory.
 pub const MAX_SOURCE_BYTES: u64 = 64 << 20;
 
+/// Most pair kernels in one scene: a neighbour entry marks the kernels that
+/// act on its pair in a 16-bit mask.
+pub const MAX_PAIR_KERNELS: usize = 16;
+
 /// Most runs in one ensemble (`--runs`, and the experiment's `runs`, which
 /// the scene checks against the same number).
 pub const MAX_RUNS: usize = 10_000_000;

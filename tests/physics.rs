@@ -461,3 +461,43 @@ dihedral cosine threefold between c.i, c.j, c.k, c.l {{ k 1e-19 J; n 3 }}
         assert!(rel < 1e-5, "frequency off by {rel:e}");
     }
 }
+
+#[test]
+fn engine_setup_errors_are_typed_with_codes_and_hints() {
+    use dmp::engine::{EngineError, SetupError};
+    let build = |text: &str| {
+        let src = dmp::model::load_str("setup.dmp", text).unwrap_or_else(|e| panic!("{:?}", e.1));
+        src.build(&dmp::model::Realization::default())
+            .expect("valid")
+    };
+    // A periodic box shorter than twice the cutoff plus the skin.
+    let m = build(
+        "scene s { dimension 2; x 0 um .. 5 um, periodic; y 0 um .. 50 um; timestep 1 us; steps 1 }
+         type bead { mass 1e-12 kg }
+         particle a { at (1 um, 1 um); type bead }
+         pair soft r between all { A 1e-15 J; rc 2 um }",
+    );
+    let Err(e) = Simulation::new(&m) else {
+        panic!("a 5 um periodic box with a 2 um cutoff runs");
+    };
+    assert!(
+        matches!(
+            e,
+            EngineError::Setup(SetupError::PeriodicBoxTooShort { axis: "x", .. })
+        ),
+        "{e}"
+    );
+    assert_eq!(e.code(), "dmp::engine::periodic_box");
+    assert!(e.hint().contains("periodic axis longer"));
+    // Overdamped motion of a particle without drag.
+    let m = build(
+        "scene s { dimension 2; timestep 1 us; steps 1; integrator overdamped }
+         type bead { mass 1e-12 kg }
+         particle a { at (1 um, 1 um); type bead }",
+    );
+    let Err(e) = Simulation::new(&m) else {
+        panic!("a particle without drag runs overdamped");
+    };
+    assert_eq!(e, EngineError::Setup(SetupError::NoDrag { particle: 0 }));
+    assert_eq!(e.code(), "dmp::engine::drag");
+}

@@ -8,7 +8,7 @@ use crate::model::Compare;
 use crate::model::{Model, SwitchTrigger};
 use crate::neural::Trained;
 
-use super::EngineError;
+use super::error::{EngineError, SetupError};
 
 /// A switch that waits for a neuron.
 #[derive(Debug, Clone)]
@@ -40,33 +40,34 @@ impl Brain {
     pub fn new(model: &Model, trained: Trained) -> Result<Brain, EngineError> {
         trained
             .validate()
-            .map_err(|e| EngineError::Setup(format!("the trained network is malformed: {e}")))?;
+            .map_err(|why| SetupError::NetworkMalformed { why })?;
         let Some(n) = model.networks.iter().position(|n| n.name == trained.name) else {
-            return Err(EngineError::Setup(format!(
-                "the scene has no network `{}` for the trained network to drive",
-                trained.name
-            )));
+            return Err(SetupError::NetworkUnknown {
+                name: trained.name.clone(),
+            }
+            .into());
         };
         let net = &model.networks[n];
         let sizes: Vec<usize> = net.layers.iter().map(|l| l.size).collect();
         if sizes != trained.mlp.sizes {
-            return Err(EngineError::Setup(format!(
-                "the trained network is {} but the scene's `{}` is {}",
-                trained
+            return Err(SetupError::NetworkShape {
+                name: net.name.clone(),
+                trained: trained
                     .mlp
                     .sizes
                     .iter()
                     .map(|s| s.to_string())
                     .collect::<Vec<_>>()
                     .join("-"),
-                net.name,
-                net.shape()
-            )));
+                scene: net.shape(),
+            }
+            .into());
         }
         let sensor = net.layers[0]
             .from
-            .ok_or_else(|| EngineError::Setup("the network reads no sensor".into()))?
-            as usize;
+            .ok_or_else(|| SetupError::NetworkWithoutSensor {
+                name: net.name.clone(),
+            })? as usize;
         let switches = model
             .switches
             .iter()

@@ -2,13 +2,122 @@
 
 use thiserror::Error;
 
+/// Why a model cannot be run as it stands, found when the run is set up
+/// (or when a switch changes what acts). Each has a code like the model's
+/// diagnostics and says what to change.
+#[derive(Debug, Clone, Error, PartialEq)]
+pub enum SetupError {
+    /// More pair kernels than a neighbour entry has bits for.
+    #[error("the scene has {kernels} pair kernels; the engine handles at most {max}")]
+    TooManyKernels {
+        /// Pair kernels in the scene.
+        kernels: usize,
+        /// [`crate::limit::MAX_PAIR_KERNELS`].
+        max: usize,
+    },
+    /// A periodic axis shorter than the minimum image needs.
+    #[error("the periodic {axis} axis is {length:e} m long, shorter than twice the interaction range plus skin ({needed:e} m)")]
+    PeriodicBoxTooShort {
+        /// `x`, `y` or `z`.
+        axis: &'static str,
+        /// Its length, m.
+        length: f64,
+        /// Twice the largest cutoff plus the skin, m.
+        needed: f64,
+    },
+    /// A mobile particle without drag under the overdamped integrator.
+    #[error(
+        "the overdamped integrator moves particles at v = F/γ, but particle {particle} has no drag"
+    )]
+    NoDrag {
+        /// The particle.
+        particle: usize,
+    },
+    /// A switch took the last drag off a mobile particle (overdamped).
+    #[error("at step {step}, a switch left particle {particle} without drag, which the overdamped integrator needs")]
+    SwitchedOffDrag {
+        /// The step of the switch.
+        step: u64,
+        /// The particle.
+        particle: usize,
+    },
+    /// A trained network whose weights do not fit its own layer sizes.
+    #[error("the trained network is malformed: {why}")]
+    NetworkMalformed {
+        /// What does not fit.
+        why: String,
+    },
+    /// A trained network for a network the scene does not declare.
+    #[error("the scene has no network `{name}` for the trained network to drive")]
+    NetworkUnknown {
+        /// The trained network's name.
+        name: String,
+    },
+    /// A trained network of another shape than the scene's.
+    #[error("the trained network is {trained} but the scene's `{name}` is {scene}")]
+    NetworkShape {
+        /// The network's name.
+        name: String,
+        /// The trained shape (`165-3-1`).
+        trained: String,
+        /// The scene's shape.
+        scene: String,
+    },
+    /// A network whose input layer reads no sensor.
+    #[error("the network `{name}` reads no sensor")]
+    NetworkWithoutSensor {
+        /// The network's name.
+        name: String,
+    },
+}
+
+impl SetupError {
+    /// The namespaced code, as the model's diagnostics have.
+    pub fn code(&self) -> &'static str {
+        match self {
+            SetupError::TooManyKernels { .. } => "dmp::engine::kernels",
+            SetupError::PeriodicBoxTooShort { .. } => "dmp::engine::periodic_box",
+            SetupError::NoDrag { .. } | SetupError::SwitchedOffDrag { .. } => "dmp::engine::drag",
+            SetupError::NetworkMalformed { .. }
+            | SetupError::NetworkUnknown { .. }
+            | SetupError::NetworkShape { .. }
+            | SetupError::NetworkWithoutSensor { .. } => "dmp::engine::network",
+        }
+    }
+
+    /// What to change.
+    pub fn hint(&self) -> &'static str {
+        match self {
+            SetupError::TooManyKernels { .. } => "merge pair kernels that share a style into one",
+            SetupError::PeriodicBoxTooShort { .. } => {
+                "make the periodic axis longer, or the cutoffs or the scene's `skin` shorter"
+            }
+            SetupError::NoDrag { .. } => {
+                "give every mobile particle a `fix drag`, `fix stokes` or `fix langevin`"
+            }
+            SetupError::SwitchedOffDrag { .. } => {
+                "keep a drag on every mobile particle while the others are switched off"
+            }
+            SetupError::NetworkMalformed { .. } => {
+                "retrain it with `dmp ensemble`; the file was edited or cut short"
+            }
+            SetupError::NetworkUnknown { .. } | SetupError::NetworkShape { .. } => {
+                "use the network file trained on this scene (`dmp ensemble` writes network.json)"
+            }
+            SetupError::NetworkWithoutSensor { .. } => {
+                "give the network's input layer `from SENSOR`"
+            }
+        }
+    }
+}
+
 /// A run that cannot go on. Each names the step, the particles and the
 /// interaction involved, and says what to try.
 #[derive(Debug, Clone, Error, PartialEq)]
 pub enum EngineError {
     /// The model cannot be run as it stands.
     #[error("cannot run this scene: {0}")]
-    Setup(String),
+    Setup(#[from] SetupError),
     /// A position or velocity became infinite or NaN.
     #[error("step {step}: the {what} of particle {particle} ({path}) is not finite")]
     NonFinite {
@@ -84,7 +193,7 @@ impl EngineError {
     /// What to try.
     pub fn hint(&self) -> &'static str {
         match self {
-            EngineError::Setup(_) => "change the scene as the message says",
+            EngineError::Setup(e) => e.hint(),
             EngineError::NonFinite { .. } | EngineError::Stretch { .. } | EngineError::Jump { .. } => {
                 "the run blew up: try a smaller `timestep`, softer springs, or larger masses"
             }
@@ -94,6 +203,19 @@ impl EngineError {
             EngineError::SensorFull { .. } => {
                 "record less: a longer `every`, a `frames` count, or fewer particles in `of`"
             }
+        }
+    }
+
+    /// The namespaced code: a set-up error's own, or the class of a run
+    /// that stopped.
+    pub fn code(&self) -> &'static str {
+        match self {
+            EngineError::Setup(e) => e.code(),
+            EngineError::NonFinite { .. }
+            | EngineError::Stretch { .. }
+            | EngineError::Jump { .. } => "dmp::run::blowup",
+            EngineError::Constraint { .. } => "dmp::run::constraint",
+            EngineError::SensorFull { .. } => "dmp::run::sensor_full",
         }
     }
 

@@ -11,10 +11,12 @@ use rayon::prelude::*;
 
 use crate::model::{BondStyle, FixStyle, Model, PairStyle, Selection};
 
+use super::error::SetupError;
 use super::geometry::Geometry;
 use super::methods::Method;
 use super::neighbors::{Neighbor, NeighborList, PairTopology, CHUNK, PAR_MIN};
 use super::state::State;
+use crate::limit::MAX_PAIR_KERNELS;
 use crate::potentials::angle::{Angle, Arms};
 use crate::potentials::bond::Bond;
 use crate::potentials::fixes::Fix;
@@ -180,13 +182,13 @@ pub(crate) fn sorted_if_typed(mut on: Vec<u32>, types: &Option<Vec<u32>>) -> Vec
 impl Forces {
     /// Compile a model's interactions. Returns the forces and the pair
     /// topology the neighbour list needs.
-    pub fn new(model: &Model) -> Result<(Forces, PairTopology), String> {
+    pub fn new(model: &Model) -> Result<(Forces, PairTopology), SetupError> {
         let n = model.particles.len();
-        if model.pairs.len() > 16 {
-            return Err(format!(
-                "the scene has {} pair kernels; the engine handles at most 16 (merge kernels that share a style)",
-                model.pairs.len()
-            ));
+        if model.pairs.len() > MAX_PAIR_KERNELS {
+            return Err(SetupError::TooManyKernels {
+                kernels: model.pairs.len(),
+                max: MAX_PAIR_KERNELS,
+            });
         }
         let mut sides = vec![0u32; n];
         let mut excl_bonded = 0u16;
@@ -218,7 +220,7 @@ impl Forces {
             if p.style.is_central() {
                 central |= 1 << k;
             } else {
-                methods.push(Method::new(model, k, p)?);
+                methods.extend(Method::new(model, k, p));
             }
             pairs.push(PairTerm {
                 style: p.style,

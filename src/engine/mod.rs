@@ -33,7 +33,7 @@ use rayon::prelude::*;
 use crate::model::{BondStyle, Model, SwitchTrigger};
 
 pub use brain::Brain;
-pub use error::EngineError;
+pub use error::{EngineError, SetupError};
 pub use forces::Energies;
 pub use sensors::Signal;
 
@@ -124,7 +124,7 @@ impl Simulation {
         let n = model.particles.len();
         let mut state = State::new(model);
         let geom = Geometry::new(&model.scene);
-        let (forces, topo) = Forces::new(model).map_err(EngineError::Setup)?;
+        let (forces, topo) = Forces::new(model)?;
         let cutoff = forces.max_cutoff();
         let skin = if model.scene.skin > 0.0 {
             model.scene.skin
@@ -133,11 +133,12 @@ impl Simulation {
         };
         for k in 0..geom.dim {
             if geom.periodic[k] && geom.hi[k] - geom.lo[k] < 2.0 * (cutoff + skin) {
-                return Err(EngineError::Setup(format!(
-                    "the periodic {} axis is shorter than twice the interaction range plus skin ({:e} m)",
-                    ["x", "y", "z"][k],
-                    2.0 * (cutoff + skin)
-                )));
+                return Err(SetupError::PeriodicBoxTooShort {
+                    axis: ["x", "y", "z"][k],
+                    length: geom.hi[k] - geom.lo[k],
+                    needed: 2.0 * (cutoff + skin),
+                }
+                .into());
             }
         }
         let nl = NeighborList::new(n, cutoff, skin);

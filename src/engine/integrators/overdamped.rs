@@ -2,7 +2,7 @@
 //! Langevin baths' Brownian displacements.
 
 use super::Phase;
-use crate::engine::error::EngineError;
+use crate::engine::error::{EngineError, SetupError};
 use crate::engine::forces::Forces;
 use crate::engine::langevin::Langevin;
 use crate::engine::state::State;
@@ -28,9 +28,7 @@ impl Overdamped {
     ) -> Result<Overdamped, EngineError> {
         let (gamma, flow) = mobility(forces, baths, state.len(), active);
         if let Some(i) = (0..state.len()).find(|&i| !state.frozen[i] && gamma[i] <= 0.0) {
-            return Err(EngineError::Setup(format!(
-                "the overdamped integrator moves particles at v = F/γ, but particle {i} has no drag; give every mobile particle a `fix drag`"
-            )));
+            return Err(SetupError::NoDrag { particle: i }.into());
         }
         let weight = gamma
             .iter()
@@ -80,9 +78,11 @@ impl Overdamped {
     ) -> Result<(), EngineError> {
         let (g, f) = mobility(forces, baths, state.len(), active);
         if let Some(&i) = state.mobile.iter().find(|&&i| g[i as usize] <= 0.0) {
-            return Err(EngineError::Setup(format!(
-                "at step {step}, a switch left particle {i} without drag, which the overdamped integrator needs"
-            )));
+            return Err(SetupError::SwitchedOffDrag {
+                step,
+                particle: i as usize,
+            }
+            .into());
         }
         for &i in &state.mobile {
             self.weight[i as usize] = 1.0 / g[i as usize];

@@ -40,8 +40,9 @@ enum Kind {
 }
 
 impl Method {
-    /// Compile kernel `k` of the model.
-    pub fn new(model: &Model, k: usize, p: &PairKernel) -> Result<Method, String> {
+    /// Compile kernel `k` of the model; `None` for a central kernel, which
+    /// the pair loop evaluates instead.
+    pub fn new(model: &Model, k: usize, p: &PairKernel) -> Option<Method> {
         let n = model.particles.len();
         let kind = match p.style {
             PairStyle::Sph(s) => {
@@ -92,9 +93,9 @@ impl Method {
                 density,
                 out: vec![0.0; n],
             }),
-            _ => return Err(format!("pair kernel {k} is central")),
+            PairStyle::Central(_) => return None,
         };
-        Ok(Method {
+        Some(Method {
             interaction: p.interaction,
             bit: 1 << k,
             kind,
