@@ -10,15 +10,12 @@ mod eval;
 mod generators;
 mod geometry;
 mod groups;
-mod methods;
-mod outcome;
 mod params;
 mod placement;
 mod props;
 mod resolve;
 mod scene;
 mod select;
-mod transitions;
 mod types;
 mod value;
 

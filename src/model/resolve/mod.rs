@@ -6,12 +6,15 @@ mod bond;
 mod dihedral;
 mod experiment;
 mod fix;
+mod methods;
 mod network;
+mod outcome;
 mod pair;
 mod potential;
 mod sensor;
 mod switch;
 mod topology;
+mod transition;
 
 use crate::diagnostics::{Code, Diagnostic};
 use crate::syntax::ast::{self, Stmt};

@@ -7,9 +7,9 @@ use crate::diagnostics::{Code, Diagnostic};
 use crate::syntax::ast;
 use crate::units::Dimension;
 
-use super::build::{Builder, Scope};
-use super::props::Props;
-use super::types::*;
+use super::super::build::{Builder, Scope};
+use super::super::props::Props;
+use super::super::types::*;
 
 /// W/K.
 const CONDUCTANCE: Dimension = Dimension([2, 1, -3, 0, -1, 0]);
@@ -17,7 +17,7 @@ const CONDUCTANCE: Dimension = Dimension([2, 1, -3, 0, -1, 0]);
 const CONDUCTIVITY: Dimension = Dimension([1, 1, -3, 0, -1, 0]);
 
 impl<'a> Builder<'a> {
-    pub(super) fn sph(&mut self, p: &mut Props<'a>, scope: &Scope) -> Option<PairStyle> {
+    pub(in crate::model) fn sph(&mut self, p: &mut Props<'a>, scope: &Scope) -> Option<PairStyle> {
         let h = p
             .require(self, "h", "1.3 mm")
             .and_then(|x| self.prop_positive(x, Dimension::LENGTH, true, scope));
@@ -96,7 +96,7 @@ impl<'a> Builder<'a> {
         }
     }
 
-    pub(super) fn dem(&mut self, p: &mut Props<'a>, scope: &Scope) -> Option<PairStyle> {
+    pub(in crate::model) fn dem(&mut self, p: &mut Props<'a>, scope: &Scope) -> Option<PairStyle> {
         let kn = p
             .require(self, "kn", "1000 N/m")
             .and_then(|x| self.prop_positive(x, Dimension::STIFFNESS, true, scope));
@@ -130,7 +130,11 @@ impl<'a> Builder<'a> {
         })
     }
 
-    pub(super) fn conduction(&mut self, p: &mut Props<'a>, scope: &Scope) -> Option<PairStyle> {
+    pub(in crate::model) fn conduction(
+        &mut self,
+        p: &mut Props<'a>,
+        scope: &Scope,
+    ) -> Option<PairStyle> {
         // A conductivity makes it the SPH form; a conductance, the lattice.
         if let Some(k) = p.get(self, "conductivity") {
             if let Some(c) = p.get(self, "conductance").or_else(|| p.get(self, "rc")) {
@@ -189,7 +193,11 @@ impl<'a> Builder<'a> {
         })
     }
 
-    pub(super) fn langevin(&mut self, p: &mut Props<'a>, scope: &Scope) -> Option<FixStyle> {
+    pub(in crate::model) fn langevin(
+        &mut self,
+        p: &mut Props<'a>,
+        scope: &Scope,
+    ) -> Option<FixStyle> {
         let t = p
             .require(self, "temperature", "300 K")
             .and_then(|x| self.prop_positive(x, Dimension::TEMPERATURE, true, scope));
@@ -204,7 +212,7 @@ impl<'a> Builder<'a> {
 
     /// `fix hold { NAME = value }`: exactly one property, carried by every
     /// particle held.
-    pub(super) fn hold(
+    pub(in crate::model) fn hold(
         &mut self,
         p: &mut Props<'a>,
         scope: &Scope,
@@ -264,7 +272,7 @@ impl<'a> Builder<'a> {
 
     /// The column of property `name`, which every particle in `members`
     /// must carry; a diagnostic at `span` otherwise.
-    pub(super) fn column_of(
+    pub(in crate::model) fn column_of(
         &mut self,
         name: &str,
         members: &[u32],
@@ -301,7 +309,7 @@ impl<'a> Builder<'a> {
 
     /// Fill in what a pair kernel reads from its particles: property
     /// columns (checked for their dimension) and, for DEM, the contact reach.
-    pub(super) fn bind_pair(
+    pub(in crate::model) fn bind_pair(
         &mut self,
         style: PairStyle,
         a: &[u32],

@@ -9,14 +9,14 @@ use crate::diagnostics::{did_you_mean, Code, Diagnostic};
 use crate::syntax::ast::{self, Arg};
 use crate::syntax::Span;
 
-use super::build::{Builder, Scope};
-use super::props::{keys, Props};
-use super::types::*;
+use super::super::build::{Builder, Scope};
+use super::super::props::{keys, Props};
+use super::super::types::*;
 
 impl<'a> Builder<'a> {
     /// The experiment's `outcome` block, if any. `None` also after an error
     /// (which is reported).
-    pub(super) fn outcome_blocks(
+    pub(in crate::model) fn outcome_blocks(
         &mut self,
         p: &mut Props<'a>,
         populations: &[Population],
@@ -49,7 +49,7 @@ impl<'a> Builder<'a> {
         let sensor = p.require(self, "of", "SENSOR").and_then(|f| {
             // A sensor that failed to build has had its errors reported.
             let failed = self.one_arg(f).is_some_and(|e| {
-                let text = super::params::source_text(self.sources, e.span);
+                let text = super::super::params::source_text(self.sources, e.span);
                 self.declared_sensors.contains(&text)
                     && !self.model.sensors.iter().any(|s| s.name == text)
             });

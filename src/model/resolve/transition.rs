@@ -6,16 +6,16 @@ use crate::diagnostics::{did_you_mean, Code, Diagnostic};
 use crate::syntax::ast::{self, Arg, BinOp, Expr, ExprKind};
 use crate::units::Dimension;
 
-use super::build::{Builder, Scope};
-use super::groups::Key;
-use super::props::{keys, Props};
-use super::types::*;
+use super::super::build::{Builder, Scope};
+use super::super::groups::Key;
+use super::super::props::{keys, Props};
+use super::super::types::*;
 
 impl<'a> Builder<'a> {
     /// The types of a selection written with types only (`all`,
     /// `type(a)`, `type(a) + type(b)`); `None` for anything else. Reports
     /// nothing: [`Builder::select`] reports what is wrong with it.
-    pub(super) fn type_set(&self, e: &Expr) -> Option<Vec<u32>> {
+    pub(in crate::model) fn type_set(&self, e: &Expr) -> Option<Vec<u32>> {
         match &e.kind {
             ExprKind::Path(p) if p.as_name().is_some_and(|n| n.name == "all") => {
                 Some((0..self.types.len() as u32).collect())
@@ -46,7 +46,7 @@ impl<'a> Builder<'a> {
     }
 
     /// [`Builder::type_set`] over a list of arguments (a fix's `on`).
-    pub(super) fn types_of_args(&self, args: &[Arg]) -> Option<Vec<u32>> {
+    pub(in crate::model) fn types_of_args(&self, args: &[Arg]) -> Option<Vec<u32>> {
         let mut v = Vec::new();
         for a in args {
             let Arg::Expr(e) = a else { return None };
@@ -59,7 +59,7 @@ impl<'a> Builder<'a> {
 
     /// Whether a selection of these types can gain particles during the
     /// run (some transition leads into one of them).
-    pub(super) fn fillable(&self, types: &Option<Vec<u32>>) -> bool {
+    pub(in crate::model) fn fillable(&self, types: &Option<Vec<u32>>) -> bool {
         types
             .as_ref()
             .is_some_and(|t| self.model.transitions.iter().any(|x| t.contains(&x.to)))
@@ -85,13 +85,13 @@ impl<'a> Builder<'a> {
         None
     }
 
-    pub(super) fn transition(&mut self, t: &'a ast::Transition, scope: &Scope) {
+    pub(in crate::model) fn transition(&mut self, t: &'a ast::Transition, scope: &Scope) {
         let from = self.type_named(&t.from);
         let to = self.type_named(&t.to);
         let (Some(from), Some(to)) = (from, to) else {
             return;
         };
-        let name = super::resolve::qualified_name(scope, &t.name.name);
+        let name = super::qualified_name(scope, &t.name.name);
         if self.model.transitions.iter().any(|x| x.name == name) {
             self.error(
                 Diagnostic::new(
