@@ -13,6 +13,7 @@ mod groups;
 mod params;
 mod placement;
 mod props;
+mod readers;
 mod resolve;
 mod scene;
 mod select;
