@@ -56,10 +56,16 @@ fn run(path: &std::path::Path) -> Value {
             )
         })
         .collect();
+    let mut energy = json!({ "kinetic": e.kinetic, "pair": e.pair, "bond": e.bond, "angle": e.angle, "tether": e.tether });
+    // Only scenes with dihedrals record their energy, so that the goldens
+    // written before dihedrals existed stay as they were.
+    if !m.dihedrals.is_empty() {
+        energy["dihedral"] = json!(e.dihedral);
+    }
     json!({
         "scene": name,
         "steps": steps,
-        "energy": { "kinetic": e.kinetic, "pair": e.pair, "bond": e.bond, "angle": e.angle, "tether": e.tether },
+        "energy": energy,
         "centroid": centroid,
         "signals": signals,
     })
