@@ -234,11 +234,14 @@ impl miette::Diagnostic for Rendered {
 #[derive(Debug, Default)]
 pub struct Sink {
     diagnostics: Vec<Diagnostic>,
+    /// Every push, duplicates included.
+    pushed: usize,
 }
 
 impl Sink {
     /// Record a diagnostic.
     pub fn push(&mut self, d: Diagnostic) {
+        self.pushed += 1;
         // The same problem reached twice (e.g. through two instances of one
         // component) is reported once.
         if !self
@@ -253,6 +256,12 @@ impl Sink {
     /// Whether anything was recorded.
     pub fn is_empty(&self) -> bool {
         self.diagnostics.is_empty()
+    }
+
+    /// How many diagnostics were pushed so far, duplicates included: a
+    /// reader compares two counts to know whether it reported anything.
+    pub fn pushed(&self) -> usize {
+        self.pushed
     }
 
     /// Number recorded.

@@ -129,6 +129,8 @@ pub(super) struct Props<'a> {
     body: &'a Body,
     used: Vec<bool>,
     known: Vec<&'static str>,
+    /// The builder's count of diagnostics when this block was first read.
+    errors_before: Option<usize>,
     /// What the block is, for messages (`ring`, `scene`, …).
     pub what: String,
 }
@@ -140,6 +142,7 @@ impl<'a> Props<'a> {
             body,
             used: vec![false; body.entries.len()],
             known: known.to_vec(),
+            errors_before: None,
             what: what.into(),
         }
     }
@@ -150,6 +153,7 @@ impl<'a> Props<'a> {
 
     /// The property `key`, if present. A second one is an error.
     pub fn get(&mut self, b: &mut Builder, key: &'static str) -> Option<&'a Property> {
+        self.errors_before.get_or_insert(b.sink.pushed());
         debug_assert!(
             self.known.contains(&key),
             "`{key}` is read but not listed for {}",
@@ -243,6 +247,9 @@ impl<'a> Props<'a> {
     /// are not reported again.
     pub fn finish(self, b: &mut Builder) {
         let keys: Vec<&str> = self.known.iter().copied().filter(|k| *k != "=").collect();
+        // A block read without an error has read every key it accepts; one
+        // left over is accepted but means nothing where it stands.
+        let clean = self.errors_before == Some(b.sink.pushed());
         for (i, e) in self.body.entries.iter().enumerate() {
             if self.used[i] {
                 continue;
@@ -263,7 +270,23 @@ impl<'a> Props<'a> {
                     b.error(wrong_form(&bl.kind.name, bl.kind.span, &self.what, false));
                     continue;
                 }
-                Entry::Property(p) if self.known.contains(&p.key.name.as_str()) => continue,
+                Entry::Property(p) if self.known.contains(&p.key.name.as_str()) => {
+                    if clean {
+                        b.error(
+                            Diagnostic::new(
+                                Code::PropertyConflict,
+                                p.key.span,
+                                format!("`{}` has no effect in this {}", p.key.name, self.what),
+                            )
+                            .label("not read")
+                            .help(format!(
+                                "remove `{}`: with the other entries of this {} it does not apply",
+                                p.key.name, self.what
+                            )),
+                        );
+                    }
+                    continue;
+                }
                 Entry::Block(bl) if self.known.contains(&bl.kind.name.as_str()) => continue,
                 Entry::Assign(_) if self.known.contains(&"=") => continue,
                 Entry::Property(p) => (&p.key.name, p.key.span),
@@ -350,4 +373,48 @@ fn list(keys: &[&str]) -> String {
         .map(|s| format!("`{s}`"))
         .collect::<Vec<_>>()
         .join(", ")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::diagnostics::Sources;
+    use crate::syntax::ast::Item;
+
+    /// The body of `type t { … }` in `text`.
+    fn body(text: &str) -> (Sources, crate::syntax::ast::File) {
+        let mut sources = Sources::new();
+        let id = sources.add("t.dmp".into(), "t.dmp".into(), text);
+        let file = crate::syntax::parse(text, id).expect("parses");
+        (sources, file)
+    }
+
+    #[test]
+    fn an_accepted_key_a_clean_reader_leaves_unread_is_reported() {
+        let (sources, file) = body("type t { mass 1 kg; radius 1 um }");
+        let Item::Type(t) = &file.items[0] else {
+            panic!("a type");
+        };
+        let read = |keys: &[&'static str]| {
+            let mut b = Builder::new(&sources, Default::default());
+            let mut p = Props::new(&t.body, "type", &["mass", "radius"]);
+            for k in keys {
+                p.get(&mut b, k);
+            }
+            p.finish(&mut b);
+            b.sink.into_sorted()
+        };
+        // Both read: nothing to say.
+        assert!(read(&["mass", "radius"]).is_empty());
+        // `radius` accepted but never read, and no error in the block: it
+        // is reported, not silently dropped.
+        let d = read(&["mass"]);
+        assert_eq!(d.len(), 1, "{d:?}");
+        assert_eq!(d[0].code, Code::PropertyConflict);
+        assert!(
+            d[0].message.contains("`radius` has no effect"),
+            "{}",
+            d[0].message
+        );
+    }
 }
