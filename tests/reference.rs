@@ -1,5 +1,6 @@
 //! The language reference (`grammar/README.md`) lists, for every registered
-//! potential, the table the registry gives: its keyword, formula and keys.
+//! potential, the table the registry gives: its keyword, formula and keys;
+//! and the registered sensor quantities with their units.
 //! Each table stands between `<!-- registry:KIND -->` and
 //! `<!-- /registry:KIND -->`; `DMP_BLESS=1 cargo test --test reference`
 //! rewrites them from the registry, to be reviewed in the diff.

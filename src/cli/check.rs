@@ -176,13 +176,7 @@ pub fn summary(file: &str, m: &Model) -> String {
             s,
             "  sensor     {}: {} of {} particles, {} channels, {frames} every {} from {}{}",
             x.name,
-            match &x.quantity {
-                crate::model::SensorQuantity::Property(p) => p.clone(),
-                q => format!("{q:?}")
-                    .to_lowercase()
-                    .replace("tetherforce", "tether_force")
-                    .replace("kineticenergy", "kinetic_energy"),
-            },
+            x.quantity.name(),
             x.of.len(),
             x.channels,
             si(x.every, Dimension::TIME),

@@ -5,6 +5,7 @@ use crate::model::{Reduce, Sampling, Sensor, SensorComponent, SensorQuantity};
 
 use super::error::EngineError;
 use super::state::State;
+use crate::potentials::quantities::Reading;
 use crate::potentials::vector::V3;
 
 /// The frames a sensor has recorded.
@@ -79,10 +80,7 @@ impl Recorder {
             SensorComponent::Z => vec!["z"],
             SensorComponent::Magnitude => vec!["norm"],
         };
-        let scalar = matches!(
-            sensor.quantity,
-            SensorQuantity::KineticEnergy | SensorQuantity::Property(_)
-        );
+        let scalar = !sensor.quantity.vector();
         let who: Vec<String> = match sensor.reduce {
             Reduce::None => sensor.of.iter().map(|i| format!("p{i}")).collect(),
             Reduce::Sum => vec!["sum".into()],
@@ -213,29 +211,18 @@ impl Recorder {
     /// Append one step's values, channel by channel, to `out`.
     fn sample(&self, state: &State, dim: usize, out: &mut Vec<f64>) {
         let s = &self.sensor;
-        let vector = |i: usize| -> V3 {
+        let view = state.particles();
+        let read = |i: usize| -> Reading {
             match s.quantity {
-                SensorQuantity::Position => state.pos[i],
-                SensorQuantity::Velocity => state.vel[i],
-                SensorQuantity::Force => state.force[i],
-                SensorQuantity::TetherForce => state.tether_force[i],
-                _ => [0.0; 3],
-            }
-        };
-        let scalar = |i: usize| -> f64 {
-            match s.quantity {
-                SensorQuantity::KineticEnergy => {
-                    let v = state.vel[i];
-                    0.5 * state.mass[i] * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
+                SensorQuantity::Builtin(q) => q.read(&view, i),
+                SensorQuantity::Property(_) => {
+                    Reading::Scalar(self.column.map_or(f64::NAN, |c| state.props[c][i]))
                 }
-                SensorQuantity::Property(_) => self.column.map_or(f64::NAN, |c| state.props[c][i]),
-                _ => 0.0,
             }
         };
-        let is_scalar = matches!(
-            s.quantity,
-            SensorQuantity::KineticEnergy | SensorQuantity::Property(_)
-        );
+        let vector = |i: usize| read(i).vector();
+        let scalar = |i: usize| read(i).scalar();
+        let is_scalar = !s.quantity.vector();
         let comps = |v: V3, out: &mut Vec<f64>| match s.component {
             SensorComponent::All => out.extend_from_slice(&v[..dim]),
             SensorComponent::X => out.push(v[0]),

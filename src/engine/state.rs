@@ -2,6 +2,7 @@
 
 use crate::model::{FixStyle, Model, Selection};
 
+use crate::potentials::quantities::Particles;
 use crate::potentials::vector::V3;
 
 /// Per-particle arrays. Index `i` is the same particle everywhere and the
@@ -165,5 +166,64 @@ impl State {
     /// Whether there are none.
     pub fn is_empty(&self) -> bool {
         self.pos.is_empty()
+    }
+
+    /// What the sensor quantities read: the arrays borrowed, not copied.
+    #[inline]
+    pub fn particles(&self) -> Particles<'_> {
+        Particles {
+            pos: &self.pos,
+            vel: &self.vel,
+            force: &self.force,
+            tether_force: &self.tether_force,
+            mass: &self.mass,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::potentials::quantities::{Quantity, Reading};
+
+    #[test]
+    fn the_sensors_view_borrows_the_state_and_reads_it() {
+        let model = crate::model::load_str(
+            "v.dmp",
+            "scene s { dimension 2; timestep 1 us; steps 1 }\n\
+             type bead { mass 2e-12 kg; radius 1 um }\n\
+             particle a { at (1 um, 2 um); velocity (3 mm/s, 4 mm/s); type bead }\n\
+             particle b { at (5 um, 0 um); type bead }",
+        )
+        .unwrap()
+        .nominal()
+        .unwrap();
+        let mut state = State::new(&model);
+        state.force[1] = [1e-9, -2e-9, 0.0];
+        let p = state.particles();
+        // The same memory, nothing copied.
+        assert!(std::ptr::eq(p.pos, state.pos.as_slice()));
+        assert!(std::ptr::eq(p.vel, state.vel.as_slice()));
+        assert!(std::ptr::eq(p.force, state.force.as_slice()));
+        assert!(std::ptr::eq(p.tether_force, state.tether_force.as_slice()));
+        assert!(std::ptr::eq(p.mass, state.mass.as_slice()));
+        let read = |q, i| Quantity::read(q, &p, i);
+        assert_eq!(
+            read(Quantity::Position, 0),
+            Reading::Vector([1e-6, 2e-6, 0.0])
+        );
+        assert_eq!(
+            read(Quantity::Velocity, 0),
+            Reading::Vector([3e-3, 4e-3, 0.0])
+        );
+        assert_eq!(
+            read(Quantity::Force, 1),
+            Reading::Vector([1e-9, -2e-9, 0.0])
+        );
+        assert_eq!(read(Quantity::TetherForce, 1), Reading::Vector([0.0; 3]));
+        // ½ · 2e-12 kg · (5 mm/s)² = 2.5e-17 J.
+        let ke = read(Quantity::KineticEnergy, 0).scalar();
+        assert!((ke - 2.5e-17).abs() < 1e-30, "{ke:e}");
+        assert_eq!(read(Quantity::KineticEnergy, 1), Reading::Scalar(0.0));
     }
 }

@@ -11,6 +11,9 @@
 //! test) and the finite-difference test that every entry passes. The hot
 //! loops match on the enum, so dispatch is static and inlined.
 //!
+//! The sensor quantities (`record position`) are a registry of the same
+//! kind in [`quantities`]: one file each, one line in its list.
+//!
 //! Adding a potential: write `pair/morse.rs` with a struct implementing
 //! [`pair::CentralPair`], and add one line `Morse(morse::Morse),` to the
 //! list in `pair/mod.rs`. See `ARCHITECTURE.md`.
@@ -21,6 +24,7 @@ pub mod dihedral;
 pub mod fixes;
 pub mod pair;
 pub mod param;
+pub mod quantities;
 pub mod reference;
 pub mod vector;
 

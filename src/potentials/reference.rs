@@ -1,4 +1,5 @@
-//! The language reference's tables of registered potentials, written from
+//! The language reference's tables of registered potentials (and sensor
+//! quantities), written from
 //! the registries so that the reference cannot drift from what the model
 //! accepts. `tests/reference.rs` checks that `grammar/README.md` holds them
 //! verbatim (and rewrites them with `DMP_BLESS=1`).
@@ -8,6 +9,7 @@ use super::bond::{self, Bond};
 use super::dihedral::Dihedral;
 use super::fixes::Fix;
 use super::pair::Pair;
+use super::quantities::Quantity;
 use super::{Default, Entry, Param, Range};
 use crate::units::format_quantity;
 
@@ -38,7 +40,27 @@ pub fn tables() -> Vec<(&'static str, String)> {
         ),
         ("pair", family("pair", Pair::REGISTRY, "")),
         ("fix", family("fix", Fix::REGISTRY, "")),
+        ("quantity", quantities()),
     ]
+}
+
+/// The table of sensor quantities (`record NAME`).
+fn quantities() -> String {
+    let mut s = String::from("| `record` | reads | unit | kind |\n|---|---|---|---|\n");
+    for e in Quantity::REGISTRY {
+        let kind = if e.vector {
+            "vector: `component` applies"
+        } else {
+            "scalar"
+        };
+        s += &format!(
+            "| `{}` | {} | {} | {kind} |\n",
+            e.name,
+            e.doc,
+            e.dimension.unit()
+        );
+    }
+    s + "\n"
 }
 
 fn family<T>(kind: &str, registry: &'static [Entry<T>], rest: &str) -> String {

@@ -20,24 +20,15 @@ impl<'a> Builder<'a> {
                 ExprKind::Path(path) => path.as_name().map(|n| n.name.clone()),
                 _ => None,
             };
-            let builtin = [
-                "position",
-                "velocity",
-                "force",
-                "tether_force",
-                "kinetic_energy",
-            ];
+            if let Some(q) = word.as_deref().and_then(Quantity::find) {
+                return Some(SensorQuantity::Builtin(q));
+            }
             match word.as_deref() {
-                Some("position") => Some(SensorQuantity::Position),
-                Some("velocity") => Some(SensorQuantity::Velocity),
-                Some("force") => Some(SensorQuantity::Force),
-                Some("tether_force") => Some(SensorQuantity::TetherForce),
-                Some("kinetic_energy") => Some(SensorQuantity::KineticEnergy),
                 Some(w) if self.particles.properties.iter().any(|c| c.name == w) => {
                     Some(SensorQuantity::Property(w.to_string()))
                 }
                 _ => {
-                    let mut names: Vec<String> = builtin.iter().map(|s| s.to_string()).collect();
+                    let mut names: Vec<String> = Quantity::names().map(String::from).collect();
                     names.extend(self.particles.properties.iter().map(|c| c.name.clone()));
                     let w = word.unwrap_or_default();
                     let help = did_you_mean(&w, names.iter().map(|s| s.as_str()), || {
@@ -73,15 +64,7 @@ impl<'a> Builder<'a> {
             Some(t) => self.prop_positive(t, Dimension::TIME, false, scope),
             None => Some(0.0),
         };
-        let vector = matches!(
-            quantity,
-            Some(
-                SensorQuantity::Position
-                    | SensorQuantity::Velocity
-                    | SensorQuantity::Force
-                    | SensorQuantity::TetherForce
-            )
-        );
+        let vector = quantity.as_ref().is_some_and(SensorQuantity::vector);
         let component = match p.get(self, "component") {
             Some(c) if vector => match self.prop_keyword(c, &["x", "y", "z", "magnitude", "all"]) {
                 Some("x") => Some(SensorComponent::X),
@@ -182,10 +165,7 @@ impl<'a> Builder<'a> {
             }
         }
         let dimension = match &quantity {
-            SensorQuantity::Position => Dimension::LENGTH,
-            SensorQuantity::Velocity => Dimension::VELOCITY,
-            SensorQuantity::Force | SensorQuantity::TetherForce => Dimension::FORCE,
-            SensorQuantity::KineticEnergy => Dimension::ENERGY,
+            SensorQuantity::Builtin(q) => q.dimension(),
             SensorQuantity::Property(n) => self
                 .particles
                 .properties

@@ -3,23 +3,33 @@
 use serde::{Deserialize, Serialize};
 
 use super::*;
+pub use crate::potentials::quantities::Quantity;
 
 /// What a sensor reads.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum SensorQuantity {
-    /// Position, m.
-    Position,
-    /// Velocity, m/s.
-    Velocity,
-    /// Total force, N.
-    Force,
-    /// Force of the tether fixes acting on the particle, N.
-    TetherForce,
-    /// Kinetic energy, J.
-    KineticEnergy,
-    /// A declared per-particle property.
+    /// A declared per-particle property, in the unit of its declaration.
     Property(String),
+    /// A registered quantity ([`Quantity::REGISTRY`]), SI.
+    #[serde(untagged)]
+    Builtin(Quantity),
+}
+
+impl SensorQuantity {
+    /// The keyword after `record`: the quantity's or the property's name.
+    pub fn name(&self) -> &str {
+        match self {
+            SensorQuantity::Builtin(q) => q.name(),
+            SensorQuantity::Property(p) => p,
+        }
+    }
+
+    /// Whether it is a vector (a sensor's `component` applies); a property
+    /// is a scalar.
+    pub fn vector(&self) -> bool {
+        matches!(self, SensorQuantity::Builtin(q) if q.vector())
+    }
 }
 
 /// Which part of a vector quantity is recorded.
