@@ -71,6 +71,15 @@ fix drag { on beads; gamma 2e-9 kg/s }
             }
         }
     }
+    // And every registered quantity, both ways of sampling.
+    for name in dmp::potentials::quantities::Quantity::names() {
+        for sample in ["instant", "mean"] {
+            text.push_str(&format!(
+                "sensor s{k} {{ record {name}; of beads; reduce sum; sample {sample}; every 10 us }}\n"
+            ));
+            k += 1;
+        }
+    }
     let src = model::load_str("alloc.dmp", &text).unwrap_or_else(|e| panic!("{:?}", e.1));
     let m = src
         .build(&Realization::default())
