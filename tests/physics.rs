@@ -321,6 +321,47 @@ fn a_mean_sensor_averages_the_steps_of_each_frame_interval() {
     }
 }
 
+#[test]
+fn displacement_is_the_tethers_offset_across_a_periodic_boundary() {
+    // A bead tethered at x0 = 9.5 um in a 10 um periodic box, launched at
+    // 1 mm/s: it oscillates as x − x0 = (v/ω) sin ωt, amplitude 3.16 um
+    // (ω = sqrt(k/m) = 316 rad/s), so it crosses the boundary and comes
+    // back while its position wraps. The displacement is the minimum
+    // image, continuous through the crossing, and the tether's force is
+    // exactly −k times it.
+    let m = model(
+        "scene s { dimension 2; x 0 um .. 10 um, periodic; y 0 um .. 10 um, periodic; timestep 1 us; steps 8000 }\n\
+         type bead { mass 1e-11 kg }\n\
+         particle p { at (9.5 um, 5 um); type bead; velocity (1 mm/s, 0 mm/s) }\n\
+         fix tether t { on p; k 1e-6 N/m }\n\
+         sensor d { record displacement; of p; component all; every 100 us }\n\
+         sensor f { record tether_force; of p; component all; every 100 us }\n\
+         sensor x { record position; of p; component x; every 100 us }",
+    );
+    let mut s = sim(&m);
+    s.run(|_| {}).unwrap();
+    let sig: Vec<_> = s.signals().collect();
+    let (d, f, x) = (&sig[0], &sig[1], &sig[2]);
+    assert_eq!(d.channels, ["p0.x", "p0.y"]);
+    assert_eq!(d.frames(), 81);
+    let omega = (1e-6f64 / 1e-11).sqrt();
+    let mut wrapped = false;
+    for k in 0..d.frames() {
+        let (dx, dy) = (d.values[2 * k], d.values[2 * k + 1]);
+        // Exactly (a recorded 0 is +0, the sum starting from it).
+        assert_eq!(f.values[2 * k], -1e-6 * dx, "frame {k}");
+        assert_eq!(f.values[2 * k + 1], -1e-6 * dy);
+        let want = 1e-3 / omega * (omega * d.times[k]).sin();
+        assert!(
+            (dx - want).abs() < 1e-3 * 1e-3 / omega,
+            "frame {k}: {dx:e} against {want:e}"
+        );
+        assert_eq!(dy, 0.0);
+        wrapped |= x.values[k] < 5e-6;
+    }
+    assert!(wrapped, "the bead crossed the boundary");
+}
+
 /// A twisted 3-D chain of 16 beads with bonds, angles and both dihedral
 /// styles, set moving.
 fn twisted_chain(steps: u64, dt_us: f64) -> String {

@@ -39,6 +39,18 @@ impl Geometry {
         g
     }
 
+    /// The length of each periodic axis, m; 0 on the others (what the
+    /// sensors' `displacement` folds by, as [`Self::delta`] does).
+    pub fn periods(&self) -> V3 {
+        let mut p = [0.0; 3];
+        for (k, pk) in p.iter_mut().enumerate() {
+            if self.periodic[k] {
+                *pk = self.len(k);
+            }
+        }
+        p
+    }
+
     /// Length of a periodic axis.
     #[inline]
     fn len(&self, a: usize) -> f64 {

@@ -326,7 +326,7 @@ impl Simulation {
     fn record(&mut self) -> Result<(), EngineError> {
         let t = self.time();
         for r in &mut self.recorders {
-            r.observe(self.step, &self.state, t, self.dim)?;
+            r.observe(self.step, &self.state, &self.geom, t, self.dim)?;
         }
         // A network fires once, as soon as its sensor is complete.
         let mut fired = Vec::new();

@@ -4,6 +4,7 @@ use crate::limit::{MAX_SENSOR_VALUES, SENSOR_RESERVE_VALUES};
 use crate::model::{Reduce, Sampling, Sensor, SensorComponent, SensorQuantity};
 
 use super::error::EngineError;
+use super::geometry::Geometry;
 use super::state::State;
 use crate::potentials::quantities::Reading;
 use crate::potentials::vector::V3;
@@ -162,13 +163,15 @@ impl Recorder {
         grown.map_err(|e| full(self, e.to_string()))
     }
 
-    /// Observe step `n` (at `time`): record a frame if one is due; for
+    /// Observe step `n` (at `time`) of `state` in the box `geom`: record a
+    /// frame if one is due; for
     /// `sample mean`, add the step to the current frame's interval first.
     /// Allocates nothing while the frames fit the reserve ([`Self::new`]).
     pub fn observe(
         &mut self,
         n: u64,
         state: &State,
+        geom: &Geometry,
         time: f64,
         dim: usize,
     ) -> Result<(), EngineError> {
@@ -178,7 +181,7 @@ impl Recorder {
                     self.room(n)?;
                     self.signal.times.push(time);
                     let mut out = std::mem::take(&mut self.signal.values);
-                    self.sample(state, dim, &mut out);
+                    self.sample(state, geom, dim, &mut out);
                     self.signal.values = out;
                 }
             }
@@ -189,7 +192,7 @@ impl Recorder {
                 }
                 let mut scratch = std::mem::take(&mut self.scratch);
                 scratch.clear();
-                self.sample(state, dim, &mut scratch);
+                self.sample(state, geom, dim, &mut scratch);
                 for (a, v) in self.acc.iter_mut().zip(&scratch) {
                     *a += v;
                 }
@@ -209,9 +212,9 @@ impl Recorder {
     }
 
     /// Append one step's values, channel by channel, to `out`.
-    fn sample(&self, state: &State, dim: usize, out: &mut Vec<f64>) {
+    fn sample(&self, state: &State, geom: &Geometry, dim: usize, out: &mut Vec<f64>) {
         let s = &self.sensor;
-        let view = state.particles();
+        let view = state.particles(geom.periods());
         let read = |i: usize| -> Reading {
             match s.quantity {
                 SensorQuantity::Builtin(q) => q.read(&view, i),

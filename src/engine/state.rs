@@ -168,15 +168,19 @@ impl State {
         self.pos.is_empty()
     }
 
-    /// What the sensor quantities read: the arrays borrowed, not copied.
+    /// What the sensor quantities read: the arrays borrowed, not copied;
+    /// `period` is the length of each periodic axis of the box, m (0 on
+    /// the others: [`super::geometry::Geometry::periods`]).
     #[inline]
-    pub fn particles(&self) -> Particles<'_> {
+    pub fn particles(&self, period: V3) -> Particles<'_> {
         Particles {
             pos: &self.pos,
             vel: &self.vel,
             force: &self.force,
             tether_force: &self.tether_force,
             mass: &self.mass,
+            pos0: &self.pos0,
+            period,
         }
     }
 }
@@ -200,13 +204,14 @@ mod tests {
         .unwrap();
         let mut state = State::new(&model);
         state.force[1] = [1e-9, -2e-9, 0.0];
-        let p = state.particles();
+        let p = state.particles([0.0; 3]);
         // The same memory, nothing copied.
         assert!(std::ptr::eq(p.pos, state.pos.as_slice()));
         assert!(std::ptr::eq(p.vel, state.vel.as_slice()));
         assert!(std::ptr::eq(p.force, state.force.as_slice()));
         assert!(std::ptr::eq(p.tether_force, state.tether_force.as_slice()));
         assert!(std::ptr::eq(p.mass, state.mass.as_slice()));
+        assert!(std::ptr::eq(p.pos0, state.pos0.as_slice()));
         let read = |q, i| Quantity::read(q, &p, i);
         assert_eq!(
             read(Quantity::Position, 0),
@@ -225,5 +230,6 @@ mod tests {
         let ke = read(Quantity::KineticEnergy, 0).scalar();
         assert!((ke - 2.5e-17).abs() < 1e-30, "{ke:e}");
         assert_eq!(read(Quantity::KineticEnergy, 1), Reading::Scalar(0.0));
+        assert_eq!(read(Quantity::Displacement, 0), Reading::Vector([0.0; 3]));
     }
 }

@@ -38,6 +38,10 @@ pub struct Particles<'a> {
     pub tether_force: &'a [V3],
     /// Masses, kg.
     pub mass: &'a [f64],
+    /// Positions at the start of the run (the tethers' anchors), m.
+    pub pos0: &'a [V3],
+    /// Length of each periodic axis, m; 0 on an axis that does not wrap.
+    pub period: [f64; 3],
 }
 
 /// One particle's value of a quantity, SI.
@@ -169,6 +173,7 @@ quantities! {
     Force(force::Force),
     TetherForce(tether_force::TetherForce),
     KineticEnergy(kinetic_energy::KineticEnergy),
+    Displacement(displacement::Displacement),
 }
 
 impl Quantity {
@@ -222,6 +227,8 @@ mod tests {
         force: Vec<V3>,
         tether_force: Vec<V3>,
         mass: Vec<f64>,
+        pos0: Vec<V3>,
+        period: [f64; 3],
     }
 
     impl Arrays {
@@ -232,6 +239,8 @@ mod tests {
                 force: vec![[1e-9, 0.0, 2e-9], [-3e-9, 1e-9, 0.0], [0.0; 3]],
                 tether_force: vec![[0.0; 3], [5e-10, -5e-10, 0.0], [1e-10, 0.0, 0.0]],
                 mass: vec![2e-12, 1e-12, 4e-12],
+                pos0: vec![[0.0; 3], [1e-6, 1e-6, 1e-6], [5e-6, -4e-6, 0.0]],
+                period: [30e-6, 0.0, 0.0],
             }
         }
 
@@ -242,6 +251,8 @@ mod tests {
                 force: &self.force,
                 tether_force: &self.tether_force,
                 mass: &self.mass,
+                pos0: &self.pos0,
+                period: self.period,
             }
         }
 
@@ -256,6 +267,8 @@ mod tests {
                 force: v3(&self.force, m * l / (t * t)),
                 tether_force: v3(&self.tether_force, m * l / (t * t)),
                 mass: self.mass.iter().map(|x| x * m).collect(),
+                pos0: v3(&self.pos0, l),
+                period: self.period.map(|x| x * l),
             }
         }
     }
@@ -334,7 +347,29 @@ mod tests {
             let v = a.vel[i];
             let ke = 0.5 * a.mass[i] * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
             assert_eq!(read(Quantity::KineticEnergy), Reading::Scalar(ke));
+            let d = |k: usize| a.pos[i][k] - a.pos0[i][k];
+            if i != 2 {
+                let want = [d(0), d(1), d(2)];
+                assert_eq!(read(Quantity::Displacement), Reading::Vector(want));
+            }
         }
+        // Particle 2 moved −10 um along x, less than half the periodic x
+        // axis (30 um): kept. Past half, it is the image the other way.
+        assert_eq!(
+            Quantity::Displacement.read(&p, 2),
+            Reading::Vector([-10e-6, 8e-6, 0.0])
+        );
+        let mut b = Arrays::new();
+        b.pos[2][0] = -11e-6;
+        let x = Quantity::Displacement.read(&b.view(), 2).vector()[0];
+        assert!(
+            (x - 14e-6).abs() < 1e-20,
+            "{x:e}: −16 um is +14 um in a 30 um box"
+        );
+        // Along y, which does not wrap, nothing is folded.
+        b.pos[2][1] = 40e-6;
+        let y = Quantity::Displacement.read(&b.view(), 2).vector()[1];
+        assert_eq!(y, 40e-6 - -4e-6);
         // ½ m v² by hand: 2e-12 kg at 5 mm/s.
         let ke = Quantity::KineticEnergy.read(&p, 0).scalar();
         assert!((ke - 2.5e-17).abs() < 1e-30, "{ke:e}");
