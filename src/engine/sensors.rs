@@ -4,7 +4,9 @@ use crate::limit::{MAX_SENSOR_VALUES, SENSOR_RESERVE_VALUES};
 use crate::model::{Reduce, Sampling, Sensor, SensorComponent, SensorQuantity};
 
 use super::error::EngineError;
+use super::geometry::Geometry;
 use super::state::State;
+use crate::potentials::quantities::Reading;
 use crate::potentials::vector::V3;
 
 /// The frames a sensor has recorded.
@@ -79,10 +81,7 @@ impl Recorder {
             SensorComponent::Z => vec!["z"],
             SensorComponent::Magnitude => vec!["norm"],
         };
-        let scalar = matches!(
-            sensor.quantity,
-            SensorQuantity::KineticEnergy | SensorQuantity::Property(_)
-        );
+        let scalar = !sensor.quantity.vector();
         let who: Vec<String> = match sensor.reduce {
             Reduce::None => sensor.of.iter().map(|i| format!("p{i}")).collect(),
             Reduce::Sum => vec!["sum".into()],
@@ -164,13 +163,15 @@ impl Recorder {
         grown.map_err(|e| full(self, e.to_string()))
     }
 
-    /// Observe step `n` (at `time`): record a frame if one is due; for
+    /// Observe step `n` (at `time`) of `state` in the box `geom`: record a
+    /// frame if one is due; for
     /// `sample mean`, add the step to the current frame's interval first.
     /// Allocates nothing while the frames fit the reserve ([`Self::new`]).
     pub fn observe(
         &mut self,
         n: u64,
         state: &State,
+        geom: &Geometry,
         time: f64,
         dim: usize,
     ) -> Result<(), EngineError> {
@@ -180,7 +181,7 @@ impl Recorder {
                     self.room(n)?;
                     self.signal.times.push(time);
                     let mut out = std::mem::take(&mut self.signal.values);
-                    self.sample(state, dim, &mut out);
+                    self.sample(state, geom, dim, &mut out);
                     self.signal.values = out;
                 }
             }
@@ -191,7 +192,7 @@ impl Recorder {
                 }
                 let mut scratch = std::mem::take(&mut self.scratch);
                 scratch.clear();
-                self.sample(state, dim, &mut scratch);
+                self.sample(state, geom, dim, &mut scratch);
                 for (a, v) in self.acc.iter_mut().zip(&scratch) {
                     *a += v;
                 }
@@ -211,31 +212,20 @@ impl Recorder {
     }
 
     /// Append one step's values, channel by channel, to `out`.
-    fn sample(&self, state: &State, dim: usize, out: &mut Vec<f64>) {
+    fn sample(&self, state: &State, geom: &Geometry, dim: usize, out: &mut Vec<f64>) {
         let s = &self.sensor;
-        let vector = |i: usize| -> V3 {
+        let view = state.particles(geom.periods());
+        let read = |i: usize| -> Reading {
             match s.quantity {
-                SensorQuantity::Position => state.pos[i],
-                SensorQuantity::Velocity => state.vel[i],
-                SensorQuantity::Force => state.force[i],
-                SensorQuantity::TetherForce => state.tether_force[i],
-                _ => [0.0; 3],
-            }
-        };
-        let scalar = |i: usize| -> f64 {
-            match s.quantity {
-                SensorQuantity::KineticEnergy => {
-                    let v = state.vel[i];
-                    0.5 * state.mass[i] * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
+                SensorQuantity::Builtin(q) => q.read(&view, i),
+                SensorQuantity::Property(_) => {
+                    Reading::Scalar(self.column.map_or(f64::NAN, |c| state.props[c][i]))
                 }
-                SensorQuantity::Property(_) => self.column.map_or(f64::NAN, |c| state.props[c][i]),
-                _ => 0.0,
             }
         };
-        let is_scalar = matches!(
-            s.quantity,
-            SensorQuantity::KineticEnergy | SensorQuantity::Property(_)
-        );
+        let vector = |i: usize| read(i).vector();
+        let scalar = |i: usize| read(i).scalar();
+        let is_scalar = !s.quantity.vector();
         let comps = |v: V3, out: &mut Vec<f64>| match s.component {
             SensorComponent::All => out.extend_from_slice(&v[..dim]),
             SensorComponent::X => out.push(v[0]),
