@@ -9,7 +9,6 @@
 //! [`MAX_STEP_FRACTION`] of it in a single step jumps over the forces that
 //! should have stopped it.
 
-use super::geometry::Geometry;
 use crate::potentials::vector::V3;
 
 /// Largest move of one particle in one step, as a fraction of the scene's
@@ -48,32 +47,31 @@ impl StepGuard {
         })
     }
 
-    /// The first mobile particle (in index order, so the same on any thread
-    /// count) that moved more than the limit from `old` to `pos`, measured
-    /// by the minimum image. Allocates nothing.
-    pub fn check(
-        &mut self,
-        old: &[V3],
-        pos: &[V3],
-        mobile: &[u32],
-        geom: &Geometry,
-    ) -> Option<Jump> {
-        let limit2 = self.limit * self.limit;
+    /// The first mobile particle whose step, its speed times `dt` (m),
+    /// exceeds the limit, if any; updates [`Self::worst`]. The speed rather
+    /// than the difference of positions: it needs no minimum image (this
+    /// runs every step, over every mobile particle), and a step of a stable
+    /// run is its velocity times dt to within dt²F/m, while a blow-up makes
+    /// both huge.
+    pub fn check(&mut self, vel: &[V3], mobile: &[u32], dt: f64) -> Option<Jump> {
+        let limit2 = self.limit * self.limit / (dt * dt);
         let mut worst2: f64 = 0.0;
         for &i in mobile {
-            let i = i as usize;
-            let d = geom.delta(pos[i], old[i]);
-            let r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-            worst2 = worst2.max(r2);
-            if r2 > limit2 {
-                self.worst = self.worst.max(r2.sqrt() / self.range);
-                return Some(Jump {
-                    particle: i,
-                    moved: r2.sqrt(),
-                });
-            }
+            let v = vel[i as usize];
+            let v2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+            worst2 = worst2.max(v2);
         }
-        self.worst = self.worst.max(worst2.sqrt() / self.range);
+        if worst2 > limit2 {
+            let i = mobile.iter().map(|&i| i as usize).find(|&i| {
+                let v = vel[i];
+                v[0] * v[0] + v[1] * v[1] + v[2] * v[2] > limit2
+            })?;
+            let v = vel[i];
+            let moved = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt() * dt;
+            self.worst = self.worst.max(moved / self.range);
+            return Some(Jump { particle: i, moved });
+        }
+        self.worst = self.worst.max(worst2.sqrt() * dt / self.range);
         None
     }
 }
@@ -84,29 +82,19 @@ mod tests {
 
     #[test]
     fn a_move_past_half_the_range_is_caught_and_a_small_one_is_not() {
-        let scene = crate::model::load_str(
-            "g.dmp",
-            "scene s { dimension 2; x 0 um .. 10 um, periodic; y 0 um .. 10 um, periodic; timestep 1 us; steps 1 }",
-        )
-        .unwrap()
-        .nominal()
-        .unwrap()
-        .scene;
-        let geom = Geometry::new(&scene);
         let mut g = StepGuard::new(1e-6).unwrap();
-        let old = [[1e-6, 1e-6, 0.0], [5e-6, 5e-6, 0.0]];
-        let small = [[1.1e-6, 1e-6, 0.0], [5e-6, 5.2e-6, 0.0]];
-        assert_eq!(g.check(&old, &small, &[0, 1], &geom), None);
+        let dt = 1e-3;
+        // 0.1 um and 0.2 um in one step: small moves.
+        let slow = [[1e-4, 0.0, 0.0], [0.0, 2e-4, 0.0]];
+        assert_eq!(g.check(&slow, &[0, 1], dt), None);
         assert!((g.worst - 0.2).abs() < 1e-9, "{}", g.worst);
-        // Across the periodic boundary, 0.2 um is a small move.
-        let wrapped = [[9.9e-6, 1e-6, 0.0], [5e-6, 5e-6, 0.0]];
-        let old2 = [[0.1e-6, 1e-6, 0.0], [5e-6, 5e-6, 0.0]];
-        assert_eq!(g.check(&old2, &wrapped, &[0, 1], &geom), None);
         // 0.6 of the range in one step is a jump, found at that particle.
-        let far = [[1e-6, 1e-6, 0.0], [5.6e-6, 5e-6, 0.0]];
-        let j = g.check(&old, &far, &[0, 1], &geom).expect("caught");
+        let fast = [[1e-4, 0.0, 0.0], [6e-4, 0.0, 0.0]];
+        let j = g.check(&fast, &[0, 1], dt).expect("caught");
         assert_eq!(j.particle, 1);
         assert!((j.moved - 0.6e-6).abs() < 1e-15);
+        // A particle that is not mobile is not looked at.
+        assert_eq!(g.check(&fast, &[0], dt), None);
         assert_eq!(StepGuard::new(0.0).map(|g| g.limit), None);
     }
 }

@@ -538,7 +538,7 @@ impl Simulation {
     fn guard(&mut self) -> Result<(), EngineError> {
         if let Some(g) = &mut self.step_guard {
             let s = &self.state;
-            if let Some(j) = g.check(&self.old, &s.pos, &s.mobile, &self.geom) {
+            if let Some(j) = g.check(&s.vel, &s.mobile, self.dt) {
                 return Err(EngineError::Jump {
                     step: self.step,
                     particle: j.particle,
