@@ -15,31 +15,67 @@ pub use crate::limit::{MAX_EXPR_DEPTH, MAX_NESTING};
 /// the file is not read.
 pub const MAX_SYNTAX_ERRORS: usize = 10;
 
+/// Items are parsed in chunks of about this many bytes, cut at top-level
+/// separators, so that pest's token queue (some 80 bytes per token, a
+/// dozen tokens for `1 um`) is held for one chunk at a time rather than for
+/// the whole file: memory stays a small multiple of the text.
+const CHUNK: usize = 1 << 16;
+
 /// Parse one file's text. On syntax errors, returns their diagnostics: after
 /// each, parsing resumes at the next top-level item, so that one reading
 /// reports the errors of every item (up to [`MAX_SYNTAX_ERRORS`]). A bracket
 /// error stops at once, since it leaves no item boundaries to trust.
 pub fn parse(text: &str, file: FileId) -> Result<File, Vec<Diagnostic>> {
+    parse_in_chunks(text, file, CHUNK)
+}
+
+/// [`parse`], with chunks of at least `size` bytes.
+fn parse_in_chunks(text: &str, file: FileId, size: usize) -> Result<File, Vec<Diagnostic>> {
     check_brackets(text, file).map_err(|d| vec![d])?;
-    let mut pairs = match DmpParser::parse(Rule::file, text) {
-        Ok(p) => p,
-        Err(e) => return Err(recover(syntax_error(e, text, file), text, file)),
-    };
-    let root = pairs.next().expect("the file rule always yields one pair");
     let lower = Lower::new(file);
-    let items = inner(root).map(|p| lower.item(p)).collect();
+    let mut items = Vec::new();
+    for (start, end) in chunks(text, 0, size) {
+        let mut pairs = match DmpParser::parse(Rule::file, &text[start..end]) {
+            Ok(p) => p,
+            Err(e) => {
+                let first = syntax_error(e, start, text, file);
+                return Err(recover(first, text, file, size));
+            }
+        };
+        let root = pairs.next().expect("the file rule always yields one pair");
+        lower.base.set(start);
+        items.extend(inner(root).map(|p| lower.item(p)));
+    }
     lower.finish()?;
     Ok(File { items })
 }
 
-/// After the first error, parse again from the item after the failing one,
-/// with the items before it blanked to spaces (newlines kept), so that
-/// positions stay those of the file; repeat until the rest parses.
-fn recover(first: Diagnostic, text: &str, file: FileId) -> Vec<Diagnostic> {
-    let ends = item_ends(text);
+/// The rest of the text from `from`, in chunks of whole items: `(start,
+/// end)` byte ranges, each ending just after a top-level separator (or at
+/// the end of the text). A chunk parses as a file exactly when its items
+/// parse, so parsing the chunks one by one is parsing the text.
+fn chunks(text: &str, from: usize, size: usize) -> Vec<(usize, usize)> {
+    let mut out = Vec::new();
+    let mut start = from;
+    separators(text, |e, safe| {
+        if safe && e >= start && e + 1 - start >= size {
+            out.push((start, e + 1));
+            start = e + 1;
+        }
+        true
+    });
+    if start < text.len() || out.is_empty() {
+        out.push((start, text.len()));
+    }
+    out
+}
+
+/// After the first error, parse again from the item after the failing one
+/// (as if the items before it were blanked), repeating until the rest
+/// parses.
+fn recover(first: Diagnostic, text: &str, file: FileId, size: usize) -> Vec<Diagnostic> {
     let mut errors = vec![first];
-    let mut blanked = text.as_bytes().to_vec();
-    while errors.len() < MAX_SYNTAX_ERRORS {
+    'errors: while errors.len() < MAX_SYNTAX_ERRORS {
         let at = errors.last().map_or(0, |d| d.span.start as usize);
         // The end of the item that failed (an error at an item's end, such
         // as a missing value before the newline, belongs to that item).
@@ -53,26 +89,28 @@ fn recover(first: Diagnostic, text: &str, file: FileId) -> Vec<Diagnostic> {
                 .next()
                 .is_none_or(|c| c.is_alphabetic() || c == '_' || c == '/')
         };
-        let Some(&end) = ends.iter().find(|&&e| e >= at && starts_item(e)) else {
+        let mut found = None;
+        separators(text, |e, _| {
+            if e >= at && starts_item(e) {
+                found = Some(e);
+                return false;
+            }
+            true
+        });
+        let Some(end) = found else {
             break;
         };
-        for b in &mut blanked[..=end] {
-            if *b != b'\n' && *b != b'\r' {
-                *b = b' ';
-            }
-        }
-        // Only ASCII bytes were written over whole characters' bytes.
-        let rest = String::from_utf8(blanked.clone()).expect("still UTF-8");
-        match DmpParser::parse(Rule::file, &rest) {
-            Ok(_) => break,
-            Err(e) => {
-                let d = syntax_error(e, &rest, file);
+        for (start, stop) in chunks(text, end + 1, size) {
+            if let Err(e) = DmpParser::parse(Rule::file, &text[start..stop]) {
+                let d = syntax_error(e, start, text, file);
                 if (d.span.start as usize) <= end {
-                    break;
+                    break 'errors;
                 }
                 errors.push(d);
+                continue 'errors;
             }
         }
+        break;
     }
     errors
 }
@@ -80,11 +118,25 @@ fn recover(first: Diagnostic, text: &str, file: FileId) -> Vec<Diagnostic> {
 /// Byte offsets of the separators that end top-level items: a newline or
 /// `;` outside every bracket, string and comment, and not continued by a
 /// `\`. Assumes the brackets balance ([`check_brackets`] ran).
+#[cfg(test)]
 fn item_ends(text: &str) -> Vec<usize> {
     let mut ends = Vec::new();
+    separators(text, |e, _| {
+        ends.push(e);
+        true
+    });
+    ends
+}
+
+/// Calls `f` with the byte offset of each separator that ends a top-level
+/// item (see [`item_ends`]) and whether the text can be cut after it: not
+/// when the last token before it is a `,`, which a clause's list continues
+/// past a newline. Stops when `f` returns false.
+fn separators(text: &str, mut f: impl FnMut(usize, bool) -> bool) {
     let mut depth = 0usize;
     let mut chars = text.char_indices().peekable();
     let mut continued = false;
+    let mut comma = false;
     while let Some((i, c)) = chars.next() {
         match c {
             '"' => {
@@ -115,21 +167,25 @@ fn item_ends(text: &str) -> Vec<usize> {
             }
             '(' | '[' | '{' => depth += 1,
             ')' | ']' | '}' => depth = depth.saturating_sub(1),
-            '\n' | ';' if depth == 0 && !continued => ends.push(i),
+            '\n' | ';' if depth == 0 && !continued && !f(i, !comma) => return,
             _ => {}
         }
         if !c.is_whitespace() || c == '\n' {
             continued = c == '\\';
         }
+        // A comment is no token: a `,` before it still continues the list.
+        let comment = c == '/' && matches!(text.as_bytes().get(i + 1), Some(b'/' | b'*'));
+        if !c.is_whitespace() && !comment {
+            comma = c == ',';
+        }
     }
-    ends
 }
 
 /// Parse a lone expression (a `--set` value).
 pub fn parse_expr(text: &str, file: FileId) -> Result<Expr, Diagnostic> {
     check_brackets(text, file)?;
     let mut pairs =
-        DmpParser::parse(Rule::expr_only, text).map_err(|e| syntax_error(e, text, file))?;
+        DmpParser::parse(Rule::expr_only, text).map_err(|e| syntax_error(e, 0, text, file))?;
     let root = pairs
         .next()
         .expect("the expr_only rule always yields one pair");
@@ -297,11 +353,13 @@ fn rule_name(rule: Rule) -> Option<&'static str> {
     })
 }
 
-fn syntax_error(e: pest::error::Error<Rule>, text: &str, file: FileId) -> Diagnostic {
+/// The diagnostic for a pest error in the part of `text` that starts at
+/// byte `base`.
+fn syntax_error(e: pest::error::Error<Rule>, base: usize, text: &str, file: FileId) -> Diagnostic {
     use pest::error::{ErrorVariant, InputLocation};
     let (start, end) = match e.location {
-        InputLocation::Pos(p) => (p, p),
-        InputLocation::Span((a, b)) => (a, b),
+        InputLocation::Pos(p) => (base + p, base + p),
+        InputLocation::Span((a, b)) => (base + a, base + b),
     };
     let (message, label) = match &e.variant {
         ErrorVariant::ParsingError {
@@ -385,6 +443,8 @@ fn join_or(items: &[&str]) -> String {
 
 struct Lower {
     file: FileId,
+    /// Where the text being lowered starts in the file.
+    base: std::cell::Cell<usize>,
     /// Expressions refused for their depth ([`MAX_EXPR_DEPTH`]).
     errors: std::cell::RefCell<Vec<Diagnostic>>,
     /// Whether an enclosing expression's depth was checked already (its
@@ -469,6 +529,7 @@ impl Lower {
     fn new(file: FileId) -> Lower {
         Lower {
             file,
+            base: Default::default(),
             errors: Default::default(),
             checked: Default::default(),
         }
@@ -486,7 +547,8 @@ impl Lower {
 
     fn span(&self, p: &Pair<'_, Rule>) -> Span {
         let s = p.as_span();
-        Span::new(self.file, s.start(), s.end())
+        let base = self.base.get();
+        Span::new(self.file, base + s.start(), base + s.end())
     }
 
     fn ident(&self, p: Pair<'_, Rule>) -> Ident {
@@ -993,7 +1055,49 @@ fn unescape(s: &str) -> String {
 
 #[cfg(test)]
 mod tests {
-    use super::item_ends;
+    use super::{item_ends, parse_in_chunks};
+    use crate::syntax::FileId;
+
+    /// Parsing in chunks cut at every separator that allows it reads the
+    /// same items, and reports the same errors, as parsing the whole text
+    /// at once: on every shipped and bad scene, and on text made to cut
+    /// in the awkward places (a clause's list continued past a newline
+    /// after its comma, comments, strings, `\r\n`, continued lines, an
+    /// error after the first chunk).
+    #[test]
+    fn parsing_in_chunks_is_parsing_the_whole_text() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        let mut texts = vec![];
+        for dir in ["scenes", "tests/bad"] {
+            let mut files: Vec<_> = std::fs::read_dir(root.join(dir))
+                .unwrap()
+                .map(|e| e.unwrap().path())
+                .filter(|p| p.extension().is_some_and(|x| x == "dmp"))
+                .collect();
+            files.sort();
+            texts.extend(files.iter().map(|f| std::fs::read_to_string(f).unwrap()));
+        }
+        let awkward = "scene s { dimension 2; timestep 1 us; steps 10 }\r\n\
+            type b { mass 1 kg }; type c { mass 2 kg }\n\n\n\
+            line a { from (0 um, 0 um); to (1 um, 0 um); count 3; type b }\n\
+            bond harmonic between a[0], // a comment after the comma\n\
+            \n a[1] { k 1 N/m }\n\
+            bond harmonic between a[1],\n a[2] { k 1 N/m } /* a ; \n comment */\n\
+            param q = 1 um + \\\n 2 um; param r = \"x;\\\"y\"\n";
+        assert!(parse_in_chunks(awkward, FileId(0), 1).is_ok());
+        texts.push(awkward.into());
+        texts.push(format!(
+            "{awkward}param = 1\nparam t = 1 +\n{awkward}bond 2\n"
+        ));
+        texts.push(format!(
+            "{awkward}bond harmonic between a[0],\n\nparam z = 1 um\n"
+        ));
+        for text in &texts {
+            let whole = parse_in_chunks(text, FileId(0), usize::MAX);
+            let cut = parse_in_chunks(text, FileId(0), 1);
+            assert_eq!(format!("{whole:?}"), format!("{cut:?}"), "{text}");
+        }
+    }
 
     #[test]
     fn items_end_at_top_level_separators_only() {
