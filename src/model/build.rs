@@ -15,7 +15,7 @@ use crate::syntax::ast::{self, Expr, Ident, Item, Stmt};
 use crate::syntax::Span;
 
 use super::geometry::Transform;
-use super::groups::{GroupTree, Key};
+use super::groups::{GroupTree, Key, PathIndex};
 use super::params::Params;
 use super::types::*;
 use super::value::Value;
@@ -43,6 +43,23 @@ pub(super) struct Alias<'a> {
     pub state: u8,
 }
 
+/// Indices over the builder's selections and failed groups, kept in step
+/// with the lists (which only grow) by [`Builder::sync_group_indices`].
+#[derive(Default)]
+pub(super) struct GroupLookup {
+    /// The paths of `aliases[..aliases]`, with their positions.
+    pub alias_paths: PathIndex,
+    pub aliases: usize,
+    /// The paths of `poisoned[..poisoned]`, as a trie and as a set.
+    pub poisoned_paths: PathIndex,
+    pub poisoned_set: std::collections::HashSet<Vec<Key>>,
+    pub poisoned: usize,
+    /// Selections being resolved because a selection uses them.
+    pub nested: usize,
+    /// No alias before this one is still pending or being resolved.
+    pub first_open: usize,
+}
+
 /// A statement kept for the second pass with the scope it appeared in.
 pub(super) struct Deferred<'a> {
     pub stmt: &'a Stmt,
@@ -65,6 +82,10 @@ pub(super) struct Builder<'a> {
     /// Groups left empty by an error already reported: selecting them
     /// reports nothing more.
     pub poisoned: Vec<Vec<Key>>,
+    /// Indices over `aliases` and `poisoned`, so that a selection finds
+    /// what it matches without scanning every group: see
+    /// [`Self::sync_group_indices`].
+    pub lookup: GroupLookup,
     pub iterations: usize,
     /// Paths of the interactions, parallel to `model.interactions`.
     pub interaction_keys: Vec<Vec<Key>>,
@@ -97,6 +118,7 @@ impl<'a> Builder<'a> {
             deferred: vec![],
             aliases: vec![],
             poisoned: vec![],
+            lookup: GroupLookup::default(),
             iterations: 0,
             interaction_keys: vec![],
             interaction_set: Default::default(),

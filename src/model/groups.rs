@@ -75,6 +75,92 @@ pub fn matches(pattern: &[PatKey], path: &[Key]) -> bool {
     }
 }
 
+/// Paths held as a trie, so that the paths a pattern matches are found by
+/// walking the levels the pattern can reach instead of testing every path:
+/// a lookup costs the size of the matched part of the tree, not of the
+/// whole tree. Each path carries the ids it was inserted with.
+#[derive(Debug, Clone, Default)]
+pub struct PathIndex {
+    levels: Vec<Level>,
+}
+
+#[derive(Debug, Clone, Default)]
+struct Level {
+    names: std::collections::HashMap<String, usize>,
+    indices: std::collections::HashMap<i64, usize>,
+    ids: Vec<usize>,
+}
+
+impl PathIndex {
+    /// Record `id` under `path`.
+    pub fn insert(&mut self, path: &[Key], id: usize) {
+        if self.levels.is_empty() {
+            self.levels.push(Level::default());
+        }
+        let mut at = 0;
+        for k in path {
+            let next = match k {
+                Key::Name(n) => self.levels[at].names.get(n),
+                Key::Index(i) => self.levels[at].indices.get(i),
+            };
+            at = match next {
+                Some(&n) => n,
+                None => {
+                    let n = self.levels.len();
+                    self.levels.push(Level::default());
+                    match k {
+                        Key::Name(s) => self.levels[at].names.insert(s.clone(), n),
+                        Key::Index(i) => self.levels[at].indices.insert(*i, n),
+                    };
+                    n
+                }
+            };
+        }
+        self.levels[at].ids.push(id);
+    }
+
+    /// The ids of every path `pattern` [`matches`], ascending, each once.
+    pub fn matching(&self, pattern: &[PatKey]) -> Vec<usize> {
+        let mut out = Vec::new();
+        if self.levels.is_empty() {
+            return out;
+        }
+        // (level, how much of the pattern is matched): a name looks through
+        // an indexed level without using up its key. A level is reached by
+        // one path of the trie, with one position in the pattern, so no
+        // state is visited twice. An explicit stack: paths may be deep.
+        let mut todo = vec![(0usize, 0usize)];
+        while let Some((at, i)) = todo.pop() {
+            let level = &self.levels[at];
+            let Some(p) = pattern.get(i) else {
+                out.extend_from_slice(&level.ids);
+                continue;
+            };
+            match p {
+                PatKey::Name(n) => {
+                    if let Some(&c) = level.names.get(n) {
+                        todo.push((c, i + 1));
+                    }
+                    todo.extend(level.indices.values().map(|&c| (c, i)));
+                }
+                PatKey::AnyName => {
+                    todo.extend(level.names.values().map(|&c| (c, i + 1)));
+                    todo.extend(level.indices.values().map(|&c| (c, i)));
+                }
+                PatKey::Index(j) => {
+                    if let Some(&c) = level.indices.get(j) {
+                        todo.push((c, i + 1));
+                    }
+                }
+                PatKey::AnyIndex => todo.extend(level.indices.values().map(|&c| (c, i + 1))),
+            }
+        }
+        out.sort_unstable();
+        out.dedup();
+        out
+    }
+}
+
 /// A node of the group tree.
 #[derive(Debug, Clone)]
 pub struct Node {
@@ -91,6 +177,8 @@ pub struct Node {
 pub struct GroupTree {
     nodes: Vec<Node>,
     index: std::collections::HashMap<Vec<Key>, usize>,
+    /// The nodes' paths, for [`Self::select`].
+    trie: PathIndex,
 }
 
 impl GroupTree {
@@ -103,6 +191,7 @@ impl GroupTree {
                 leaf: false,
             }],
             index: std::iter::once((vec![], 0)).collect(),
+            trie: PathIndex::default(),
         }
     }
 
@@ -119,8 +208,10 @@ impl GroupTree {
             members: vec![],
             leaf: false,
         });
-        self.index.insert(path.to_vec(), self.nodes.len() - 1);
-        self.nodes.len() - 1
+        let i = self.nodes.len() - 1;
+        self.index.insert(path.to_vec(), i);
+        self.trie.insert(path, i);
+        i
     }
 
     /// The node with this exact path.
@@ -154,9 +245,11 @@ impl GroupTree {
 
     /// Nodes matching the pattern, in creation order.
     pub fn select(&self, pattern: &[PatKey]) -> Vec<&Node> {
-        self.nodes
-            .iter()
-            .filter(|n| !n.path.is_empty() && matches(pattern, &n.path))
+        self.trie
+            .matching(pattern)
+            .into_iter()
+            .map(|i| &self.nodes[i])
+            .filter(|n| !n.path.is_empty())
             .collect()
     }
 
@@ -233,5 +326,49 @@ mod tests {
             .flat_map(|n| n.members.clone())
             .collect();
         assert_eq!(roots, vec![7, 9]);
+    }
+
+    #[test]
+    fn the_index_finds_what_matching_every_path_finds() {
+        let paths: Vec<Vec<Key>> = [
+            &["a"][..],
+            &["a", "0"],
+            &["a", "0", "b"],
+            &["a", "1", "b"],
+            &["a", "1", "2", "b"],
+            &["a", "b"],
+            &["c", "a", "b"],
+            &["0", "a"],
+            &["b"],
+        ]
+        .iter()
+        .map(|p| path(p))
+        .collect();
+        let mut index = PathIndex::default();
+        for (i, p) in paths.iter().enumerate() {
+            index.insert(p, i);
+        }
+        let patterns = [
+            &["a"][..],
+            &["a", "b"],
+            &["a", "*"],
+            &["*", "b"],
+            &["a", "[*]", "b"],
+            &["a", "1", "b"],
+            &["a", "[*]"],
+            &["*"],
+            &["[*]", "a"],
+            &["a", "1"],
+            &["b"],
+            &["c", "b"],
+            &[],
+        ];
+        for pt in patterns {
+            let pt = pat(pt);
+            let want: Vec<usize> = (0..paths.len())
+                .filter(|&i| matches(&pt, &paths[i]))
+                .collect();
+            assert_eq!(index.matching(&pt), want, "{pt:?}");
+        }
     }
 }

@@ -119,12 +119,10 @@ impl<'a> Builder<'a> {
                 let b = self.select(rhs, scope)?;
                 let mut a = a?;
                 if *op == BinOp::Add {
-                    for x in b {
-                        if !a.contains(&x) {
-                            a.push(x);
-                        }
-                    }
+                    let mut seen: std::collections::HashSet<u32> = a.iter().copied().collect();
+                    a.extend(b.into_iter().filter(|x| seen.insert(*x)));
                 } else {
+                    let b: std::collections::HashSet<u32> = b.into_iter().collect();
                     a.retain(|x| !b.contains(x));
                 }
                 Some(a)
@@ -209,16 +207,15 @@ impl<'a> Builder<'a> {
         // A group left empty by an earlier error has reported why already.
         let mut rel: Vec<PatKey> = scope.prefix.iter().map(key_pattern).collect();
         rel.extend_from_slice(&pat);
-        if self
-            .poisoned
-            .iter()
-            .any(|p| super::groups::matches(&pat, p) || super::groups::matches(&rel, p))
-        {
+        self.sync_group_indices();
+        let poisoned = &self.lookup.poisoned_paths;
+        if !poisoned.matching(&pat).is_empty() || !poisoned.matching(&rel).is_empty() {
             return None;
         }
         // A selection that failed has reported why already.
-        if self.aliases.iter().any(|a| {
-            a.state == 2 && !self.groups.exists(&a.path) && super::groups::matches(&pat, &a.path)
+        if self.lookup.alias_paths.matching(&pat).into_iter().any(|k| {
+            let a = &self.aliases[k];
+            a.state == 2 && !self.groups.exists(&a.path)
         }) {
             return None;
         }
@@ -270,14 +267,17 @@ impl<'a> Builder<'a> {
         for c in candidates {
             // A selection declared further on is resolved now; one being
             // resolved is resolved again, which reports the cycle.
-            let pending: Vec<usize> = (0..self.aliases.len())
-                .filter(|&k| {
-                    self.aliases[k].state < 2 && super::groups::matches(&c, &self.aliases[k].path)
-                })
+            self.sync_group_indices();
+            let pending: Vec<usize> = self
+                .lookup
+                .alias_paths
+                .matching(&c)
+                .into_iter()
+                .filter(|&k| self.aliases[k].state < 2)
                 .collect();
             // Resolving a selection waits on the ones it uses: a chain of
             // them is a chain of stack frames, so its length is bounded.
-            let resolving = self.aliases.iter().filter(|a| a.state == 1).count();
+            let resolving = self.resolving();
             for k in pending {
                 if self.aliases[k].state == 0 && resolving >= crate::limit::MAX_GROUP_DEPTH {
                     let a = &self.aliases[k];
@@ -297,11 +297,16 @@ impl<'a> Builder<'a> {
                     self.error(d);
                     continue;
                 }
+                self.lookup.nested += 1;
                 self.resolve_alias(k);
+                self.lookup.nested -= 1;
             }
+            self.sync_group_indices();
             let nodes = self.groups.select(&c);
-            let failed =
-                |n: &&super::groups::Node| self.poisoned.iter().any(|p| n.path.starts_with(p));
+            let poisoned = &self.lookup.poisoned_set;
+            let failed = |n: &&super::groups::Node| {
+                (0..=n.path.len()).any(|d| poisoned.contains(&n.path[..d]))
+            };
             if !nodes.is_empty()
                 && nodes.iter().all(|n| n.members.is_empty())
                 && nodes.iter().any(failed)
@@ -313,6 +318,35 @@ impl<'a> Builder<'a> {
             }
         }
         None
+    }
+}
+
+impl Builder<'_> {
+    /// Index the selections and failed groups added since the last call
+    /// (both lists only grow).
+    pub(super) fn sync_group_indices(&mut self) {
+        let l = &mut self.lookup;
+        for (k, a) in self.aliases.iter().enumerate().skip(l.aliases) {
+            l.alias_paths.insert(&a.path, k);
+        }
+        l.aliases = self.aliases.len();
+        for (k, p) in self.poisoned.iter().enumerate().skip(l.poisoned) {
+            l.poisoned_paths.insert(p, k);
+            l.poisoned_set.insert(p.clone());
+        }
+        l.poisoned = self.poisoned.len();
+    }
+
+    /// How many selections are being resolved now, each waiting on the
+    /// next: those resolved because a selection uses them, and the one the
+    /// alias pass is at, which every alias before it being resolved marks.
+    fn resolving(&mut self) -> usize {
+        let l = &mut self.lookup;
+        while self.aliases.get(l.first_open).is_some_and(|a| a.state == 2) {
+            l.first_open += 1;
+        }
+        let outer = self.aliases.get(l.first_open).is_some_and(|a| a.state == 1);
+        l.nested + usize::from(outer)
     }
 }
 
