@@ -318,7 +318,7 @@ pub fn run(
         stats: sim.stats,
         signals,
         network_outputs: sim
-            .brains
+            .networks
             .iter()
             .map(|b| {
                 (

@@ -143,7 +143,7 @@ fn the_network_opens_the_gate_it_chooses_and_the_cell_enters_that_chamber() {
         let mut sim = Simulation::new(&m).unwrap();
         sim.attach(&m, constant_network(&m, output)).unwrap();
         sim.run(|_| {}).unwrap();
-        let fired = sim.brains[0].fired_at.expect("the network fired");
+        let fired = sim.networks[0].fired_at.expect("the network fired");
         // After the fingerprint's last frame (48 ms + 14 × 18 ms).
         assert_eq!(fired as f64 * m.scene.timestep, 0.3);
         let c = cell.iter().fold([0.0; 2], |a, &i| {

@@ -12,7 +12,6 @@
 //! neighbour list, every other sum runs in a fixed order, and parallel work
 //! is split in fixed chunks.
 
-pub mod brain;
 pub mod error;
 pub mod forces;
 pub mod geometry;
@@ -21,6 +20,7 @@ pub mod integrators;
 pub mod langevin;
 pub mod methods;
 pub mod neighbors;
+pub mod network;
 pub mod noise;
 pub mod properties;
 pub mod rigid;
@@ -32,9 +32,9 @@ use rayon::prelude::*;
 
 use crate::model::{BondStyle, Model, SwitchTrigger};
 
-pub use brain::Brain;
 pub use error::{EngineError, SetupError};
 pub use forces::Energies;
+pub use network::WiredNetwork;
 pub use sensors::Signal;
 
 use crate::potentials::vector::V3;
@@ -104,7 +104,7 @@ pub struct Simulation {
     /// Counters.
     pub stats: Stats,
     /// Trained networks driving switches.
-    pub brains: Vec<Brain>,
+    pub networks: Vec<WiredNetwork>,
     /// Langevin fixes.
     baths: Vec<Langevin>,
     /// Properties that evolve, and holds.
@@ -216,7 +216,7 @@ impl Simulation {
             particle_paths,
             dim: model.scene.dimension,
             stats: Stats::default(),
-            brains: Vec::new(),
+            networks: Vec::new(),
             baths,
             properties,
             transitions: Transitions::new(model),
@@ -331,7 +331,7 @@ impl Simulation {
         }
         // A network fires once, as soon as its sensor is complete.
         let mut fired = Vec::new();
-        for b in &mut self.brains {
+        for b in &mut self.networks {
             let rec = &self.recorders[b.sensor];
             if b.fired_at.is_none() && rec.complete() {
                 fired.extend(b.fire(&rec.signal.values, self.step));
@@ -388,7 +388,7 @@ impl Simulation {
         model: &Model,
         trained: crate::neural::Trained,
     ) -> Result<(), EngineError> {
-        self.brains.push(Brain::new(model, trained)?);
+        self.networks.push(WiredNetwork::new(model, trained)?);
         Ok(())
     }
 

@@ -116,8 +116,8 @@ pub fn simulate(
     let closed_loop = match network {
         None => None,
         Some((_, hash)) => {
-            let brain = &sim.brains[0];
-            let (Some(fired_at), Some(output)) = (brain.fired_at, brain.output()) else {
+            let net = &sim.networks[0];
+            let (Some(fired_at), Some(output)) = (net.fired_at, net.output()) else {
                 return Err(EnsembleError::Run {
                     run,
                     message: "the network never fired".into(),

@@ -21,9 +21,10 @@ pub(super) struct NeuronSwitch {
     pub on: bool,
 }
 
-/// A trained network attached to a run.
+/// A trained network (`neural::Trained`) of a scene's `network`, wired into a
+/// run: its input sensor and the switches its outputs drive.
 #[derive(Debug, Clone)]
-pub struct Brain {
+pub struct WiredNetwork {
     /// The weights, normalisations and history.
     pub trained: Trained,
     /// Index of the sensor (recorder) feeding the input layer.
@@ -35,9 +36,9 @@ pub struct Brain {
     pub fired_at: Option<u64>,
 }
 
-impl Brain {
+impl WiredNetwork {
     /// Bind a trained network to the model's network of the same name.
-    pub fn new(model: &Model, trained: Trained) -> Result<Brain, EngineError> {
+    pub fn new(model: &Model, trained: Trained) -> Result<WiredNetwork, EngineError> {
         trained
             .validate()
             .map_err(|why| SetupError::NetworkMalformed { why })?;
@@ -89,7 +90,7 @@ impl Brain {
                 _ => None,
             })
             .collect();
-        Ok(Brain {
+        Ok(WiredNetwork {
             trained,
             sensor,
             switches,
