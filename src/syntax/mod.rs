@@ -6,9 +6,11 @@
 
 pub mod ast;
 mod lower;
+mod parse;
 
+pub use crate::limit::{MAX_EXPR_DEPTH, MAX_NESTING};
 pub use crate::source::{FileId, Span};
-pub use lower::{parse, parse_expr, MAX_EXPR_DEPTH, MAX_NESTING};
+pub use parse::{parse, parse_expr};
 
 pub(crate) use generated::{DmpParser, Rule};
 
