@@ -10,10 +10,11 @@
 use std::collections::HashMap;
 use std::rc::Rc;
 
-use crate::diagnostics::{Code, Diagnostic, Sink, Sources};
+use crate::diagnostics::{Diagnostic, Sink, Sources};
 use crate::syntax::ast::{self, Expr, Ident, Item, Stmt};
 use crate::syntax::Span;
 
+use super::catalogue;
 use super::geometry::Transform;
 use super::groups::{GroupTree, Key, PathIndex};
 use super::params::Params;
@@ -170,15 +171,7 @@ impl<'a> Builder<'a> {
         if name.name != "all" {
             return false;
         }
-        self.error(
-            Diagnostic::new(
-                Code::NameReserved,
-                name.span,
-                "`all` is reserved: it selects every particle",
-            )
-            .label("reserved name")
-            .help("give the group another name"),
-        );
+        self.error(catalogue::reserved_all(name.span));
         true
     }
 
@@ -207,28 +200,14 @@ impl<'a> Builder<'a> {
                 Item::Component(c) => {
                     if let Some(prev) = self.components.get(&c.name.name) {
                         let prev = prev.name.span;
-                        self.error(duplicate("component", &c.name, prev));
+                        self.error(catalogue::duplicate_name("component", &c.name, prev));
                     } else {
                         self.components.insert(c.name.name.clone(), c);
                     }
                 }
                 Item::Scene(s) => {
                     if let Some(prev) = scene {
-                        self.error(
-                            Diagnostic::new(
-                                Code::NameDuplicate,
-                                s.name.span,
-                                format!(
-                                    "a scene has one `scene` block, but `{}` is a second one",
-                                    s.name.name
-                                ),
-                            )
-                            .label("second scene block")
-                            .help(
-                                "keep one `scene` block; an imported file should not have its own",
-                            )
-                            .note(prev.name.span, "the first one"),
-                        );
+                        self.error(catalogue::second_scene(&s.name, prev.name.span));
                     } else {
                         scene = Some(s);
                     }
@@ -241,14 +220,7 @@ impl<'a> Builder<'a> {
         let global = Self::global_scope();
         match scene {
             Some(s) => self.scene(s, &global),
-            None => {
-                let span = Span::default();
-                self.error(
-                    Diagnostic::new(Code::SceneMissing, span, "no `scene` block in this scene")
-                        .label("the scene starts here")
-                        .help("add `scene NAME { dimension 2; timestep 1 us; steps 1000 }`"),
-                );
-            }
+            None => self.error(catalogue::missing_scene()),
         }
         for item in items {
             if let Item::Type(t) = item {
@@ -296,19 +268,11 @@ impl<'a> Builder<'a> {
             .iter()
             .any(|(c, _, _)| *c == b.name.name)
         {
-            self.error(
-                Diagnostic::new(
-                    Code::NameReserved,
-                    b.name.span,
-                    format!("`{}` is a built-in constant", b.name.name),
-                )
-                .label("reserved name")
-                .help("give the parameter another name"),
-            );
+            self.error(catalogue::reserved_constant(&b.name));
             return;
         }
         if let Err(prev) = self.params.declare(&b.name, &b.value) {
-            self.error(duplicate("parameter", &b.name, prev));
+            self.error(catalogue::duplicate_name("parameter", &b.name, prev));
         }
     }
 
@@ -339,11 +303,7 @@ impl<'a> Builder<'a> {
                 }
             }
             if !found {
-                self.error(Diagnostic::new(
-                    Code::NameUnknown,
-                    Span::default(),
-                    format!("no experiment declares a population `{pop}`"),
-                ));
+                self.error(catalogue::unknown_population(&pop));
             }
         }
         for (name, value) in overrides {
@@ -369,15 +329,7 @@ impl<'a> Builder<'a> {
             for s in stmts {
                 if let Stmt::Let(b) = s {
                     if vars.contains_key(&b.name.name) {
-                        self.error(
-                            Diagnostic::new(
-                                Code::NameDuplicate,
-                                b.name.span,
-                                format!("`{}` is bound twice in this block", b.name.name),
-                            )
-                            .label("bound again here")
-                            .help("give the second binding another name"),
-                        );
+                        self.error(catalogue::duplicate_binding(&b.name));
                         continue;
                     }
                     if let Some(v) = self.eval(&b.value, &current) {
@@ -421,7 +373,7 @@ impl<'a> Builder<'a> {
                     let mut prefix = scope.prefix.clone();
                     prefix.push(Key::Name(g.name.name.clone()));
                     if self.groups.exists(&prefix) {
-                        self.error(duplicate_group(&g.name, &prefix));
+                        self.error(catalogue::duplicate_group(&g.name, &prefix));
                     }
                     self.groups.ensure(&prefix);
                     let inner = child(scope, prefix, scope.transform);
@@ -454,32 +406,6 @@ pub(super) fn child(scope: &Scope, prefix: Vec<Key>, transform: Transform) -> Sc
         transform,
         placing: scope.placing.clone(),
     })
-}
-
-pub(super) fn duplicate(what: &str, name: &Ident, prev: Span) -> Diagnostic {
-    Diagnostic::new(
-        Code::NameDuplicate,
-        name.span,
-        format!("{what} `{}` is defined twice", name.name),
-    )
-    .label("defined again here")
-    .help(format!(
-        "rename one of them; names of a {what} must be unique"
-    ))
-    .note(prev, "first defined here")
-}
-
-pub(super) fn duplicate_group(name: &Ident, path: &[Key]) -> Diagnostic {
-    Diagnostic::new(
-        Code::NameDuplicate,
-        name.span,
-        format!(
-            "group `{}` is defined twice",
-            super::groups::PathDisplay(path)
-        ),
-    )
-    .label("defined again here")
-    .help("give each group, generator and instance its own name")
 }
 
 /// The IR holds its own comparison, so that it imports nothing from the syntax.

@@ -1,11 +1,12 @@
 //! Expression evaluation with dimensions.
 
-use crate::diagnostics::{did_you_mean, Code, Diagnostic};
+use crate::diagnostics::did_you_mean;
 use crate::syntax::ast::{BinOp, CallArg, Expr, ExprKind, Ident};
 use crate::syntax::Span;
 use crate::units::{parse_unit, Dimension};
 
 use super::build::{Builder, Scope, POISON};
+use super::catalogue;
 use super::types::Distribution;
 use super::value::{self, OpError, Value};
 
@@ -26,11 +27,7 @@ impl<'a> Builder<'a> {
     pub(super) fn eval(&mut self, e: &Expr, scope: &Scope) -> Option<Value> {
         let v = self.eval_inner(e, scope)?;
         if !v.is_finite() {
-            self.error(
-                Diagnostic::new(Code::ValueNonFinite, e.span, "this value is not finite")
-                    .label("infinite or not a number")
-                    .help("check for a division by zero or an overflow"),
-            );
+            self.error(catalogue::non_finite(e.span));
             return None;
         }
         Some(v)
@@ -45,7 +42,7 @@ impl<'a> Builder<'a> {
                     Err(msg) => {
                         // The grammar admits only known units; this guards the
                         // grammar and the unit table drifting apart.
-                        self.error(Diagnostic::new(Code::UnitPower, *span, msg).label("bad unit"));
+                        self.error(catalogue::bad_unit(*span, msg));
                         None
                     }
                 },
@@ -55,15 +52,7 @@ impl<'a> Builder<'a> {
             ExprKind::Path(p) => match p.as_name() {
                 Some(n) => self.lookup(n, scope),
                 None => {
-                    self.error(
-                        Diagnostic::new(
-                            Code::ValueKind,
-                            p.span,
-                            "a group path cannot stand where a value is expected",
-                        )
-                        .label("a group, not a value")
-                        .help("use a parameter or a number here"),
-                    );
+                    self.error(catalogue::path_not_value(p.span));
                     None
                 }
             },
@@ -77,7 +66,7 @@ impl<'a> Builder<'a> {
                             match dim {
                                 None => dim = Some(d),
                                 Some(d0) if d0 != d => {
-                                    self.error(mismatch(
+                                    self.error(catalogue::wrong_dimension(
                                         it.span,
                                         d0,
                                         d,
@@ -90,30 +79,13 @@ impl<'a> Builder<'a> {
                             vals.push(x);
                         }
                         other => {
-                            self.error(
-                                Diagnostic::new(
-                                    Code::ValueKind,
-                                    it.span,
-                                    format!(
-                                        "a vector component must be a number, not {}",
-                                        other.describe()
-                                    ),
-                                )
-                                .label("not a number"),
-                            );
+                            self.error(catalogue::component_not_number(it.span, &other.describe()));
                             return None;
                         }
                     }
                 }
                 if vals.len() > 3 {
-                    self.error(
-                        Diagnostic::new(
-                            Code::ValueKind,
-                            e.span,
-                            format!("a vector has 2 or 3 components, not {}", vals.len()),
-                        )
-                        .label("too many components"),
-                    );
+                    self.error(catalogue::too_many_components(e.span, vals.len()));
                     return None;
                 }
                 Some(Value::Vector(vals, dim.unwrap_or_default()))
@@ -147,7 +119,7 @@ impl<'a> Builder<'a> {
                     (c.0 * s.0).abs()
                 } else {
                     if s.1 != c.1 {
-                        self.error(mismatch(
+                        self.error(catalogue::wrong_dimension(
                             spread.span,
                             c.1,
                             s.1,
@@ -172,7 +144,7 @@ impl<'a> Builder<'a> {
         match r {
             Ok(v) => Some(v),
             Err(OpError::Dimensions(a, b)) => {
-                self.error(mismatch(
+                self.error(catalogue::wrong_dimension(
                     span,
                     a,
                     b,
@@ -181,23 +153,15 @@ impl<'a> Builder<'a> {
                 None
             }
             Err(OpError::Kinds(msg)) => {
-                self.error(Diagnostic::new(Code::ValueKind, span, msg).label("here"));
+                self.error(catalogue::operand_kinds(span, msg));
                 None
             }
             Err(OpError::Exponent(msg)) => {
-                self.error(
-                    Diagnostic::new(Code::UnitPower, span, msg)
-                        .label("here")
-                        .help("write the exponent as a plain number, e.g. `x^2`"),
-                );
+                self.error(catalogue::exponent_not_plain(span, msg));
                 None
             }
             Err(OpError::Power(msg)) => {
-                self.error(
-                    Diagnostic::new(Code::UnitPower, span, msg)
-                        .label("here")
-                        .help("only dimensionless numbers take fractional powers; use `sqrt` for a square root"),
-                );
+                self.error(catalogue::fractional_power(span, msg));
                 None
             }
         }
@@ -206,11 +170,7 @@ impl<'a> Builder<'a> {
     /// Draw from a distribution inside a parameter definition.
     fn draw(&mut self, d: Distribution, span: Span, whole: bool) -> Option<f64> {
         let Some(top) = self.params.stack.last_mut() else {
-            self.error(
-                Diagnostic::new(Code::RandomMisplaced, span, "a distribution can only define a parameter")
-                    .label("random value outside `param`")
-                    .help("write `param x = …` at the top level and use `x` here; each run samples it once"),
-            );
+            self.error(catalogue::random_misplaced(span));
             return None;
         };
         // The parameter *is* this distribution only when it is its whole
@@ -254,30 +214,20 @@ impl<'a> Builder<'a> {
                 "declare it with `param` at the top level, or `let` in this block".into()
             })
         };
-        self.error(
-            Diagnostic::new(
-                Code::NameUnknown,
-                n.span,
-                format!("unknown name `{}`", n.name),
-            )
-            .label("not defined")
-            .help(help),
-        );
+        self.error(catalogue::unknown_name(
+            n.span,
+            "name",
+            &n.name,
+            "not defined",
+            help,
+        ));
         None
     }
 
     fn call(&mut self, name: &Ident, args: &[CallArg], e: &Expr, scope: &Scope) -> Option<Value> {
         let f = name.name.as_str();
         if let Some(a) = args.iter().find_map(|a| a.name.as_ref()) {
-            self.error(
-                Diagnostic::new(
-                    Code::ValueKind,
-                    a.span,
-                    format!("`{f}` takes no named arguments"),
-                )
-                .label("named argument")
-                .help("pass the arguments in order"),
-            );
+            self.error(catalogue::named_argument(a.span, f));
             return None;
         }
         let arity = |n: usize| args.len() == n;
@@ -286,15 +236,7 @@ impl<'a> Builder<'a> {
             | "round" | "norm" => Some(1),
             "min" | "max" | "atan2" | "uniform" | "normal" => Some(2),
             "type" | "nearest" => {
-                self.error(
-                    Diagnostic::new(
-                        Code::ValueKind,
-                        e.span,
-                        format!("`{f}(…)` selects particles; it has no numeric value"),
-                    )
-                    .label("a selection, not a value")
-                    .help("use it where particles are chosen: `on`, `along`, `between`, `of`"),
-                );
+                self.error(catalogue::selector_as_value(e.span, f));
                 return None;
             }
             _ => None,
@@ -303,26 +245,17 @@ impl<'a> Builder<'a> {
             let help = did_you_mean(f, FUNCTIONS.iter().copied(), || {
                 format!("the functions are {}", FUNCTIONS.join(", "))
             });
-            self.error(
-                Diagnostic::new(
-                    Code::NameUnknown,
-                    name.span,
-                    format!("unknown function `{f}`"),
-                )
-                .label("not a function")
-                .help(help),
-            );
+            self.error(catalogue::unknown_name(
+                name.span,
+                "function",
+                f,
+                "not a function",
+                help,
+            ));
             return None;
         };
         if !arity(n) {
-            self.error(
-                Diagnostic::new(
-                    Code::PropertyArity,
-                    e.span,
-                    format!("`{f}` takes {n} argument(s), found {}", args.len()),
-                )
-                .label("wrong number of arguments"),
-            );
+            self.error(catalogue::function_arity(e.span, f, n, args.len()));
             return None;
         }
         if f == "norm" {
@@ -334,10 +267,9 @@ impl<'a> Builder<'a> {
                 )),
                 Value::Scalar(x, d) => Some(Value::Scalar(x.abs(), d)),
                 other => {
-                    self.error(Diagnostic::new(
-                        Code::ValueKind,
+                    self.error(catalogue::norm_not_vector(
                         args[0].value.span,
-                        format!("`norm` takes a vector, not {}", other.describe()),
+                        &other.describe(),
                     ));
                     None
                 }
@@ -351,7 +283,7 @@ impl<'a> Builder<'a> {
         let dimensionless = |b: &mut Builder, i: usize| -> Option<()> {
             let ((_, d), span) = xs[i];
             if !d.is_none() {
-                b.error(mismatch(
+                b.error(catalogue::wrong_dimension(
                     span,
                     Dimension::NONE,
                     d,
@@ -364,7 +296,7 @@ impl<'a> Builder<'a> {
         let same = |b: &mut Builder| -> Option<()> {
             let ((_, d1), span) = xs[1];
             if d1 != dx {
-                b.error(mismatch(
+                b.error(catalogue::wrong_dimension(
                     span,
                     dx,
                     d1,
@@ -378,24 +310,13 @@ impl<'a> Builder<'a> {
         match f {
             "sqrt" => {
                 if x < 0.0 {
-                    self.error(
-                        Diagnostic::new(Code::ValueRange, xs[0].1, "`sqrt` of a negative number")
-                            .label("negative"),
-                    );
+                    self.error(catalogue::sqrt_negative(xs[0].1));
                     return None;
                 }
                 match dx.root(2) {
                     Some(d) => scalar(x.sqrt(), d),
                     None => {
-                        self.error(
-                            Diagnostic::new(
-                                Code::UnitPower,
-                                xs[0].1,
-                                format!("the square root of {dx} has no dimension"),
-                            )
-                            .label("odd exponent")
-                            .help("every base-unit exponent must be even under `sqrt`"),
-                        );
+                        self.error(catalogue::odd_root(xs[0].1, dx));
                         None
                     }
                 }
@@ -406,7 +327,7 @@ impl<'a> Builder<'a> {
                 // takes plain numbers: `floor(w / 2 um)`.
                 if !dx.is_none() {
                     self.error(
-                        mismatch(xs[0].1, Dimension::NONE, dx, &format!("`{f}` takes a plain number; divide by a unit first, e.g. `{f}(w / 1 um)`")),
+                        catalogue::wrong_dimension(xs[0].1, Dimension::NONE, dx, &format!("`{f}` takes a plain number; divide by a unit first, e.g. `{f}(w / 1 um)`")),
                     );
                     return None;
                 }
@@ -444,11 +365,7 @@ impl<'a> Builder<'a> {
                 same(self)?;
                 let hi = xs[1].0 .0;
                 if hi < x {
-                    self.error(
-                        Diagnostic::new(Code::ValueRange, e.span, "`uniform(a, b)` needs a ≤ b")
-                            .label("empty interval")
-                            .help("swap the bounds"),
-                    );
+                    self.error(catalogue::empty_interval(e.span));
                     return None;
                 }
                 let v = self.draw(Distribution::Uniform { lo: x, hi }, e.span, true)?;
@@ -458,14 +375,7 @@ impl<'a> Builder<'a> {
                 same(self)?;
                 let sd = xs[1].0 .0;
                 if sd < 0.0 {
-                    self.error(
-                        Diagnostic::new(
-                            Code::ValueRange,
-                            xs[1].1,
-                            "a standard deviation cannot be negative",
-                        )
-                        .label("negative"),
-                    );
+                    self.error(catalogue::negative_deviation(xs[1].1));
                     return None;
                 }
                 let v = self.draw(Distribution::Normal { mean: x, sd }, e.span, true)?;
@@ -480,14 +390,7 @@ impl<'a> Builder<'a> {
         match self.eval(e, scope)? {
             Value::Scalar(x, d) => Some((x, d)),
             other => {
-                self.error(
-                    Diagnostic::new(
-                        Code::ValueKind,
-                        e.span,
-                        format!("expected a number, found {}", other.describe()),
-                    )
-                    .label("not a number"),
-                );
+                self.error(catalogue::not_a_number(e.span, &other.describe()));
                 None
             }
         }
@@ -497,7 +400,7 @@ impl<'a> Builder<'a> {
     pub(super) fn eval_scalar(&mut self, e: &Expr, dim: Dimension, scope: &Scope) -> Option<f64> {
         let (x, d) = self.eval_any_scalar(e, scope)?;
         if d != dim {
-            self.error(mismatch(e.span, dim, d, ""));
+            self.error(catalogue::wrong_dimension(e.span, dim, d, ""));
             return None;
         }
         Some(x)
@@ -513,46 +416,17 @@ impl<'a> Builder<'a> {
         match self.eval(e, scope)? {
             Value::Vector(v, d) => {
                 if v.len() != self.dim {
-                    self.error(
-                        Diagnostic::new(
-                            Code::ValueKind,
-                            e.span,
-                            format!(
-                                "expected a {}-vector in a {}-D scene, found a {}-vector",
-                                self.dim,
-                                self.dim,
-                                v.len()
-                            ),
-                        )
-                        .label("wrong number of components")
-                        .help(if self.dim == 2 {
-                            "write `(x, y)`"
-                        } else {
-                            "write `(x, y, z)`"
-                        }),
-                    );
+                    self.error(catalogue::wrong_vector_size(e.span, self.dim, v.len()));
                     return None;
                 }
                 if d != dim {
-                    self.error(mismatch(e.span, dim, d, ""));
+                    self.error(catalogue::wrong_dimension(e.span, dim, d, ""));
                     return None;
                 }
                 Some([v[0], v[1], v.get(2).copied().unwrap_or(0.0)])
             }
             other => {
-                self.error(
-                    Diagnostic::new(
-                        Code::ValueKind,
-                        e.span,
-                        format!("expected a vector, found {}", other.describe()),
-                    )
-                    .label("not a vector")
-                    .help(if self.dim == 2 {
-                        "write `(x, y)`"
-                    } else {
-                        "write `(x, y, z)`"
-                    }),
-                );
+                self.error(catalogue::not_a_vector(e.span, &other.describe(), self.dim));
                 None
             }
         }
@@ -562,7 +436,7 @@ impl<'a> Builder<'a> {
     pub(super) fn eval_integer(&mut self, e: &Expr, scope: &Scope) -> Option<i64> {
         let (x, d) = self.eval_any_scalar(e, scope)?;
         if !d.is_none() {
-            self.error(mismatch(
+            self.error(catalogue::wrong_dimension(
                 e.span,
                 Dimension::NONE,
                 d,
@@ -571,43 +445,9 @@ impl<'a> Builder<'a> {
             return None;
         }
         if x.fract() != 0.0 || x.abs() > 9.0e15 {
-            self.error(
-                Diagnostic::new(
-                    Code::ValueKind,
-                    e.span,
-                    format!("expected a whole number, found {x}"),
-                )
-                .label("not a whole number")
-                .help("use `round(…)`, `floor(…)` or `ceil(…)`"),
-            );
+            self.error(catalogue::not_whole(e.span, x));
             return None;
         }
         Some(x as i64)
-    }
-}
-
-/// A wrong-dimension diagnostic.
-pub(super) fn mismatch(span: Span, expected: Dimension, found: Dimension, why: &str) -> Diagnostic {
-    let help = if why.is_empty() {
-        format!(
-            "write the value in a unit of {expected}, e.g. `{}`",
-            example(expected)
-        )
-    } else {
-        why.to_string()
-    };
-    Diagnostic::new(
-        Code::UnitMismatch,
-        span,
-        format!("wrong dimension: expected {expected}, found {found}"),
-    )
-    .label(format!("this is {found}"))
-    .help(help)
-}
-
-fn example(d: Dimension) -> String {
-    match d.unit().as_str() {
-        "1" => "2".into(),
-        u => format!("1 {u}"),
     }
 }

@@ -1,11 +1,11 @@
 //! Geometry generators: `particle`, `line`, `polyline`, `ring`, `rect`,
 //! `disk` (and `box`, `sphere` in 3-D): particles placed by a rule.
 
-use crate::diagnostics::{Code, Diagnostic};
 use crate::syntax::ast::{self, Arg};
 use crate::units::Dimension;
 
 use super::build::{Builder, Scope};
+use super::catalogue;
 use crate::limit::MAX_PARTICLES;
 
 use super::geometry::{self, Lattice};
@@ -35,18 +35,7 @@ impl<'a> Builder<'a> {
         let mut path = scope.prefix.clone();
         path.push(Key::Name(g.name.name.clone()));
         if self.groups.exists(&path) {
-            self.error(
-                Diagnostic::new(
-                    Code::NameDuplicate,
-                    g.name.span,
-                    format!(
-                        "group `{}` is defined twice",
-                        super::groups::PathDisplay(&path)
-                    ),
-                )
-                .label("defined again here")
-                .help("give each generator its own name; inside a `for`, make it part of a component placed `as name[i]`"),
-            );
+            self.error(catalogue::duplicate_generator(&g.name, &path));
             p.abandon();
             return;
         }
@@ -86,27 +75,15 @@ impl<'a> Builder<'a> {
         };
         if points.is_empty() {
             self.poisoned.push(path.clone());
-            self.error(
-                Diagnostic::new(
-                    Code::GroupEmpty,
-                    g.name.span,
-                    format!("`{}` makes no particles", g.name.name),
-                )
-                .label("empty")
-                .help("check its count, spacing or size"),
-            );
+            self.error(catalogue::generator_empty(&g.name));
             return;
         }
         if self.particles.len() + points.len() > MAX_PARTICLES {
-            self.error(
-                Diagnostic::new(
-                    Code::Limit,
-                    g.span,
-                    format!("the scene would hold more than {MAX_PARTICLES} particles"),
-                )
-                .label("too many particles")
-                .help("use a larger spacing or a smaller count"),
-            );
+            self.error(catalogue::too_many_particles(
+                g.span,
+                format!("the scene would hold more than {MAX_PARTICLES} particles"),
+                "use a larger spacing or a smaller count",
+            ));
             return;
         }
         let world: Vec<[f64; 3]> = points.iter().map(|&q| scope.transform.point(q)).collect();
@@ -144,21 +121,10 @@ impl<'a> Builder<'a> {
             match carried {
                 None => {
                     let tname = self.types[ty as usize].name.clone();
-                    self.error(
-                        Diagnostic::new(
-                            Code::NameUnknown,
-                            a.name.span,
-                            format!("type `{tname}` carries no property `{}`", a.name.name),
-                        )
-                        .label("not carried")
-                        .help(format!(
-                            "declare it in the type: `type {tname} {{ {} = … }}`",
-                            a.name.name
-                        )),
-                    );
+                    self.error(catalogue::property_not_carried(&a.name, &tname));
                 }
                 Some(dim) if dim != d => {
-                    self.error(super::eval::mismatch(a.value.span, dim, d, ""))
+                    self.error(super::catalogue::wrong_dimension(a.value.span, dim, d, ""))
                 }
                 Some(_) => {
                     if let Some(col) = self
@@ -215,15 +181,12 @@ impl<'a> Builder<'a> {
                     None => None,
                 };
                 if c.is_none() && s.is_none() {
-                    self.error(
-                        Diagnostic::new(
-                            Code::PropertyMissing,
-                            p.head(),
-                            format!("this {} needs `count` or `spacing`", p.what),
-                        )
-                        .label("how many particles?")
-                        .help("add `count 10` or `spacing 2 um`"),
-                    );
+                    self.error(catalogue::missing_one_of(
+                        p.head(),
+                        format!("this {} needs `count` or `spacing`", p.what),
+                        "how many particles?",
+                        "add `count 10` or `spacing 2 um`",
+                    ));
                     return None;
                 }
                 Some((c, s))
@@ -233,18 +196,14 @@ impl<'a> Builder<'a> {
 
     pub(super) fn limit_count(&mut self, n: f64, p: &Props<'a>) -> Option<usize> {
         if n.is_nan() || n > MAX_PARTICLES as f64 {
-            self.error(
-                Diagnostic::new(
-                    Code::Limit,
-                    p.head(),
-                    format!(
-                        "this {} would make more than {MAX_PARTICLES} particles",
-                        p.what
-                    ),
-                )
-                .label("too many particles")
-                .help("use a larger spacing"),
-            );
+            self.error(catalogue::too_many_particles(
+                p.head(),
+                format!(
+                    "this {} would make more than {MAX_PARTICLES} particles",
+                    p.what
+                ),
+                "use a larger spacing",
+            ));
             return None;
         }
         Some(n as usize)
@@ -291,33 +250,33 @@ impl<'a> Builder<'a> {
                 let (from, dir) = (from?, dir?);
                 let norm = (dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]).sqrt();
                 if norm == 0.0 {
-                    self.error(
-                        Diagnostic::new(Code::ValueRange, d.span, "the direction is zero")
-                            .label("zero vector"),
-                    );
+                    self.error(catalogue::zero_vector(
+                        d.span,
+                        "the direction is zero",
+                        "zero vector",
+                        None,
+                    ));
                     return None;
                 }
                 let unit = [dir[0] / norm, dir[1] / norm, dir[2] / norm];
                 let (Some(n), Some(s)) = (count, spacing) else {
-                    self.error(
-                        Diagnostic::new(Code::PropertyMissing, p.head(), "a line with a `direction` needs both `count` and `spacing`")
-                            .label("incomplete line")
-                            .help("add `count 14` and `spacing 2 um`, or give `to` instead of `direction`"),
-                    );
+                    self.error(catalogue::missing_one_of(
+                        p.head(),
+                        "a line with a `direction` needs both `count` and `spacing`".into(),
+                        "incomplete line",
+                        "add `count 14` and `spacing 2 um`, or give `to` instead of `direction`",
+                    ));
                     return None;
                 };
                 Some(geometry::line_along(from, unit, s, n))
             }
             (None, None) => {
-                self.error(
-                    Diagnostic::new(
-                        Code::PropertyMissing,
-                        p.head(),
-                        "a line needs `to` or `direction`",
-                    )
-                    .label("where does it go?")
-                    .help("add `to (10 um, 0 um)` or `direction (1, 0)`"),
-                );
+                self.error(catalogue::missing_one_of(
+                    p.head(),
+                    "a line needs `to` or `direction`".into(),
+                    "where does it go?",
+                    "add `to (10 um, 0 um)` or `direction (1, 0)`",
+                ));
                 None
             }
         }
@@ -342,24 +301,13 @@ impl<'a> Builder<'a> {
             match a {
                 Arg::Expr(e) => verts.push(self.eval_vector(e, Dimension::LENGTH, scope)?),
                 Arg::Range(_, _, s) => {
-                    self.error(
-                        Diagnostic::new(Code::ValueKind, *s, "`points` takes vectors, not a range")
-                            .label("a range"),
-                    );
+                    self.error(catalogue::range_given(*s, "points", "vectors"));
                     return None;
                 }
             }
         }
         if verts.len() < 2 {
-            self.error(
-                Diagnostic::new(
-                    Code::PropertyArity,
-                    points.span,
-                    "a polyline needs at least two points",
-                )
-                .label("one point")
-                .help("list the vertices separated by commas"),
-            );
+            self.error(catalogue::polyline_too_short(points.span));
             return None;
         }
         let spacing = spacing?;
@@ -389,15 +337,7 @@ impl<'a> Builder<'a> {
             (None, None) => return None,
         };
         if n < 3 {
-            self.error(
-                Diagnostic::new(
-                    Code::ValueRange,
-                    p.head(),
-                    format!("a ring needs at least 3 particles, this one has {n}"),
-                )
-                .label("too few")
-                .help("raise `count` or lower `spacing`"),
-            );
+            self.error(catalogue::ring_too_small(p.head(), n));
             return None;
         }
         Some(geometry::ring(center, r, n, phase))
@@ -431,15 +371,12 @@ impl<'a> Builder<'a> {
                 .prop_positive(d, Dimension::LENGTH, true, scope)
                 .map(|d| d / 2.0),
             (None, None) => {
-                self.error(
-                    Diagnostic::new(
-                        Code::PropertyMissing,
-                        p.head(),
-                        format!("this {} needs `diameter` or `radius`", p.what),
-                    )
-                    .label("how large?")
-                    .help("add `diameter 30 um`"),
-                );
+                self.error(catalogue::missing_one_of(
+                    p.head(),
+                    format!("this {} needs `diameter` or `radius`", p.what),
+                    "how large?",
+                    "add `diameter 30 um`",
+                ));
                 None
             }
         }
@@ -457,11 +394,12 @@ impl<'a> Builder<'a> {
         let lattice = match p.get(self, "lattice") {
             Some(l) => match self.prop_keyword(l, &["square", "hex"])? {
                 "hex" if self.dim == 3 => {
-                    self.error(
-                        Diagnostic::new(Code::ValueKind, l.span, "the hex lattice is 2-D only")
-                            .label("hex in 3-D")
-                            .help("use `lattice square`"),
-                    );
+                    self.error(catalogue::wrong_dimensionality(
+                        l.span,
+                        "the hex lattice is 2-D only",
+                        "hex in 3-D",
+                        "use `lattice square`",
+                    ));
                     return None;
                 }
                 "hex" => Lattice::Hex,

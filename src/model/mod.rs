@@ -6,6 +6,7 @@
 //! run from the same source.
 
 mod build;
+mod catalogue;
 mod eval;
 mod generators;
 mod geometry;
@@ -22,7 +23,7 @@ mod value;
 
 use std::path::{Path, PathBuf};
 
-use crate::diagnostics::{Code, Diagnostic, Sources};
+use crate::diagnostics::{Diagnostic, Sources};
 use crate::syntax::{self, ast, FileId, Span};
 
 pub use crate::limit::{MAX_COMPONENT_DEPTH, MAX_ITERATIONS, MAX_PARTICLES, MAX_STEPS};
@@ -156,15 +157,7 @@ impl SceneSource {
                         .map(|f| self.sources.get(*f).name.clone())
                         .chain(std::iter::once(imp.path.clone()))
                         .collect();
-                    errors.push(
-                        Diagnostic::new(
-                            Code::ImportCycle,
-                            imp.span,
-                            format!("circular import: {}", chain.join(" → ")),
-                        )
-                        .label("imports a file that is already being imported")
-                        .help("move what both files need into a third file that both import"),
-                    );
+                    errors.push(catalogue::import_cycle(imp.span, &chain.join(" → ")));
                 }
                 // Already read: its items are taken once.
                 continue;
@@ -179,11 +172,7 @@ impl SceneSource {
                         // Not a regular file, or too large: the message says which.
                         _ => e.to_string(),
                     };
-                    errors.push(
-                        Diagnostic::new(Code::ImportMissing, imp.span, format!("cannot read `{}`: {why}", imp.path))
-                            .label("imported here")
-                            .help("an import's path is relative to the folder of the file that imports it"),
-                    );
+                    errors.push(catalogue::import_missing(imp.span, &imp.path, &why));
                     continue;
                 }
             };

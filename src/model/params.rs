@@ -15,11 +15,12 @@ use std::collections::HashMap;
 use rand::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use crate::diagnostics::{did_you_mean, Code, Diagnostic, Sources};
+use crate::diagnostics::{did_you_mean, Diagnostic, Sources};
 use crate::syntax::ast::{Expr, ExprKind, Ident, Segment};
 use crate::syntax::Span;
 
 use super::build::Builder;
+use super::catalogue;
 use super::types::{Distribution, Parameter, Realization};
 use super::value::Value;
 
@@ -155,13 +156,13 @@ impl<'a> Params<'a> {
                 let help = did_you_mean(&name.name, self.names(), || {
                     "only parameters declared with `param` can be set".into()
                 });
-                Err(Diagnostic::new(
-                    Code::NameUnknown,
+                Err(catalogue::unknown_name(
                     name.span,
-                    format!("unknown parameter `{}`", name.name),
-                )
-                .label("not a parameter")
-                .help(help))
+                    "parameter",
+                    &name.name,
+                    "not a parameter",
+                    help,
+                ))
             }
         }
     }
@@ -279,16 +280,7 @@ impl<'a> Builder<'a> {
     /// Report that the use `at` of slot `i` closes a cycle, and fail it.
     fn cycle(&mut self, i: usize, at: &Ident) {
         let def = self.params.slots[i].name.span;
-        self.error(
-            Diagnostic::new(
-                Code::ParamCycle,
-                at.span,
-                format!("parameter `{}` depends on itself", at.name),
-            )
-            .label("used here while it is being defined")
-            .help("break the cycle: one of the parameters must not use the other")
-            .note(def, "defined here"),
-        );
+        self.error(catalogue::param_cycle(at, def));
         self.params.slots[i].state = State::Failed;
     }
 
@@ -343,7 +335,7 @@ impl<'a> Builder<'a> {
                     Some(d) if v.dimension() != Some(d) => {
                         let found = v.dimension().unwrap_or_default();
                         self.error(
-                            super::eval::mismatch(expr.span, d, found, "")
+                            super::catalogue::wrong_dimension(expr.span, d, found, "")
                                 .note(original.span, "the parameter's definition"),
                         );
                         None
@@ -385,7 +377,7 @@ impl<'a> Builder<'a> {
         if let (Some(v), Some(d)) = (v, current.dimension()) {
             if v.dimension() != Some(d) {
                 let found = v.dimension().unwrap_or_default();
-                self.error(super::eval::mismatch(
+                self.error(super::catalogue::wrong_dimension(
                     expr.span,
                     d,
                     found,

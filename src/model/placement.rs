@@ -4,12 +4,13 @@
 use std::collections::HashMap;
 use std::rc::Rc;
 
-use crate::diagnostics::{did_you_mean, Code, Diagnostic};
+use crate::diagnostics::did_you_mean;
 use crate::syntax::ast::{self, Expr, Ident, Stmt};
 use crate::syntax::Span;
 use crate::units::Dimension;
 
 use super::build::*;
+use super::catalogue;
 use super::geometry::Transform;
 use super::groups::Key;
 use super::value::Value;
@@ -22,33 +23,23 @@ impl<'a> Builder<'a> {
             let help = did_you_mean(&p.component.name, names.iter().copied(), || {
                 "declare it with `component NAME(params) { … }`".into()
             });
-            self.error(
-                Diagnostic::new(
-                    Code::NameUnknown,
-                    p.component.span,
-                    format!("unknown component `{}`", p.component.name),
-                )
-                .label("not declared")
-                .help(help),
-            );
+            self.error(catalogue::unknown_name(
+                p.component.span,
+                "component",
+                &p.component.name,
+                "not declared",
+                help,
+            ));
             return;
         };
         if scope.placing.len() >= crate::limit::MAX_COMPONENT_DEPTH
             || scope.placing.contains(&comp.name.name)
         {
-            self.error(
-                Diagnostic::new(
-                    Code::ComponentRecursion,
-                    p.span,
-                    format!(
-                        "component `{}` places itself (through {})",
-                        comp.name.name,
-                        scope.placing.join(" → ")
-                    ),
-                )
-                .label("placed again here")
-                .help("a component cannot contain itself; place the parts side by side"),
-            );
+            self.error(catalogue::component_recursion(
+                p.span,
+                &comp.name.name,
+                &scope.placing.join(" → "),
+            ));
             return;
         }
         if !self.count_iteration(p.span) || self.reserved_group_name(&p.instance.head) {
@@ -60,7 +51,7 @@ impl<'a> Builder<'a> {
         let mut prefix = scope.prefix.clone();
         prefix.extend(instance);
         if self.groups.exists(&prefix) {
-            self.error(duplicate_group(
+            self.error(catalogue::duplicate_group(
                 &Ident {
                     name: super::groups::PathDisplay(&prefix).to_string(),
                     span: p.instance.span,
@@ -116,19 +107,7 @@ impl<'a> Builder<'a> {
                             comp.params.iter().map(|cp| cp.name.name.as_str()),
                             || format!("`{}` takes {}", comp.name.name, param_list(comp)),
                         );
-                        self.error(
-                            Diagnostic::new(
-                                Code::ComponentParamUnknown,
-                                n.span,
-                                format!(
-                                    "component `{}` has no parameter `{}`",
-                                    comp.name.name, n.name
-                                ),
-                            )
-                            .label("unknown parameter")
-                            .help(help)
-                            .note(comp.name.span, "declared here"),
-                        );
+                        self.error(catalogue::component_param_unknown(n, &comp.name, help));
                         ok = false;
                         continue;
                     }
@@ -137,24 +116,13 @@ impl<'a> Builder<'a> {
                 None => match comp.params.get(i) {
                     Some(cp) => cp.name.name.clone(),
                     None => {
-                        self.error(
-                            Diagnostic::new(
-                                Code::ComponentParamUnknown,
-                                a.value.span,
-                                format!(
-                                    "component `{}` takes {} argument(s), but this is argument {}",
-                                    comp.name.name,
-                                    comp.params.len(),
-                                    i + 1
-                                ),
-                            )
-                            .label("one too many")
-                            .help(format!(
-                                "`{}` takes {}",
-                                comp.name.name,
-                                param_list(comp)
-                            )),
-                        );
+                        self.error(catalogue::component_extra_argument(
+                            a.value.span,
+                            &comp.name.name,
+                            comp.params.len(),
+                            i + 1,
+                            &param_list(comp),
+                        ));
                         ok = false;
                         continue;
                     }
@@ -164,14 +132,7 @@ impl<'a> Builder<'a> {
                 .insert(name.clone(), (&a.value, a.value.span))
                 .is_some()
             {
-                self.error(
-                    Diagnostic::new(
-                        Code::ComponentParamUnknown,
-                        a.value.span,
-                        format!("parameter `{name}` is given twice"),
-                    )
-                    .label("given again here"),
-                );
+                self.error(catalogue::component_param_twice(a.value.span, &name));
                 ok = false;
             }
         }
@@ -191,22 +152,11 @@ impl<'a> Builder<'a> {
                     self.eval(d, &frame)
                 }
                 (None, None) => {
-                    self.error(
-                        Diagnostic::new(
-                            Code::ComponentParamMissing,
-                            p.component.span.to(p.instance.span),
-                            format!(
-                                "component `{}` needs a value for `{}`",
-                                comp.name.name, cp.name.name
-                            ),
-                        )
-                        .label(format!("`{}` not given", cp.name.name))
-                        .help(format!(
-                            "pass it as `{}({} = …)`",
-                            comp.name.name, cp.name.name
-                        ))
-                        .note(cp.name.span, "declared without a default here"),
-                    );
+                    self.error(catalogue::component_param_missing(
+                        p.component.span.to(p.instance.span),
+                        &comp.name.name,
+                        &cp.name,
+                    ));
                     ok = false;
                     continue;
                 }
@@ -232,11 +182,12 @@ impl<'a> Builder<'a> {
                 let axis = match axis {
                     Some(ax) if self.dim == 3 => self.eval_vector(ax, Dimension::NONE, scope)?,
                     Some(ax) => {
-                        self.error(
-                            Diagnostic::new(Code::ValueKind, ax.span, "a 2-D rotation has no axis")
-                                .label("not used in 2-D")
-                                .help("remove `about …`: 2-D rotations turn about z"),
-                        );
+                        self.error(catalogue::wrong_dimensionality(
+                            ax.span,
+                            "a 2-D rotation has no axis",
+                            "not used in 2-D",
+                            "remove `about …`: 2-D rotations turn about z",
+                        ));
                         return None;
                     }
                     None => [0.0, 0.0, 1.0],
@@ -244,22 +195,19 @@ impl<'a> Builder<'a> {
                 match Transform::rotation(a, axis) {
                     Some(r) => Some(r),
                     None => {
-                        self.error(
-                            Diagnostic::new(Code::ValueRange, *span, "the rotation axis is zero")
-                                .label("zero axis")
-                                .help("give a non-zero axis, e.g. `about (0, 0, 1)`"),
-                        );
+                        self.error(catalogue::zero_vector(
+                            *span,
+                            "the rotation axis is zero",
+                            "zero axis",
+                            Some("give a non-zero axis, e.g. `about (0, 0, 1)`"),
+                        ));
                         None
                     }
                 }
             }
             ast::Transform::Mirror { axis, span } => {
                 if *axis >= self.dim {
-                    self.error(
-                        Diagnostic::new(Code::ValueKind, *span, "a 2-D scene has no z axis")
-                            .label("z in 2-D")
-                            .help("mirror x or y"),
-                    );
+                    self.error(catalogue::no_z_axis(*span, "mirror x or y"));
                     return None;
                 }
                 Some(Transform::mirror(*axis))
@@ -296,15 +244,7 @@ impl<'a> Builder<'a> {
         self.iterations += 1;
         if self.iterations > MAX_ITERATIONS {
             if self.iterations == MAX_ITERATIONS + 1 {
-                self.error(
-                    Diagnostic::new(
-                        Code::Limit,
-                        span,
-                        format!("more than {MAX_ITERATIONS} loop iterations and placements"),
-                    )
-                    .label("the limit is passed here")
-                    .help("check the loop bounds"),
-                );
+                self.error(catalogue::too_many_iterations(span));
             }
             return false;
         }
@@ -319,11 +259,7 @@ impl<'a> Builder<'a> {
                 ast::Segment::Field(n) => keys.push(Key::Name(n.name.clone())),
                 ast::Segment::Index(e) => keys.push(Key::Index(self.eval_integer(e, scope)?)),
                 ast::Segment::AnyField(sp) | ast::Segment::AnyIndex(sp) => {
-                    self.error(
-                        Diagnostic::new(Code::ValueKind, *sp, "an instance name cannot hold `*`")
-                            .label("wildcard")
-                            .help("name the instance, e.g. `as up[i]`"),
-                    );
+                    self.error(catalogue::wildcard_instance(*sp));
                     return None;
                 }
             }

@@ -4,10 +4,11 @@
 //! whatever is left at [`Props::finish`] is unknown and gets a "did you
 //! mean" among the keys the block does accept.
 
-use crate::diagnostics::{did_you_mean, Code, Diagnostic};
+use crate::diagnostics::did_you_mean;
 use crate::syntax::ast::{Binding, Block, Body, Entry, Property};
 
 use super::build::Builder;
+use super::catalogue;
 
 /// The keys each kind of block accepts: the schema of the language beyond
 /// its grammar. `"="` admits `name = value` entries.
@@ -165,16 +166,12 @@ impl<'a> Props<'a> {
                 if p.key.name == key {
                     self.used[i] = true;
                     if let Some(first) = found {
-                        b.error(
-                            Diagnostic::new(
-                                Code::PropertyDuplicate,
-                                p.key.span,
-                                format!("`{key}` is given twice in this {}", self.what),
-                            )
-                            .label("given again here")
-                            .help("keep one of them")
-                            .note(first.key.span, "first given here"),
-                        );
+                        b.error(catalogue::duplicate_property(
+                            p.key.span,
+                            key,
+                            &self.what,
+                            first.key.span,
+                        ));
                     } else {
                         found = Some(p);
                     }
@@ -193,15 +190,12 @@ impl<'a> Props<'a> {
     ) -> Option<&'a Property> {
         let p = self.get(b, key);
         if p.is_none() {
-            b.error(
-                Diagnostic::new(
-                    Code::PropertyMissing,
-                    self.head(),
-                    format!("this {} needs `{key}`", self.what),
-                )
-                .label(format!("no `{key}`"))
-                .help(format!("add `{key} {example}`")),
-            );
+            b.error(catalogue::missing_property(
+                self.head(),
+                &self.what,
+                key,
+                example,
+            ));
         }
         p
     }
@@ -259,7 +253,12 @@ impl<'a> Props<'a> {
                 // block is read, or a block where a value is.
                 Entry::Property(p) if BLOCKS.contains(&p.key.name.as_str()) => {
                     if self.known.contains(&p.key.name.as_str()) {
-                        b.error(wrong_form(&p.key.name, p.key.span, &self.what, true));
+                        b.error(catalogue::wrong_form(
+                            &p.key.name,
+                            p.key.span,
+                            &self.what,
+                            true,
+                        ));
                     }
                     continue;
                 }
@@ -267,23 +266,17 @@ impl<'a> Props<'a> {
                     if self.known.contains(&bl.kind.name.as_str())
                         && !BLOCKS.contains(&bl.kind.name.as_str()) =>
                 {
-                    b.error(wrong_form(&bl.kind.name, bl.kind.span, &self.what, false));
+                    b.error(catalogue::wrong_form(
+                        &bl.kind.name,
+                        bl.kind.span,
+                        &self.what,
+                        false,
+                    ));
                     continue;
                 }
                 Entry::Property(p) if self.known.contains(&p.key.name.as_str()) => {
                     if clean {
-                        b.error(
-                            Diagnostic::new(
-                                Code::PropertyConflict,
-                                p.key.span,
-                                format!("`{}` has no effect in this {}", p.key.name, self.what),
-                            )
-                            .label("not read")
-                            .help(format!(
-                                "remove `{}`: with the other entries of this {} it does not apply",
-                                p.key.name, self.what
-                            )),
-                        );
+                        b.error(catalogue::no_effect(p.key.span, &p.key.name, &self.what));
                     }
                     continue;
                 }
@@ -292,34 +285,18 @@ impl<'a> Props<'a> {
                 Entry::Property(p) => (&p.key.name, p.key.span),
                 Entry::Block(bl) => (&bl.kind.name, bl.kind.span),
                 Entry::Assign(a) => {
-                    b.error(
-                        Diagnostic::new(
-                            Code::PropertyUnknown,
-                            a.name.span,
-                            format!("a {} takes no `name = value` entries", self.what),
-                        )
-                        .label("not accepted here")
-                        .help(format!(
-                            "the {} takes {}",
-                            self.what,
-                            list(&keys)
-                        )),
-                    );
+                    b.error(catalogue::assignment_not_accepted(
+                        a.name.span,
+                        &self.what,
+                        &list(&keys),
+                    ));
                     continue;
                 }
             };
             let help = did_you_mean(key, keys.iter().copied(), || {
                 format!("the {} takes {}", self.what, list(&keys))
             });
-            b.error(
-                Diagnostic::new(
-                    Code::PropertyUnknown,
-                    span,
-                    format!("unknown property `{key}` in this {}", self.what),
-                )
-                .label("unknown")
-                .help(help),
-            );
+            b.error(catalogue::unknown_property(span, key, &self.what, help));
         }
     }
 }
@@ -334,33 +311,6 @@ const BLOCKS: &[&str] = &[
     "region",
     "bond",
 ];
-
-/// A key written as a block that takes a value (`flow { … }`), or as a
-/// value where it opens a block (`layer 5`).
-fn wrong_form(key: &str, span: crate::syntax::Span, what: &str, is_block: bool) -> Diagnostic {
-    if is_block {
-        Diagnostic::new(
-            Code::ValueKind,
-            span,
-            format!("`{key}` opens a block in this {what}, but is given values here"),
-        )
-        .label("not a block")
-        .help(match key {
-            "layer" | "population" | "region" => {
-                format!("write `{key} NAME {{ … }}` with its entries inside the braces")
-            }
-            _ => format!("write `{key} {{ … }}` with its entries inside the braces"),
-        })
-    } else {
-        Diagnostic::new(
-            Code::ValueKind,
-            span,
-            format!("`{key}` takes values in this {what}, not a block"),
-        )
-        .label("a block")
-        .help(format!("write `{key} VALUE` without braces"))
-    }
-}
 
 fn list(keys: &[&str]) -> String {
     let mut k: Vec<&str> = keys.to_vec();
@@ -378,7 +328,7 @@ fn list(keys: &[&str]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::diagnostics::Sources;
+    use crate::diagnostics::{Code, Sources};
     use crate::syntax::ast::Item;
 
     /// The body of `type t { … }` in `text`.

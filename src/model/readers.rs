@@ -2,11 +2,12 @@
 //! positive one, a vector, a whole number in a range, a keyword, a flag, a
 //! string; each reports what is wrong with the value where it is written.
 
-use crate::diagnostics::{did_you_mean, Code, Diagnostic};
+use crate::diagnostics::did_you_mean;
 use crate::syntax::ast::{Arg, Expr, ExprKind, Property};
 use crate::units::Dimension;
 
 use super::build::{Builder, Scope};
+use super::catalogue;
 
 impl<'a> Builder<'a> {
     /// The single argument of a property.
@@ -14,26 +15,11 @@ impl<'a> Builder<'a> {
         match p.args.as_slice() {
             [Arg::Expr(e)] => Some(e),
             [Arg::Range(_, _, s)] => {
-                self.error(
-                    Diagnostic::new(
-                        Code::ValueKind,
-                        *s,
-                        format!("`{}` takes a value, not a range", p.key.name),
-                    )
-                    .label("a range"),
-                );
+                self.error(catalogue::range_given(*s, &p.key.name, "a value"));
                 None
             }
             args => {
-                self.error(
-                    Diagnostic::new(
-                        Code::PropertyArity,
-                        p.span,
-                        format!("`{}` takes one value, found {}", p.key.name, args.len()),
-                    )
-                    .label("wrong number of values")
-                    .help("give one value; separate properties with a newline or `;`"),
-                );
+                self.error(catalogue::not_one_value(p.span, &p.key.name, args.len()));
                 None
             }
         }
@@ -62,24 +48,12 @@ impl<'a> Builder<'a> {
         let bad = if strict { x <= 0.0 } else { x < 0.0 };
         if bad {
             let e = self.one_arg(p)?;
-            self.error(
-                Diagnostic::new(
-                    Code::ValueRange,
-                    e.span,
-                    format!(
-                        "`{}` must be {}, found {}",
-                        p.key.name,
-                        if strict { "positive" } else { "non-negative" },
-                        show(x, dim)
-                    ),
-                )
-                .label(if strict { "not positive" } else { "negative" })
-                .help(format!(
-                    "give `{}` a value {} 0",
-                    p.key.name,
-                    if strict { ">" } else { "≥" }
-                )),
-            );
+            self.error(catalogue::not_positive(
+                e.span,
+                &p.key.name,
+                strict,
+                &show(x, dim),
+            ));
             return None;
         }
         Some(x)
@@ -107,26 +81,13 @@ impl<'a> Builder<'a> {
         let e = self.one_arg(p)?;
         let n = self.eval_integer(e, scope)?;
         if n < min || n > max {
-            let msg = if n < min {
-                format!("`{}` must be at least {min}, found {n}", p.key.name)
-            } else {
-                format!("`{}` must be at most {max}, found {n}", p.key.name)
-            };
-            // A large upper bound is a resource limit; a small one, the range
-            // of meaningful values.
-            let code = if n > max && max >= 1_000_000 {
-                Code::Limit
-            } else {
-                Code::ValueRange
-            };
-            self.error(
-                Diagnostic::new(code, e.span, msg)
-                    .label("out of range")
-                    .help(format!(
-                        "give `{}` a whole number from {min} to {max}",
-                        p.key.name
-                    )),
-            );
+            self.error(catalogue::count_out_of_range(
+                e.span,
+                &p.key.name,
+                n,
+                min,
+                max,
+            ));
             return None;
         }
         Some(n)
@@ -166,24 +127,18 @@ impl<'a> Builder<'a> {
                     let help = did_you_mean(w, choices.iter().copied(), || {
                         format!("the {noun} is one of {options}")
                     });
-                    self.error(
-                        Diagnostic::new(Code::NameUnknown, e.span, format!("unknown {noun} `{w}`"))
-                            .label(format!("not {} {noun}", article(noun)))
-                            .help(help),
-                    );
+                    self.error(catalogue::unknown_name(
+                        e.span,
+                        noun,
+                        w,
+                        format!("not {} {noun}", article(noun)),
+                        help,
+                    ));
                     None
                 }
             },
             None => {
-                self.error(
-                    Diagnostic::new(
-                        Code::ValueKind,
-                        e.span,
-                        format!("`{what}` takes a word: one of {options}"),
-                    )
-                    .label("not a word")
-                    .help(format!("write one of {options}")),
-                );
+                self.error(catalogue::not_a_word(e.span, what, &options));
                 None
             }
         }
@@ -198,18 +153,11 @@ impl<'a> Builder<'a> {
         match self.eval(e, scope)? {
             super::value::Value::Bool(b) => Some(b),
             other => {
-                self.error(
-                    Diagnostic::new(
-                        Code::ValueKind,
-                        e.span,
-                        format!(
-                            "`{}` takes `true` or `false`, found {}",
-                            p.key.name,
-                            other.describe()
-                        ),
-                    )
-                    .label("not a boolean"),
-                );
+                self.error(catalogue::not_boolean(
+                    e.span,
+                    &p.key.name,
+                    &other.describe(),
+                ));
                 None
             }
         }
@@ -221,19 +169,11 @@ impl<'a> Builder<'a> {
         match self.eval(e, scope)? {
             super::value::Value::Str(s) => Some(s),
             other => {
-                self.error(
-                    Diagnostic::new(
-                        Code::ValueKind,
-                        e.span,
-                        format!(
-                            "`{}` takes a string, found {}",
-                            p.key.name,
-                            other.describe()
-                        ),
-                    )
-                    .label("not a string")
-                    .help("write it in double quotes"),
-                );
+                self.error(catalogue::not_string(
+                    e.span,
+                    &p.key.name,
+                    &other.describe(),
+                ));
                 None
             }
         }
@@ -241,16 +181,7 @@ impl<'a> Builder<'a> {
 
     /// Report two properties that exclude each other.
     pub(super) fn conflict(&mut self, a: &Property, b: &Property) {
-        self.error(
-            Diagnostic::new(
-                Code::PropertyConflict,
-                b.key.span,
-                format!("`{}` and `{}` cannot both be given", a.key.name, b.key.name),
-            )
-            .label("conflicts")
-            .help(format!("keep `{}` or `{}`", a.key.name, b.key.name))
-            .note(a.key.span, "the other one"),
-        );
+        self.error(catalogue::conflict(&a.key, &b.key));
     }
 }
 

@@ -1,10 +1,11 @@
 //! The scene block and particle types.
 
-use crate::diagnostics::{did_you_mean, Code, Diagnostic};
+use crate::diagnostics::did_you_mean;
 use crate::syntax::ast::{self, Arg, Property};
 use crate::units::Dimension;
 
 use super::build::{Builder, Scope};
+use super::catalogue;
 use crate::limit::MAX_STEPS;
 
 use super::props::{keys, Props};
@@ -44,11 +45,10 @@ impl<'a> Builder<'a> {
         }
         if dim == 2 {
             if let Some(z) = p.get(self, "z") {
-                self.error(
-                    Diagnostic::new(Code::ValueKind, z.key.span, "a 2-D scene has no z axis")
-                        .label("z in 2-D")
-                        .help("remove it, or set `dimension 3`"),
-                );
+                self.error(catalogue::no_z_axis(
+                    z.key.span,
+                    "remove it, or set `dimension 3`",
+                ));
             }
         }
         self.model.scene.axes = axes;
@@ -69,17 +69,11 @@ impl<'a> Builder<'a> {
                     (Some(t), Some(dt)) => {
                         let n = (t / dt).round().max(1.0);
                         if n > MAX_STEPS as f64 {
-                            self.error(
-                                Diagnostic::new(
-                                    Code::Limit,
-                                    d.span,
-                                    format!(
-                                        "the run would take {n:e} steps, more than {MAX_STEPS:e}"
-                                    ),
-                                )
-                                .label("too many steps")
-                                .help("shorten the duration or lengthen the time step"),
-                            );
+                            self.error(catalogue::too_many_steps(
+                                d.span,
+                                &format!("{n:e}"),
+                                &format!("{MAX_STEPS:e}"),
+                            ));
                             None
                         } else {
                             Some(n as u64)
@@ -94,15 +88,11 @@ impl<'a> Builder<'a> {
         let n_steps = match n_steps {
             Some(n) if n > MAX_STEPS => {
                 let at = duration.or(steps).map_or(p.head(), |q| q.span);
-                self.error(
-                    Diagnostic::new(
-                        Code::Limit,
-                        at,
-                        format!("the run would take {n} steps, more than {MAX_STEPS}"),
-                    )
-                    .label("too many steps")
-                    .help("shorten the duration or lengthen the time step"),
-                );
+                self.error(catalogue::too_many_steps(
+                    at,
+                    &n.to_string(),
+                    &MAX_STEPS.to_string(),
+                ));
                 None
             }
             n => n,
@@ -148,18 +138,7 @@ impl<'a> Builder<'a> {
             [Arg::Range(a, b, s)] => ((a, b, *s), None),
             [Arg::Range(a, b, s), Arg::Expr(k)] => ((a, b, *s), Some(k)),
             _ => {
-                self.error(
-                    Diagnostic::new(
-                        Code::PropertyArity,
-                        prop.span,
-                        format!("`{}` takes a range and a boundary", prop.key.name),
-                    )
-                    .label("expected `lo .. hi, boundary`")
-                    .help(format!(
-                        "write `{} 0 um .. 100 um, periodic`",
-                        prop.key.name
-                    )),
-                );
+                self.error(catalogue::axis_form(prop.span, &prop.key.name));
                 return None;
             }
         };
@@ -175,15 +154,7 @@ impl<'a> Builder<'a> {
         };
         let (lo, hi) = (lo?, hi?);
         if hi <= lo {
-            self.error(
-                Diagnostic::new(
-                    Code::ValueRange,
-                    range.2,
-                    format!("the {} range is empty", prop.key.name),
-                )
-                .label("upper bound not above lower")
-                .help("write the lower bound first"),
-            );
+            self.error(catalogue::empty_axis(range.2, &prop.key.name));
             return None;
         }
         Some(Axis { lo, hi, boundary })
@@ -192,7 +163,7 @@ impl<'a> Builder<'a> {
     pub(super) fn declare_type(&mut self, t: &'a ast::TypeDecl, scope: &Scope) {
         if let Some(&i) = self.type_index.get(&t.name.name) {
             let prev = self.type_spans[i as usize];
-            self.error(super::build::duplicate("type", &t.name, prev));
+            self.error(super::catalogue::duplicate_name("type", &t.name, prev));
             return;
         }
         let mut p = Props::new(&t.body, format!("type `{}`", t.name.name), keys::TYPE);
@@ -206,15 +177,7 @@ impl<'a> Builder<'a> {
                 .unwrap_or(1.0),
             None if neuron => 0.0,
             None => {
-                self.error(
-                    Diagnostic::new(
-                        Code::PropertyMissing,
-                        t.name.span,
-                        format!("type `{}` needs a `mass`", t.name.name),
-                    )
-                    .label("no mass")
-                    .help("add `mass 1e-11 kg` to the type (or `neuron` for a neuron type)"),
-                );
+                self.error(catalogue::type_without_mass(&t.name));
                 1.0
             }
         };
@@ -232,14 +195,7 @@ impl<'a> Builder<'a> {
                 .iter()
                 .any(|q: &PropertyDecl| q.name == a.name.name)
             {
-                self.error(
-                    Diagnostic::new(
-                        Code::PropertyDuplicate,
-                        a.name.span,
-                        format!("property `{}` is declared twice", a.name.name),
-                    )
-                    .label("declared again"),
-                );
+                self.error(catalogue::duplicate_type_property(&a.name));
                 continue;
             }
             if let Some((v, d)) = self.eval_any_scalar(&a.value, scope) {
@@ -257,7 +213,7 @@ impl<'a> Builder<'a> {
                 Some(c) if c.dimension != q.dimension => {
                     let span = t.name.span;
                     let (cd, qd) = (c.dimension, q.dimension);
-                    self.error(super::eval::mismatch(
+                    self.error(super::catalogue::wrong_dimension(
                         span,
                         cd,
                         qd,
@@ -293,14 +249,7 @@ impl<'a> Builder<'a> {
             _ => None,
         };
         let Some(name) = name else {
-            self.error(
-                Diagnostic::new(
-                    Code::ValueKind,
-                    e.span,
-                    "`type` takes the name of a particle type",
-                )
-                .label("not a type name"),
-            );
+            self.error(catalogue::not_a_type_name(e.span));
             return None;
         };
         match self.type_index.get(&name.name) {
@@ -310,15 +259,7 @@ impl<'a> Builder<'a> {
                 let help = did_you_mean(&name.name, names.iter().copied(), || {
                     "declare it with `type NAME { mass … }`".into()
                 });
-                self.error(
-                    Diagnostic::new(
-                        Code::NameUnknown,
-                        name.span,
-                        format!("unknown particle type `{}`", name.name),
-                    )
-                    .label("no such type")
-                    .help(help),
-                );
+                self.error(catalogue::unknown_type(name.span, &name.name, help));
                 None
             }
         }

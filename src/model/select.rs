@@ -1,11 +1,12 @@
 //! Selections: which particles a group path, `type(…)`, `nearest(…)` or a
 //! union `a + b − c` stands for.
 
-use crate::diagnostics::{did_you_mean, Code, Diagnostic};
+use crate::diagnostics::did_you_mean;
 use crate::syntax::ast::{self, BinOp, Expr, ExprKind};
 use crate::units::Dimension;
 
 use super::build::{Builder, Scope};
+use super::catalogue;
 use super::geometry::distance;
 use super::groups::{Key, PatKey};
 
@@ -19,36 +20,19 @@ impl<'a> Builder<'a> {
             ExprKind::Path(p) => self.select_path(p, scope),
             ExprKind::Call { name, args } if name.name == "type" => {
                 let [arg] = args.as_slice() else {
-                    self.error(
-                        Diagnostic::new(
-                            Code::PropertyArity,
-                            e.span,
-                            "`type(…)` takes one type name",
-                        )
-                        .label("here"),
-                    );
+                    self.error(catalogue::selector_arity(
+                        e.span,
+                        "`type(…)` takes one type name",
+                        None,
+                    ));
                     return None;
                 };
                 let ExprKind::Path(tp) = &arg.value.kind else {
-                    self.error(
-                        Diagnostic::new(
-                            Code::ValueKind,
-                            arg.value.span,
-                            "`type(…)` takes a type name",
-                        )
-                        .label("not a name"),
-                    );
+                    self.error(catalogue::type_selector_not_a_name(arg.value.span));
                     return None;
                 };
                 let Some(n) = tp.as_name() else {
-                    self.error(
-                        Diagnostic::new(
-                            Code::ValueKind,
-                            arg.value.span,
-                            "`type(…)` takes a type name",
-                        )
-                        .label("not a name"),
-                    );
+                    self.error(catalogue::type_selector_not_a_name(arg.value.span));
                     return None;
                 };
                 let Some(&t) = self.type_index.get(&n.name) else {
@@ -56,15 +40,7 @@ impl<'a> Builder<'a> {
                     let help = did_you_mean(&n.name, names.iter().copied(), || {
                         "declare it with `type NAME { … }`".into()
                     });
-                    self.error(
-                        Diagnostic::new(
-                            Code::NameUnknown,
-                            n.span,
-                            format!("unknown particle type `{}`", n.name),
-                        )
-                        .label("no such type")
-                        .help(help),
-                    );
+                    self.error(catalogue::unknown_type(n.span, &n.name, help));
                     return None;
                 };
                 Some(
@@ -79,15 +55,11 @@ impl<'a> Builder<'a> {
             }
             ExprKind::Call { name, args } if name.name == "nearest" => {
                 let [group, point] = args.as_slice() else {
-                    self.error(
-                        Diagnostic::new(
-                            Code::PropertyArity,
-                            e.span,
-                            "`nearest(group, point)` takes two arguments",
-                        )
-                        .label("here")
-                        .help("write `nearest(walls, (0 um, -1 um))`"),
-                    );
+                    self.error(catalogue::selector_arity(
+                        e.span,
+                        "`nearest(group, point)` takes two arguments",
+                        Some("write `nearest(walls, (0 um, -1 um))`"),
+                    ));
                     return None;
                 };
                 let members = self.select(&group.value, scope);
@@ -102,7 +74,7 @@ impl<'a> Builder<'a> {
                 match best {
                     Some(b) => Some(vec![b]),
                     None => {
-                        self.error(empty(
+                        self.error(catalogue::empty_group(
                             group.value.span,
                             "the group searched by `nearest` is empty",
                         ));
@@ -128,15 +100,7 @@ impl<'a> Builder<'a> {
                 Some(a)
             }
             _ => {
-                self.error(
-                    Diagnostic::new(
-                        Code::ValueKind,
-                        e.span,
-                        "expected particles: a group, `all`, `type(…)` or `nearest(…)`",
-                    )
-                    .label("not a selection")
-                    .help("name a generator, an instance or a group, e.g. `cilia.*.root`"),
-                );
+                self.error(catalogue::not_a_selection(e.span));
                 None
             }
         }
@@ -148,17 +112,7 @@ impl<'a> Builder<'a> {
         match s.as_slice() {
             [one] => Some(*one),
             many => {
-                self.error(
-                    Diagnostic::new(
-                        Code::SelectorNotOne,
-                        e.span,
-                        format!("expected one particle, but this selects {}", many.len()),
-                    )
-                    .label(format!("{} particles", many.len()))
-                    .help(
-                        "pick one with an index (`stem[0]`, `stem[-1]`) or `nearest(group, point)`",
-                    ),
-                );
+                self.error(catalogue::not_one_particle(e.span, many.len()));
                 None
             }
         }
@@ -185,18 +139,7 @@ impl<'a> Builder<'a> {
                     let n = m.len() as i64;
                     let k = if *i < 0 { n + i } else { *i };
                     if !(0..n).contains(&k) {
-                        self.error(
-                            Diagnostic::new(
-                                Code::ValueRange,
-                                p.span,
-                                format!("index {i} is out of range: the group holds {n} particles"),
-                            )
-                            .label("no such particle")
-                            .help(format!(
-                                "use an index from 0 to {} (or -1 for the last)",
-                                n - 1
-                            )),
-                        );
+                        self.error(catalogue::index_out_of_range(p.span, *i, n));
                         return None;
                     }
                     out.push(m[k as usize]);
@@ -225,15 +168,7 @@ impl<'a> Builder<'a> {
             "name a generator, an instance, a `group`, `all`, `type(…)` or `nearest(…)`".into()
         });
         let shown = pattern_text(&pat);
-        self.error(
-            Diagnostic::new(
-                Code::NameUnknown,
-                p.span,
-                format!("no group matches `{shown}`"),
-            )
-            .label("unknown group")
-            .help(help),
-        );
+        self.error(catalogue::no_group_matches(p.span, &shown, help));
         None
     }
 
@@ -281,17 +216,7 @@ impl<'a> Builder<'a> {
             for k in pending {
                 if self.aliases[k].state == 0 && resolving >= crate::limit::MAX_GROUP_DEPTH {
                     let a = &self.aliases[k];
-                    let d = Diagnostic::new(
-                        Code::Limit,
-                        a.name,
-                        format!(
-                            "group `{}` is reached through more than {} selections that use each other",
-                            super::groups::PathDisplay(&a.path),
-                            crate::limit::MAX_GROUP_DEPTH
-                        ),
-                    )
-                    .label("too deep a chain of groups")
-                    .help("select the particles of this group directly, or from a group nearer the start of the chain");
+                    let d = catalogue::group_chain_too_deep(a.name, &a.path);
                     // Failed: the groups that use it report nothing more.
                     self.aliases[k].state = 2;
                     self.error(d);
@@ -372,10 +297,4 @@ fn pattern_text(p: &[PatKey]) -> String {
         }
     }
     s
-}
-
-pub(super) fn empty(span: crate::syntax::Span, msg: &str) -> Diagnostic {
-    Diagnostic::new(Code::GroupEmpty, span, msg.to_string())
-        .label("no particles")
-        .help("check the group's name, or that its generator makes particles")
 }

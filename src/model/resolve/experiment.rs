@@ -212,7 +212,11 @@ impl<'a> Builder<'a> {
             .position(|e| e.name == x.name.name)
         {
             let prev = self.experiment_spans[prev];
-            self.error(super::super::build::duplicate("experiment", &x.name, prev));
+            self.error(super::super::catalogue::duplicate_name(
+                "experiment",
+                &x.name,
+                prev,
+            ));
             return;
         }
         self.experiment_spans.push(x.name.span);

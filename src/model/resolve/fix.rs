@@ -3,8 +3,8 @@
 use crate::syntax::ast::{self};
 
 use super::super::build::{Builder, Scope};
+use super::super::catalogue::empty_group;
 use super::super::props::Props;
-use super::super::select::empty;
 use super::super::types::*;
 use super::*;
 use crate::potentials::fixes::Fix as FixPotential;
@@ -36,7 +36,7 @@ impl<'a> Builder<'a> {
             return;
         };
         if on.is_empty() && !self.fillable(&on_types) {
-            self.error(empty(i.span, "this fix acts on an empty group"));
+            self.error(empty_group(i.span, "this fix acts on an empty group"));
             return;
         }
         let style = match (entry, values, style) {

@@ -176,7 +176,9 @@ impl<'a> Builder<'a> {
                 .iter()
                 .position(|x| x.name == name)
                 .expect("found above")];
-            self.error(super::super::build::duplicate("network", &n.name, prev));
+            self.error(super::super::catalogue::duplicate_name(
+                "network", &n.name, prev,
+            ));
             return;
         }
         self.network_spans.push(n.name.span);

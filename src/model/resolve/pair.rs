@@ -4,8 +4,8 @@ use crate::diagnostics::{Code, Diagnostic};
 use crate::syntax::ast::{self, Arg};
 
 use super::super::build::{Builder, Scope};
+use super::super::catalogue::empty_group;
 use super::super::props::Props;
-use super::super::select::empty;
 use super::super::types::*;
 use crate::potentials::pair::Pair;
 use crate::potentials::Entry;
@@ -81,7 +81,10 @@ impl<'a> Builder<'a> {
         // A side of types that a transition fills may start empty.
         if (a.is_empty() && !self.fillable(&types.0)) || (b.is_empty() && !self.fillable(&types.1))
         {
-            self.error(empty(i.span, "this pair kernel acts on an empty group"));
+            self.error(empty_group(
+                i.span,
+                "this pair kernel acts on an empty group",
+            ));
             return;
         }
         let Some(style) = self.bind_pair(style, &a, &b, &types, i) else {

@@ -1,11 +1,11 @@
 //! The parameters of a registered potential, read from its block against
 //! their declarations ([`crate::potentials::Param`]).
 
-use crate::diagnostics::{Code, Diagnostic};
 use crate::potentials::{Default, Param, Range, Values};
 use crate::syntax::ast;
 
 use super::super::build::{Builder, Scope};
+use super::super::catalogue;
 use super::super::props::Props;
 
 impl<'a> Builder<'a> {
@@ -57,19 +57,7 @@ impl<'a> Builder<'a> {
             Range::Angle => {
                 let x = self.prop_scalar(g, param.dimension, scope)?;
                 if param.check(x).is_some() {
-                    self.error(
-                        Diagnostic::new(
-                            Code::ValueRange,
-                            g.span,
-                            format!(
-                                "`{}` must lie in [0, 180] deg, found {:.4} deg",
-                                param.key,
-                                x.to_degrees()
-                            ),
-                        )
-                        .label("out of range")
-                        .help("angles between bonds lie between 0 and 180 deg"),
-                    );
+                    self.error(catalogue::angle_out_of_range(g.span, param.key, x));
                     return None;
                 }
                 Some(x)
@@ -79,17 +67,11 @@ impl<'a> Builder<'a> {
 
     /// A potential refused by its own check of its parameters together.
     pub(in crate::model) fn refused(&mut self, i: &ast::Interaction, why: String) {
-        self.error(
-            Diagnostic::new(
-                Code::ValueRange,
-                i.span,
-                format!(
-                    "this {} {} cannot be built: {why}",
-                    i.kind.name, i.style.name
-                ),
-            )
-            .label("refused")
-            .help("change its parameters as the message says"),
-        );
+        self.error(catalogue::refused(
+            i.span,
+            &i.kind.name,
+            &i.style.name,
+            &why,
+        ));
     }
 }

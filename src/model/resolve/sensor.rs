@@ -5,8 +5,8 @@ use crate::syntax::ast::{self, ExprKind};
 use crate::units::Dimension;
 
 use super::super::build::{Builder, Scope};
+use super::super::catalogue::empty_group;
 use super::super::props::{keys, Props};
-use super::super::select::empty;
 use super::super::types::*;
 use super::*;
 
@@ -134,7 +134,7 @@ impl<'a> Builder<'a> {
             return;
         };
         if of.is_empty() {
-            self.error(empty(s.name.span, "this sensor reads an empty group"));
+            self.error(empty_group(s.name.span, "this sensor reads an empty group"));
             return;
         }
         let per = if component == SensorComponent::All {
