@@ -59,11 +59,15 @@ pub const SENSOR_RESERVE_VALUES: usize = 1 << 20;
 /// the memory runs out earlier.
 pub const MAX_SENSOR_VALUES: usize = 1 << 28;
 
-/// Stack size of the threads that check, build and run scenes, bytes.
-/// Expressions and selections are bounded in depth ([`MAX_EXPR_DEPTH`],
-/// [`MAX_GROUP_DEPTH`]) so that they fit the default 2 MiB stack; this is
-/// margin, not what makes deep inputs safe.
-pub const WORKER_STACK: usize = 16 << 20;
+/// Stack size of the threads that check, build and run scenes, bytes: the
+/// command's own thread (`dmp check`, `dmp model`, …) and the workers of
+/// `dmp run` and `dmp ensemble`. Expressions, brackets and chains of
+/// selections are bounded in depth ([`MAX_EXPR_DEPTH`], [`MAX_NESTING`],
+/// [`MAX_GROUP_DEPTH`]), and the deepest recursion within those bounds is
+/// a chain of 256 selections each nesting the next 62 brackets deep, which
+/// needs between 8 and 16 MiB (`tests/robust.rs`); this is four times that.
+/// Only the pages used are memory.
+pub const WORKER_STACK: usize = 64 << 20;
 
 /// Whether `n` lies in `lo..=hi`; otherwise the message a user sees for
 /// the option `what` (`--runs`, …).

@@ -159,6 +159,35 @@ fn a_long_chain_of_groups_is_a_limit_not_a_stack_overflow() {
 }
 
 #[test]
+fn the_deepest_chains_of_selections_within_the_limits_check_and_print_their_model() {
+    // 255 selections each using the next (the chain just within 256),
+    // each nesting it 62 brackets deep, or at the end of a union of 250
+    // terms: more recursion than the main thread's 8 MiB of stack held.
+    let d = tmp("deep_selections");
+    let head = format!("{HEAD}type b {{ mass 1 kg }}\nparticle x {{ at (0 um, 0 um); type b }}\n");
+    let nested: String = (0..255)
+        .map(|i| {
+            format!(
+                "group g{i} = {}g{}{}\n",
+                "x + (".repeat(62),
+                i + 1,
+                ")".repeat(62)
+            )
+        })
+        .collect();
+    let union: String = (0..255)
+        .map(|i| format!("group g{i} = g{}{}\n", i + 1, " + x".repeat(250)))
+        .collect();
+    for (name, body) in [("nested.dmp", nested), ("union.dmp", union)] {
+        let f = write(&d, name, &format!("{head}{body}group g255 = x\n"));
+        let o = dmp(&["check", "-q", &f]);
+        assert_eq!(code(&o), 0, "{name}: {}", text(&o.stderr));
+        let o = dmp(&["model", &f]);
+        assert_eq!(code(&o), 0, "{name}: {}", text(&o.stderr));
+    }
+}
+
+#[test]
 fn a_sensor_of_a_long_run_grows_as_frames_arrive_instead_of_being_sized_from_the_duration() {
     // 1e9 steps with a frame every step: 16 GB if sized from the duration.
     let text = "scene s { dimension 2; timestep 1 us; duration 1000 s }

@@ -62,9 +62,32 @@ enum Command {
     },
 }
 
-/// Entry point of the binary.
+/// Entry point of the binary: the arguments are read here, and the command
+/// runs on a thread of [`crate::limit::WORKER_STACK`] bytes of stack, as
+/// the run and ensemble workers do, not on the main thread (whose stack the
+/// system sets, 8 MiB here): checking and building recurse through nested
+/// selections and brackets, and the deepest input within the limits needs
+/// more than that.
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
+    let worker = std::thread::Builder::new()
+        .name("dmp".into())
+        .stack_size(crate::limit::WORKER_STACK)
+        .spawn(move || command(cli));
+    match worker {
+        Ok(w) => match w.join() {
+            Ok(code) => code,
+            // The panic has printed its message.
+            Err(_) => ExitCode::from(101),
+        },
+        Err(e) => {
+            eprintln!("error: cannot start the thread that runs the command: {e}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn command(cli: Cli) -> ExitCode {
     match cli.command {
         Command::Check { files, set, quiet } => check::run(&files, &set, quiet),
         Command::Run(args) => run::run(args),

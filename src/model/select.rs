@@ -111,21 +111,42 @@ impl<'a> Builder<'a> {
                 }
             }
             ExprKind::Binary {
-                op: op @ (BinOp::Add | BinOp::Sub),
-                lhs,
-                rhs,
+                op: BinOp::Add | BinOp::Sub,
+                ..
             } => {
-                let a = self.select(lhs, scope);
-                let b = self.select(rhs, scope)?;
-                let mut a = a?;
-                if *op == BinOp::Add {
-                    let mut seen: std::collections::HashSet<u32> = a.iter().copied().collect();
-                    a.extend(b.into_iter().filter(|x| seen.insert(*x)));
-                } else {
-                    let b: std::collections::HashSet<u32> = b.into_iter().collect();
-                    a.retain(|x| !b.contains(x));
+                // `a + b - c + …` nests to the left: walked as a list, left
+                // to right, so that its length takes no stack.
+                let mut terms = vec![];
+                let mut head = e;
+                while let ExprKind::Binary {
+                    op: op @ (BinOp::Add | BinOp::Sub),
+                    lhs,
+                    rhs,
+                } = &head.kind
+                {
+                    terms.push((*op, &**rhs));
+                    head = lhs;
                 }
-                Some(a)
+                let mut acc = self.select(head, scope);
+                let mut seen: std::collections::HashSet<u32> =
+                    acc.iter().flatten().copied().collect();
+                for (op, rhs) in terms.into_iter().rev() {
+                    let b = self.select(rhs, scope);
+                    acc = match (acc, b) {
+                        (Some(mut a), Some(b)) => {
+                            if op == BinOp::Add {
+                                a.extend(b.into_iter().filter(|x| seen.insert(*x)));
+                            } else {
+                                let b: std::collections::HashSet<u32> = b.into_iter().collect();
+                                a.retain(|x| !b.contains(x));
+                                seen.retain(|x| !b.contains(x));
+                            }
+                            Some(a)
+                        }
+                        _ => None,
+                    };
+                }
+                acc
             }
             _ => {
                 self.error(
