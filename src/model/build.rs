@@ -80,6 +80,8 @@ pub(super) struct Builder<'a> {
     pub groups: GroupTree,
     pub deferred: Vec<Deferred<'a>>,
     pub aliases: Vec<Alias<'a>>,
+    /// The paths of `aliases`, to find a name defined twice without a scan.
+    pub alias_paths: std::collections::HashSet<Vec<Key>>,
     /// Groups left empty by an error already reported: selecting them
     /// reports nothing more.
     pub poisoned: Vec<Vec<Key>>,
@@ -118,6 +120,7 @@ impl<'a> Builder<'a> {
             groups: GroupTree::new(),
             deferred: vec![],
             aliases: vec![],
+            alias_paths: Default::default(),
             poisoned: vec![],
             lookup: GroupLookup::default(),
             iterations: 0,

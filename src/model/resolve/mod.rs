@@ -74,7 +74,7 @@ impl<'a> Builder<'a> {
         }
         let mut path = scope.prefix.clone();
         path.push(Key::Name(g.name.name.clone()));
-        if self.groups.exists(&path) || self.aliases.iter().any(|a| a.path == path) {
+        if self.groups.exists(&path) || self.alias_paths.contains(&path) {
             self.error(
                 Diagnostic::new(
                     Code::NameDuplicate,
@@ -86,6 +86,7 @@ impl<'a> Builder<'a> {
             );
             return;
         }
+        self.alias_paths.insert(path.clone());
         self.aliases.push(super::build::Alias {
             path,
             expr: e,
