@@ -6,7 +6,8 @@ use crate::neural::Trained;
 
 /// Write a network as JSON, atomically.
 pub fn save(trained: &Trained, path: &Path) -> std::io::Result<()> {
-    super::atomic::write(path, &trained.to_json())
+    let json = trained.to_json().map_err(std::io::Error::other)?;
+    super::atomic::write(path, &json)
 }
 
 /// Read a network written by [`save`]; a file that is not a consistent

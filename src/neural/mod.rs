@@ -77,9 +77,10 @@ impl Trained {
     }
 
     /// The network as JSON (what `network.json` holds); the caller writes
-    /// it (`crate::io::network`).
-    pub fn to_json(&self) -> Vec<u8> {
-        serde_json::to_vec_pretty(self).expect("a network serialises (non-finite losses as null)")
+    /// it (`crate::io::network`). Non-finite losses are written as null; a
+    /// non-finite weight (a diverged network) is an error.
+    pub fn to_json(&self) -> Result<Vec<u8>, String> {
+        serde_json::to_vec_pretty(self).map_err(|e| e.to_string())
     }
 
     /// A network from its JSON, checked to be consistent.
@@ -240,7 +241,7 @@ mod tests {
         let b = train(&net, &short, Normalize::MinMax, &xs, &ts, 7, "h");
         assert_eq!(a, b, "same seed, same network");
         let path = std::env::temp_dir().join(format!("dmp-net-{}.json", std::process::id()));
-        std::fs::write(&path, a.to_json()).unwrap();
+        std::fs::write(&path, a.to_json().unwrap()).unwrap();
         let c = Trained::from_json(&std::fs::read(&path).unwrap()).unwrap();
         std::fs::remove_file(&path).unwrap();
         assert_eq!(a, c, "a saved network loads back the same");

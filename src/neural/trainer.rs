@@ -240,7 +240,7 @@ mod tests {
         assert_ne!(trained.kept_start, 0);
         assert!(trained.restart_losses[0].is_nan());
         let path = std::env::temp_dir().join(format!("dmp-nan-{}.json", std::process::id()));
-        std::fs::write(&path, trained.to_json()).unwrap();
+        std::fs::write(&path, trained.to_json().unwrap()).unwrap();
         let back = super::Trained::from_json(&std::fs::read(&path).unwrap())
             .expect("a NaN loss loads back");
         std::fs::remove_file(&path).unwrap();
