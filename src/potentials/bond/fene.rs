@@ -138,10 +138,9 @@ impl BondPotential for Fene {
         let mut e = -0.5 * self.k / self.inv_r02 * (-x).ln_1p();
         let mut f = -self.k / (1.0 - x);
         if r2 < self.rc2 {
-            let s2 = self.sigma * self.sigma / r2;
-            let s6 = s2 * s2 * s2;
-            e += 4.0 * self.epsilon * (s6 * s6 - s6) + self.epsilon;
-            f += 24.0 * self.epsilon * (2.0 * s6 * s6 - s6) / r2;
+            let (ec, fc) = crate::potentials::pair::lj::twelve_six(self.epsilon, self.sigma, r2);
+            e += ec + self.epsilon;
+            f += fc;
         }
         (e, f)
     }

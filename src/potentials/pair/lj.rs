@@ -80,12 +80,22 @@ impl CentralPair for LennardJones {
         if r2 >= self.rc * self.rc {
             return (0.0, 0.0);
         }
-        let s2 = self.sigma * self.sigma / r2;
-        let s6 = s2 * s2 * s2;
-        let e = 4.0 * self.epsilon * (s6 * s6 - s6) - self.shift;
-        let f = 24.0 * self.epsilon * (2.0 * s6 * s6 - s6) / r2;
-        (e, f)
+        let (e, f) = twelve_six(self.epsilon, self.sigma, r2);
+        (e - self.shift, f)
     }
+}
+
+/// The unshifted 12-6 energy 4ε((σ/r)¹² − (σ/r)⁶) (J) and its force factor
+/// (N/m) at squared distance `r2`: shared by `lj`, `wca` and the WCA core of
+/// `bond fene`.
+#[inline(always)]
+pub(crate) fn twelve_six(epsilon: f64, sigma: f64, r2: f64) -> (f64, f64) {
+    let s2 = sigma * sigma / r2;
+    let s6 = s2 * s2 * s2;
+    (
+        4.0 * epsilon * (s6 * s6 - s6),
+        24.0 * epsilon * (2.0 * s6 * s6 - s6) / r2,
+    )
 }
 
 #[cfg(test)]

@@ -68,11 +68,8 @@ impl CentralPair for Wca {
         if r2 >= self.rc * self.rc {
             return (0.0, 0.0);
         }
-        let s2 = self.sigma * self.sigma / r2;
-        let s6 = s2 * s2 * s2;
-        let e = 4.0 * self.epsilon * (s6 * s6 - s6) + self.epsilon;
-        let f = 24.0 * self.epsilon * (2.0 * s6 * s6 - s6) / r2;
-        (e, f)
+        let (e, f) = super::lj::twelve_six(self.epsilon, self.sigma, r2);
+        (e + self.epsilon, f)
     }
 }
 
