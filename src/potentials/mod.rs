@@ -214,6 +214,26 @@ mod tests {
         worst
     }
 
+    /// A two-body force `eval(r²) = (E, f)`, with the force on the first
+    /// particle `f (x_i − x_j)`, against −∇E at 400 distances in [lo, hi]
+    /// in random directions, relative to the largest force over the range.
+    fn check_two_body(name: &str, eval: impl Fn(f64) -> (f64, f64), lo: f64, hi: f64, g: &mut Lcg) {
+        let at = |k: usize| lo + (hi - lo) * k as f64 / 400.0;
+        let fscale = (0..400)
+            .map(|k| (eval(at(k) * at(k)).1 * at(k)).abs())
+            .fold(0.0, f64::max);
+        for k in 0..400 {
+            let r = at(k);
+            let x = pair_at(g, r);
+            let d = sub(x[0], x[1]);
+            let (_, f) = eval(r2(d));
+            let energy = |x: &[V3]| eval(r2(sub(x[0], x[1]))).0;
+            let forces = [times(d, f), times(d, -f)];
+            let err = fd_error(&energy, &forces, &x, r * 1e-7, fscale);
+            assert!(err < 1e-6, "{name}: relative error {err} at r = {r:e}");
+        }
+    }
+
     #[test]
     fn every_pair_potential_is_minus_the_gradient_of_its_energy() {
         let mut g = Lcg(17);
@@ -224,26 +244,22 @@ mod tests {
                 check_round_trip(e, p.values(), Pair::values);
                 assert_eq!(p.name(), e.name);
                 let rc = p.cutoff();
-                let at = |k: usize| rc * (0.35 + 0.64 * k as f64 / 400.0);
-                let fscale = (0..400)
-                    .map(|k| (p.eval(at(k) * at(k)).1 * at(k)).abs())
-                    .fold(0.0, f64::max);
+                let (lo, hi) = (0.35 * rc, 0.99 * rc);
+                check_two_body(e.name, |r2| p.eval(r2), lo, hi, &mut g);
                 for k in 0..400 {
-                    let r = at(k);
-                    let x = pair_at(&mut g, r);
-                    let d = sub(x[0], x[1]);
-                    let (en, f) = p.eval(r2(d));
-                    assert!(en.is_finite() && f.is_finite(), "{}: at r = {r:e}", e.name);
+                    let r2 = (lo + (hi - lo) * k as f64 / 400.0).powi(2);
+                    let (en, f) = p.eval(r2);
+                    assert!(
+                        en.is_finite() && f.is_finite(),
+                        "{}: at r² = {r2:e}",
+                        e.name
+                    );
                     assert_eq!(
-                        p.force(r2(d)).to_bits(),
+                        p.force(r2).to_bits(),
                         f.to_bits(),
                         "{}: force alone",
                         e.name
                     );
-                    let energy = |x: &[V3]| p.eval(r2(sub(x[0], x[1]))).0;
-                    let forces = [times(d, f), times(d, -f)];
-                    let err = fd_error(&energy, &forces, &x, r * 1e-7, fscale);
-                    assert!(err < 1e-6, "{}: relative error {err} at r = {r:e}", e.name);
                 }
                 // Nothing at and beyond the cutoff.
                 assert_eq!(p.eval(rc * rc), (0.0, 0.0), "{} at rc", e.name);
@@ -261,20 +277,7 @@ mod tests {
             for p in examples {
                 check_round_trip(e, p.values(), Bond::values);
                 let l = p.typical_length();
-                let at = |k: usize| l * (0.8 + 0.4 * k as f64 / 400.0);
-                let fscale = (0..400)
-                    .map(|k| (p.eval(at(k) * at(k)).1 * at(k)).abs())
-                    .fold(0.0, f64::max);
-                for k in 0..400 {
-                    let r = at(k);
-                    let x = pair_at(&mut g, r);
-                    let d = sub(x[0], x[1]);
-                    let (_, f) = p.eval(r2(d));
-                    let energy = |x: &[V3]| p.eval(r2(sub(x[0], x[1]))).0;
-                    let forces = [times(d, f), times(d, -f)];
-                    let err = fd_error(&energy, &forces, &x, r * 1e-7, fscale);
-                    assert!(err < 1e-6, "{}: relative error {err} at r = {r:e}", e.name);
-                }
+                check_two_body(e.name, |r2| p.eval(r2), 0.8 * l, 1.2 * l, &mut g);
             }
         }
     }
