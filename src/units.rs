@@ -43,6 +43,7 @@ impl Dimension {
     pub const HEAT_CAPACITY: Dimension = Dimension([2, 1, -2, 0, -1, 0]);
     pub const SPECIFIC_HEAT: Dimension = Dimension([2, 0, -2, 0, -1, 0]);
     pub const CONDUCTIVITY: Dimension = Dimension([1, 1, -3, 0, -1, 0]);
+    pub const CONDUCTANCE: Dimension = Dimension([2, 1, -3, 0, -1, 0]);
     pub const DIFFUSIVITY: Dimension = Dimension([2, 0, -1, 0, 0, 0]);
     pub const KINEMATIC_VISCOSITY: Dimension = Dimension([2, 0, -1, 0, 0, 0]);
     pub const CHARGE: Dimension = Dimension([0, 0, 1, 1, 0, 0]);
@@ -156,6 +157,7 @@ const NAMED: &[(Dimension, &str, &str)] = &[
     (Dimension::HEAT_CAPACITY, "heat capacity", "J/K"),
     (Dimension::SPECIFIC_HEAT, "specific heat", "J/(kg*K)"),
     (Dimension::CONDUCTIVITY, "thermal conductivity", "W/(m*K)"),
+    (Dimension::CONDUCTANCE, "thermal conductance", "W/K"),
     (Dimension::DIFFUSIVITY, "diffusivity", "m^2/s"),
     (Dimension::CHARGE, "charge", "C"),
     (Dimension::VOLTAGE, "voltage", "V"),

@@ -6,6 +6,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use crate::model::{Distribution, Model, PairStyle, Selection, SwitchTrigger};
+use crate::potentials::{Default, Param, Range};
 use crate::units::Dimension;
 
 /// Check every file; exit 2 if any could not be read, else 1 if any has
@@ -53,6 +54,34 @@ fn count_line<'a>(items: impl Iterator<Item = &'a str>) -> String {
 /// A value with the unit its dimension is usually written in.
 pub fn si(x: f64, d: Dimension) -> String {
     crate::units::format_quantity(x, d)
+}
+
+/// A potential's parameters as ` key value` pairs, keywords by their
+/// word; a 2-D slab is left out of a 3-D scene's.
+fn params(params: &[Param], values: &[f64], dimension: usize) -> String {
+    let mut s = String::new();
+    let mut at = 0;
+    for p in params {
+        let n = if p.vector { 3 } else { 1 };
+        let v = &values[at..(at + n).min(values.len())];
+        at += n;
+        let shown = match (p.range, p.default) {
+            (_, Default::Slab) if dimension != 2 => continue,
+            (Range::Keyword(words), _) => {
+                words.get(v[0] as usize).copied().unwrap_or("?").to_string()
+            }
+            _ if p.vector => format!(
+                "({})",
+                v.iter()
+                    .map(|x| si(*x, p.dimension))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+            _ => si(v[0], p.dimension),
+        };
+        let _ = write!(s, " {} {shown}", p.key);
+    }
+    s
 }
 
 /// The summary `dmp check` prints for a valid scene.
@@ -108,42 +137,26 @@ pub fn summary(file: &str, m: &Model) -> String {
         };
         let what = match p.style {
             PairStyle::Central(pot) => {
-                let params = pot.entry().params.iter().zip(pot.values());
-                let values = params
-                    .map(|(p, v)| format!(" {} {}", p.key, si(v, p.dimension)))
-                    .collect::<String>();
-                format!("{}{values}", pot.name())
+                format!(
+                    "{}{}",
+                    pot.name(),
+                    params(pot.entry().params, &pot.values(), sc.dimension)
+                )
             }
-            PairStyle::Sph(x) => format!(
-                "sph h {} rho0 {} c0 {} (support {})",
-                si(x.h, Dimension::LENGTH),
-                si(x.rho0, Dimension::DENSITY),
-                si(x.c0, Dimension::VELOCITY),
-                si(p.style.cutoff(), Dimension::LENGTH)
-            ),
-            PairStyle::Dem {
-                kn,
-                restitution,
-                friction,
-                rolling,
-                reach,
-            } => format!(
-                "dem kn {} restitution {restitution} friction {friction} rolling {rolling} (reach {})",
-                si(kn, Dimension::STIFFNESS),
-                si(reach, Dimension::LENGTH)
-            ),
-            PairStyle::Conduction {
-                conductance, rc, ..
-            } => format!(
-                "conduction {conductance:e} W/K rc {}",
-                si(rc, Dimension::LENGTH)
-            ),
-            PairStyle::SphConduction {
-                conductivity, h, ..
-            } => format!(
-                "SPH conduction {conductivity} W/(m K) h {}",
-                si(h, Dimension::LENGTH)
-            ),
+            PairStyle::Method(b) => {
+                let e = b.method.entry();
+                let reach = if b.method.meta().radius {
+                    "reach"
+                } else {
+                    "range"
+                };
+                format!(
+                    "{}{} ({reach} {})",
+                    e.name,
+                    params(e.params, &b.method.values(), sc.dimension),
+                    si(p.style.cutoff(), Dimension::LENGTH)
+                )
+            }
         };
         let _ = writeln!(
             s,

@@ -13,7 +13,7 @@ use crate::model::{BondStyle, FixStyle, Model, PairStyle, Selection};
 
 use super::error::SetupError;
 use super::geometry::Geometry;
-use super::methods::Method;
+use super::methods::{self, MethodKernel};
 use super::neighbors::{Neighbor, NeighborList, PairTopology, CHUNK, PAR_MIN};
 use super::state::State;
 use crate::limit::MAX_PAIR_KERNELS;
@@ -158,7 +158,7 @@ pub struct Forces {
     /// Pair kernels whose force is central (bit mask), summed in one loop.
     central: u16,
     /// The other pair kernels (SPH, DEM, conduction), each with its own loop.
-    pub methods: Vec<Method>,
+    pub methods: Vec<MethodKernel>,
 }
 
 /// The particles of a selection of a model of `n` particles.
@@ -209,18 +209,17 @@ impl Forces {
             if p.exclude.angles {
                 excl_angle |= 1 << k;
             }
-            match p.style {
-                PairStyle::Sph(_) => frozen_rows |= 1 << k,
-                PairStyle::Conduction { .. } | PairStyle::SphConduction { .. } => {
-                    frozen_rows |= 1 << k;
-                    frozen_pairs |= 1 << k;
-                }
-                _ => {}
+            let (rows, both) = methods::frozen_flags(&p.style);
+            if rows {
+                frozen_rows |= 1 << k;
+            }
+            if both {
+                frozen_pairs |= 1 << k;
             }
             if p.style.is_central() {
                 central |= 1 << k;
             } else {
-                methods.extend(Method::new(model, k, p));
+                methods.extend(MethodKernel::new(model, k, p));
             }
             pairs.push(PairTerm {
                 style: p.style,
@@ -366,7 +365,7 @@ impl Forces {
     }
 
     /// Property rates of the active kernels (cleared first), with the
-    /// particles at `pos`; see [`Method::rates`].
+    /// particles at `pos`; see [`MethodKernel::rates`].
     pub fn rates(
         &mut self,
         pos: &[V3],

@@ -6,7 +6,7 @@
 
 use crate::model::{FixStyle, Model};
 
-use super::methods::Method;
+use super::methods::MethodKernel;
 use super::state::State;
 
 /// A compiled `fix hold`.
@@ -28,7 +28,7 @@ pub struct Properties {
 
 impl Properties {
     /// What evolves in `model` given its compiled kernels.
-    pub fn new(model: &Model, methods: &[Method]) -> Properties {
+    pub fn new(model: &Model, methods: &[MethodKernel]) -> Properties {
         let mut evolving: Vec<usize> = methods
             .iter()
             .filter_map(|m| m.evolves())
@@ -83,7 +83,7 @@ impl Properties {
     }
 
     /// Advance the evolving properties by `dt` (s) and re-apply the holds.
-    pub fn advance(&self, state: &mut State, dt: f64, active: &[bool], methods: &[Method]) {
+    pub fn advance(&self, state: &mut State, dt: f64, active: &[bool], methods: &[MethodKernel]) {
         for &c in &self.evolving {
             let State { props, rates, .. } = &mut *state;
             for (x, r) in props[c].iter_mut().zip(&rates[c]) {

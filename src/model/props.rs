@@ -48,41 +48,6 @@ pub(super) mod keys {
     pub const DISK: &[&str] = &[
         "type", "velocity", "spacing", "lattice", "center", "radius", "diameter", "=",
     ];
-    pub const PAIR_SPH: &[&str] = &[
-        "active",
-        "between",
-        "exclude",
-        "h",
-        "kernel",
-        "rho0",
-        "c0",
-        "exponent",
-        "background",
-        "mu",
-        "alpha",
-        "delta",
-        "thickness",
-    ];
-    pub const PAIR_DEM: &[&str] = &[
-        "active",
-        "between",
-        "exclude",
-        "kn",
-        "restitution",
-        "friction",
-        "rolling",
-    ];
-    pub const PAIR_CONDUCTION: &[&str] = &[
-        "active",
-        "between",
-        "exclude",
-        "conductance",
-        "rc",
-        "conductivity",
-        "h",
-        "kernel",
-        "thickness",
-    ];
     pub const FIX_LANGEVIN: &[&str] = &["active", "on", "temperature", "gamma"];
     pub const FIX_HOLD: &[&str] = &["active", "on", "="];
     pub const TRANSITION: &[&str] = &["bond"];
@@ -179,6 +144,14 @@ impl<'a> Props<'a> {
             }
         }
         found
+    }
+
+    /// Whether `key` is written in the block (without reading it).
+    pub fn has(&self, key: &str) -> bool {
+        self.body
+            .entries
+            .iter()
+            .any(|e| matches!(e, Entry::Property(p) if p.key.name == key))
     }
 
     /// The property `key`, reporting it missing when absent.

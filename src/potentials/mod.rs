@@ -22,6 +22,7 @@ pub mod angle;
 pub mod bond;
 pub mod dihedral;
 pub mod fixes;
+pub mod methods;
 pub mod pair;
 pub mod param;
 pub mod quantities;
@@ -36,8 +37,12 @@ pub use param::{Default, Param, Range, Values};
 /// One registered potential of a family: what the model needs to read it
 /// and what the documentation and tests need to show it.
 pub struct Entry<T: 'static> {
-    /// The keyword after the family's (`soft` in `pair soft`).
+    /// The keyword after the family's (`soft` in `pair soft`). Unique in
+    /// its family, except where one keyword has several forms (the
+    /// particle methods' `conduction`, [`methods::Meta::selected_by`]).
     pub name: &'static str,
+    /// The enum variant it builds (`Morse`), unique in its family.
+    pub variant: &'static str,
     /// The energy as a formula, for the reference and `dmp check`.
     pub formula: &'static str,
     /// Its parameters, in the order they are read and reported.
@@ -110,6 +115,7 @@ macro_rules! family {
             pub const REGISTRY: &'static [$crate::potentials::Entry<$Enum>] = &[$(
                 $crate::potentials::Entry {
                     name: <$Ty as $crate::potentials::Potential>::NAME,
+                    variant: stringify!($Var),
                     formula: <$Ty as $crate::potentials::Potential>::FORMULA,
                     params: <$Ty as $crate::potentials::Potential>::PARAMS,
                     build: |v| <$Ty as $crate::potentials::Potential>::build(v).map($Enum::$Var),
@@ -131,10 +137,12 @@ macro_rules! family {
 
             /// Its registry entry.
             pub fn entry(&self) -> &'static $crate::potentials::Entry<$Enum> {
-                let name = self.name();
+                let variant = match self {
+                    $($Enum::$Var(_) => stringify!($Var)),*
+                };
                 Self::REGISTRY
                     .iter()
-                    .find(|e| e.name == name)
+                    .find(|e| e.variant == variant)
                     .expect("every variant is registered")
             }
 

@@ -42,6 +42,9 @@ pub enum Default {
     /// Computed by the potential from its other parameters; the text says
     /// how (`2.5 σ`).
     Computed(&'static str),
+    /// The slab a 2-D particle method spreads its particles' mass over
+    /// (m): required in a 2-D scene, refused in 3-D, where it is 1.
+    Slab,
 }
 
 /// The values a parameter may take.
@@ -60,6 +63,12 @@ pub enum Range {
     /// Any angle, rad, taken modulo 2π (a torsion or a phase; the potential
     /// reduces it into (−π, π]).
     Phase,
+    /// In (0, 1] (a coefficient of restitution).
+    Fraction,
+    /// One of these bare words, written as a keyword (`kernel cubic`); the
+    /// value is its index in the list, and a [`Default::Value`] is an index
+    /// too.
+    Keyword(&'static [&'static str]),
 }
 
 impl Param {
@@ -133,6 +142,8 @@ impl Param {
                 Range::Angle => (0.0..=std::f64::consts::PI + 1e-12).contains(&x),
                 Range::Multiplicity => x >= 1.0 && x.fract() == 0.0,
                 Range::Phase => true,
+                Range::Fraction => x > 0.0 && x <= 1.0,
+                Range::Keyword(words) => x >= 0.0 && x.fract() == 0.0 && (x as usize) < words.len(),
             };
         if ok {
             None
@@ -144,6 +155,8 @@ impl Param {
                 Range::Angle => "an angle in [0, 180] deg",
                 Range::Multiplicity => "a whole number of at least 1",
                 Range::Phase => "a finite angle",
+                Range::Fraction => "in (0, 1]",
+                Range::Keyword(_) => "one of the keywords listed",
             })
         }
     }

@@ -8,6 +8,7 @@ use super::angle::Angle;
 use super::bond::{self, Bond};
 use super::dihedral::Dihedral;
 use super::fixes::Fix;
+use super::methods::Method;
 use super::pair::Pair;
 use super::quantities::Quantity;
 use super::{Default, Entry, Param, Range};
@@ -39,6 +40,7 @@ pub fn tables() -> Vec<(&'static str, String)> {
             ),
         ),
         ("pair", family("pair", Pair::REGISTRY, "")),
+        ("method", methods()),
         ("fix", family("fix", Fix::REGISTRY, "")),
         ("quantity", quantities()),
     ]
@@ -63,6 +65,22 @@ fn quantities() -> String {
     s + "\n"
 }
 
+/// The particle methods (`pair sph`, …), each form of a keyword under its
+/// selecting key.
+fn methods() -> String {
+    Method::REGISTRY
+        .iter()
+        .zip(Method::META)
+        .map(|(e, m)| {
+            let name = match m.selected_by {
+                Some(k) => format!("{}` with `{k}", e.name),
+                None => e.name.to_string(),
+            };
+            style("pair", &name, e.formula, e.params, "")
+        })
+        .collect()
+}
+
 fn family<T>(kind: &str, registry: &'static [Entry<T>], rest: &str) -> String {
     registry
         .iter()
@@ -76,6 +94,7 @@ fn style(kind: &str, name: &str, formula: &str, params: &[Param], rest: &str) ->
     for p in params {
         let what = match p.dimension.name() {
             _ if matches!(p.range, Range::Angle | Range::Phase) => "angle".to_string(),
+            _ if matches!(p.range, Range::Keyword(_)) => "keyword".to_string(),
             Some(n) => n.to_string(),
             None if p.dimension.is_none() => "number".to_string(),
             None => format!("quantity in {}", p.dimension.unit()),
@@ -92,10 +111,23 @@ fn style(kind: &str, name: &str, formula: &str, params: &[Param], rest: &str) ->
             Range::Angle => " in [0, 180] deg".into(),
             Range::Multiplicity => ", a whole number ≥ 1".into(),
             Range::Phase => ", any (taken modulo 360 deg)".into(),
+            Range::Fraction => " in (0, 1]".into(),
+            Range::Keyword(words) => format!(
+                ": {}",
+                words
+                    .iter()
+                    .map(|w| format!("`{w}`"))
+                    .collect::<Vec<_>>()
+                    .join(" or ")
+            ),
         };
         let default = match p.default {
             Default::Required => "required".to_string(),
-            Default::Value(x) => format_quantity(x, p.dimension),
+            Default::Value(x) => match p.range {
+                Range::Keyword(words) => format!("`{}`", words[x as usize]),
+                _ => format_quantity(x, p.dimension),
+            },
+            Default::Slab => "required in 2-D; refused in 3-D".to_string(),
             Default::Rest => rest.to_string(),
             Default::Computed(how) => how.to_string(),
         };

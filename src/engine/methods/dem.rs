@@ -7,7 +7,9 @@
 use super::super::geometry::Geometry;
 use super::super::neighbors::NeighborList;
 use super::super::state::State;
-use super::rows;
+use super::{rows, Context, Kernel};
+use crate::model::BoundMethod;
+use crate::potentials::methods::Dem;
 use crate::potentials::vector::V3;
 
 /// A DEM contact kernel ready to evaluate.
@@ -18,9 +20,9 @@ pub struct DemTerm {
     /// γ_n / √(m* k_n) = 2 (−ln e) / √(π² + ln² e), dimensionless.
     damping: f64,
     /// Coulomb coefficient.
-    pub friction: f64,
+    friction: f64,
     /// Rolling resistance μ_r.
-    pub rolling: f64,
+    rolling: f64,
     /// Force and torque on each particle (scratch), N and N·m.
     out: Vec<(V3, V3)>,
 }
@@ -33,25 +35,20 @@ pub fn damping_for(e: f64) -> f64 {
     2.0 * l / (std::f64::consts::PI.powi(2) + l * l).sqrt()
 }
 
-impl DemTerm {
-    /// Compile for `n` particles.
-    pub fn new(kn: f64, restitution: f64, friction: f64, rolling: f64, n: usize) -> DemTerm {
+impl Kernel for DemTerm {
+    type Decl = Dem;
+
+    fn new(d: Dem, _: &BoundMethod, cx: &Context) -> DemTerm {
         DemTerm {
-            kn,
-            damping: damping_for(restitution),
-            friction,
-            rolling,
-            out: vec![([0.0; 3], [0.0; 3]); n],
+            kn: d.kn,
+            damping: damping_for(d.restitution),
+            friction: d.friction,
+            rolling: d.rolling,
+            out: vec![([0.0; 3], [0.0; 3]); cx.n],
         }
     }
 
-    pub(super) fn apply(
-        &mut self,
-        bit: u16,
-        state: &mut State,
-        nl: &NeighborList,
-        geom: &Geometry,
-    ) {
+    fn apply(&mut self, bit: u16, state: &mut State, nl: &NeighborList, geom: &Geometry) {
         let State {
             pos,
             vel,

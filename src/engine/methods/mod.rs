@@ -1,149 +1,188 @@
-//! Pair kernels that are not central forces: SPH, DEM contacts and heat
-//! conduction. Each reads velocities and properties of the pairs the
-//! neighbour list gives it (entries carrying its bit) and adds to the force
-//! and property-rate accumulators.
+//! The kernels of the particle methods (`potentials::methods`): SPH, DEM
+//! contacts and heat conduction, one file each and one line in `kernels!`.
+//! Each reads velocities and properties of the pairs the neighbour list
+//! gives it (entries carrying its bit) and adds to the force and
+//! property-rate accumulators.
 //!
 //! Every particle sums its own row into a scratch slot, in fixed chunks
 //! (in parallel for large systems); the slots are then added in index
 //! order, so the result does not depend on the thread count.
 
-pub mod conduction;
-pub mod dem;
+mod conduction;
+mod dem;
 pub mod smoothing;
-pub mod sph;
+mod sph;
+mod sph_conduction;
 
 use rayon::prelude::*;
 
-use crate::model::{Model, PairKernel, PairStyle, Selection};
+use crate::model::{BoundMethod, Model, PairKernel, PairStyle};
+use crate::potentials::methods::{Frozen, Method};
 
 use super::geometry::Geometry;
 use super::neighbors::{NeighborList, CHUNK, PAR_MIN};
 use super::state::State;
 use crate::potentials::vector::V3;
 
-/// A compiled non-central pair kernel.
+/// What a kernel is compiled for.
+pub(crate) struct Context<'m> {
+    /// Number of particles.
+    pub n: usize,
+    /// Space dimension, 2 or 3.
+    pub dimension: usize,
+    /// The model's pair kernel it evaluates (its sides).
+    pub kernel: &'m PairKernel,
+}
+
+/// The evaluation of a particle method of `potentials::methods`: its
+/// forces (and torques), its property rates, and what it does after the
+/// properties advance. Each reads the neighbour entries carrying its `bit`.
+pub(crate) trait Kernel: Sized {
+    /// The declaration it evaluates.
+    type Decl;
+    /// Compile, with its bound columns and reach.
+    fn new(decl: Self::Decl, bound: &BoundMethod, cx: &Context) -> Self;
+    /// Add its forces (N) and torques (N·m).
+    fn apply(&mut self, _bit: u16, _state: &mut State, _nl: &NeighborList, _geom: &Geometry) {}
+    /// Add its property rates, with the particles at `pos`.
+    fn rates(
+        &mut self,
+        _bit: u16,
+        _pos: &[V3],
+        _state: &mut State,
+        _nl: &NeighborList,
+        _geom: &Geometry,
+    ) {
+    }
+    /// After the properties advanced.
+    fn after_update(&self, _state: &mut State) {}
+}
+
+/// The kernels, one line each: `Variant(file::Type)` with the variant of
+/// [`Method`] it evaluates. Generates the statically dispatched `Kind`.
+macro_rules! kernels {
+    ($($Var:ident($file:ident::$Ty:ident)),* $(,)?) => {
+        #[derive(Debug, Clone)]
+        enum Kind {
+            $($Var($file::$Ty)),*
+        }
+
+        impl Kind {
+            fn new(bound: &BoundMethod, cx: &Context) -> Kind {
+                match bound.method {
+                    $(Method::$Var(d) => Kind::$Var(<$file::$Ty as Kernel>::new(d, bound, cx))),*
+                }
+            }
+
+            fn apply(&mut self, bit: u16, state: &mut State, nl: &NeighborList, geom: &Geometry) {
+                match self {
+                    $(Kind::$Var(t) => t.apply(bit, state, nl, geom)),*
+                }
+            }
+
+            fn rates(
+                &mut self,
+                bit: u16,
+                pos: &[V3],
+                state: &mut State,
+                nl: &NeighborList,
+                geom: &Geometry,
+            ) {
+                match self {
+                    $(Kind::$Var(t) => t.rates(bit, pos, state, nl, geom)),*
+                }
+            }
+
+            fn after_update(&self, state: &mut State) {
+                match self {
+                    $(Kind::$Var(t) => t.after_update(state)),*
+                }
+            }
+        }
+    };
+}
+
+kernels! {
+    Sph(sph::SphTerm),
+    Dem(dem::DemTerm),
+    Conduction(conduction::ConductionTerm),
+    SphConduction(sph_conduction::SphConductionTerm),
+}
+
+/// A compiled particle method.
 #[derive(Debug, Clone)]
-pub struct Method {
+pub struct MethodKernel {
     /// Model interaction index (its on/off switch).
     pub interaction: u32,
     /// Bit of this kernel in neighbour entries.
     pub bit: u16,
+    /// The property column it makes evolve.
+    evolves: Option<u32>,
+    /// Whether it turns the particles it touches.
+    rotates: bool,
     kind: Kind,
 }
 
-#[derive(Debug, Clone)]
-enum Kind {
-    Sph(sph::SphTerm),
-    Dem(dem::DemTerm),
-    Conduction(conduction::ConductionTerm),
-    SphConduction(conduction::SphConductionTerm),
-}
-
-impl Method {
+impl MethodKernel {
     /// Compile kernel `k` of the model; `None` for a central kernel, which
     /// the pair loop evaluates instead.
-    pub fn new(model: &Model, k: usize, p: &PairKernel) -> Option<Method> {
-        let n = model.particles.len();
-        let kind = match p.style {
-            PairStyle::Sph(s) => {
-                let mut member = vec![false; n];
-                for x in [&p.a, &p.b] {
-                    match x {
-                        Selection::All => member.iter_mut().for_each(|m| *m = true),
-                        Selection::Members(v) => v.iter().for_each(|&i| member[i as usize] = true),
-                    }
-                }
-                Kind::Sph(sph::SphTerm::new(s, model.scene.dimension, member))
-            }
-            PairStyle::Dem {
-                kn,
-                restitution,
-                friction,
-                rolling,
-                ..
-            } => Kind::Dem(dem::DemTerm::new(kn, restitution, friction, rolling, n)),
-            PairStyle::Conduction {
-                conductance,
-                rc,
-                temperature,
-                specific_heat,
-            } => Kind::Conduction(conduction::ConductionTerm::new(
-                conductance,
-                rc,
-                temperature,
-                specific_heat,
-                n,
-            )),
-            PairStyle::SphConduction {
-                conductivity,
-                h,
-                kernel,
-                thickness,
-                temperature,
-                specific_heat,
-                density,
-            } => Kind::SphConduction(conduction::SphConductionTerm {
-                conductivity,
-                w: smoothing::Smoothing::new(kernel, h, model.scene.dimension),
-                support: kernel.support(h),
-                eta2: 0.01 * h * h,
-                inv_thickness: 1.0 / thickness,
-                temperature,
-                specific_heat,
-                density,
-                out: vec![0.0; n],
-            }),
-            PairStyle::Central(_) => return None,
+    pub fn new(model: &Model, k: usize, p: &PairKernel) -> Option<MethodKernel> {
+        let PairStyle::Method(bound) = &p.style else {
+            return None;
         };
-        Some(Method {
+        let cx = Context {
+            n: model.particles.len(),
+            dimension: model.scene.dimension,
+            kernel: p,
+        };
+        Some(MethodKernel {
             interaction: p.interaction,
             bit: 1 << k,
-            kind,
+            evolves: bound.method.meta().evolves.map(|name| bound.column(name)),
+            rotates: bound.method.rotates(),
+            kind: Kind::new(bound, &cx),
         })
     }
 
     /// Add this kernel's forces.
     pub fn apply(&mut self, state: &mut State, nl: &NeighborList, geom: &Geometry) {
-        match &mut self.kind {
-            Kind::Sph(t) => t.apply(self.bit, state, nl, geom),
-            Kind::Dem(t) => t.apply(self.bit, state, nl, geom),
-            Kind::Conduction(_) | Kind::SphConduction(_) => {}
-        }
+        self.kind.apply(self.bit, state, nl, geom);
     }
 
     /// Add this kernel's property rates, with the particles at `pos` (the
     /// start of the step, where the neighbour list is valid) and the
     /// state's velocities (the half step under Verlet).
     pub fn rates(&mut self, pos: &[V3], state: &mut State, nl: &NeighborList, geom: &Geometry) {
-        match &mut self.kind {
-            Kind::Sph(t) => t.rates(self.bit, pos, state, nl, geom),
-            Kind::Conduction(t) => t.rates(self.bit, pos, state, nl, geom),
-            Kind::SphConduction(t) => t.rates(self.bit, pos, state, nl, geom),
-            Kind::Dem(_) => {}
-        }
+        self.kind.rates(self.bit, pos, state, nl, geom);
     }
 
     /// Whether it turns the particles it touches.
     pub fn rotates(&self) -> bool {
-        matches!(&self.kind, Kind::Dem(t) if t.friction > 0.0 || t.rolling > 0.0)
+        self.rotates
     }
 
     /// Property columns this kernel makes evolve.
     pub fn evolves(&self) -> Option<u32> {
-        match &self.kind {
-            Kind::Sph(t) => Some(t.p.density),
-            Kind::Conduction(t) => Some(t.temperature),
-            Kind::SphConduction(t) => Some(t.temperature),
-            Kind::Dem(_) => None,
-        }
+        self.evolves
     }
 
     /// Called after the properties advanced (SPH keeps boundary densities
     /// from falling below the reference).
     pub fn after_update(&self, state: &mut State) {
-        if let Kind::Sph(t) = &self.kind {
-            t.clamp_boundary(state);
-        }
+        self.kind.after_update(state);
+    }
+}
+
+/// Which frozen particles the kernel of `style` sees, as the neighbour
+/// list's (rows, pairs) flags.
+pub fn frozen_flags(style: &PairStyle) -> (bool, bool) {
+    match style {
+        PairStyle::Central(_) => (false, false),
+        PairStyle::Method(m) => match m.method.meta().frozen {
+            Frozen::Skipped => (false, false),
+            Frozen::Rows => (true, false),
+            Frozen::Pairs => (true, true),
+        },
     }
 }
 

@@ -1,7 +1,7 @@
 //! SPH smoothing kernels W(r, h) with support 2h, normalised so that
 //! ∫ W dV = 1 in 2-D and in 3-D.
 
-use crate::model::SmoothingKernel;
+use crate::potentials::methods::SmoothingKernel;
 
 /// A smoothing kernel for one smoothing length and dimension, with its
 /// normalisation folded in.

@@ -18,20 +18,23 @@
 //! In 2-D the masses
 //! are spread over the slab thickness, so that densities are in kg/m³.
 
-use crate::model::Sph;
+use crate::model::{BoundMethod, Selection};
+use crate::potentials::methods::Sph;
 
 use super::super::geometry::Geometry;
 use super::super::neighbors::NeighborList;
 use super::super::state::State;
 use super::smoothing::Smoothing;
-use super::{add_rates, rows};
+use super::{add_rates, rows, Context, Kernel};
 use crate::potentials::vector::V3;
 
 /// An SPH kernel ready to evaluate.
 #[derive(Debug, Clone)]
 pub struct SphTerm {
     /// Its parameters.
-    pub p: Sph,
+    p: Sph,
+    /// Density column (kg/m³).
+    density: u32,
     w: Smoothing,
     /// Tait's B = ρ0 c0² / γ, Pa.
     b: f64,
@@ -50,15 +53,25 @@ pub struct SphTerm {
     ghost: Vec<V3>,
 }
 
-impl SphTerm {
-    /// Compile in `dim` dimensions for the particles with `member` set.
-    pub fn new(p: Sph, dim: usize, member: Vec<bool>) -> SphTerm {
-        let n = member.len();
+impl Kernel for SphTerm {
+    type Decl = Sph;
+
+    /// Compiled for the particles of both sides of the kernel (its set).
+    fn new(p: Sph, bound: &BoundMethod, cx: &Context) -> SphTerm {
+        let n = cx.n;
+        let mut member = vec![false; n];
+        for x in [&cx.kernel.a, &cx.kernel.b] {
+            match x {
+                Selection::All => member.iter_mut().for_each(|m| *m = true),
+                Selection::Members(v) => v.iter().for_each(|&i| member[i as usize] = true),
+            }
+        }
         SphTerm {
             member,
             ghost: vec![[0.0; 3]; n],
             p,
-            w: Smoothing::new(p.kernel, p.h, dim),
+            density: bound.column("density"),
+            w: Smoothing::new(p.kernel, p.h, cx.dimension),
             b: p.rho0 * p.c0 * p.c0 / p.exponent,
             pressure: vec![0.0; n],
             out: vec![[0.0; 3]; n],
@@ -66,6 +79,27 @@ impl SphTerm {
         }
     }
 
+    fn apply(&mut self, bit: u16, state: &mut State, nl: &NeighborList, geom: &Geometry) {
+        self.forces(bit, state, nl, geom);
+    }
+
+    fn rates(
+        &mut self,
+        bit: u16,
+        pos: &[V3],
+        state: &mut State,
+        nl: &NeighborList,
+        geom: &Geometry,
+    ) {
+        self.density_rates(bit, pos, state, nl, geom);
+    }
+
+    fn after_update(&self, state: &mut State) {
+        self.clamp_boundary(state);
+    }
+}
+
+impl SphTerm {
     /// Pressure at density ρ, Pa.
     #[inline]
     pub fn pressure(&self, rho: f64) -> f64 {
@@ -82,14 +116,8 @@ impl SphTerm {
         self.b * rel + self.p.background
     }
 
-    pub(super) fn apply(
-        &mut self,
-        bit: u16,
-        state: &mut State,
-        nl: &NeighborList,
-        geom: &Geometry,
-    ) {
-        let dc = self.p.density as usize;
+    fn forces(&mut self, bit: u16, state: &mut State, nl: &NeighborList, geom: &Geometry) {
+        let dc = self.density as usize;
         {
             let rho = &state.props[dc];
             let mut pressure = std::mem::take(&mut self.pressure);
@@ -208,7 +236,7 @@ impl SphTerm {
     /// velocities (the half step): density and velocity then advance as the
     /// positions and velocities of Störmer–Verlet, which keeps sound waves
     /// stable (a density advanced with full-step velocities grows them).
-    pub(super) fn rates(
+    fn density_rates(
         &mut self,
         bit: u16,
         pos: &[V3],
@@ -223,7 +251,7 @@ impl SphTerm {
             props,
             ..
         } = &*state;
-        let rho = &props[self.p.density as usize];
+        let rho = &props[self.density as usize];
         let w = &self.w;
         let support2 = (2.0 * self.p.h) * (2.0 * self.p.h);
         let inv_t = 1.0 / self.p.thickness;
@@ -256,13 +284,13 @@ impl SphTerm {
                 }
             }
         });
-        add_rates(&mut state.rates[self.p.density as usize], &self.drho);
+        add_rates(&mut state.rates[self.density as usize], &self.drho);
     }
 
     /// Boundary particles never fall below the reference density, so that
     /// a wall never pulls the fluid in.
-    pub(super) fn clamp_boundary(&self, state: &mut State) {
-        let dc = self.p.density as usize;
+    fn clamp_boundary(&self, state: &mut State) {
+        let dc = self.density as usize;
         let State { frozen, props, .. } = state;
         for ((r, &f), &m) in props[dc].iter_mut().zip(frozen.iter()).zip(&self.member) {
             if f && m && *r < self.p.rho0 {

@@ -1,4 +1,5 @@
-//! `pair`: a central potential of the pair registry, or a particle method.
+//! `pair`: a central potential of the pair registry, or a particle method
+//! of the methods registry.
 
 use crate::diagnostics::{Code, Diagnostic};
 use crate::syntax::ast::{self, Arg};
@@ -7,6 +8,7 @@ use super::super::build::{Builder, Scope};
 use super::super::catalogue::empty_group;
 use super::super::props::Props;
 use super::super::types::*;
+use crate::potentials::methods::Method;
 use crate::potentials::pair::Pair;
 use crate::potentials::Entry;
 
@@ -19,9 +21,7 @@ impl<'a> Builder<'a> {
         active: bool,
     ) {
         let style = match i.style.name.as_str() {
-            "sph" => self.sph(p, scope),
-            "dem" => self.dem(p, scope),
-            "conduction" => self.conduction(p, scope),
+            name if Method::forms(name).next().is_some() => self.method(i, p, scope),
             name => {
                 // The schema admitted only the methods above and the registry.
                 let entry = Entry::find(Pair::REGISTRY, name).expect("a registered style");

@@ -25,6 +25,35 @@ impl<'a> Builder<'a> {
                 Default::Required => p.require(self, param.key, param.example),
                 _ => p.get(self, param.key),
             };
+            if param.default == Default::Slab {
+                // A 2-D slab is required in 2-D and refused in 3-D, where
+                // a particle's mass fills its own volume.
+                let what = p.what.clone();
+                match (self.dim, given) {
+                    (2, None) => {
+                        self.error(catalogue::slab_missing(
+                            p.head(),
+                            &what,
+                            param.key,
+                            param.example,
+                        ));
+                        ok = false;
+                        values.push(None);
+                        continue;
+                    }
+                    (2, Some(_)) => {}
+                    (_, Some(g)) => {
+                        self.error(catalogue::slab_in_3d(g.span, param.key));
+                        ok = false;
+                        values.push(None);
+                        continue;
+                    }
+                    (_, None) => {
+                        values.push(Some([1.0, 0.0, 0.0]));
+                        continue;
+                    }
+                }
+            }
             let value = match given {
                 None => None,
                 Some(g) if param.vector => {
@@ -54,6 +83,18 @@ impl<'a> Builder<'a> {
             Range::NonNegative => self.prop_positive(g, param.dimension, false, scope),
             Range::Multiplicity => self.prop_count(g, 1, 1_000, scope).map(|n| n as f64),
             Range::Any | Range::Phase => self.prop_scalar(g, param.dimension, scope),
+            Range::Keyword(words) => {
+                let w = self.prop_keyword(g, words)?;
+                words.iter().position(|x| *x == w).map(|k| k as f64)
+            }
+            Range::Fraction => {
+                let x = self.prop_positive(g, param.dimension, true, scope)?;
+                if x > 1.0 {
+                    self.error(catalogue::above_one(g.span, param.key, x));
+                    return None;
+                }
+                Some(x)
+            }
             Range::Angle => {
                 let x = self.prop_scalar(g, param.dimension, scope)?;
                 if param.check(x).is_some() {

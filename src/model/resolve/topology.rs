@@ -13,6 +13,7 @@ use crate::potentials::angle::Angle;
 use crate::potentials::bond::{self, Bond};
 use crate::potentials::dihedral::Dihedral;
 use crate::potentials::fixes::Fix;
+use crate::potentials::methods::Method;
 use crate::potentials::pair::Pair;
 use crate::potentials::{Entry, Param};
 
@@ -324,9 +325,19 @@ fn schema(kind: &str, style: &str) -> Option<Vec<&'static str>> {
         ("bond", s) => with(BONDED, Entry::find(Bond::REGISTRY, s)?.params),
         ("angle", s) => with(BONDED, Entry::find(Angle::REGISTRY, s)?.params),
         ("dihedral", s) => with(BONDED, Entry::find(Dihedral::REGISTRY, s)?.params),
-        ("pair", "sph") => keys::PAIR_SPH.to_vec(),
-        ("pair", "dem") => keys::PAIR_DEM.to_vec(),
-        ("pair", "conduction") => keys::PAIR_CONDUCTION.to_vec(),
+        ("pair", s) if Method::forms(s).next().is_some() => {
+            // Every key of every form: a key of another form than the one
+            // selected is refused by the method's reader, with the reason.
+            let mut keys = PAIRED.to_vec();
+            for (e, _) in Method::forms(s) {
+                for p in e.params {
+                    if !keys.contains(&p.key) {
+                        keys.push(p.key);
+                    }
+                }
+            }
+            keys
+        }
         ("pair", s) => with(PAIRED, Entry::find(Pair::REGISTRY, s)?.params),
         ("fix", "langevin") => keys::FIX_LANGEVIN.to_vec(),
         ("fix", "hold") => keys::FIX_HOLD.to_vec(),
@@ -345,10 +356,15 @@ pub(in crate::model) fn styles(kind: &str) -> Vec<&'static str> {
             .collect(),
         "angle" => Entry::names(Angle::REGISTRY),
         "dihedral" => Entry::names(Dihedral::REGISTRY),
-        "pair" => Entry::names(Pair::REGISTRY)
-            .into_iter()
-            .chain(["sph", "dem", "conduction"])
-            .collect(),
+        "pair" => {
+            let mut names = Entry::names(Pair::REGISTRY);
+            for name in Entry::names(Method::REGISTRY) {
+                if !names.contains(&name) {
+                    names.push(name);
+                }
+            }
+            names
+        }
         _ => Entry::names(Fix::REGISTRY)
             .into_iter()
             .chain(["freeze", "langevin", "hold"])

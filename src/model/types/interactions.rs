@@ -152,70 +152,43 @@ pub struct PairKernel {
 pub enum PairStyle {
     /// A central potential E(r) ([`crate::potentials::pair`]).
     Central(crate::potentials::pair::Pair),
-    /// Weakly compressible SPH (density by the continuity equation).
-    Sph(Sph),
-    /// A DEM contact between spheres (disks in 2-D) of the types' radii:
-    /// a linear spring and dashpot along the line of centres,
-    /// F_n = k_n δ − γ_n v_n with the overlap δ = R_i + R_j − r, and a
-    /// tangential force −min(γ_n |v_t|, μ |F_n|) v̂_t. γ_n is set per pair
-    /// from the restitution e and the reduced mass m*:
-    /// γ_n = 2 √(m* k_n) (−ln e) / √(π² + ln² e).
-    Dem {
-        /// Normal stiffness, N/m (> 0).
-        kn: f64,
-        /// Normal coefficient of restitution, in (0, 1].
-        restitution: f64,
-        /// Coulomb friction coefficient, dimensionless (≥ 0).
-        friction: f64,
-        /// Rolling resistance μ_r, dimensionless (≥ 0): a torque
-        /// μ_r R* |F_n| against the relative rotation, R* = R_i R_j/(R_i + R_j).
-        #[serde(default)]
-        rolling: f64,
-        /// Largest contact distance R_i + R_j over the kernel's pairs, m.
-        reach: f64,
-    },
-    /// Heat carried between particles closer than rc: particle i gains
-    /// G (T_j − T_i) (W) from each, so dT_i/dt = Σ G (T_j − T_i) / (m_i c_i).
-    Conduction {
-        /// Conductance of one pair, W/K (> 0).
-        conductance: f64,
-        /// Range, m (> 0).
-        rc: f64,
-        /// Index of the `temperature` property column (K).
-        temperature: u32,
-        /// Index of the `specific_heat` property column (J/(kg·K)).
-        specific_heat: u32,
-    },
-    /// Heat conduction in the SPH form of Cleary & Monaghan (1999):
-    /// dT_i/dt = (2κ / ρ_i c_i) Σ_j (m_j/ρ_j) (T_i − T_j)
-    /// (r_ij · ∇_i W_ij)/(r² + 0.01 h²), which tends to κ ∇²T / (ρ c) and
-    /// conserves heat pair by pair.
-    SphConduction {
-        /// Thermal conductivity κ, W/(m·K) (> 0).
-        conductivity: f64,
-        /// Smoothing length, m (> 0).
-        h: f64,
-        /// Smoothing kernel.
-        kernel: SmoothingKernel,
-        /// Thickness of a 2-D slab, m (1 in 3-D, unused).
-        thickness: f64,
-        /// Index of the `temperature` property column (K).
-        temperature: u32,
-        /// Index of the `specific_heat` property column (J/(kg·K)).
-        specific_heat: u32,
-        /// Index of the `density` property column (kg/m³).
-        density: u32,
-    },
+    /// A particle method ([`crate::potentials::methods`]) bound to the
+    /// particles it acts on.
+    Method(BoundMethod),
+}
+
+/// A particle method with what it reads from the particles.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct BoundMethod {
+    /// The method and its parameters.
+    pub method: crate::potentials::methods::Method,
+    /// The property columns of its [`crate::potentials::methods::Meta`]'s
+    /// `columns`, in that order (unused slots 0).
+    pub columns: [u32; MAX_COLUMNS],
+    /// For a method that reads radii: the largest contact distance
+    /// R_i + R_j over its pairs, m; 0 otherwise.
+    pub reach: f64,
+}
+
+/// The most property columns a particle method reads.
+pub const MAX_COLUMNS: usize = 4;
+
+impl BoundMethod {
+    /// The column of property `name`, one of its method's columns.
+    pub fn column(&self, name: &str) -> u32 {
+        let meta = self.method.meta();
+        let k = meta.columns.iter().position(|c| c.name == name);
+        debug_assert!(k.is_some(), "`{name}` is not read by this method");
+        self.columns[k.unwrap_or(0)]
+    }
 }
 
 impl PairStyle {
     /// Interaction range, m.
     pub fn cutoff(&self) -> f64 {
-        match *self {
+        match self {
             PairStyle::Central(p) => p.cutoff(),
-            PairStyle::Dem { reach: rc, .. } | PairStyle::Conduction { rc, .. } => rc,
-            PairStyle::Sph(s) => s.kernel.support(s.h),
-            PairStyle::SphConduction { kernel, h, .. } => kernel.support(h),
+            PairStyle::Method(m) => m.method.cutoff().max(m.reach),
         }
     }
 
@@ -224,58 +197,6 @@ impl PairStyle {
     pub fn is_central(&self) -> bool {
         matches!(self, PairStyle::Central(_))
     }
-}
-
-/// Smoothing kernels of SPH. Both have compact support 2h.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum SmoothingKernel {
-    /// Wendland C2 (quintic).
-    Wendland,
-    /// Cubic B-spline (M4).
-    Cubic,
-}
-
-impl SmoothingKernel {
-    /// Support radius for smoothing length `h`, m.
-    pub fn support(&self, h: f64) -> f64 {
-        2.0 * h
-    }
-}
-
-/// Weakly compressible SPH between the particles of one set. Mobile
-/// particles are fluid; frozen ones are boundary particles whose density
-/// evolves like the fluid's and whose pressure pushes it back (dynamic
-/// boundary particles). Every particle carries a `density` property.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct Sph {
-    /// Smoothing length, m (> 0).
-    pub h: f64,
-    /// Smoothing kernel.
-    pub kernel: SmoothingKernel,
-    /// Reference density, kg/m³ (> 0).
-    pub rho0: f64,
-    /// Speed of sound, m/s (> 0).
-    pub c0: f64,
-    /// Exponent γ of the Tait equation p = B((ρ/ρ0)^γ − 1) + p_b,
-    /// B = ρ0 c0² / γ; 1 gives the linear equation p = c0² (ρ − ρ0) + p_b.
-    pub exponent: f64,
-    /// Background pressure p_b, Pa (≥ 0).
-    pub background: f64,
-    /// Dynamic viscosity of the laminar (Morris) term, Pa·s (≥ 0).
-    pub mu: f64,
-    /// Artificial (Monaghan) viscosity α, dimensionless (≥ 0).
-    pub alpha: f64,
-    /// δ of the density diffusion of Molteni & Colagrossi (δ-SPH),
-    /// dimensionless (≥ 0; 0.1 is usual): a diffusivity δ h c0 on the
-    /// continuity equation between fluid particles.
-    #[serde(default)]
-    pub delta: f64,
-    /// Thickness of a 2-D slab, m: a particle's mass is spread over it,
-    /// so that densities stay in kg/m³. 1 in 3-D (unused).
-    pub thickness: f64,
-    /// Index of the `density` property column.
-    pub density: u32,
 }
 
 /// Which pairs a kernel skips.
