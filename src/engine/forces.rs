@@ -6,15 +6,16 @@
 //! interaction, whose `active` flag a switch may flip during the run.
 
 mod dihedrals;
+mod pairs;
 
 use rayon::prelude::*;
 
-use crate::model::{BondStyle, FixStyle, Model, PairStyle, Selection};
+use crate::model::{BondStyle, FixStyle, Model, Selection};
 
 use super::error::SetupError;
 use super::geometry::Geometry;
 use super::methods::{self, MethodKernel};
-use super::neighbors::{Neighbor, NeighborList, PairTopology, CHUNK, PAR_MIN};
+use super::neighbors::{NeighborList, PairTopology, CHUNK, PAR_MIN};
 use super::state::State;
 use crate::limit::MAX_PAIR_KERNELS;
 use crate::potentials::angle::{Angle, Arms};
@@ -22,39 +23,8 @@ use crate::potentials::bond::Bond;
 use crate::potentials::fixes::Fix;
 use crate::potentials::vector::V3;
 pub use dihedrals::DihedralTerm;
-
-/// A pair kernel ready to evaluate.
-#[derive(Debug, Clone, Copy)]
-pub struct PairTerm {
-    /// The kernel.
-    pub style: PairStyle,
-    /// Model interaction index.
-    pub interaction: u32,
-}
-
-impl PairTerm {
-    /// The force factor alone (N/m) of a central kernel, bit for bit the
-    /// factor `eval` returns, so that evaluating the energies does not
-    /// change the trajectory.
-    #[inline(always)]
-    pub fn force(&self, r2: f64) -> f64 {
-        match &self.style {
-            PairStyle::Central(p) => p.force(r2),
-            // Not central: evaluated by their own modules, never here.
-            _ => 0.0,
-        }
-    }
-
-    /// Energy (J) and force factor (N/m) of a central kernel at squared
-    /// distance r2.
-    #[inline(always)]
-    pub fn eval(&self, r2: f64) -> (f64, f64) {
-        match &self.style {
-            PairStyle::Central(p) => p.eval(r2),
-            _ => (0.0, 0.0),
-        }
-    }
-}
+pub use pairs::PairTerm;
+use pairs::Row;
 
 /// A bond potential between two particles.
 #[derive(Debug, Clone, Copy)]
@@ -562,51 +532,5 @@ impl Forces {
             }
         }
         e
-    }
-}
-
-/// What one particle's pair sum reads.
-struct Row<'a> {
-    pairs: &'a [PairTerm],
-    /// Kernels that act now (bit k: `pairs[k]`).
-    mask: u16,
-    pos: &'a [V3],
-    frozen: &'a [bool],
-    geom: &'a Geometry,
-}
-
-impl Row<'_> {
-    /// The pair force on particle i (N) from its neighbours, summed in the
-    /// order of the list, and with `ENERGY` its share of the pair energy (J;
-    /// the whole of a pair with a frozen partner, which has no row).
-    #[inline(always)]
-    fn sum<const ENERGY: bool>(&self, i: usize, neighbors: &[Neighbor]) -> (V3, f64) {
-        let xi = self.pos[i];
-        let mut acc = [0.0; 3];
-        let mut ei = 0.0;
-        for nb in neighbors {
-            let mut mask = nb.kernels & self.mask;
-            if mask == 0 {
-                continue;
-            }
-            let j = nb.j as usize;
-            let d = self.geom.delta(xi, self.pos[j]);
-            let r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-            while mask != 0 {
-                let k = mask.trailing_zeros() as usize;
-                mask &= mask - 1;
-                let fp = if ENERGY {
-                    let (ep, fp) = self.pairs[k].eval(r2);
-                    ei += if self.frozen[j] { ep } else { 0.5 * ep };
-                    fp
-                } else {
-                    self.pairs[k].force(r2)
-                };
-                acc[0] += fp * d[0];
-                acc[1] += fp * d[1];
-                acc[2] += fp * d[2];
-            }
-        }
-        (acc, ei)
     }
 }

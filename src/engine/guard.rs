@@ -9,6 +9,8 @@
 //! [`MAX_STEP_FRACTION`] of it in a single step jumps over the forces that
 //! should have stopped it.
 
+use super::forces::BondTerm;
+use super::geometry::Geometry;
 use crate::potentials::vector::V3;
 
 /// Largest move of one particle in one step, as a fraction of the scene's
@@ -74,6 +76,44 @@ impl StepGuard {
         self.worst = self.worst.max(worst2.sqrt() * dt / self.range);
         None
     }
+}
+
+/// The first mobile particle whose position or velocity is not finite, and
+/// which of the two.
+pub fn non_finite(mobile: &[u32], pos: &[V3], vel: &[V3]) -> Option<(usize, &'static str)> {
+    let finite = |v: &V3| v.iter().all(|x| x.is_finite());
+    let i = mobile
+        .iter()
+        .map(|&i| i as usize)
+        .find(|&i| !finite(&pos[i]) || !finite(&vel[i]))?;
+    Some((
+        i,
+        if finite(&pos[i]) {
+            "velocity"
+        } else {
+            "position"
+        },
+    ))
+}
+
+/// The first active bond with a rest length stretched by more than
+/// `max_stretch` (relative), and its stretch.
+pub fn over_stretched<'b>(
+    bonds: &'b [BondTerm],
+    active: &[bool],
+    pos: &[V3],
+    geom: &Geometry,
+    max_stretch: f64,
+) -> Option<(&'b BondTerm, f64)> {
+    bonds.iter().find_map(|b| {
+        let r0 = b.potential.rest_length()?;
+        if !active[b.interaction as usize] {
+            return None;
+        }
+        let d = geom.delta(pos[b.i as usize], pos[b.j as usize]);
+        let stretch = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt() / r0 - 1.0;
+        (stretch > max_stretch).then_some((b, stretch))
+    })
 }
 
 #[cfg(test)]

@@ -549,15 +549,7 @@ impl Simulation {
             }
         }
         let s = &self.state;
-        let bad = s.mobile.iter().map(|&i| i as usize).find(|&i| {
-            s.pos[i].iter().any(|x| !x.is_finite()) || s.vel[i].iter().any(|x| !x.is_finite())
-        });
-        if let Some(i) = bad {
-            let what = if s.pos[i].iter().all(|x| x.is_finite()) {
-                "velocity"
-            } else {
-                "position"
-            };
+        if let Some((i, what)) = guard::non_finite(&s.mobile, &s.pos, &s.vel) {
             return Err(EngineError::NonFinite {
                 step: self.step,
                 particle: i,
@@ -565,42 +557,29 @@ impl Simulation {
                 what,
             });
         }
-        for b in &self.forces.bonds {
-            let Some(r0) = b.potential.rest_length() else {
-                continue;
-            };
-            if !self.active[b.interaction as usize] {
-                continue;
-            }
-            let d = self.geom.delta(s.pos[b.i as usize], s.pos[b.j as usize]);
-            let r = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
-            let stretch = r / r0 - 1.0;
-            if stretch > self.max_stretch {
-                return Err(EngineError::Stretch {
-                    step: self.step,
-                    i: b.i as usize,
-                    j: b.j as usize,
-                    interaction: self.names[b.interaction as usize].clone(),
-                    stretch: 100.0 * stretch,
-                    limit: 100.0 * self.max_stretch,
-                });
-            }
+        let stretched = guard::over_stretched(
+            &self.forces.bonds,
+            &self.active,
+            &s.pos,
+            &self.geom,
+            self.max_stretch,
+        );
+        if let Some((b, stretch)) = stretched {
+            return Err(EngineError::Stretch {
+                step: self.step,
+                i: b.i as usize,
+                j: b.j as usize,
+                interaction: self.names[b.interaction as usize].clone(),
+                stretch: 100.0 * stretch,
+                limit: 100.0 * self.max_stretch,
+            });
         }
         Ok(())
     }
 
     /// Whether the model's rigid bonds hold (largest relative length error).
     pub fn max_rod_error(&self) -> f64 {
-        self.rigid
-            .rods
-            .iter()
-            .map(|r| {
-                let d = self
-                    .geom
-                    .delta(self.state.pos[r.i as usize], self.state.pos[r.j as usize]);
-                ((d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt() / r.d2.sqrt() - 1.0).abs()
-            })
-            .fold(0.0, f64::max)
+        self.rigid.max_error(&self.state.pos, &self.geom)
     }
 }
 

@@ -134,6 +134,17 @@ pub struct RigidBonds {
 }
 
 impl RigidBonds {
+    /// The largest relative length error of the rods at `pos`.
+    pub fn max_error(&self, pos: &[V3], geom: &Geometry) -> f64 {
+        self.rods
+            .iter()
+            .map(|r| {
+                let d = geom.delta(pos[r.i as usize], pos[r.j as usize]);
+                ((d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt() / r.d2.sqrt() - 1.0).abs()
+            })
+            .fold(0.0, f64::max)
+    }
+
     /// The rigid bonds of a model.
     pub fn new(model: &Model) -> RigidBonds {
         let rods: Vec<Rod> = model

@@ -13,17 +13,17 @@
 //! by counts ([`crate::neural::schedule`]), so the report depends only on
 //! the runs' results, never on `--jobs` or the order runs finish in.
 
+mod log;
 pub mod report;
+mod schedule;
 pub mod simulate;
 pub mod stream;
 
-use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::{mpsc, Mutex};
 use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 use crate::interrupt;
 use crate::io::lock::{FolderLock, LockError};
@@ -31,7 +31,10 @@ use crate::model::SceneSource;
 use crate::neural::Trained;
 use crate::provenance::Provenance;
 
+pub use log::Resumed;
+use log::{read_log, Log};
 pub use report::{bayes_floor, markdown, BayesRule, Judged, Report, Routing};
+use schedule::in_order;
 pub use simulate::{network_hash, simulate, ClosedLoop};
 pub use stream::StageTiming;
 
@@ -164,136 +167,6 @@ impl EnsembleError {
     }
 }
 
-/// What `--resume` made of the log.
-#[derive(Debug, Clone, Default, PartialEq, Serialize)]
-pub struct Resumed {
-    /// Rows kept.
-    pub kept: usize,
-    /// 1-based lines that could not be read (not UTF-8, not a row, cut
-    /// short) or do not fit this ensemble (a run index beyond it, another
-    /// population, a fingerprint of another size): redone, and dropped from
-    /// the log.
-    pub redone_lines: Vec<usize>,
-}
-
-impl Resumed {
-    /// One line for the user, if anything was redone.
-    pub fn note(&self) -> Option<String> {
-        (!self.redone_lines.is_empty()).then(|| {
-            format!(
-                "{} row{} of runs.jsonl could not be used and {} redone (line{} {}); {} kept",
-                self.redone_lines.len(),
-                if self.redone_lines.len() == 1 {
-                    ""
-                } else {
-                    "s"
-                },
-                if self.redone_lines.len() == 1 {
-                    "is"
-                } else {
-                    "are"
-                },
-                if self.redone_lines.len() == 1 {
-                    ""
-                } else {
-                    "s"
-                },
-                lines(&self.redone_lines),
-                self.kept
-            )
-        })
-    }
-}
-
-/// `3, 9, 17` (the first ten, then how many more).
-fn lines(ls: &[usize]) -> String {
-    let mut s: Vec<String> = ls.iter().take(10).map(|l| l.to_string()).collect();
-    if ls.len() > 10 {
-        s.push(format!("and {} more", ls.len() - 10));
-    }
-    s.join(", ")
-}
-
-/// Read the log for `--resume`: the rows of this ensemble by run index, and
-/// what was dropped. Rows of another provenance refuse the whole log; rows
-/// that cannot be read or do not fit are redone. The log is rewritten with
-/// the kept rows only, so that the next row starts on a line of its own and
-/// the dropped ones are not met again.
-fn read_log(
-    path: &Path,
-    now: &Provenance,
-    fits: impl Fn(&RunResult) -> bool,
-    needed: usize,
-) -> Result<(Vec<Option<RunResult>>, Resumed), EnsembleError> {
-    let mut done: Vec<Option<RunResult>> = vec![None; needed];
-    let mut resumed = Resumed::default();
-    let bytes = match std::fs::read(path) {
-        Ok(b) => b,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok((done, resumed)),
-        Err(e) => return Err(crate::io::atomic::at(path, e).into()),
-    };
-    let mut kept_lines: Vec<&[u8]> = Vec::new();
-    let mut foreign: Vec<usize> = Vec::new();
-    let mut why = None;
-    let mut segments = bytes.split(|&b| b == b'\n').peekable();
-    let mut line = 0;
-    while let Some(seg) = segments.next() {
-        line += 1;
-        // The text after the last newline: empty, or a row cut short.
-        let last = segments.peek().is_none();
-        if seg.iter().all(u8::is_ascii_whitespace) {
-            continue;
-        }
-        let row = (!last)
-            .then(|| std::str::from_utf8(seg).ok())
-            .flatten()
-            .and_then(|t| serde_json::from_str::<RunResult>(t).ok());
-        let Some(r) = row else {
-            resumed.redone_lines.push(line);
-            continue;
-        };
-        if let Some(d) = now.difference(&r.provenance) {
-            foreign.push(line);
-            why.get_or_insert(d);
-            continue;
-        }
-        let k = r.run as usize;
-        if k < needed && fits(&r) {
-            // A later row of the same run (a validation run redone with a
-            // new network) replaces the earlier.
-            done[k] = Some(r);
-            kept_lines.push(seg);
-        } else {
-            resumed.redone_lines.push(line);
-        }
-    }
-    if !foreign.is_empty() {
-        return Err(EnsembleError::Foreign {
-            log: path.to_path_buf(),
-            why: format!(
-                "{} row{} (line{} {}) {}; run without --resume to start over, or choose another --out",
-                foreign.len(),
-                if foreign.len() == 1 { "" } else { "s" },
-                if foreign.len() == 1 { "" } else { "s" },
-                lines(&foreign),
-                why.unwrap_or_default()
-                    .replacen("it was", if foreign.len() == 1 { "was" } else { "were" }, 1)
-                    .replacen("it records", if foreign.len() == 1 { "records" } else { "record" }, 1)
-            ),
-        });
-    }
-    resumed.kept = done.iter().filter(|d| d.is_some()).count();
-    if !resumed.redone_lines.is_empty() {
-        let mut text = Vec::with_capacity(bytes.len());
-        for l in kept_lines {
-            text.extend_from_slice(l);
-            text.push(b'\n');
-        }
-        crate::io::atomic::write(path, &text)?;
-    }
-    Ok((done, resumed))
-}
-
 /// What `summary.json` of an ensemble holds: how it ended, from what.
 #[derive(Debug, Clone, Serialize)]
 pub struct EnsembleSummary {
@@ -309,82 +182,6 @@ pub struct EnsembleSummary {
     pub runs_logged: usize,
     /// What `--resume` made of the log.
     pub resumed: Option<Resumed>,
-}
-
-/// The durable log of finished runs, shared by the workers.
-struct Log {
-    file: Mutex<(std::fs::File, usize)>,
-    total: usize,
-}
-
-impl Log {
-    /// Rows in the log.
-    fn logged(&self) -> usize {
-        self.file.lock().map_or(0, |g| g.1)
-    }
-
-    fn append(
-        &self,
-        r: &RunResult,
-        progress: &(impl Fn(usize, usize) + Sync),
-    ) -> std::io::Result<()> {
-        let mut line = serde_json::to_string(r).map_err(std::io::Error::other)?;
-        line.push('\n');
-        let mut guard = self
-            .file
-            .lock()
-            .expect("no thread panics while holding the log");
-        guard.0.write_all(line.as_bytes())?;
-        guard.0.sync_data()?;
-        guard.1 += 1;
-        progress(guard.1, self.total);
-        Ok(())
-    }
-}
-
-/// Run `f` on every index of `todo` on the worker threads, handing out the
-/// indices in order, so that runs finish roughly in run-index order and the
-/// trainer's stages can start while later runs still simulate (rayon's
-/// `par_iter` would split the range in halves). The results come back in
-/// no particular order; the first error stops the hand-out.
-fn in_order(
-    todo: &[u64],
-    f: impl Fn(u64) -> Result<RunResult, EnsembleError> + Sync,
-) -> Result<Vec<RunResult>, EnsembleError> {
-    let next = AtomicUsize::new(0);
-    let out = Mutex::new(Vec::with_capacity(todo.len()));
-    let failed: Mutex<Option<EnsembleError>> = Mutex::new(None);
-    rayon::scope(|s| {
-        for _ in 0..rayon::current_num_threads().min(todo.len()) {
-            s.spawn(|_| loop {
-                let k = next.fetch_add(1, Ordering::Relaxed);
-                if k >= todo.len() {
-                    break;
-                }
-                if let Some(signal) = interrupt::requested() {
-                    failed
-                        .lock()
-                        .expect("no worker panics")
-                        .get_or_insert(EnsembleError::Interrupted { signal });
-                    next.store(todo.len(), Ordering::Relaxed);
-                    break;
-                }
-                match f(todo[k]) {
-                    Ok(r) => out.lock().expect("no worker panics").push(r),
-                    Err(e) => {
-                        failed.lock().expect("no worker panics").get_or_insert(e);
-                        // No more runs are handed out.
-                        next.store(todo.len(), Ordering::Relaxed);
-                        break;
-                    }
-                }
-            });
-        }
-    });
-    match failed.into_inner().expect("no worker panics") {
-        Some(e) => Err(e),
-        None => Ok(out.into_inner().expect("no worker panics")),
-    }
 }
 
 /// What an ensemble knew when it ended, for its summary.
