@@ -22,6 +22,7 @@
 //!    expected report with `DMP_BLESS=1 cargo test --release --test corpus`;
 //!    read the `.report` before committing it.
 
+mod interactions;
 mod names;
 mod placement;
 mod properties;
@@ -29,6 +30,7 @@ mod scene;
 mod selections;
 mod values;
 
+pub(in crate::model) use interactions::*;
 pub(in crate::model) use names::*;
 pub(in crate::model) use placement::*;
 pub(in crate::model) use properties::*;

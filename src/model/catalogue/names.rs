@@ -85,6 +85,25 @@ fn group_defined_twice(name: &Ident, path: &[Key]) -> Diagnostic {
     .label("defined again here")
 }
 
+/// A selection (`group name = …`) at a `path` that already holds a group.
+pub(in crate::model) fn duplicate_selection(name: &Ident, path: &[Key]) -> Diagnostic {
+    group_defined_twice(name, path).help("give the selection another name")
+}
+
+/// A named interaction whose full `name` another interaction has.
+pub(in crate::model) fn duplicate_interaction(span: Span, name: &str) -> Diagnostic {
+    defined_again(span, "interaction", name).help("give each named interaction its own name")
+}
+
+fn defined_again(span: Span, what: &str, name: &str) -> Diagnostic {
+    Diagnostic::new(
+        Code::NameDuplicate,
+        span,
+        format!("{what} `{name}` is defined twice"),
+    )
+    .label("defined again here")
+}
+
 /// A second `scene` block (`name`); `first` is the first one's name.
 pub(in crate::model) fn second_scene(name: &Ident, first: Span) -> Diagnostic {
     Diagnostic::new(

@@ -87,6 +87,18 @@ pub(in crate::model) fn group_chain_too_deep(span: Span, path: &[Key]) -> Diagno
     .help("select the particles of this group directly, or from a group nearer the start of the chain")
 }
 
+/// A selection (`group name = …`) at `path` that uses itself, directly or
+/// through other selections.
+pub(in crate::model) fn group_cycle(span: Span, path: &[Key]) -> Diagnostic {
+    Diagnostic::new(
+        Code::GroupCycle,
+        span,
+        format!("group `{}` is defined through itself", PathDisplay(path)),
+    )
+    .label("its selection uses it")
+    .help("a selection cannot contain itself")
+}
+
 // ---------------------------------------------------------------------
 // Potentials.
 // ---------------------------------------------------------------------

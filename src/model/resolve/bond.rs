@@ -1,9 +1,9 @@
 //! `bond`: a potential of the bond registry, or a rigid constraint.
 
-use crate::diagnostics::{Code, Diagnostic};
 use crate::syntax::ast::{self};
 
 use super::super::build::{Builder, Scope};
+use super::super::catalogue;
 use super::super::props::Props;
 use super::super::types::*;
 use crate::potentials::bond::{self, Bond as BondPotential};
@@ -45,15 +45,7 @@ impl<'a> Builder<'a> {
                 r
             };
             if r0 <= 0.0 || a == b {
-                self.error(
-                    Diagnostic::new(
-                        Code::ValueRange,
-                        i.span,
-                        format!("bond between particles {a} and {b} has zero length"),
-                    )
-                    .label("coincident particles")
-                    .help("two particles of a bond stand at the same place; check the geometry"),
-                );
+                self.error(catalogue::zero_length_bond(i.span, a, b));
                 return;
             }
             let style = match entry {

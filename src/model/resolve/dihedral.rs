@@ -1,10 +1,10 @@
 //! `dihedral`: a potential of the dihedral registry on chains of four
 //! particles (3-D scenes only).
 
-use crate::diagnostics::{Code, Diagnostic};
 use crate::syntax::ast::{self};
 
 use super::super::build::{Builder, Scope};
+use super::super::catalogue;
 use super::super::props::Props;
 use super::super::types::*;
 use crate::potentials::dihedral::{self, Dihedral as DihedralPotential};
@@ -26,21 +26,10 @@ impl<'a> Builder<'a> {
             return;
         };
         if self.model.scene.dimension != 3 {
-            self.error(
-                Diagnostic::new(
-                    Code::ValueKind,
-                    i.kind.span,
-                    format!(
-                        "a dihedral needs a 3-D scene; this one is {}-D",
-                        self.model.scene.dimension
-                    ),
-                )
-                .label("torsion in a plane")
-                .help(
-                    "in a plane every torsion is 0 or 180 deg; use `dimension 3`, \
-                     or an `angle` to stiffen a planar chain",
-                ),
-            );
+            self.error(catalogue::dihedral_not_3d(
+                i.kind.span,
+                self.model.scene.dimension,
+            ));
             return;
         }
         let values = self.potential_values(p, entry.params, scope);

@@ -16,10 +16,10 @@ mod switch;
 mod topology;
 mod transition;
 
-use crate::diagnostics::{Code, Diagnostic};
 use crate::syntax::ast::{self, Stmt};
 
 use super::build::{Builder, Scope};
+use super::catalogue;
 use super::groups::{Key, PathDisplay};
 
 impl<'a> Builder<'a> {
@@ -75,15 +75,7 @@ impl<'a> Builder<'a> {
         let mut path = scope.prefix.clone();
         path.push(Key::Name(g.name.name.clone()));
         if self.groups.exists(&path) || self.alias_paths.contains(&path) {
-            self.error(
-                Diagnostic::new(
-                    Code::NameDuplicate,
-                    g.name.span,
-                    format!("group `{}` is defined twice", PathDisplay(&path)),
-                )
-                .label("defined again here")
-                .help("give the selection another name"),
-            );
+            self.error(catalogue::duplicate_selection(&g.name, &path));
             return;
         }
         self.alias_paths.insert(path.clone());
@@ -101,13 +93,7 @@ impl<'a> Builder<'a> {
         match self.aliases[k].state {
             1 => {
                 let a = &self.aliases[k];
-                let d = Diagnostic::new(
-                    Code::GroupCycle,
-                    a.name,
-                    format!("group `{}` is defined through itself", PathDisplay(&a.path)),
-                )
-                .label("its selection uses it")
-                .help("a selection cannot contain itself");
+                let d = catalogue::group_cycle(a.name, &a.path);
                 self.aliases[k].state = 2;
                 self.error(d);
                 return;

@@ -1,10 +1,9 @@
 //! `pair`: a central potential of the pair registry, or a particle method.
 
-use crate::diagnostics::{Code, Diagnostic};
 use crate::syntax::ast::{self, Arg};
 
 use super::super::build::{Builder, Scope};
-use super::super::catalogue::empty_group;
+use super::super::catalogue::{empty_group, pair_between_arity};
 use super::super::props::Props;
 use super::super::types::*;
 use crate::potentials::pair::Pair;
@@ -61,15 +60,7 @@ impl<'a> Builder<'a> {
                     a.zip(b)
                 }
                 _ => {
-                    self.error(
-                        Diagnostic::new(
-                            Code::PropertyArity,
-                            b.span,
-                            "`between` takes one or two groups for a pair kernel",
-                        )
-                        .label("expected `A, B`")
-                        .help("write `between all, all` or `between type(cell), type(wall)`"),
-                    );
+                    self.error(pair_between_arity(b.span));
                     None
                 }
             },

@@ -1,11 +1,12 @@
 //! Interactions in general: their names, the particles they join (`along`,
 //! `between`, `on`) and the dispatch to each kind's resolver.
 
-use crate::diagnostics::{did_you_mean, Code, Diagnostic};
+use crate::diagnostics::did_you_mean;
 use crate::syntax::ast::{self, Arg, Expr, ExprKind};
 use crate::syntax::Span;
 
 use super::super::build::{Builder, Scope};
+use super::super::catalogue;
 use super::super::groups::{Key, PathDisplay};
 use super::super::props::{keys, Props};
 use super::super::types::*;
@@ -56,15 +57,7 @@ impl<'a> Builder<'a> {
             .as_ref()
             .filter(|_| self.interaction_set.contains(&keys))
         {
-            self.error(
-                Diagnostic::new(
-                    Code::NameDuplicate,
-                    n.span,
-                    format!("interaction `{name}` is defined twice"),
-                )
-                .label("defined again here")
-                .help("give each named interaction its own name"),
-            );
+            self.error(catalogue::duplicate_interaction(n.span, &name));
             return None;
         }
         self.interaction_set.insert(keys.clone());
@@ -90,15 +83,13 @@ impl<'a> Builder<'a> {
                     .join(", ")
             )
         });
-        self.error(
-            Diagnostic::new(
-                Code::NameUnknown,
-                i.style.span,
-                format!("unknown {} style `{}`", i.kind.name, i.style.name),
-            )
-            .label("unknown style")
-            .help(help),
-        );
+        self.error(catalogue::unknown_name(
+            i.style.span,
+            &format!("{} style", i.kind.name),
+            &i.style.name,
+            "unknown style",
+            help,
+        ));
     }
 
     /// The particles listed by a property's arguments, concatenated.
@@ -112,23 +103,13 @@ impl<'a> Builder<'a> {
                     None => ok = false,
                 },
                 Arg::Range(_, _, s) => {
-                    self.error(
-                        Diagnostic::new(Code::ValueKind, *s, "expected particles, found a range")
-                            .label("a range"),
-                    );
+                    self.error(catalogue::range_not_particles(*s, "particles"));
                     ok = false;
                 }
             }
         }
         if p.args.is_empty() {
-            self.error(
-                Diagnostic::new(
-                    Code::PropertyArity,
-                    p.span,
-                    format!("`{}` needs at least one group", p.key.name),
-                )
-                .label("nothing listed"),
-            );
+            self.error(catalogue::nothing_listed(p.span, &p.key.name));
             return None;
         }
         ok.then_some(out)
@@ -142,15 +123,7 @@ impl<'a> Builder<'a> {
         scope: &Scope,
     ) -> Option<Vec<u32>> {
         if p.args.len() != n {
-            self.error(
-                Diagnostic::new(
-                    Code::PropertyArity,
-                    p.span,
-                    format!("`between` takes {n} particles here, found {}", p.args.len()),
-                )
-                .label("wrong number of particles")
-                .help(format!("list {n} particles separated by commas")),
-            );
+            self.error(catalogue::between_arity(p.span, n, p.args.len()));
             return None;
         }
         let mut out = Vec::new();
@@ -162,10 +135,7 @@ impl<'a> Builder<'a> {
                     None => ok = false,
                 },
                 Arg::Range(_, _, s) => {
-                    self.error(
-                        Diagnostic::new(Code::ValueKind, *s, "expected a particle, found a range")
-                            .label("a range"),
-                    );
+                    self.error(catalogue::range_not_particles(*s, "a particle"));
                     ok = false;
                 }
             }
@@ -250,18 +220,7 @@ impl<'a> Builder<'a> {
                 let closed = self.closed(p, a, scope);
                 let chain = self.chain(a, scope)?;
                 if chain.len() < n {
-                    self.error(
-                        Diagnostic::new(
-                            Code::GroupEmpty,
-                            a.span,
-                            format!(
-                                "`along` needs at least {n} particles, found {}",
-                                chain.len()
-                            ),
-                        )
-                        .label("too short")
-                        .help("list more particles, e.g. `along root, stem`"),
-                    );
+                    self.error(catalogue::along_too_short(a.span, n, chain.len()));
                     return None;
                 }
                 let m = chain.len();
@@ -274,30 +233,15 @@ impl<'a> Builder<'a> {
             }
             (None, Some(b)) => {
                 if let Some(c) = p.get(self, "closed") {
-                    self.error(
-                        Diagnostic::new(
-                            Code::PropertyConflict,
-                            c.key.span,
-                            format!("`closed` wraps a chain given by `along`; this {} is given by `between`", p.what),
-                        )
-                        .label("nothing to close")
-                        .help("remove `closed`, or list the chain with `along`")
-                        .note(b.key.span, "the particles are listed here"),
-                    );
+                    self.error(catalogue::closed_without_along(
+                        c.key.span, &p.what, b.key.span,
+                    ));
                 }
                 Some(vec![self.singles(b, n, scope)?])
             }
             (None, None) => {
                 p.get(self, "closed");
-                self.error(
-                    Diagnostic::new(
-                        Code::PropertyMissing,
-                        p.head(),
-                        format!("this {} needs `along` or `between`", p.what),
-                    )
-                    .label("joins nothing")
-                    .help("add `along GROUP` or `between a, b`"),
-                );
+                self.error(catalogue::joins_nothing(p.head(), &p.what));
                 None
             }
         }
