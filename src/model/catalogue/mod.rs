@@ -24,6 +24,7 @@
 
 mod interactions;
 mod names;
+mod networks;
 mod placement;
 mod properties;
 mod scene;
@@ -32,6 +33,7 @@ mod values;
 
 pub(in crate::model) use interactions::*;
 pub(in crate::model) use names::*;
+pub(in crate::model) use networks::*;
 pub(in crate::model) use placement::*;
 pub(in crate::model) use properties::*;
 pub(in crate::model) use scene::*;

@@ -29,6 +29,11 @@ pub(in crate::model) fn unknown_type(span: Span, name: &str, help: String) -> Di
     unknown_name(span, "particle type", name, "no such type", help)
 }
 
+/// A sensor `name` that no sensor declares.
+pub(in crate::model) fn unknown_sensor(span: Span, name: &str, help: String) -> Diagnostic {
+    unknown_name(span, "sensor", name, "no such sensor", help)
+}
+
 /// A group path that no group matches; `shown` is the path as written.
 pub(in crate::model) fn no_group_matches(span: Span, shown: &str, help: String) -> Diagnostic {
     Diagnostic::new(
@@ -88,6 +93,17 @@ fn group_defined_twice(name: &Ident, path: &[Key]) -> Diagnostic {
 /// A selection (`group name = …`) at a `path` that already holds a group.
 pub(in crate::model) fn duplicate_selection(name: &Ident, path: &[Key]) -> Diagnostic {
     group_defined_twice(name, path).help("give the selection another name")
+}
+
+/// A `what` (population, sensor, transition) named `name` like one before
+/// it: "{what} `{name}` is defined twice".
+pub(in crate::model) fn defined_twice(span: Span, what: &str, name: &str) -> Diagnostic {
+    defined_again(span, what, name).help(format!("give each {what} its own name"))
+}
+
+/// A layer of a network named (or, unnamed, numbered) like one before it.
+pub(in crate::model) fn duplicate_layer(span: Span, name: &str) -> Diagnostic {
+    defined_again(span, "layer", name)
 }
 
 /// A named interaction whose full `name` another interaction has.

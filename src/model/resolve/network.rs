@@ -1,9 +1,9 @@
 //! `network`: layers of neurons.
 
-use crate::diagnostics::{Code, Diagnostic};
 use crate::syntax::ast::{self};
 
 use super::super::build::{Builder, Scope};
+use super::super::catalogue;
 use super::super::props::{keys, Props};
 use super::super::types::*;
 
@@ -21,15 +21,7 @@ impl<'a> Builder<'a> {
         let blocks = p.blocks("layer");
         p.finish(self);
         if blocks.is_empty() {
-            self.error(
-                Diagnostic::new(
-                    Code::PropertyMissing,
-                    n.name.span,
-                    format!("network `{}` has no layers", n.name.name),
-                )
-                .label("no layers")
-                .help("add `layer input { size 165; from SENSOR }` and further layers"),
-            );
+            self.error(catalogue::network_without_layers(&n.name));
             return;
         }
         let mut layers: Vec<Layer> = Vec::new();
@@ -40,16 +32,11 @@ impl<'a> Builder<'a> {
                 Some(nm) => nm.name.clone(),
                 None => format!("layer{idx}"),
             };
-            if let Some(prev) = layers.iter().find(|l| l.name == name) {
-                let _ = prev;
-                self.error(
-                    Diagnostic::new(
-                        Code::NameDuplicate,
-                        b.name.as_ref().map_or(b.kind.span, |n| n.span),
-                        format!("layer `{name}` is defined twice"),
-                    )
-                    .label("defined again here"),
-                );
+            if layers.iter().any(|l| l.name == name) {
+                self.error(catalogue::duplicate_layer(
+                    b.name.as_ref().map_or(b.kind.span, |n| n.span),
+                    &name,
+                ));
                 ok = false;
             }
             let from = lp.get(self, "from");
@@ -74,27 +61,11 @@ impl<'a> Builder<'a> {
             let sensor = match (idx, from) {
                 (0, Some(f)) => self.sensor_ref(f, scope),
                 (0, None) => {
-                    self.error(
-                        Diagnostic::new(
-                            Code::PropertyMissing,
-                            b.kind.span,
-                            "the first layer of a network reads a sensor",
-                        )
-                        .label("no `from`")
-                        .help("add `from SENSOR` to the input layer"),
-                    );
+                    self.error(catalogue::input_without_sensor(b.kind.span));
                     None
                 }
                 (_, Some(f)) => {
-                    self.error(
-                        Diagnostic::new(
-                            Code::PropertyUnknown,
-                            f.key.span,
-                            "only the first layer reads a sensor",
-                        )
-                        .label("not the input layer")
-                        .help("move `from` to the first layer"),
-                    );
+                    self.error(catalogue::sensor_not_input(f.key.span));
                     None
                 }
                 (_, None) => Some(u32::MAX),
@@ -106,18 +77,7 @@ impl<'a> Builder<'a> {
             let size = if idx == 0 {
                 let s = &self.model.sensors[sensor as usize];
                 let Some(values) = s.size() else {
-                    self.error(
-                        Diagnostic::new(
-                            Code::ShapeMismatch,
-                            b.kind.span,
-                            format!(
-                                "sensor `{}` records without a frame count, so its size is unknown",
-                                s.name
-                            ),
-                        )
-                        .label("unbounded input")
-                        .help("give the sensor `frames N`"),
-                    );
+                    self.error(catalogue::sensor_without_frames(b.kind.span, &s.name));
                     ok = false;
                     continue;
                 };
@@ -126,15 +86,9 @@ impl<'a> Builder<'a> {
                         let (ch, fr) = (s.channels, s.frames.unwrap_or(0));
                         let sname = s.name.clone();
                         let span = b.body.span;
-                        self.error(
-                            Diagnostic::new(
-                                Code::ShapeMismatch,
-                                span,
-                                format!("layer `{name}` has {sz} neurons, but sensor `{sname}` gives {values} values ({ch} channels × {fr} frames)"),
-                            )
-                            .label("sizes differ")
-                            .help(format!("set `size {values}`, or change the sensor's channels or frames")),
-                        );
+                        self.error(catalogue::input_size_mismatch(
+                            span, &name, sz, &sname, values, ch, fr,
+                        ));
                         ok = false;
                         continue;
                     }
@@ -144,15 +98,7 @@ impl<'a> Builder<'a> {
                 match size {
                     Some(sz) => sz,
                     None => {
-                        self.error(
-                            Diagnostic::new(
-                                Code::PropertyMissing,
-                                b.kind.span,
-                                format!("layer `{name}` needs a `size`"),
-                            )
-                            .label("how many neurons?")
-                            .help("add `size 3`"),
-                        );
+                        self.error(catalogue::layer_without_size(b.kind.span, &name));
                         ok = false;
                         continue;
                     }
@@ -176,9 +122,7 @@ impl<'a> Builder<'a> {
                 .iter()
                 .position(|x| x.name == name)
                 .expect("found above")];
-            self.error(super::super::catalogue::duplicate_name(
-                "network", &n.name, prev,
-            ));
+            self.error(catalogue::duplicate_name("network", &n.name, prev));
             return;
         }
         self.network_spans.push(n.name.span);

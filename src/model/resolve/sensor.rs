@@ -1,11 +1,11 @@
 //! `sensor`: recorders, and references to them.
 
-use crate::diagnostics::{did_you_mean, Code, Diagnostic};
+use crate::diagnostics::did_you_mean;
 use crate::syntax::ast::{self, ExprKind};
 use crate::units::Dimension;
 
 use super::super::build::{Builder, Scope};
-use super::super::catalogue::empty_group;
+use super::super::catalogue::{self, empty_group};
 use super::super::props::{keys, Props};
 use super::super::types::*;
 use super::*;
@@ -34,15 +34,13 @@ impl<'a> Builder<'a> {
                     let help = did_you_mean(&w, names.iter().map(|s| s.as_str()), || {
                         format!("a sensor records one of {}", names.join(", "))
                     });
-                    self.error(
-                        Diagnostic::new(
-                            Code::NameUnknown,
-                            e.span,
-                            format!("unknown quantity `{w}`"),
-                        )
-                        .label("cannot record this")
-                        .help(help),
-                    );
+                    self.error(catalogue::unknown_name(
+                        e.span,
+                        "quantity",
+                        &w,
+                        "cannot record this",
+                        help,
+                    ));
                     None
                 }
             }
@@ -71,10 +69,7 @@ impl<'a> Builder<'a> {
                 Some("y") => Some(SensorComponent::Y),
                 Some("z") if self.dim == 3 => Some(SensorComponent::Z),
                 Some("z") => {
-                    self.error(
-                        Diagnostic::new(Code::ValueKind, c.span, "a 2-D scene has no z component")
-                            .label("z in 2-D"),
-                    );
+                    self.error(catalogue::no_z_component(c.span));
                     None
                 }
                 Some("all") => Some(SensorComponent::All),
@@ -82,14 +77,7 @@ impl<'a> Builder<'a> {
                 None => None,
             },
             Some(c) => {
-                self.error(
-                    Diagnostic::new(
-                        Code::ValueKind,
-                        c.span,
-                        "a scalar quantity has no components",
-                    )
-                    .label("not a vector quantity"),
-                );
+                self.error(catalogue::scalar_has_no_components(c.span));
                 None
             }
             None => Some(if vector {
@@ -156,11 +144,12 @@ impl<'a> Builder<'a> {
                 let tname = self.types[self.particles.kind[i as usize] as usize]
                     .name
                     .clone();
-                self.error(
-                    Diagnostic::new(Code::ValueKind, s.name.span, format!("sensor `{}` reads `{name}`, which type `{tname}` does not carry", s.name.name))
-                        .label("some particles lack the property")
-                        .help(format!("declare `{name} = …` in type `{tname}`, or read only particles that carry it")),
-                );
+                self.error(catalogue::sensor_property_not_carried(
+                    s.name.span,
+                    &s.name.name,
+                    name,
+                    &tname,
+                ));
                 return;
             }
         }
@@ -175,15 +164,7 @@ impl<'a> Builder<'a> {
         };
         let (name, _) = self.name_of(scope, Some(&s.name), "sensor", s.span);
         if self.model.sensors.iter().any(|x| x.name == name) {
-            self.error(
-                Diagnostic::new(
-                    Code::NameDuplicate,
-                    s.name.span,
-                    format!("sensor `{name}` is defined twice"),
-                )
-                .label("defined again here")
-                .help("give each sensor its own name"),
-            );
+            self.error(catalogue::defined_twice(s.name.span, "sensor", &name));
             return;
         }
         self.model.sensors.push(Sensor {
@@ -209,14 +190,7 @@ impl<'a> Builder<'a> {
             _ => None,
         };
         let Some(name) = name else {
-            self.error(
-                Diagnostic::new(
-                    Code::ValueKind,
-                    e.span,
-                    format!("`{}` takes a sensor name", f.key.name),
-                )
-                .label("not a name"),
-            );
+            self.error(catalogue::not_a_sensor_name(e.span, &f.key.name));
             return None;
         };
         let local = qualified(scope, &name);
@@ -233,15 +207,7 @@ impl<'a> Builder<'a> {
                 let help = did_you_mean(&name, names.iter().copied(), || {
                     "declare it with `sensor NAME { record …; of …; every …; frames … }`".into()
                 });
-                self.error(
-                    Diagnostic::new(
-                        Code::NameUnknown,
-                        e.span,
-                        format!("unknown sensor `{name}`"),
-                    )
-                    .label("no such sensor")
-                    .help(help),
-                );
+                self.error(catalogue::unknown_sensor(e.span, &name, help));
                 None
             }
         }

@@ -1,0 +1,134 @@
+//! Sensors and networks: what is recorded, and the layers that read it.
+
+use crate::diagnostics::{Code, Diagnostic};
+use crate::syntax::ast::Ident;
+use crate::syntax::Span;
+
+// ---------------------------------------------------------------------
+// Sensors.
+// ---------------------------------------------------------------------
+
+/// `component z` of a vector quantity in a 2-D scene.
+pub(in crate::model) fn no_z_component(span: Span) -> Diagnostic {
+    Diagnostic::new(Code::ValueKind, span, "a 2-D scene has no z component").label("z in 2-D")
+}
+
+/// `component` given for a sensor of a scalar quantity.
+pub(in crate::model) fn scalar_has_no_components(span: Span) -> Diagnostic {
+    Diagnostic::new(Code::ValueKind, span, "a scalar quantity has no components")
+        .label("not a vector quantity")
+}
+
+/// A sensor (`sensor`) records a per-particle property `prop` that some of
+/// the particles it reads, of type `ty`, do not carry.
+pub(in crate::model) fn sensor_property_not_carried(
+    span: Span,
+    sensor: &str,
+    prop: &str,
+    ty: &str,
+) -> Diagnostic {
+    Diagnostic::new(
+        Code::ValueKind,
+        span,
+        format!("sensor `{sensor}` reads `{prop}`, which type `{ty}` does not carry"),
+    )
+    .label("some particles lack the property")
+    .help(format!(
+        "declare `{prop} = …` in type `{ty}`, or read only particles that carry it"
+    ))
+}
+
+/// A property `key` that names a sensor (`from`, `of`) given something
+/// other than a name.
+pub(in crate::model) fn not_a_sensor_name(span: Span, key: &str) -> Diagnostic {
+    Diagnostic::new(
+        Code::ValueKind,
+        span,
+        format!("`{key}` takes a sensor name"),
+    )
+    .label("not a name")
+}
+
+// ---------------------------------------------------------------------
+// Networks and their layers.
+// ---------------------------------------------------------------------
+
+/// A network (`name`) with no `layer` block.
+pub(in crate::model) fn network_without_layers(name: &Ident) -> Diagnostic {
+    Diagnostic::new(
+        Code::PropertyMissing,
+        name.span,
+        format!("network `{}` has no layers", name.name),
+    )
+    .label("no layers")
+    .help("add `layer input { size 165; from SENSOR }` and further layers")
+}
+
+/// The first layer of a network, with no `from`.
+pub(in crate::model) fn input_without_sensor(span: Span) -> Diagnostic {
+    Diagnostic::new(
+        Code::PropertyMissing,
+        span,
+        "the first layer of a network reads a sensor",
+    )
+    .label("no `from`")
+    .help("add `from SENSOR` to the input layer")
+}
+
+/// `from` in a layer other than the first.
+pub(in crate::model) fn sensor_not_input(span: Span) -> Diagnostic {
+    Diagnostic::new(
+        Code::PropertyUnknown,
+        span,
+        "only the first layer reads a sensor",
+    )
+    .label("not the input layer")
+    .help("move `from` to the first layer")
+}
+
+/// An input layer reading a `sensor` with no `frames`, whose size is
+/// therefore unknown.
+pub(in crate::model) fn sensor_without_frames(span: Span, sensor: &str) -> Diagnostic {
+    Diagnostic::new(
+        Code::ShapeMismatch,
+        span,
+        format!("sensor `{sensor}` records without a frame count, so its size is unknown"),
+    )
+    .label("unbounded input")
+    .help("give the sensor `frames N`")
+}
+
+/// An input layer (`layer`) of `size` neurons reading a `sensor` that
+/// gives `values` = `channels` × `frames`.
+pub(in crate::model) fn input_size_mismatch(
+    span: Span,
+    layer: &str,
+    size: usize,
+    sensor: &str,
+    values: usize,
+    channels: usize,
+    frames: u64,
+) -> Diagnostic {
+    Diagnostic::new(
+        Code::ShapeMismatch,
+        span,
+        format!(
+            "layer `{layer}` has {size} neurons, but sensor `{sensor}` gives {values} values ({channels} channels × {frames} frames)"
+        ),
+    )
+    .label("sizes differ")
+    .help(format!(
+        "set `size {values}`, or change the sensor's channels or frames"
+    ))
+}
+
+/// A layer (`layer`) after the first with no `size`.
+pub(in crate::model) fn layer_without_size(span: Span, layer: &str) -> Diagnostic {
+    Diagnostic::new(
+        Code::PropertyMissing,
+        span,
+        format!("layer `{layer}` needs a `size`"),
+    )
+    .label("how many neurons?")
+    .help("add `size 3`")
+}
