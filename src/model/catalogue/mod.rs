@@ -29,6 +29,7 @@ mod placement;
 mod properties;
 mod scene;
 mod selections;
+mod transitions;
 mod values;
 
 pub(in crate::model) use interactions::*;
@@ -38,4 +39,5 @@ pub(in crate::model) use placement::*;
 pub(in crate::model) use properties::*;
 pub(in crate::model) use scene::*;
 pub(in crate::model) use selections::*;
+pub(in crate::model) use transitions::*;
 pub(in crate::model) use values::*;

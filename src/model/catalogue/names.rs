@@ -34,6 +34,11 @@ pub(in crate::model) fn unknown_sensor(span: Span, name: &str, help: String) -> 
     unknown_name(span, "sensor", name, "no such sensor", help)
 }
 
+/// A network `name` that no network declares.
+pub(in crate::model) fn unknown_network(span: Span, name: &str, help: String) -> Diagnostic {
+    unknown_name(span, "network", name, "no such network", help)
+}
+
 /// A group path that no group matches; `shown` is the path as written.
 pub(in crate::model) fn no_group_matches(span: Span, shown: &str, help: String) -> Diagnostic {
     Diagnostic::new(

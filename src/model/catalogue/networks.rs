@@ -132,3 +132,67 @@ pub(in crate::model) fn layer_without_size(span: Span, layer: &str) -> Diagnosti
     .label("how many neurons?")
     .help("add `size 3`")
 }
+
+// ---------------------------------------------------------------------
+// Neurons read by a switch.
+// ---------------------------------------------------------------------
+
+/// A switch condition that does not name a neuron (`network.layer` or
+/// `network.layer[i]`).
+pub(in crate::model) fn not_a_neuron(span: Span) -> Diagnostic {
+    Diagnostic::new(
+        Code::ValueKind,
+        span,
+        "a switch condition reads a neuron: `network.layer` or `network.layer[i]`",
+    )
+    .label("not a neuron")
+    .help("write e.g. `when classifier.output < 0.5`")
+}
+
+/// A `layer` that the network `net` does not have; `help` is a
+/// did-you-mean or the list of its layers.
+pub(in crate::model) fn no_such_layer(
+    span: Span,
+    net: &str,
+    layer: &str,
+    help: String,
+) -> Diagnostic {
+    Diagnostic::new(
+        Code::NameUnknown,
+        span,
+        format!("network `{net}` has no layer `{layer}`"),
+    )
+    .label("no such layer")
+    .help(help)
+}
+
+/// A neuron index `k` into a `layer` of `size` neurons.
+pub(in crate::model) fn neuron_out_of_range(
+    span: Span,
+    layer: &str,
+    size: usize,
+    k: i64,
+) -> Diagnostic {
+    Diagnostic::new(
+        Code::ValueRange,
+        span,
+        format!("layer `{layer}` has {size} neurons; index {k} is out of range"),
+    )
+    .label("out of range")
+}
+
+/// A `layer` of `size` > 1 neurons of network `net`, read with no index.
+pub(in crate::model) fn which_neuron(
+    span: Span,
+    net: &str,
+    layer: &str,
+    size: usize,
+) -> Diagnostic {
+    Diagnostic::new(
+        Code::SelectorNotOne,
+        span,
+        format!("layer `{layer}` has {size} neurons; say which"),
+    )
+    .label("which neuron?")
+    .help(format!("write `{net}.{layer}[0]`"))
+}

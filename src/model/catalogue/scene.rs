@@ -97,14 +97,27 @@ pub(in crate::model) fn not_a_type_name(span: Span) -> Diagnostic {
 /// A generator sets a per-particle property (`name`) its type `ty` does
 /// not carry.
 pub(in crate::model) fn property_not_carried(name: &Ident, ty: &str) -> Diagnostic {
+    not_carried(name, ty).help(format!(
+        "declare it in the type: `type {ty} {{ {} = … }}`",
+        name.name
+    ))
+}
+
+/// A transition compares a property (`name`) that its `from` type `ty`
+/// does not carry; `help` is a did-you-mean or how to declare it.
+pub(in crate::model) fn transition_property_not_carried(
+    name: &Ident,
+    ty: &str,
+    help: String,
+) -> Diagnostic {
+    not_carried(name, ty).help(help)
+}
+
+fn not_carried(name: &Ident, ty: &str) -> Diagnostic {
     Diagnostic::new(
         Code::NameUnknown,
         name.span,
         format!("type `{ty}` carries no property `{}`", name.name),
     )
     .label("not carried")
-    .help(format!(
-        "declare it in the type: `type {ty} {{ {} = … }}`",
-        name.name
-    ))
 }

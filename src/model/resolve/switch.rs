@@ -1,10 +1,11 @@
 //! `switch`: interactions turned on or off, and references to neurons.
 
-use crate::diagnostics::{did_you_mean, Code, Diagnostic};
+use crate::diagnostics::did_you_mean;
 use crate::syntax::ast::{self, Expr, ExprKind};
 use crate::units::Dimension;
 
 use super::super::build::{Builder, Scope};
+use super::super::catalogue;
 use super::super::groups::{matches, Key, PatKey};
 use super::super::types::*;
 use super::*;
@@ -61,15 +62,11 @@ impl<'a> Builder<'a> {
             let help = did_you_mean(&text, names.iter().copied(), || {
                 "name the interaction: `angle harmonic hinge { … }`".into()
             });
-            self.error(
-                Diagnostic::new(
-                    Code::NameUnknown,
-                    s.target.span,
-                    format!("no interaction matches `{text}`"),
-                )
-                .label("nothing to switch")
-                .help(help),
-            );
+            self.error(catalogue::no_interaction_matches(
+                s.target.span,
+                &text,
+                help,
+            ));
             return;
         }
         let trigger = match &s.trigger {
@@ -78,14 +75,7 @@ impl<'a> Builder<'a> {
                     return;
                 };
                 if time < 0.0 {
-                    self.error(
-                        Diagnostic::new(
-                            Code::ValueRange,
-                            t.span,
-                            "a switch time cannot be negative",
-                        )
-                        .label("negative"),
-                    );
+                    self.error(catalogue::negative_switch_time(t.span));
                     return;
                 }
                 let step = (time / self.model.scene.timestep).round() as u64;
@@ -121,15 +111,7 @@ impl<'a> Builder<'a> {
         scope: &Scope,
     ) -> Option<(u32, u32, u32)> {
         let bad = |b: &mut Builder| {
-            b.error(
-                Diagnostic::new(
-                    Code::ValueKind,
-                    e.span,
-                    "a switch condition reads a neuron: `network.layer` or `network.layer[i]`",
-                )
-                .label("not a neuron")
-                .help("write e.g. `when classifier.output < 0.5`"),
-            );
+            b.error(catalogue::not_a_neuron(e.span));
             None
         };
         let ExprKind::Path(p) = &e.kind else {
@@ -173,15 +155,7 @@ impl<'a> Builder<'a> {
             let help = did_you_mean(&net_name, names.iter().copied(), || {
                 "declare it with `network NAME { … }`".into()
             });
-            self.error(
-                Diagnostic::new(
-                    Code::NameUnknown,
-                    p.head.span,
-                    format!("unknown network `{net_name}`"),
-                )
-                .label("no such network")
-                .help(help),
-            );
+            self.error(catalogue::unknown_network(p.head.span, &net_name, help));
             return None;
         };
         let layers = &self.model.networks[net].layers;
@@ -190,15 +164,12 @@ impl<'a> Builder<'a> {
             let help = did_you_mean(&layer.name, names.iter().map(|s| s.as_str()), || {
                 format!("its layers are {}", names.join(", "))
             });
-            self.error(
-                Diagnostic::new(
-                    Code::NameUnknown,
-                    layer.span,
-                    format!("network `{}` has no layer `{}`", p.head.name, layer.name),
-                )
-                .label("no such layer")
-                .help(help),
-            );
+            self.error(catalogue::no_such_layer(
+                layer.span,
+                &p.head.name,
+                &layer.name,
+                help,
+            ));
             return None;
         };
         let size = layers[li].size;
@@ -206,32 +177,19 @@ impl<'a> Builder<'a> {
             Some(i) => {
                 let k = self.eval_integer(i, scope)?;
                 if k < 0 || k as usize >= size {
-                    self.error(
-                        Diagnostic::new(
-                            Code::ValueRange,
-                            i.span,
-                            format!(
-                                "layer `{}` has {size} neurons; index {k} is out of range",
-                                layer.name
-                            ),
-                        )
-                        .label("out of range"),
-                    );
+                    self.error(catalogue::neuron_out_of_range(i.span, &layer.name, size, k));
                     return None;
                 }
                 k as u32
             }
             None if size == 1 => 0,
             None => {
-                self.error(
-                    Diagnostic::new(
-                        Code::SelectorNotOne,
-                        p.span,
-                        format!("layer `{}` has {size} neurons; say which", layer.name),
-                    )
-                    .label("which neuron?")
-                    .help(format!("write `{}.{}[0]`", p.head.name, layer.name)),
-                );
+                self.error(catalogue::which_neuron(
+                    p.span,
+                    &p.head.name,
+                    &layer.name,
+                    size,
+                ));
                 return None;
             }
         };

@@ -2,11 +2,12 @@
 //! crosses a threshold) and the type-written selections that let kernels
 //! and fixes follow a particle into its new type.
 
-use crate::diagnostics::{did_you_mean, Code, Diagnostic};
+use crate::diagnostics::did_you_mean;
 use crate::syntax::ast::{self, Arg, BinOp, Expr, ExprKind};
 use crate::units::Dimension;
 
 use super::super::build::{Builder, Scope};
+use super::super::catalogue;
 use super::super::groups::Key;
 use super::super::props::{keys, Props};
 use super::super::types::*;
@@ -73,15 +74,13 @@ impl<'a> Builder<'a> {
         let help = did_you_mean(&n.name, names.iter().map(|s| s.as_str()), || {
             "declare it with `type NAME { … }`".into()
         });
-        self.error(
-            Diagnostic::new(
-                Code::NameUnknown,
-                n.span,
-                format!("unknown type `{}`", n.name),
-            )
-            .label("no such type")
-            .help(help),
-        );
+        self.error(catalogue::unknown_name(
+            n.span,
+            "type",
+            &n.name,
+            "no such type",
+            help,
+        ));
         None
     }
 
@@ -93,27 +92,13 @@ impl<'a> Builder<'a> {
         };
         let name = super::qualified_name(scope, &t.name.name);
         if self.model.transitions.iter().any(|x| x.name == name) {
-            self.error(
-                Diagnostic::new(
-                    Code::NameDuplicate,
-                    t.name.span,
-                    format!("transition `{name}` is defined twice"),
-                )
-                .label("defined again here")
-                .help("give each transition its own name"),
-            );
+            self.error(catalogue::defined_twice(t.name.span, "transition", &name));
             return;
         }
         if from == to {
-            self.error(
-                Diagnostic::new(
-                    Code::ValueRange,
-                    t.to.span,
-                    format!("transition `{name}` leads from `{}` to itself", t.to.name),
-                )
-                .label("the same type")
-                .help("a transition changes a particle's type: name another type after `to`"),
-            );
+            self.error(catalogue::transition_to_itself(
+                t.to.span, &name, &t.to.name,
+            ));
             return;
         }
         // The property: a plain name that the type left carries.
@@ -122,15 +107,7 @@ impl<'a> Builder<'a> {
             _ => None,
         };
         let Some(prop) = prop else {
-            self.error(
-                Diagnostic::new(
-                    Code::ValueKind,
-                    t.lhs.span,
-                    "a transition compares a particle property: write its name",
-                )
-                .label("not a property name")
-                .help("write e.g. `when temperature < 273 K`"),
-            );
+            self.error(catalogue::transition_not_a_property(t.lhs.span));
             return;
         };
         let carried = |b: &Self, ty: u32| {
@@ -146,15 +123,9 @@ impl<'a> Builder<'a> {
             let help = did_you_mean(&prop.name, from_props.iter().map(|s| s.as_str()), || {
                 format!("declare it in type `{tname}`: `{} = …`", prop.name)
             });
-            self.error(
-                Diagnostic::new(
-                    Code::NameUnknown,
-                    prop.span,
-                    format!("type `{tname}` carries no property `{}`", prop.name),
-                )
-                .label("not carried")
-                .help(help),
-            );
+            self.error(catalogue::transition_property_not_carried(
+                prop, &tname, help,
+            ));
             return;
         }
         // Values carried over must have somewhere to go.
@@ -164,15 +135,9 @@ impl<'a> Builder<'a> {
                 self.types[from as usize].name.clone(),
                 self.types[to as usize].name.clone(),
             );
-            self.error(
-                Diagnostic::new(
-                    Code::ValueKind,
-                    t.to.span,
-                    format!("type `{tt}` does not carry `{missing}`, which `{f}` carries"),
-                )
-                .label("the value would be lost")
-                .help(format!("declare `{missing} = …` in type `{tt}` too")),
-            );
+            self.error(catalogue::transition_loses_property(
+                t.to.span, &tt, missing, &f,
+            ));
             return;
         }
         let column = self
@@ -187,18 +152,11 @@ impl<'a> Builder<'a> {
         let Some(column) = column else {
             // A property declared by a type with no particles yet has no
             // column; the threshold was checked against nothing.
-            self.error(
-                Diagnostic::new(
-                    Code::GroupEmpty,
-                    t.from.span,
-                    format!(
-                        "no particle carries `{}`: type `{}` has none",
-                        prop.name, t.from.name
-                    ),
-                )
-                .label("no particles")
-                .help("make particles of this type, or remove the transition"),
-            );
+            self.error(catalogue::transition_without_particles(
+                t.from.span,
+                &prop.name,
+                &t.from.name,
+            ));
             return;
         };
         let bond = match &t.body {
@@ -232,32 +190,16 @@ impl<'a> Builder<'a> {
             return Some(None);
         };
         if let Some(second) = blocks.get(1) {
-            self.error(
-                Diagnostic::new(
-                    Code::PropertyDuplicate,
-                    second.span,
-                    "a transition forms one kind of bond",
-                )
-                .label("a second `bond`")
-                .help("keep one `bond harmonic { … }`"),
-            );
+            self.error(catalogue::second_transition_bond(second.span));
             return None;
         }
         match b.name.as_ref().map(|n| n.name.as_str()) {
             Some("harmonic") => {}
             other => {
-                self.error(
-                    Diagnostic::new(
-                        Code::NameUnknown,
-                        b.name.as_ref().map_or(b.span, |n| n.span),
-                        match other {
-                            Some(o) => format!("a transition cannot form `{o}` bonds"),
-                            None => "a transition's bond needs a style".into(),
-                        },
-                    )
-                    .label("not `harmonic`")
-                    .help("write `bond harmonic { k 10 N/m; within 1.2 mm }`"),
-                );
+                self.error(catalogue::transition_bond_style(
+                    b.name.as_ref().map_or(b.span, |n| n.span),
+                    other,
+                ));
                 return None;
             }
         }
@@ -282,11 +224,7 @@ impl<'a> Builder<'a> {
                     match name {
                         Some(n) => v.push(self.type_named(n)),
                         None => {
-                            self.error(
-                                Diagnostic::new(Code::ValueKind, w.span, "`with` lists type names")
-                                    .label("not a type name")
-                                    .help("write e.g. `with ice, plate`"),
-                            );
+                            self.error(catalogue::with_not_type_names(w.span));
                             v.push(None);
                         }
                     }
