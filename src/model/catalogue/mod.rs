@@ -22,9 +22,11 @@
 //!    expected report with `DMP_BLESS=1 cargo test --release --test corpus`;
 //!    read the `.report` before committing it.
 
+mod experiments;
 mod interactions;
 mod names;
 mod networks;
+mod outcomes;
 mod placement;
 mod properties;
 mod scene;
@@ -32,9 +34,11 @@ mod selections;
 mod transitions;
 mod values;
 
+pub(in crate::model) use experiments::*;
 pub(in crate::model) use interactions::*;
 pub(in crate::model) use names::*;
 pub(in crate::model) use networks::*;
+pub(in crate::model) use outcomes::*;
 pub(in crate::model) use placement::*;
 pub(in crate::model) use properties::*;
 pub(in crate::model) use scene::*;

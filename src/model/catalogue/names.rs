@@ -116,6 +116,14 @@ pub(in crate::model) fn duplicate_interaction(span: Span, name: &str) -> Diagnos
     defined_again(span, "interaction", name).help("give each named interaction its own name")
 }
 
+/// A second region of an outcome named after the same population; `first`
+/// is the first one's name.
+pub(in crate::model) fn duplicate_region(span: Span, name: &str, first: Span) -> Diagnostic {
+    defined_again(span, "region", name)
+        .help("give each population one region")
+        .note(first, "first defined here")
+}
+
 fn defined_again(span: Span, what: &str, name: &str) -> Diagnostic {
     Diagnostic::new(
         Code::NameDuplicate,

@@ -1,10 +1,11 @@
 //! `experiment`: ensembles, populations and training.
 
-use crate::diagnostics::{did_you_mean, Code, Diagnostic};
+use crate::diagnostics::did_you_mean;
 use crate::syntax::ast::{self, ExprKind};
 use crate::units::Dimension;
 
 use super::super::build::{Builder, Scope};
+use super::super::catalogue;
 use super::super::props::{keys, Props};
 use super::super::types::*;
 
@@ -36,15 +37,7 @@ impl<'a> Builder<'a> {
                     let help = did_you_mean(&text, self.params.names(), || {
                         "the target is a parameter declared with `param`".into()
                     });
-                    self.error(
-                        Diagnostic::new(
-                            Code::NameUnknown,
-                            e.span,
-                            format!("the target `{text}` is not a parameter"),
-                        )
-                        .label("not a parameter")
-                        .help(help),
-                    );
+                    self.error(catalogue::target_not_parameter(e.span, &text, help));
                     None
                 }
             }
@@ -73,15 +66,7 @@ impl<'a> Builder<'a> {
                             let help = did_you_mean(&text, names.iter().copied(), || {
                                 "declare it with `network NAME { … }`".into()
                             });
-                            self.error(
-                                Diagnostic::new(
-                                    Code::NameUnknown,
-                                    e.span,
-                                    format!("unknown network `{text}`"),
-                                )
-                                .label("no such network")
-                                .help(help),
-                            );
+                            self.error(catalogue::unknown_network(e.span, &text, help));
                             None
                         }
                     }
@@ -89,30 +74,14 @@ impl<'a> Builder<'a> {
             }
             None if self.model.networks.len() == 1 => Some(0),
             None => {
-                self.error(
-                    Diagnostic::new(
-                        Code::PropertyMissing,
-                        x.name.span,
-                        "this experiment needs `network`",
-                    )
-                    .label("which network is trained?")
-                    .help("add `network NAME`"),
-                );
+                self.error(catalogue::experiment_without_network(x.name.span));
                 None
             }
         };
         let mut populations = Vec::new();
         for b in p.blocks("population") {
             let Some(name) = &b.name else {
-                self.error(
-                    Diagnostic::new(
-                        Code::PropertyMissing,
-                        b.kind.span,
-                        "a population needs a name",
-                    )
-                    .label("unnamed")
-                    .help("write `population soft { … }`"),
-                );
+                self.error(catalogue::unnamed_population(b.kind.span));
                 continue;
             };
             let mut bp = Props::new(&b.body, "population", keys::POPULATION);
@@ -122,15 +91,13 @@ impl<'a> Builder<'a> {
                     let help = did_you_mean(&a.name.name, self.params.names(), || {
                         "a population sets parameters declared with `param`".into()
                     });
-                    self.error(
-                        Diagnostic::new(
-                            Code::NameUnknown,
-                            a.name.span,
-                            format!("unknown parameter `{}`", a.name.name),
-                        )
-                        .label("not a parameter")
-                        .help(help),
-                    );
+                    self.error(catalogue::unknown_name(
+                        a.name.span,
+                        "parameter",
+                        &a.name.name,
+                        "not a parameter",
+                        help,
+                    ));
                     continue;
                 }
                 // Checked here, nominally, so `dmp check` catches what a run
@@ -143,15 +110,11 @@ impl<'a> Builder<'a> {
             }
             bp.finish(self);
             if populations.iter().any(|q: &Population| q.name == name.name) {
-                self.error(
-                    Diagnostic::new(
-                        Code::NameDuplicate,
-                        name.span,
-                        format!("population `{}` is defined twice", name.name),
-                    )
-                    .label("defined again here")
-                    .help("give each population its own name"),
-                );
+                self.error(catalogue::defined_twice(
+                    name.span,
+                    "population",
+                    &name.name,
+                ));
                 continue;
             }
             populations.push(Population {
@@ -161,16 +124,11 @@ impl<'a> Builder<'a> {
         }
         let blocks = p.blocks("training");
         if let Some(extra) = blocks.get(1) {
-            self.error(
-                Diagnostic::new(
-                    Code::PropertyDuplicate,
-                    extra.kind.span,
-                    "an experiment has one `training` block",
-                )
-                .label("a second `training` block")
-                .help("merge the two blocks")
-                .note(blocks[0].kind.span, "the first one"),
-            );
+            self.error(catalogue::second_experiment_block(
+                extra.kind.span,
+                "training",
+                blocks[0].kind.span,
+            ));
         }
         let training = match blocks.as_slice() {
             [] => Some(Training {
@@ -194,15 +152,7 @@ impl<'a> Builder<'a> {
             return;
         };
         if train + validate > runs {
-            self.error(
-                Diagnostic::new(
-                    Code::ValueRange,
-                    x.name.span,
-                    format!("train ({train}) + validate ({validate}) exceed the {runs} runs"),
-                )
-                .label("more runs used than made")
-                .help("raise `runs` or lower `train`/`validate`"),
-            );
+            self.error(catalogue::runs_exceeded(x.name.span, train, validate, runs));
             return;
         }
         if let Some(prev) = self
@@ -212,11 +162,7 @@ impl<'a> Builder<'a> {
             .position(|e| e.name == x.name.name)
         {
             let prev = self.experiment_spans[prev];
-            self.error(super::super::catalogue::duplicate_name(
-                "experiment",
-                &x.name,
-                prev,
-            ));
+            self.error(catalogue::duplicate_name("experiment", &x.name, prev));
             return;
         }
         self.experiment_spans.push(x.name.span);
@@ -256,15 +202,7 @@ impl<'a> Builder<'a> {
         let momentum = match momentum_prop {
             Some(m) => match self.prop_scalar(m, Dimension::NONE, scope) {
                 Some(x) if !(0.0..1.0).contains(&x) => {
-                    self.error(
-                        Diagnostic::new(
-                            Code::ValueRange,
-                            m.span,
-                            format!("`momentum` must lie in [0, 1), found {x}"),
-                        )
-                        .label("out of range")
-                        .help("typical values are 0.9 or 0.99"),
-                    );
+                    self.error(catalogue::momentum_out_of_range(m.span, x));
                     None
                 }
                 x => x,
@@ -276,15 +214,7 @@ impl<'a> Builder<'a> {
                 Some("sgd") => momentum.map(|m| Optimizer::Sgd { momentum: m }),
                 Some(_) if momentum_prop.is_some() => {
                     let m = momentum_prop.expect("checked");
-                    self.error(
-                        Diagnostic::new(
-                            Code::PropertyConflict,
-                            m.key.span,
-                            "`momentum` applies to `optimizer sgd` only",
-                        )
-                        .label("not used by adam")
-                        .help("remove it, or use `optimizer sgd`"),
-                    );
+                    self.error(catalogue::momentum_without_sgd(m.key.span));
                     None
                 }
                 Some(_) => Some(Optimizer::Adam {

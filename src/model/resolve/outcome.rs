@@ -5,11 +5,12 @@
 //! sensor's channels (x, y, z of a reduced vector sensor, or the single
 //! `value` of a one-channel sensor).
 
-use crate::diagnostics::{did_you_mean, Code, Diagnostic};
+use crate::diagnostics::did_you_mean;
 use crate::syntax::ast::{self, Arg};
 use crate::syntax::Span;
 
 use super::super::build::{Builder, Scope};
+use super::super::catalogue;
 use super::super::props::{keys, Props};
 use super::super::types::*;
 
@@ -24,16 +25,11 @@ impl<'a> Builder<'a> {
     ) -> Option<Outcome> {
         let blocks = p.blocks("outcome");
         if let Some(extra) = blocks.get(1) {
-            self.error(
-                Diagnostic::new(
-                    Code::PropertyDuplicate,
-                    extra.kind.span,
-                    "an experiment has one `outcome` block",
-                )
-                .label("a second `outcome` block")
-                .help("merge the two blocks")
-                .note(blocks[0].kind.span, "the first one"),
-            );
+            self.error(catalogue::second_experiment_block(
+                extra.kind.span,
+                "outcome",
+                blocks[0].kind.span,
+            ));
         }
         let b = blocks.first()?;
         self.outcome(b, populations, scope)
@@ -72,13 +68,7 @@ impl<'a> Builder<'a> {
         let mut ok = true;
         for r in regions {
             let Some(name) = &r.name else {
-                self.error(
-                    Diagnostic::new(Code::PropertyMissing, r.kind.span, "a region needs a name")
-                        .label("unnamed")
-                        .help(
-                            "name it after the population that belongs there: `region soft { … }`",
-                        ),
-                );
+                self.error(catalogue::unnamed_region(r.kind.span));
                 ok = false;
                 continue;
             };
@@ -88,29 +78,12 @@ impl<'a> Builder<'a> {
                     populations.iter().map(|q| q.name.as_str()),
                     || "a region is named after a population of the experiment".into(),
                 );
-                self.error(
-                    Diagnostic::new(
-                        Code::NameUnknown,
-                        name.span,
-                        format!("`{}` is not a population of this experiment", name.name),
-                    )
-                    .label("no such population")
-                    .help(help),
-                );
+                self.error(catalogue::not_a_population(name.span, &name.name, help));
                 ok = false;
                 continue;
             };
             if let Some(k) = out.iter().position(|q| q.name == name.name) {
-                self.error(
-                    Diagnostic::new(
-                        Code::NameDuplicate,
-                        name.span,
-                        format!("region `{}` is defined twice", name.name),
-                    )
-                    .label("defined again here")
-                    .help("give each population one region")
-                    .note(spans[k], "first defined here"),
-                );
+                self.error(catalogue::duplicate_region(name.span, &name.name, spans[k]));
                 ok = false;
                 continue;
             }
@@ -122,15 +95,12 @@ impl<'a> Builder<'a> {
                     continue;
                 };
                 let Some(c) = axes.iter().position(|a| a == key) else {
-                    self.error(
-                        Diagnostic::new(
-                            Code::PropertyConflict,
-                            prop.key.span,
-                            format!("sensor `{sensor_name}` has no channel `{key}`"),
-                        )
-                        .label("not a channel of the sensor")
-                        .help(format!("its channels are {}", axes.join(", "))),
-                    );
+                    self.error(catalogue::no_such_channel(
+                        prop.key.span,
+                        &sensor_name,
+                        key,
+                        &axes,
+                    ));
                     ok = false;
                     continue;
                 };
@@ -144,15 +114,11 @@ impl<'a> Builder<'a> {
             }
             rp.finish(self);
             if !any && ok {
-                self.error(
-                    Diagnostic::new(
-                        Code::PropertyMissing,
-                        r.kind.span,
-                        format!("region `{}` bounds nothing", name.name),
-                    )
-                    .label("no bounds")
-                    .help(format!("bound a channel: `{} lo .. hi`", axes[0])),
-                );
+                self.error(catalogue::region_bounds_nothing(
+                    r.kind.span,
+                    &name.name,
+                    axes[0],
+                ));
                 ok = false;
                 continue;
             }
@@ -178,16 +144,12 @@ impl<'a> Builder<'a> {
                         _ => true,
                     });
                 if meet {
-                    self.error(
-                        Diagnostic::new(
-                            Code::ValueRange,
-                            spans[j],
-                            format!("regions `{}` and `{}` overlap", out[i].name, out[j].name),
-                        )
-                        .label("overlaps the other region")
-                        .help("bounds are half-open, `lo .. hi` holds lo ≤ v < hi: let one region end where the other begins")
-                        .note(spans[i], "the other region"),
-                    );
+                    self.error(catalogue::regions_overlap(
+                        spans[j],
+                        &out[i].name,
+                        &out[j].name,
+                        spans[i],
+                    ));
                     return None;
                 }
             }
@@ -196,15 +158,7 @@ impl<'a> Builder<'a> {
             .iter()
             .find(|q| !out.iter().any(|r| r.name == q.name))
         {
-            self.error(
-                Diagnostic::new(
-                    Code::PropertyMissing,
-                    head,
-                    format!("population `{}` has no region", q.name),
-                )
-                .label("where do its runs belong?")
-                .help(format!("add `region {} {{ … }}`", q.name)),
-            );
+            self.error(catalogue::population_without_region(head, &q.name));
             return None;
         }
         Some(Outcome {
@@ -227,15 +181,7 @@ impl<'a> Builder<'a> {
         }
         let name = s.name.clone();
         let channels = s.channels;
-        self.error(
-            Diagnostic::new(
-                Code::ShapeMismatch,
-                b.kind.span,
-                format!("sensor `{name}` records {channels} values per frame; an outcome reads one point or one value"),
-            )
-            .label("this outcome")
-            .help("read a sensor with `reduce mean` (and `component all` for a point), or of one particle"),
-        );
+        self.error(catalogue::outcome_shape(b.kind.span, &name, channels));
         None
     }
 
@@ -247,30 +193,14 @@ impl<'a> Builder<'a> {
         scope: &Scope,
     ) -> Option<(f64, f64)> {
         let [Arg::Range(a, b, span)] = prop.args.as_slice() else {
-            self.error(
-                Diagnostic::new(
-                    Code::PropertyArity,
-                    prop.span,
-                    format!("`{}` takes one range", prop.key.name),
-                )
-                .label("expected `lo .. hi`")
-                .help(format!("write `{} 0 um .. 25 um`", prop.key.name)),
-            );
+            self.error(catalogue::region_not_a_range(prop.span, &prop.key.name));
             return None;
         };
         let lo = self.eval_scalar(a, dim, scope);
         let hi = self.eval_scalar(b, dim, scope);
         let (lo, hi) = (lo?, hi?);
         if hi <= lo {
-            self.error(
-                Diagnostic::new(
-                    Code::ValueRange,
-                    *span,
-                    format!("the {} range of this region is empty", prop.key.name),
-                )
-                .label("upper bound not above lower")
-                .help("write the lower bound first"),
-            );
+            self.error(catalogue::empty_region_range(*span, &prop.key.name));
             return None;
         }
         Some((lo, hi))
