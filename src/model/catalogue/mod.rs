@@ -22,18 +22,28 @@
 //!    expected report with `DMP_BLESS=1 cargo test --release --test corpus`;
 //!    read the `.report` before committing it.
 
+mod experiments;
+mod interactions;
 mod methods;
 mod names;
+mod networks;
+mod outcomes;
 mod placement;
 mod properties;
 mod scene;
 mod selections;
+mod transitions;
 mod values;
 
+pub(in crate::model) use experiments::*;
+pub(in crate::model) use interactions::*;
 pub(in crate::model) use methods::*;
 pub(in crate::model) use names::*;
+pub(in crate::model) use networks::*;
+pub(in crate::model) use outcomes::*;
 pub(in crate::model) use placement::*;
 pub(in crate::model) use properties::*;
 pub(in crate::model) use scene::*;
 pub(in crate::model) use selections::*;
+pub(in crate::model) use transitions::*;
 pub(in crate::model) use values::*;

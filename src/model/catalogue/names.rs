@@ -29,6 +29,16 @@ pub(in crate::model) fn unknown_type(span: Span, name: &str, help: String) -> Di
     unknown_name(span, "particle type", name, "no such type", help)
 }
 
+/// A sensor `name` that no sensor declares.
+pub(in crate::model) fn unknown_sensor(span: Span, name: &str, help: String) -> Diagnostic {
+    unknown_name(span, "sensor", name, "no such sensor", help)
+}
+
+/// A network `name` that no network declares.
+pub(in crate::model) fn unknown_network(span: Span, name: &str, help: String) -> Diagnostic {
+    unknown_name(span, "network", name, "no such network", help)
+}
+
 /// A group path that no group matches; `shown` is the path as written.
 pub(in crate::model) fn no_group_matches(span: Span, shown: &str, help: String) -> Diagnostic {
     Diagnostic::new(
@@ -81,6 +91,44 @@ fn group_defined_twice(name: &Ident, path: &[Key]) -> Diagnostic {
         Code::NameDuplicate,
         name.span,
         format!("group `{}` is defined twice", PathDisplay(path)),
+    )
+    .label("defined again here")
+}
+
+/// A selection (`group name = …`) at a `path` that already holds a group.
+pub(in crate::model) fn duplicate_selection(name: &Ident, path: &[Key]) -> Diagnostic {
+    group_defined_twice(name, path).help("give the selection another name")
+}
+
+/// A `what` (population, sensor, transition) named `name` like one before
+/// it: "{what} `{name}` is defined twice".
+pub(in crate::model) fn defined_twice(span: Span, what: &str, name: &str) -> Diagnostic {
+    defined_again(span, what, name).help(format!("give each {what} its own name"))
+}
+
+/// A layer of a network named (or, unnamed, numbered) like one before it.
+pub(in crate::model) fn duplicate_layer(span: Span, name: &str) -> Diagnostic {
+    defined_again(span, "layer", name)
+}
+
+/// A named interaction whose full `name` another interaction has.
+pub(in crate::model) fn duplicate_interaction(span: Span, name: &str) -> Diagnostic {
+    defined_again(span, "interaction", name).help("give each named interaction its own name")
+}
+
+/// A second region of an outcome named after the same population; `first`
+/// is the first one's name.
+pub(in crate::model) fn duplicate_region(span: Span, name: &str, first: Span) -> Diagnostic {
+    defined_again(span, "region", name)
+        .help("give each population one region")
+        .note(first, "first defined here")
+}
+
+fn defined_again(span: Span, what: &str, name: &str) -> Diagnostic {
+    Diagnostic::new(
+        Code::NameDuplicate,
+        span,
+        format!("{what} `{name}` is defined twice"),
     )
     .label("defined again here")
 }
