@@ -21,6 +21,7 @@ pub mod langevin;
 pub mod methods;
 pub mod neighbors;
 pub mod network;
+pub use network::network_switches;
 pub mod noise;
 pub mod properties;
 pub mod rigid;
@@ -30,7 +31,7 @@ pub mod transitions;
 
 use rayon::prelude::*;
 
-use crate::model::{BondStyle, Model, SwitchTrigger};
+use crate::model::{Model, SwitchTrigger};
 
 pub use error::{EngineError, SetupError};
 pub use forces::Energies;
@@ -592,21 +593,4 @@ fn constraint_error(names: &[String], step: u64, e: rigid::NoConvergence) -> Eng
         interaction: names[e.rod.interaction as usize].clone(),
         error: e.error,
     }
-}
-
-/// Whether a model has switches that wait for a network.
-pub fn network_switches(model: &Model) -> usize {
-    model
-        .switches
-        .iter()
-        .filter(|s| matches!(s.trigger, SwitchTrigger::When { .. }))
-        .count()
-}
-
-/// Whether any bond of the model is rigid.
-pub fn has_rigid_bonds(model: &Model) -> bool {
-    model
-        .bonds
-        .iter()
-        .any(|b| matches!(b.style, BondStyle::Rigid { .. }))
 }

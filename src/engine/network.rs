@@ -126,3 +126,12 @@ impl WiredNetwork {
             .map(|v| v.as_slice())
     }
 }
+
+/// Whether a model has switches that wait for a network.
+pub fn network_switches(model: &crate::model::Model) -> usize {
+    model
+        .switches
+        .iter()
+        .filter(|s| matches!(s.trigger, crate::model::SwitchTrigger::When { .. }))
+        .count()
+}

@@ -46,7 +46,9 @@ pub fn norm(a: V3) -> f64 {
 /// `std::f64::atan2` at the axes (0 for (x > 0, 0), fl(π) for (x < 0, 0)).
 /// glibc's atan2, which rounds correctly, costs several times as much, and
 /// angle springs evaluate one per joint per step.
-#[inline]
+// Always inlined: in the angle sweep of the force loop the call was kept
+// out of line, and the sweep ran 20 % slower (perf on the sorter).
+#[inline(always)]
 pub fn atan2_upper(y: f64, x: f64) -> f64 {
     /// π − fl(π), 1.2246467991473532e-16.
     const PI_LO: f64 = f64::from_bits(0x3CA1_A626_3314_5C07);
@@ -73,7 +75,7 @@ pub fn atan2_upper(y: f64, x: f64) -> f64 {
 /// atan(x) for x ≥ 0 (NaN gives NaN): fdlibm's reduction to |t| ≤ 7/16
 /// around atan(0), atan(1/2), atan(1), atan(3/2) or atan(∞), and its odd
 /// polynomial of degree 23 on the reduced argument.
-#[inline]
+#[inline(always)]
 fn atan_nonneg(x: f64) -> f64 {
     // fdlibm's tables, bit for bit: atan(1/2), atan(1), atan(3/2), atan(∞)
     // in two parts (hi + lo), and the coefficients of the polynomial.

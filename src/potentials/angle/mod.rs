@@ -85,7 +85,7 @@ impl Arms {
     /// The energy and the forces on a, b, c (N) of a potential whose energy
     /// at this angle is `energy` (J) and whose slope is `g` = dE/dθ
     /// (J/rad); nothing when an arm has no length.
-    #[inline]
+    #[inline(always)]
     pub fn forces(&self, energy: f64, g: f64) -> (f64, [V3; 3]) {
         let Arms { u, v, uu, vv, c, x } = *self;
         if uu == 0.0 || vv == 0.0 {
