@@ -158,3 +158,37 @@ sensor ends { record position; of chain[0], chain[7]; every 1 us }
     });
     assert_eq!(during, 0, "{during} allocations");
 }
+
+#[test]
+fn stepping_with_drives_of_every_family_does_not_allocate() {
+    let text = r#"
+scene s { dimension 2; timestep 1 us; steps 400 }
+type bead { mass 1e-11 kg }
+line beads { from (0 um, 0 um); to (10 um, 0 um); count 6; type bead }
+bond harmonic spring along beads { k 0.01 N/m }
+angle harmonic bend along beads { k 1e-16 J }
+pair soft push between all, all { A 1e-20 J; rc 2.5 um; exclude bonded }
+fix stokes flow on beads { mu 1 mPa*s; diameter 1 um }
+fix force squeeze on beads[2] { force (0 N, 0 N) }
+drive squeeze.force = (1 pN * sin(t / 10 us), -2 pN * max(0, cos(t / 20 us)))
+drive spring.length = 2 um * (1 + 0.1 * sin(t / 50 us))
+drive bend.k = 1e-16 J * (1.5 + tanh(t / 100 us - 2))
+drive push.A = 1e-20 J * exp(-t / 1 ms)
+drive flow.flow = (1 mm/s * sin(t / 30 us), 0 mm/s)
+"#;
+    let src = model::load_str("alloc.dmp", text).unwrap_or_else(|e| panic!("{:?}", e.1));
+    let m = src
+        .build(&Realization::default())
+        .unwrap_or_else(|d| panic!("{}", src.sources.render(&d, false)));
+    assert_eq!(m.drives.len(), 5);
+    let mut sim = Simulation::new(&m).unwrap();
+    for _ in 0..5 {
+        sim.step().unwrap();
+    }
+    let during = allocations_during(|| {
+        while sim.step_index() < m.scene.steps {
+            sim.step().unwrap();
+        }
+    });
+    assert_eq!(during, 0, "{during} allocations");
+}

@@ -247,6 +247,21 @@ pub fn summary(file: &str, m: &Model) -> String {
             if w.on { "on" } else { "off" }
         );
     }
+    for d in &m.drives {
+        let reads = if d.value.iter().any(|e| e.reads_neurons()) {
+            "neurons"
+        } else if d.value.iter().all(|e| e.as_constant().is_some()) {
+            "constants"
+        } else {
+            "the time"
+        };
+        let _ = writeln!(
+            s,
+            "  drive      {} in {} interaction(s), from {reads}",
+            d.text,
+            d.targets.len()
+        );
+    }
     for t in &m.transitions {
         let column = &m.particles.properties[t.property as usize];
         let bond = match &t.bond {

@@ -69,6 +69,14 @@ pub enum SetupError {
         /// The network's name.
         name: String,
     },
+    /// A drive the engine cannot apply to what it names.
+    #[error("`drive {drive}` cannot be applied: {why}")]
+    Drive {
+        /// The drive's target as written.
+        drive: String,
+        /// Why not.
+        why: String,
+    },
 }
 
 impl SetupError {
@@ -82,6 +90,7 @@ impl SetupError {
             | SetupError::NetworkUnknown { .. }
             | SetupError::NetworkShape { .. }
             | SetupError::NetworkWithoutSensor { .. } => "dmp::engine::network",
+            SetupError::Drive { .. } => "dmp::engine::drive",
         }
     }
 
@@ -106,6 +115,9 @@ impl SetupError {
             }
             SetupError::NetworkWithoutSensor { .. } => {
                 "give the network's input layer `from SENSOR`"
+            }
+            SetupError::Drive { .. } => {
+                "drive a parameter that leaves the neighbour list and the integrator as they are"
             }
         }
     }
@@ -175,6 +187,20 @@ pub enum EngineError {
         /// The largest move allowed, m.
         limit: f64,
     },
+    /// A drive gave a parameter a value it cannot take.
+    #[error("step {step}: `drive {drive}` sets `{key}` to {value:e}, which must be {must}")]
+    DriveRange {
+        /// Step.
+        step: u64,
+        /// The drive's target as written.
+        drive: String,
+        /// The parameter.
+        key: String,
+        /// The value given, SI.
+        value: f64,
+        /// What it must be (`positive`, …).
+        must: String,
+    },
     /// A sensor's recording cannot grow.
     #[error("step {step}: sensor `{sensor}` cannot record more than the {frames} frames it holds ({why})")]
     SensorFull {
@@ -203,6 +229,9 @@ impl EngineError {
             EngineError::SensorFull { .. } => {
                 "record less: a longer `every`, a `frames` count, or fewer particles in `of`"
             }
+            EngineError::DriveRange { .. } => {
+                "map the drive's value into the parameter's range, e.g. with `max`, `exp` or a constant offset"
+            }
         }
     }
 
@@ -216,6 +245,7 @@ impl EngineError {
             | EngineError::Jump { .. } => "dmp::run::blowup",
             EngineError::Constraint { .. } => "dmp::run::constraint",
             EngineError::SensorFull { .. } => "dmp::run::sensor_full",
+            EngineError::DriveRange { .. } => "dmp::run::drive",
         }
     }
 
@@ -227,7 +257,8 @@ impl EngineError {
             | EngineError::Constraint { step, .. }
             | EngineError::Stretch { step, .. }
             | EngineError::Jump { step, .. }
-            | EngineError::SensorFull { step, .. } => Some(*step),
+            | EngineError::SensorFull { step, .. }
+            | EngineError::DriveRange { step, .. } => Some(*step),
         }
     }
 }

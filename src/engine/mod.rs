@@ -12,6 +12,7 @@
 //! neighbour list, every other sum runs in a fixed order, and parallel work
 //! is split in fixed chunks.
 
+pub mod drives;
 pub mod error;
 pub mod forces;
 pub mod geometry;
@@ -116,6 +117,8 @@ pub struct Simulation {
     rebuild: bool,
     /// Stops a particle that jumps too far in one step.
     step_guard: Option<guard::StepGuard>,
+    /// Parameters set during the run.
+    drives: drives::Drives,
 }
 
 impl Simulation {
@@ -166,6 +169,7 @@ impl Simulation {
         let properties = Properties::new(model, &forces.methods);
         properties.prepare(&mut state, &active);
         let integrator = Integrator::new(model, &state, &forces, &baths, &active)?;
+        let drives = drives::Drives::new(model, &forces, integrator.drag_as_force())?;
         let property_names: Vec<String> = model
             .particles
             .properties
@@ -223,6 +227,7 @@ impl Simulation {
             transitions: Transitions::new(model),
             rebuild: false,
             step_guard: guard::StepGuard::new(cutoff),
+            drives,
         };
         // Positions outside a periodic or reflecting box are brought in
         // first: the minimum image assumes every particle is inside.
@@ -235,6 +240,7 @@ impl Simulation {
         }
         sim.old.copy_from_slice(&sim.state.pos);
         sim.apply_switches(0)?;
+        sim.apply_drives()?;
         sim.nl
             .build(&sim.state.pos, &sim.state.frozen, &sim.topo, &sim.geom);
         sim.compute_forces(false);
@@ -309,6 +315,16 @@ impl Simulation {
             self.switched()?;
         }
         Ok(())
+    }
+
+    /// Write the drives' values at the time of the next force evaluation.
+    fn apply_drives(&mut self) -> Result<(), EngineError> {
+        if self.drives.is_empty() {
+            return Ok(());
+        }
+        let time = self.time();
+        self.drives
+            .apply(time, self.step, &self.networks, &mut self.forces)
     }
 
     /// Evaluate the forces; with `energy`, also the potential energies.
@@ -448,6 +464,7 @@ impl Simulation {
         // 5. Switches due, neighbours, new forces.
         self.step = next;
         self.apply_switches(next)?;
+        self.apply_drives()?;
         if std::mem::take(&mut self.rebuild)
             || self
                 .nl

@@ -27,6 +27,8 @@ pub(super) struct NeuronSwitch {
 pub struct WiredNetwork {
     /// The weights, normalisations and history.
     pub trained: Trained,
+    /// Index of the network in the model.
+    pub(super) index: usize,
     /// Index of the sensor (recorder) feeding the input layer.
     pub(super) sensor: usize,
     pub(super) switches: Vec<NeuronSwitch>,
@@ -92,6 +94,7 @@ impl WiredNetwork {
             .collect();
         Ok(WiredNetwork {
             trained,
+            index: n,
             sensor,
             switches,
             activations: None,
@@ -116,6 +119,11 @@ impl WiredNetwork {
         self.activations = Some(acts);
         self.fired_at = Some(step);
         fired
+    }
+
+    /// The value of neuron `neuron` of layer `layer` once fired.
+    pub fn neuron(&self, layer: usize, neuron: usize) -> Option<f64> {
+        self.activations.as_ref()?.get(layer)?.get(neuron).copied()
     }
 
     /// The network's output layer once fired.

@@ -159,6 +159,7 @@ impl<'a> Builder<'a> {
                 sensors: vec![],
                 networks: vec![],
                 switches: vec![],
+                drives: vec![],
                 transitions: vec![],
                 experiments: vec![],
             },

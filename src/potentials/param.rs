@@ -233,6 +233,17 @@ impl<'a> Values<'a> {
         }
     }
 
+    /// Make these the values of a fix acting on `n` particles, in place.
+    pub fn set_members(&mut self, n: usize) {
+        self.members = n;
+    }
+
+    /// Set parameter `k` (in declaration order) to `v` (SI; a scalar in the
+    /// first slot), in place.
+    pub fn set(&mut self, k: usize, v: [f64; 3]) {
+        self.values[k] = Some(v);
+    }
+
     /// The number of particles a fix acts on (0 when not a fix).
     pub fn members(&self) -> usize {
         self.members

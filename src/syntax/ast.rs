@@ -121,6 +121,8 @@ pub enum Stmt {
     Network(Named),
     /// `switch path on|off at t` or `… when cond`.
     Switch(Switch),
+    /// `drive path.key = expr`.
+    Drive(Drive),
     /// `transition NAME from A to B when property cmp value { … }`.
     Transition(Box<Transition>),
     /// `experiment name { … }`.
@@ -238,6 +240,18 @@ pub struct Switch {
     pub on: bool,
     /// When.
     pub trigger: Trigger,
+    /// The whole statement.
+    pub span: Span,
+}
+
+/// `drive path.key = expr`: a parameter of the interactions `path` names,
+/// set during the run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Drive {
+    /// The interaction path and, as its last field, the parameter's key.
+    pub target: Path,
+    /// The value, read at every force evaluation.
+    pub value: Expr,
     /// The whole statement.
     pub span: Span,
 }

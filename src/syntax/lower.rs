@@ -73,6 +73,7 @@ fn is_keyword(rule: Rule) -> bool {
             | kw_in
             | kw_group
             | kw_switch
+            | kw_drive
             | kw_sensor
             | kw_network
             | kw_experiment
@@ -328,6 +329,16 @@ impl Lower {
                     target,
                     on,
                     trigger,
+                    span,
+                })
+            }
+            Rule::drive => {
+                let mut it = inner(p);
+                let target = self.path(it.next().expect("drive has a target"));
+                let value = self.expr(it.next().expect("drive has a value"));
+                Stmt::Drive(Drive {
+                    target,
+                    value,
                     span,
                 })
             }

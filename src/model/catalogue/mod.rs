@@ -22,6 +22,7 @@
 //!    expected report with `DMP_BLESS=1 cargo test --release --test corpus`;
 //!    read the `.report` before committing it.
 
+mod drives;
 mod experiments;
 mod interactions;
 mod methods;
@@ -35,6 +36,7 @@ mod selections;
 mod transitions;
 mod values;
 
+pub(in crate::model) use drives::*;
 pub(in crate::model) use experiments::*;
 pub(in crate::model) use interactions::*;
 pub(in crate::model) use methods::*;

@@ -100,13 +100,18 @@ pub(in crate::model) fn with_not_type_names(span: Span) -> Diagnostic {
 
 /// A switch whose target (`text`, as written) matches no interaction;
 /// `help` is a did-you-mean or how to name one.
-pub(in crate::model) fn no_interaction_matches(span: Span, text: &str, help: String) -> Diagnostic {
+pub(in crate::model) fn no_interaction_matches(
+    span: Span,
+    text: &str,
+    verb: &str,
+    help: String,
+) -> Diagnostic {
     Diagnostic::new(
         Code::NameUnknown,
         span,
         format!("no interaction matches `{text}`"),
     )
-    .label("nothing to switch")
+    .label(format!("nothing to {verb}"))
     .help(help)
 }
 

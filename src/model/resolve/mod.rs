@@ -4,6 +4,7 @@
 mod angle;
 mod bond;
 mod dihedral;
+mod drive;
 mod experiment;
 mod fix;
 mod methods;
@@ -31,7 +32,7 @@ impl<'a> Builder<'a> {
             |s| matches!(s, Stmt::Interaction(_) | Stmt::Transition(_)),
             |s| matches!(s, Stmt::Sensor(_)),
             |s| matches!(s, Stmt::Network(_)),
-            |s| matches!(s, Stmt::Switch(_)),
+            |s| matches!(s, Stmt::Switch(_) | Stmt::Drive(_)),
             |s| matches!(s, Stmt::Experiment(_)),
         ];
         for (n, wanted) in order.into_iter().enumerate() {
@@ -56,6 +57,7 @@ impl<'a> Builder<'a> {
                     Stmt::Sensor(s) => self.sensor(s, &scope),
                     Stmt::Network(n) => self.network(n, &scope),
                     Stmt::Switch(s) => self.switch(s, &scope),
+                    Stmt::Drive(d) => self.drive(d, &scope),
                     Stmt::Experiment(e) => self.experiment(e, &scope),
                     _ => {}
                 }

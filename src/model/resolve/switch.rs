@@ -12,63 +12,11 @@ use super::*;
 
 impl<'a> Builder<'a> {
     pub(in crate::model) fn switch(&mut self, s: &'a ast::Switch, scope: &Scope) {
-        let mut pat = vec![PatKey::Name(s.target.head.name.clone())];
-        for seg in &s.target.segments {
-            pat.push(match seg {
-                ast::Segment::Field(n) => PatKey::Name(n.name.clone()),
-                ast::Segment::AnyField(_) => PatKey::AnyName,
-                ast::Segment::Index(e) => match self.eval_integer(e, scope) {
-                    Some(i) => PatKey::Index(i),
-                    None => return,
-                },
-                ast::Segment::AnyIndex(_) => PatKey::AnyIndex,
-            });
-        }
-        // Inside the current instance first, then from the top.
-        let mut candidates = Vec::new();
-        if !scope.prefix.is_empty() {
-            let mut rel: Vec<PatKey> = scope
-                .prefix
-                .iter()
-                .map(|k| match k {
-                    Key::Name(n) => PatKey::Name(n.clone()),
-                    Key::Index(i) => PatKey::Index(*i),
-                })
-                .collect();
-            rel.extend_from_slice(&pat);
-            candidates.push(rel);
-        }
-        candidates.push(pat);
-        let targets: Vec<u32> = candidates
-            .iter()
-            .map(|pat| {
-                self.interaction_keys
-                    .iter()
-                    .enumerate()
-                    .filter(|(_, k)| matches(pat, k))
-                    .map(|(i, _)| i as u32)
-                    .collect::<Vec<u32>>()
-            })
-            .find(|t| !t.is_empty())
-            .unwrap_or_default();
-        if targets.is_empty() {
-            let names: Vec<&str> = self
-                .model
-                .interactions
-                .iter()
-                .map(|i| i.name.as_str())
-                .collect();
-            let text = super::super::params::source_text(self.sources, s.target.span);
-            let help = did_you_mean(&text, names.iter().copied(), || {
-                "name the interaction: `angle harmonic hinge { … }`".into()
-            });
-            self.error(catalogue::no_interaction_matches(
-                s.target.span,
-                &text,
-                help,
-            ));
+        let t = &s.target;
+        let Some(targets) = self.interactions_at(&t.head, &t.segments, t.span, "switch", scope)
+        else {
             return;
-        }
+        };
         let trigger = match &s.trigger {
             ast::Trigger::At(t) => {
                 let Some(time) = self.eval_scalar(t, Dimension::TIME, scope) else {
@@ -102,6 +50,70 @@ impl<'a> Builder<'a> {
             on: s.on,
             trigger,
         });
+    }
+
+    /// The interactions a path names (`gates.upper.hinge`, `seg[*].push`):
+    /// inside the current instance first, then from the top. `None` after
+    /// reporting that none matches (`span` is the path's text, `verb` what
+    /// the statement does to them).
+    pub(in crate::model) fn interactions_at(
+        &mut self,
+        head: &ast::Ident,
+        segments: &[ast::Segment],
+        span: crate::syntax::Span,
+        verb: &str,
+        scope: &Scope,
+    ) -> Option<Vec<u32>> {
+        let mut pat = vec![PatKey::Name(head.name.clone())];
+        for seg in segments {
+            pat.push(match seg {
+                ast::Segment::Field(n) => PatKey::Name(n.name.clone()),
+                ast::Segment::AnyField(_) => PatKey::AnyName,
+                ast::Segment::Index(e) => PatKey::Index(self.eval_integer(e, scope)?),
+                ast::Segment::AnyIndex(_) => PatKey::AnyIndex,
+            });
+        }
+        let mut candidates = Vec::new();
+        if !scope.prefix.is_empty() {
+            let mut rel: Vec<PatKey> = scope
+                .prefix
+                .iter()
+                .map(|k| match k {
+                    Key::Name(n) => PatKey::Name(n.clone()),
+                    Key::Index(i) => PatKey::Index(*i),
+                })
+                .collect();
+            rel.extend_from_slice(&pat);
+            candidates.push(rel);
+        }
+        candidates.push(pat);
+        let targets: Vec<u32> = candidates
+            .iter()
+            .map(|pat| {
+                self.interaction_keys
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, k)| matches(pat, k))
+                    .map(|(i, _)| i as u32)
+                    .collect::<Vec<u32>>()
+            })
+            .find(|t| !t.is_empty())
+            .unwrap_or_default();
+        if targets.is_empty() {
+            let names: Vec<&str> = self
+                .model
+                .interactions
+                .iter()
+                .map(|i| i.name.as_str())
+                .collect();
+            let text = super::super::params::source_text(self.sources, span);
+            let help = did_you_mean(&text, names.iter().copied(), || {
+                "name the interaction: `angle harmonic hinge { … }`".into()
+            });
+            self.error(catalogue::no_interaction_matches(span, &text, verb, help));
+            return None;
+        }
+        Some(targets)
     }
 
     /// `net.layer` or `net.layer[i]`.

@@ -21,6 +21,8 @@ mod networks;
 pub use networks::*;
 mod experiment;
 pub use experiment::*;
+mod drives;
+pub use drives::*;
 
 /// A scene built for one run.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -57,6 +59,9 @@ pub struct Model {
     pub networks: Vec<Network>,
     /// Rules that switch interactions on or off.
     pub switches: Vec<SwitchRule>,
+    /// Parameters set during the run (`drive`).
+    #[serde(default)]
+    pub drives: Vec<Drive>,
     /// Rules that change a particle's type when a property crosses a threshold.
     #[serde(default)]
     pub transitions: Vec<Transition>,

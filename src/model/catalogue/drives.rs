@@ -1,0 +1,94 @@
+//! Drives: the parameter a `drive` sets and the live expression it reads.
+
+use crate::diagnostics::{Code, Diagnostic};
+use crate::syntax::Span;
+
+/// A `drive` whose path does not end in a parameter's key.
+pub(in crate::model) fn drive_without_key(span: Span) -> Diagnostic {
+    Diagnostic::new(
+        Code::ValueKind,
+        span,
+        "a drive sets a parameter: its path ends in the parameter's key",
+    )
+    .label("no parameter named")
+    .help("write the interaction's path, a dot and the key: `drive gate.push.force = …`")
+}
+
+/// An interaction `name` (`kind style`) that has no parameter `key`;
+/// `help` lists its keys or a near one.
+pub(in crate::model) fn drive_unknown_key(
+    span: Span,
+    key: &str,
+    name: &str,
+    what: &str,
+    help: String,
+) -> Diagnostic {
+    Diagnostic::new(
+        Code::NameUnknown,
+        span,
+        format!("`{what}` `{name}` has no parameter `{key}`"),
+    )
+    .label("no such parameter")
+    .help(help)
+}
+
+/// An interaction whose parameters a drive cannot set, and why.
+pub(in crate::model) fn not_drivable(span: Span, name: &str, what: &str, why: &str) -> Diagnostic {
+    Diagnostic::new(
+        Code::ValueKind,
+        span,
+        format!("the parameters of `{what}` `{name}` cannot be driven"),
+    )
+    .label("not drivable")
+    .help(why.to_string())
+}
+
+/// A scalar parameter given a vector, or a vector one given a scalar.
+pub(in crate::model) fn drive_shape(span: Span, key: &str, vector: bool, dim: usize) -> Diagnostic {
+    let (msg, help) = if vector {
+        (
+            format!("`{key}` is a vector"),
+            if dim == 2 {
+                "write its components: `(fx, fy)`".to_string()
+            } else {
+                "write its components: `(fx, fy, fz)`".to_string()
+            },
+        )
+    } else {
+        (
+            format!("`{key}` is a scalar"),
+            "write one value".to_string(),
+        )
+    };
+    Diagnostic::new(Code::ValueKind, span, msg)
+        .label(if vector {
+            "not a vector"
+        } else {
+            "not a scalar"
+        })
+        .help(help)
+}
+
+/// Something a live expression (one read during the run) cannot hold.
+pub(in crate::model) fn not_live(span: Span, what: &str, help: &str) -> Diagnostic {
+    Diagnostic::new(
+        Code::ValueKind,
+        span,
+        format!("{what} cannot be read during the run"),
+    )
+    .label("not available during the run")
+    .help(help.to_string())
+}
+
+/// A function that a live expression cannot call.
+pub(in crate::model) fn live_function(span: Span, f: &str, functions: &str) -> Diagnostic {
+    Diagnostic::new(
+        Code::ValueKind,
+        span,
+        format!("`{f}` cannot take a value read during the run"),
+    )
+    .label("not available during the run")
+    .help(format!(
+        "the functions of a live value are {functions}; a random draw goes into a `param`"
+    ))
+}

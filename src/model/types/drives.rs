@@ -1,0 +1,243 @@
+//! Actuators: numeric parameters of interactions set during the run from
+//! the time and the neurons (`drive gate.push.force = (0 N, 5 nN * net.out)`).
+
+use serde::{Deserialize, Serialize};
+
+/// Functions of one argument in a live expression.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Fn1 {
+    /// √x.
+    Sqrt,
+    /// |x|.
+    Abs,
+    /// sin x (x in rad).
+    Sin,
+    /// cos x.
+    Cos,
+    /// tan x.
+    Tan,
+    /// eˣ.
+    Exp,
+    /// Natural logarithm.
+    Ln,
+    /// Decimal logarithm.
+    Log10,
+    /// Largest whole number ≤ x.
+    Floor,
+    /// Smallest whole number ≥ x.
+    Ceil,
+    /// Nearest whole number.
+    Round,
+    /// tanh x.
+    Tanh,
+}
+
+impl Fn1 {
+    /// The function called `name`.
+    pub fn named(name: &str) -> Option<Fn1> {
+        Some(match name {
+            "sqrt" => Fn1::Sqrt,
+            "abs" => Fn1::Abs,
+            "sin" => Fn1::Sin,
+            "cos" => Fn1::Cos,
+            "tan" => Fn1::Tan,
+            "exp" => Fn1::Exp,
+            "ln" => Fn1::Ln,
+            "log10" => Fn1::Log10,
+            "floor" => Fn1::Floor,
+            "ceil" => Fn1::Ceil,
+            "round" => Fn1::Round,
+            "tanh" => Fn1::Tanh,
+            _ => return None,
+        })
+    }
+
+    fn apply(self, x: f64) -> f64 {
+        match self {
+            Fn1::Sqrt => x.sqrt(),
+            Fn1::Abs => x.abs(),
+            Fn1::Sin => x.sin(),
+            Fn1::Cos => x.cos(),
+            Fn1::Tan => x.tan(),
+            Fn1::Exp => x.exp(),
+            Fn1::Ln => x.ln(),
+            Fn1::Log10 => x.log10(),
+            Fn1::Floor => x.floor(),
+            Fn1::Ceil => x.ceil(),
+            Fn1::Round => x.round(),
+            Fn1::Tanh => x.tanh(),
+        }
+    }
+}
+
+/// Functions of two arguments in a live expression.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Fn2 {
+    /// The smaller.
+    Min,
+    /// The larger.
+    Max,
+    /// atan2(y, x), rad.
+    Atan2,
+}
+
+impl Fn2 {
+    /// The function called `name`.
+    pub fn named(name: &str) -> Option<Fn2> {
+        Some(match name {
+            "min" => Fn2::Min,
+            "max" => Fn2::Max,
+            "atan2" => Fn2::Atan2,
+            _ => return None,
+        })
+    }
+
+    fn apply(self, a: f64, b: f64) -> f64 {
+        match self {
+            Fn2::Min => a.min(b),
+            Fn2::Max => a.max(b),
+            Fn2::Atan2 => a.atan2(b),
+        }
+    }
+}
+
+/// One operation of a live expression, in postfix order.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "op", rename_all = "snake_case")]
+pub enum LiveOp {
+    /// A value known when the model is built (SI).
+    Const {
+        /// The value.
+        value: f64,
+    },
+    /// The time of the force evaluation, s.
+    Time,
+    /// The latest value of a neuron: network, layer, index in the layer.
+    Neuron {
+        /// Network index in the model.
+        network: u32,
+        /// Layer index.
+        layer: u32,
+        /// Neuron index in the layer.
+        neuron: u32,
+    },
+    /// −a.
+    Neg,
+    /// a + b.
+    Add,
+    /// a − b.
+    Sub,
+    /// a · b.
+    Mul,
+    /// a / b.
+    Div,
+    /// Raised to a power known when the model is built.
+    Pow {
+        /// The exponent.
+        exponent: f64,
+    },
+    /// f(a).
+    Call1 {
+        /// The function.
+        f: Fn1,
+    },
+    /// f(a, b).
+    Call2 {
+        /// The function.
+        f: Fn2,
+    },
+}
+
+/// An expression evaluated during the run, in SI units: the parts known
+/// when the model is built are folded into constants, and what remains
+/// reads the time and neurons. Postfix, evaluated on a stack of at most
+/// [`LiveExpr::depth`] values.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LiveExpr {
+    /// The operations, postfix.
+    pub ops: Vec<LiveOp>,
+    /// The largest stack the evaluation needs.
+    pub depth: usize,
+}
+
+impl LiveExpr {
+    /// A constant.
+    pub fn constant(value: f64) -> LiveExpr {
+        LiveExpr {
+            ops: vec![LiveOp::Const { value }],
+            depth: 1,
+        }
+    }
+
+    /// Whether it reads a neuron.
+    pub fn reads_neurons(&self) -> bool {
+        self.ops.iter().any(|o| matches!(o, LiveOp::Neuron { .. }))
+    }
+
+    /// Whether it is a constant.
+    pub fn as_constant(&self) -> Option<f64> {
+        match self.ops.as_slice() {
+            [LiveOp::Const { value }] => Some(*value),
+            _ => None,
+        }
+    }
+
+    /// Its value at `time` (s) with neuron values from `neuron` (`None`
+    /// for a neuron that has not fired yet, which makes the whole value
+    /// `None`), on `stack` (cleared; no allocation once it holds
+    /// [`Self::depth`] values).
+    pub fn eval(
+        &self,
+        time: f64,
+        neuron: impl Fn(u32, u32, u32) -> Option<f64>,
+        stack: &mut Vec<f64>,
+    ) -> Option<f64> {
+        stack.clear();
+        for op in &self.ops {
+            let x = match *op {
+                LiveOp::Const { value } => value,
+                LiveOp::Time => time,
+                LiveOp::Neuron {
+                    network,
+                    layer,
+                    neuron: k,
+                } => neuron(network, layer, k)?,
+                LiveOp::Neg => -stack.pop()?,
+                LiveOp::Pow { exponent } => stack.pop()?.powf(exponent),
+                LiveOp::Call1 { f } => f.apply(stack.pop()?),
+                LiveOp::Add | LiveOp::Sub | LiveOp::Mul | LiveOp::Div | LiveOp::Call2 { .. } => {
+                    let b = stack.pop()?;
+                    let a = stack.pop()?;
+                    match *op {
+                        LiveOp::Add => a + b,
+                        LiveOp::Sub => a - b,
+                        LiveOp::Mul => a * b,
+                        LiveOp::Div => a / b,
+                        LiveOp::Call2 { f } => f.apply(a, b),
+                        _ => unreachable!("two-operand operations only"),
+                    }
+                }
+            };
+            stack.push(x);
+        }
+        stack.pop()
+    }
+}
+
+/// A parameter of interactions bound to a live expression.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Drive {
+    /// The statement as written (`gate.push.force`), for messages.
+    pub text: String,
+    /// The interactions driven.
+    pub targets: Vec<u32>,
+    /// The parameter's key.
+    pub key: String,
+    /// Its index among its potential's declared parameters.
+    pub param: u32,
+    /// The value: one expression for a scalar, three (x, y, z, already
+    /// turned with the component that placed the statement) for a vector.
+    pub value: Vec<LiveExpr>,
+}
