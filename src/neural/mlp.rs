@@ -72,7 +72,8 @@ pub struct Grads {
 }
 
 impl Grads {
-    fn zeros(net: &Mlp) -> Grads {
+    /// Zero gradients for `net`.
+    pub fn zeros(net: &Mlp) -> Grads {
         Grads {
             weights: net.weights.iter().map(|w| vec![0.0; w.len()]).collect(),
             biases: net.biases.iter().map(|b| vec![0.0; b.len()]).collect(),
@@ -130,6 +131,67 @@ impl Mlp {
         acts
     }
 
+    /// [`Self::forward_all`] into `acts`, which keeps its buffers: once
+    /// they have the network's sizes, no allocation.
+    pub fn forward_into(&self, x: &[f64], acts: &mut Vec<Vec<f64>>) {
+        acts.resize_with(self.sizes.len(), Vec::new);
+        acts[0].clear();
+        acts[0].extend_from_slice(x);
+        for l in 0..self.weights.len() {
+            let (n_in, n_out) = (self.sizes[l], self.sizes[l + 1]);
+            let (done, rest) = acts.split_at_mut(l + 1);
+            let prev = &done[l];
+            let out = &mut rest[0];
+            out.clear();
+            let w = &self.weights[l];
+            for o in 0..n_out {
+                let row = &w[o * n_in..(o + 1) * n_in];
+                let z = self.biases[l][o] + row.iter().zip(prev).map(|(a, b)| a * b).sum::<f64>();
+                out.push(activate(self.activations[l], z));
+            }
+        }
+    }
+
+    /// Add to `g` the gradient of Σ_k dy_k · y_k / n with respect to every
+    /// weight and bias, where y = the output of the forward pass whose
+    /// activations are `acts` and `dy` = ∂ℓ/∂y of one sample
+    /// (backpropagation; dividing by the batch size `n` here keeps the
+    /// supervised trainer's sums bit for bit).
+    pub fn backward(&self, acts: &[Vec<f64>], dy: &[f64], n: f64, g: &mut Grads) {
+        let last = self.activations.len() - 1;
+        let y = &acts[acts.len() - 1];
+        // δ_L = ∂ℓ/∂z_L.
+        let mut delta: Vec<f64> = dy
+            .iter()
+            .zip(y)
+            .map(|(&d, &y)| d * slope(self.activations[last], y))
+            .collect();
+        for l in (0..self.weights.len()).rev() {
+            let n_in = self.sizes[l];
+            let prev = &acts[l];
+            for (o, d) in delta.iter().enumerate() {
+                g.biases[l][o] += d / n;
+                let row = &mut g.weights[l][o * n_in..(o + 1) * n_in];
+                for (gw, a) in row.iter_mut().zip(prev) {
+                    *gw += d * a / n;
+                }
+            }
+            if l > 0 {
+                let w = &self.weights[l];
+                delta = (0..n_in)
+                    .map(|i| {
+                        let back: f64 = delta
+                            .iter()
+                            .enumerate()
+                            .map(|(o, d)| d * w[o * n_in + i])
+                            .sum();
+                        back * slope(self.activations[l - 1], prev[i])
+                    })
+                    .collect();
+            }
+        }
+    }
+
     /// Output for input `x`.
     pub fn forward(&self, x: &[f64]) -> Vec<f64> {
         self.forward_all(x).pop().unwrap_or_default()
@@ -144,48 +206,24 @@ impl Mlp {
         for (x, t) in xs.iter().zip(ts) {
             let acts = self.forward_all(x);
             let y = acts.last().expect("at least the input layer");
-            let last = self.activations.len() - 1;
-            // δ_L = ∂ℓ/∂z_L.
-            let mut delta: Vec<f64> = y
+            // ∂ℓ/∂y of the sample.
+            let dy: Vec<f64> = y
                 .iter()
                 .zip(t.iter())
                 .map(|(&y, &t)| match loss {
                     LossKind::Mse => {
                         total += 0.5 * (y - t) * (y - t);
-                        (y - t) * slope(self.activations[last], y)
+                        y - t
                     }
                     LossKind::CrossEntropy => {
                         let yc = y.clamp(1e-12, 1.0 - 1e-12);
                         total -= t * yc.ln() + (1.0 - t) * (1.0 - yc).ln();
-                        // ∂ℓ/∂y · σ'(z); with a logistic output this is y − t.
-                        (yc - t) / (yc * (1.0 - yc)) * slope(self.activations[last], y)
+                        // With a logistic output, times σ'(z) this is y − t.
+                        (yc - t) / (yc * (1.0 - yc))
                     }
                 })
                 .collect();
-            for l in (0..self.weights.len()).rev() {
-                let n_in = self.sizes[l];
-                let prev = &acts[l];
-                for (o, d) in delta.iter().enumerate() {
-                    g.biases[l][o] += d / n;
-                    let row = &mut g.weights[l][o * n_in..(o + 1) * n_in];
-                    for (gw, a) in row.iter_mut().zip(prev) {
-                        *gw += d * a / n;
-                    }
-                }
-                if l > 0 {
-                    let w = &self.weights[l];
-                    delta = (0..n_in)
-                        .map(|i| {
-                            let back: f64 = delta
-                                .iter()
-                                .enumerate()
-                                .map(|(o, d)| d * w[o * n_in + i])
-                                .sum();
-                            back * slope(self.activations[l - 1], prev[i])
-                        })
-                        .collect();
-                }
-            }
+            self.backward(&acts, &dy, n, &mut g);
         }
         (total / n, g)
     }

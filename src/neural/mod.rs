@@ -12,6 +12,7 @@
 pub mod mlp;
 pub mod normalize;
 pub mod optim;
+pub mod policy;
 pub mod trainer;
 
 use serde::{Deserialize, Serialize};
