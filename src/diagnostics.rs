@@ -47,6 +47,8 @@ pub enum Code {
     ShapeMismatch,
     SceneMissing,
     Limit,
+    NetworkFile,
+    NetworkMismatch,
 }
 
 impl Code {
@@ -81,6 +83,8 @@ impl Code {
             Code::ShapeMismatch => "dmp::shape::mismatch",
             Code::SceneMissing => "dmp::scene::missing",
             Code::Limit => "dmp::limit",
+            Code::NetworkFile => "dmp::network::file",
+            Code::NetworkMismatch => "dmp::network::mismatch",
         }
     }
 }
@@ -165,7 +169,9 @@ impl Sources {
 
     /// Render all diagnostics with miette's graphical handler. `color` chooses
     /// ANSI colours; without them the output is stable and is what the corpus
-    /// snapshots hold.
+    /// snapshots hold. Text is wrapped at 100 columns, except in a diagnostic
+    /// whose help has several lines: its author laid them out (commands to
+    /// copy, one a line), and they are printed as they are.
     pub fn render(&self, diagnostics: &[Diagnostic], color: bool) -> String {
         let theme = if color {
             miette::GraphicalTheme::unicode()
@@ -173,11 +179,13 @@ impl Sources {
             miette::GraphicalTheme::unicode_nocolor()
         };
         let handler = miette::GraphicalReportHandler::new_themed(theme).with_width(100);
+        let verbatim = handler.clone().with_wrap_lines(false);
         let mut out = String::new();
         for d in diagnostics {
             let r = self.report(d);
+            let laid_out = d.help.as_ref().is_some_and(|h| h.contains('\n'));
             // Writing into a String cannot fail.
-            let _ = handler.render_report(&mut out, &r);
+            let _ = if laid_out { &verbatim } else { &handler }.render_report(&mut out, &r);
         }
         out
     }

@@ -27,6 +27,9 @@ use crate::diagnostics::{Diagnostic, Sources};
 use crate::syntax::{self, ast, FileId, Span};
 
 pub use crate::limit::{MAX_COMPONENT_DEPTH, MAX_ITERATIONS, MAX_PARTICLES, MAX_STEPS};
+/// The diagnostics of a network's `trained "…"` file, raised where the file
+/// is read ([`crate::io::network::scene_networks`]).
+pub use catalogue::networks as trained_diagnostics;
 pub use geometry::Transform;
 pub use params::fnv1a;
 pub use types::*;
@@ -229,10 +232,29 @@ impl SceneSource {
     }
 
     /// A hash of every file's text, in load order, and of the overrides.
+    ///
+    /// The bytes of every `trained "…"` clause (from `trained` to the
+    /// closing quote, as the parsed files' spans give them) are left out: a
+    /// network records the hash of the scene it was trained on, and naming
+    /// its file in that scene must not change the hash. So a scene hashes
+    /// the same with the clause and without it, and the file a clause names
+    /// may be moved or renamed without retraining; the text of a file that
+    /// has no clause is hashed whole, as before clauses existed.
     pub fn hash(&self) -> String {
         let mut bytes = Vec::new();
         for id in &self.order {
-            bytes.extend_from_slice(self.sources.get(*id).text.as_bytes());
+            let text = self.sources.get(*id).text.as_bytes();
+            let mut at = 0;
+            if let Some(file) = &self.files[id.0 as usize] {
+                for t in file.trained_clauses() {
+                    let (start, end) = (t.span.start as usize, t.span.end as usize);
+                    if start >= at && end <= text.len() {
+                        bytes.extend_from_slice(&text[at..start]);
+                        at = end;
+                    }
+                }
+            }
+            bytes.extend_from_slice(&text[at..]);
             bytes.push(0);
         }
         for (n, e) in &self.overrides {

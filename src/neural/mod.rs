@@ -174,6 +174,7 @@ pub(crate) mod fixtures {
                 layer("out", sizes[2], Activation::Logistic),
             ],
             normalize,
+            trained: None,
         }
     }
 

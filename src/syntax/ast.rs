@@ -118,13 +118,69 @@ pub enum Stmt {
     /// `sensor name { … }`.
     Sensor(Named),
     /// `network name { … }`.
-    Network(Named),
+    Network(Network),
     /// `switch path on|off at t` or `… when cond`.
     Switch(Switch),
     /// `transition NAME from A to B when property cmp value { … }`.
     Transition(Box<Transition>),
     /// `experiment name { … }`.
     Experiment(Named),
+}
+
+/// `network name { entries…; trained "file" }`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Network {
+    /// Its name.
+    pub name: Ident,
+    /// Its entries (`layer …`, `normalize …`), without the `trained` clauses.
+    pub body: Body,
+    /// Every `trained "…"` clause, in source order (more than one is an
+    /// error the model reports).
+    pub trained: Vec<Trained>,
+    /// The whole statement.
+    pub span: Span,
+}
+
+/// `trained "file"`: the file of a network's trained weights.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Trained {
+    /// The path as written, unescaped, relative to the file holding it.
+    pub path: String,
+    /// The string, quotes included.
+    pub path_span: Span,
+    /// The whole clause, from `trained` to the closing quote: the bytes the
+    /// scene's hash leaves out.
+    pub span: Span,
+}
+
+impl File {
+    /// Every `trained "…"` clause of the file's networks, at any depth
+    /// (inside components, groups and loops too), in source order.
+    pub fn trained_clauses(&self) -> Vec<&Trained> {
+        fn walk<'a>(stmts: impl Iterator<Item = &'a Stmt>, out: &mut Vec<&'a Trained>) {
+            for s in stmts {
+                match s {
+                    Stmt::Network(n) => out.extend(&n.trained),
+                    Stmt::For(f) => walk(f.body.iter(), out),
+                    Stmt::Group(GroupStmt {
+                        content: GroupContent::Body(b),
+                        ..
+                    }) => walk(b.iter(), out),
+                    _ => {}
+                }
+            }
+        }
+        let mut out = Vec::new();
+        for item in &self.items {
+            match item {
+                Item::Stmt(s) => walk(std::iter::once(s), &mut out),
+                Item::Component(c) => walk(c.body.iter(), &mut out),
+                _ => {}
+            }
+        }
+        out.sort_by_key(|t| t.span.start);
+        out
+    }
 }
 
 /// `place comp(args) as path transforms…`.

@@ -75,6 +75,7 @@ fn is_keyword(rule: Rule) -> bool {
             | kw_switch
             | kw_sensor
             | kw_network
+            | kw_trained
             | kw_experiment
             | kw_at
             | kw_translate
@@ -182,6 +183,39 @@ impl Lower {
         let name = self.ident(it.next().expect("block has a name"));
         let body = self.body(it.next().expect("block has a body"));
         Named { name, body, span }
+    }
+
+    /// `network name { … }`: its `trained` clauses apart from its entries.
+    fn network(&self, p: Pair<'_, Rule>) -> Network {
+        let span = self.span(&p);
+        let mut it = inner(p);
+        let name = self.ident(it.next().expect("network has a name"));
+        let body = it.next().expect("network has a body");
+        let body_span = self.span(&body);
+        let mut entries = Vec::new();
+        let mut trained = Vec::new();
+        for e in inner(body) {
+            if e.as_rule() == Rule::trained {
+                let clause = self.span(&e);
+                let s = inner(e).next().expect("`trained` has a string");
+                trained.push(Trained {
+                    path_span: self.span(&s),
+                    path: unescape(s.into_inner().next().map_or("", |i| i.as_str())),
+                    span: clause,
+                });
+            } else {
+                entries.push(self.entry(e));
+            }
+        }
+        Network {
+            name,
+            body: Body {
+                entries,
+                span: body_span,
+            },
+            trained,
+            span,
+        }
     }
 
     fn binding(&self, p: Pair<'_, Rule>) -> Binding {
@@ -300,7 +334,7 @@ impl Lower {
                 })
             }
             Rule::sensor => Stmt::Sensor(self.named(p)),
-            Rule::network => Stmt::Network(self.named(p)),
+            Rule::network => Stmt::Network(self.network(p)),
             Rule::experiment => Stmt::Experiment(self.named(p)),
             Rule::switch => {
                 let mut it = inner(p);

@@ -23,6 +23,7 @@
 //!    read the `.report` before committing it.
 
 mod names;
+pub mod networks;
 mod placement;
 mod properties;
 mod scene;
@@ -30,6 +31,7 @@ mod selections;
 mod values;
 
 pub(in crate::model) use names::*;
+pub(in crate::model) use networks::*;
 pub(in crate::model) use placement::*;
 pub(in crate::model) use properties::*;
 pub(in crate::model) use scene::*;

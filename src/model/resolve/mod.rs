@@ -14,6 +14,7 @@ mod potential;
 mod sensor;
 mod switch;
 mod topology;
+mod trained;
 mod transition;
 
 use crate::diagnostics::{Code, Diagnostic};

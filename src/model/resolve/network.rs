@@ -8,7 +8,7 @@ use super::super::props::{keys, Props};
 use super::super::types::*;
 
 impl<'a> Builder<'a> {
-    pub(in crate::model) fn network(&mut self, n: &'a ast::Named, scope: &Scope) {
+    pub(in crate::model) fn network(&mut self, n: &'a ast::Network, scope: &Scope) {
         let mut p = Props::new(&n.body, "network", keys::NETWORK);
         // Inputs are min–max normalised (eq. 5) unless the scene says not.
         let normalize = match p.get(self, "normalize") {
@@ -182,10 +182,12 @@ impl<'a> Builder<'a> {
             return;
         }
         self.network_spans.push(n.name.span);
+        let trained = self.trained_file(&n.trained);
         self.model.networks.push(Network {
             name,
             layers,
             normalize,
+            trained,
         });
     }
 }

@@ -50,6 +50,32 @@ pub struct Network {
     pub layers: Vec<Layer>,
     /// Input normalisation.
     pub normalize: Normalize,
+    /// The file of its trained weights, if the scene names one
+    /// (`trained "…"`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub trained: Option<TrainedFile>,
+}
+
+/// The file a scene names for a network's trained weights: `trained "…"`,
+/// a path relative to the scene file that says it. `dmp run` and `dmp check`
+/// read it (`crate::io::network::scene_networks`); building a model never
+/// does, and `dmp ensemble`, which writes such files, ignores it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TrainedFile {
+    /// The path as written in the scene.
+    pub written: String,
+    /// The path read: `written` joined to the folder of the file holding
+    /// the clause (that file's canonical path, so not written in `dmp
+    /// model`'s JSON, which stays the same on every machine).
+    #[serde(skip)]
+    pub path: std::path::PathBuf,
+    /// The path as shown in messages: `written` joined to the folder of the
+    /// file's shown name (as an import's is), e.g.
+    /// `scenes/sorter_case1.network.json`.
+    pub shown: String,
+    /// Where the path string stands in the scene, for diagnostics.
+    #[serde(skip)]
+    pub span: crate::source::Span,
 }
 
 impl Network {
