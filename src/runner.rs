@@ -148,9 +148,30 @@ pub struct Summary {
     pub network_switches: usize,
     /// Each attached network: name, the step it fired at, its output layer.
     pub network_outputs: Vec<(String, Option<u64>, Vec<f64>)>,
+    /// The switches the networks' outputs turned, in the order the
+    /// networks fired (absent when none did).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub switches_fired: Vec<SwitchFired>,
     /// Where the run ended, when the scene's experiment declares an
     /// `outcome` (the sorter: the chamber the cell is in).
     pub outcome: Option<OutcomeSummary>,
+}
+
+/// A switch that a network's output turned: `switch TARGET on|off when
+/// NET.LAYER[i] cmp x` whose condition held when the network fired.
+#[derive(Debug, Clone, Serialize)]
+pub struct SwitchFired {
+    /// The network whose output decided.
+    pub network: String,
+    /// The step the network fired at; the switch acts from the next force
+    /// evaluation on.
+    pub step: u64,
+    /// The condition as the model holds it, e.g. `classifier.output < 0.5`.
+    pub condition: String,
+    /// The interactions switched, by name.
+    pub targets: Vec<String>,
+    /// Switched on (`true`) or off.
+    pub on: bool,
 }
 
 /// The experiment's outcome as one run reached it.
@@ -328,6 +349,7 @@ pub fn run(
                 )
             })
             .collect(),
+        switches_fired: switches_fired(model, &sim),
         ..base()
     };
     let error = match write_summary(opts, &summary) {
@@ -343,6 +365,61 @@ pub fn run(
         Some(e) => fail(summary, e),
         None => Ok(summary),
     }
+}
+
+/// The switches the attached networks turned when they fired.
+fn switches_fired(model: &Model, sim: &Simulation) -> Vec<SwitchFired> {
+    let mut out = Vec::new();
+    for w in &sim.networks {
+        let Some(step) = w.fired_at else {
+            continue;
+        };
+        for &r in &w.fired_switches {
+            let Some(rule) = model.switches.get(r) else {
+                continue;
+            };
+            let crate::model::SwitchTrigger::When {
+                network,
+                layer,
+                neuron,
+                compare,
+                threshold,
+            } = rule.trigger
+            else {
+                continue;
+            };
+            let condition = match model.networks.get(network as usize) {
+                Some(n) => {
+                    let l = n.layers.get(layer as usize);
+                    let lname = l.map_or(format!("layer{layer}"), |l| l.name.clone());
+                    let index = if l.is_some_and(|l| l.size > 1) {
+                        format!("[{neuron}]")
+                    } else {
+                        String::new()
+                    };
+                    format!("{}.{lname}{index} {} {threshold}", n.name, compare.symbol())
+                }
+                None => format!("network {network} {} {threshold}", compare.symbol()),
+            };
+            out.push(SwitchFired {
+                network: w.trained.name.clone(),
+                step,
+                condition,
+                targets: rule
+                    .targets
+                    .iter()
+                    .map(|&t| {
+                        model
+                            .interactions
+                            .get(t as usize)
+                            .map_or(format!("#{t}"), |i| i.name.clone())
+                    })
+                    .collect(),
+                on: rule.on,
+            });
+        }
+    }
+    out
 }
 
 fn write_summary(opts: &RunOptions, summary: &Summary) -> Result<(), String> {
@@ -447,6 +524,7 @@ fn base_summary(model: &Model, opts: &RunOptions) -> Summary {
         signals: vec![],
         network_switches: crate::engine::network_switches(model),
         network_outputs: vec![],
+        switches_fired: vec![],
     }
 }
 

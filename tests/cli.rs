@@ -223,7 +223,7 @@ fn an_ensemble_killed_midway_resumes_to_the_same_report() {
     let summary: serde_json::Value = serde_json::from_slice(&read(&one, "summary.json")).unwrap();
     // The nominal cell is soft (k = 2 fJ): the network opens the upper gate.
     assert_eq!(summary["outcome"]["region"], "soft", "{said}");
-    assert!(said.contains("lies in region `soft`"), "{said}");
+    assert!(said.contains("outcome: region `soft`"), "{said}");
     let _ = std::fs::remove_dir_all(&one);
     let _ = std::fs::remove_dir_all(&whole);
 }

@@ -47,10 +47,14 @@ fn expectations(text: &str) -> Vec<Expect> {
         .collect()
 }
 
-/// Load and build the nominal model; return the sources and diagnostics.
+/// Load and build the nominal model, and read the trained networks it
+/// names, as `dmp check` does; return the sources and diagnostics.
 fn diagnose(path: &Path) -> (dmp::diagnostics::Sources, Vec<Diagnostic>) {
     match model::load(path) {
-        Ok(src) => match src.nominal() {
+        Ok(src) => match src
+            .nominal()
+            .and_then(|m| dmp::io::network::scene_networks(&src, &m, &[]))
+        {
             Ok(_) => (src.sources.clone(), vec![]),
             Err(d) => (src.sources.clone(), d),
         },

@@ -8,9 +8,10 @@ use std::process::ExitCode;
 use crate::model::{Distribution, Model, PairStyle, Selection, SwitchTrigger};
 use crate::units::Dimension;
 
-/// Check every file; exit 2 if any could not be read, else 1 if any has
+/// Check every file, and unless `untrained` the files of the trained
+/// networks it names; exit 2 if any could not be read, else 1 if any has
 /// errors, else 0.
-pub fn run(files: &[PathBuf], set: &[String], quiet: bool) -> ExitCode {
+pub fn run(files: &[PathBuf], set: &[String], quiet: bool, untrained: bool) -> ExitCode {
     let mut worst = 0u8;
     for f in files {
         let src = match super::load(f, set) {
@@ -20,7 +21,14 @@ pub fn run(files: &[PathBuf], set: &[String], quiet: bool) -> ExitCode {
                 continue;
             }
         };
-        match src.nominal() {
+        // The files of trained networks the scene names are part of it.
+        let checked = src.nominal().and_then(|m| {
+            if untrained {
+                return Ok(m);
+            }
+            crate::io::network::scene_networks(&src, &m, &[]).map(|_| m)
+        });
+        match checked {
             Ok(m) => {
                 if !quiet {
                     print!("{}", summary(&f.display().to_string(), &m));
@@ -195,9 +203,13 @@ pub fn summary(file: &str, m: &Model) -> String {
         let input = n.layers[0]
             .from
             .map_or("?".into(), |i| m.sensors[i as usize].name.clone());
+        let trained = n
+            .trained
+            .as_ref()
+            .map_or(String::new(), |t| format!(", trained {}", t.shown));
         let _ = writeln!(
             s,
-            "  network    {}: {} ({acts}), input {input}",
+            "  network    {}: {} ({acts}), input {input}{trained}",
             n.name,
             n.shape()
         );

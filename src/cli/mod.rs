@@ -36,6 +36,9 @@ enum Command {
         /// Print only errors.
         #[arg(long, short)]
         quiet: bool,
+        /// Do not read the trained networks the scenes name (`trained "…"`).
+        #[arg(long)]
+        untrained: bool,
     },
     /// Run one realization of a scene and write its outputs.
     Run(run::RunArgs),
@@ -89,7 +92,12 @@ pub fn main() -> ExitCode {
 
 fn command(cli: Cli) -> ExitCode {
     match cli.command {
-        Command::Check { files, set, quiet } => check::run(&files, &set, quiet),
+        Command::Check {
+            files,
+            set,
+            quiet,
+            untrained,
+        } => check::run(&files, &set, quiet, untrained),
         Command::Run(args) => run::run(args),
         Command::Bench(args) => bench::run(args),
         Command::Ensemble(args) => ensemble::run(args),

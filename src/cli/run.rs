@@ -37,12 +37,116 @@ pub struct RunArgs {
     /// Write no trajectory.
     #[arg(long)]
     no_trajectory: bool,
-    /// A trained network (JSON) that drives the scene's `when` switches.
-    #[arg(long)]
+    /// A trained network (JSON) that drives the scene's `when` switches, in
+    /// place of the file the scene names for that network (repeatable).
+    #[arg(long, value_name = "FILE")]
     network: Vec<PathBuf>,
+    /// Use no trained network, not even those the scene names
+    /// (`trained "…"`): the switches that wait for one do not fire.
+    #[arg(long, conflicts_with = "network")]
+    untrained: bool,
     /// No progress bar or summary.
     #[arg(long, short)]
     quiet: bool,
+}
+
+/// What the networks decided and where the run ended, for a newcomer: each
+/// network, the file it came from, when it fired and its output layer as
+/// the switches' conditions name it; the switches it turned, those of one
+/// condition on one line; the outcome region and the point that fell in it.
+fn decisions(
+    s: &runner::Summary,
+    from: &[(String, String)],
+    model: &crate::model::Model,
+    untrained: bool,
+) -> String {
+    use std::fmt::Write as _;
+    let mut t = String::new();
+    for (name, fired, output) in &s.network_outputs {
+        let file = from
+            .iter()
+            .find(|(n, _)| n == name)
+            .map_or(String::new(), |(_, f)| format!(" ({f})"));
+        let Some(step) = fired else {
+            let _ = writeln!(
+                t,
+                "  network {name}{file} did not fire (its sensor was not complete)"
+            );
+            continue;
+        };
+        let out = match output.as_slice() {
+            [y] => format!("{y:.4}"),
+            ys => {
+                let ys: Vec<String> = ys.iter().map(|y| format!("{y:.4}")).collect();
+                format!("[{}]", ys.join(", "))
+            }
+        };
+        let layer = model
+            .networks
+            .iter()
+            .find(|n| &n.name == name)
+            .and_then(|n| n.layers.last())
+            .map_or("output".to_string(), |l| l.name.clone());
+        let _ = writeln!(
+            t,
+            "  network {name}{file} fired at {} s (step {step}): {name}.{layer} = {out}",
+            *step as f64 * model.scene.timestep
+        );
+        let mut turned: Vec<(bool, &str, Vec<&str>)> = Vec::new();
+        for w in s.switches_fired.iter().filter(|w| &w.network == name) {
+            let targets = w.targets.iter().map(String::as_str);
+            match turned.last_mut() {
+                Some((on, c, ts)) if *on == w.on && *c == w.condition => ts.extend(targets),
+                _ => turned.push((w.on, &w.condition, targets.collect())),
+            }
+        }
+        if turned.is_empty() {
+            let _ = writeln!(t, "    no switch's condition held");
+        }
+        for (on, condition, targets) in turned {
+            let _ = writeln!(
+                t,
+                "    switched {} {} (when {condition})",
+                if on { "on" } else { "off" },
+                targets.join(", "),
+            );
+        }
+    }
+    if let Some(o) = &s.outcome {
+        let dim = model
+            .sensors
+            .iter()
+            .find(|x| x.name == o.sensor)
+            .map_or(crate::units::Dimension::NONE, |x| x.dimension);
+        let point: Vec<String> = o
+            .last_frame
+            .iter()
+            .map(|x| crate::units::format_quantity(*x, dim))
+            .collect();
+        let region = match &o.region {
+            Some(r) => format!("region `{r}`"),
+            None => "no region".to_string(),
+        };
+        let _ = writeln!(
+            t,
+            "  outcome: {region} (where the last frame of `{}`, ({}), lies)",
+            o.sensor,
+            point.join(", ")
+        );
+    }
+    if s.network_switches > 0 && s.network_outputs.is_empty() {
+        let why = if untrained {
+            "--untrained"
+        } else {
+            "no trained network: the scene names no `trained` file; `dmp ensemble` trains one, `--network FILE` uses it"
+        };
+        let _ = writeln!(
+            t,
+            "  note: {} switch(es) wait for a network output and did not fire ({why})",
+            s.network_switches
+        );
+    }
+    t
 }
 
 /// Run `dmp run`.
@@ -64,7 +168,11 @@ pub fn run(a: RunArgs) -> ExitCode {
         }
     };
     let out = a.out.clone().unwrap_or_else(|| runner::default_out(&model));
+    // The networks: those given with --network, then those the scene names
+    // for its other networks (a file that cannot be used is an error at its
+    // `trained` clause); none with --untrained.
     let mut networks = Vec::new();
+    let mut from: Vec<(String, String)> = Vec::new();
     for p in &a.network {
         match crate::io::network::load(p) {
             Ok(t) => {
@@ -76,11 +184,33 @@ pub fn run(a: RunArgs) -> ExitCode {
                         model.scene.hash
                     );
                 }
+                from.push((t.name.clone(), p.display().to_string()));
                 networks.push(t);
             }
             Err(e) => {
                 eprintln!("error: cannot read the network {}: {e}", p.display());
                 return ExitCode::from(2);
+            }
+        }
+    }
+    if !a.untrained {
+        let given: Vec<String> = networks.iter().map(|t| t.name.clone()).collect();
+        match crate::io::network::scene_networks(&src, &model, &given) {
+            Ok(named) => {
+                for t in named {
+                    let file = model
+                        .networks
+                        .iter()
+                        .find(|n| n.name == t.name)
+                        .and_then(|n| n.trained.as_ref())
+                        .map_or(String::new(), |f| f.shown.clone());
+                    from.push((t.name.clone(), file));
+                    networks.push(t);
+                }
+            }
+            Err(d) => {
+                super::report(&src, &d);
+                return ExitCode::from(1);
             }
         }
     }
@@ -143,34 +273,7 @@ pub fn run(a: RunArgs) -> ExitCode {
                     if s.threads == 1 { "" } else { "s" },
                     out.display()
                 );
-                for (name, fired, output) in &s.network_outputs {
-                    match fired {
-                        Some(step) => {
-                            println!("  network {name} fired at step {step}: output {output:?}")
-                        }
-                        None => {
-                            println!("  network {name} did not fire (its sensor was not complete)")
-                        }
-                    }
-                }
-                if let Some(o) = &s.outcome {
-                    match &o.region {
-                        Some(r) => println!(
-                            "  outcome: the last frame of `{}` lies in region `{r}`",
-                            o.sensor
-                        ),
-                        None => println!(
-                            "  outcome: the last frame of `{}` lies in no region",
-                            o.sensor
-                        ),
-                    }
-                }
-                if s.network_switches > 0 && s.network_outputs.is_empty() {
-                    println!(
-                        "  note: {} switch(es) wait for a network output and did not fire (networks are trained by `dmp ensemble`)",
-                        s.network_switches
-                    );
-                }
+                print!("{}", decisions(&s, &from, &model, a.untrained));
             }
             ExitCode::SUCCESS
         }

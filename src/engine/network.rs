@@ -13,6 +13,8 @@ use super::error::{EngineError, SetupError};
 /// A switch that waits for a neuron.
 #[derive(Debug, Clone)]
 pub(super) struct NeuronSwitch {
+    /// Index of its rule in `Model::switches`.
+    pub rule: usize,
     pub layer: usize,
     pub neuron: usize,
     pub compare: Compare,
@@ -34,6 +36,9 @@ pub struct WiredNetwork {
     pub activations: Option<Vec<Vec<f64>>>,
     /// Step at which it fired.
     pub fired_at: Option<u64>,
+    /// The switches whose condition held when it fired: indices into
+    /// `Model::switches`, in the order written.
+    pub fired_switches: Vec<usize>,
 }
 
 impl WiredNetwork {
@@ -72,7 +77,8 @@ impl WiredNetwork {
         let switches = model
             .switches
             .iter()
-            .filter_map(|s| match s.trigger {
+            .enumerate()
+            .filter_map(|(rule, s)| match s.trigger {
                 SwitchTrigger::When {
                     network,
                     layer,
@@ -80,6 +86,7 @@ impl WiredNetwork {
                     compare,
                     threshold,
                 } if network as usize == n => Some(NeuronSwitch {
+                    rule,
                     layer: layer as usize,
                     neuron: neuron as usize,
                     compare,
@@ -96,6 +103,7 @@ impl WiredNetwork {
             switches,
             activations: None,
             fired_at: None,
+            fired_switches: Vec::new(),
         })
     }
 
@@ -104,15 +112,16 @@ impl WiredNetwork {
     pub(super) fn fire(&mut self, frames: &[f64], step: u64) -> Vec<(Vec<u32>, bool)> {
         let x = self.trained.inputs.apply(frames);
         let acts = self.trained.mlp.forward_all(&x);
-        let fired = self
+        let held: Vec<&NeuronSwitch> = self
             .switches
             .iter()
             .filter(|s| {
                 let y = acts[s.layer][s.neuron];
                 s.compare.holds(y, s.threshold)
             })
-            .map(|s| (s.targets.clone(), s.on))
             .collect();
+        self.fired_switches = held.iter().map(|s| s.rule).collect();
+        let fired = held.iter().map(|s| (s.targets.clone(), s.on)).collect();
         self.activations = Some(acts);
         self.fired_at = Some(step);
         fired
