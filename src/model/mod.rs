@@ -29,7 +29,7 @@ use crate::syntax::{self, ast, FileId, Span};
 pub use crate::limit::{MAX_COMPONENT_DEPTH, MAX_ITERATIONS, MAX_PARTICLES, MAX_STEPS};
 /// The diagnostics of a network's `trained "…"` file, raised where the file
 /// is read ([`crate::io::network::scene_networks`]).
-pub use catalogue::networks as trained_diagnostics;
+pub use catalogue::trained as trained_diagnostics;
 pub use geometry::Transform;
 pub use params::fnv1a;
 pub use types::*;

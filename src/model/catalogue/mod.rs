@@ -23,17 +23,17 @@
 //!    read the `.report` before committing it.
 
 mod names;
-pub mod networks;
 mod placement;
 mod properties;
 mod scene;
 mod selections;
+pub mod trained;
 mod values;
 
 pub(in crate::model) use names::*;
-pub(in crate::model) use networks::*;
 pub(in crate::model) use placement::*;
 pub(in crate::model) use properties::*;
 pub(in crate::model) use scene::*;
 pub(in crate::model) use selections::*;
+pub(in crate::model) use trained::*;
 pub(in crate::model) use values::*;

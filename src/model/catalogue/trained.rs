@@ -1,4 +1,5 @@
-//! Networks: the `trained "…"` clause, and the file it names.
+//! Trained networks: the `trained "…"` clause of a network, and the file
+//! it names.
 //!
 //! The clause's own errors are found while building the model. The file is
 //! read above the model (`crate::io::network::scene_networks`, for `dmp run`
