@@ -33,6 +33,7 @@ mod placement;
 mod properties;
 mod scene;
 mod selections;
+pub mod trained;
 mod transitions;
 mod values;
 
@@ -47,5 +48,6 @@ pub(in crate::model) use placement::*;
 pub(in crate::model) use properties::*;
 pub(in crate::model) use scene::*;
 pub(in crate::model) use selections::*;
+pub(in crate::model) use trained::*;
 pub(in crate::model) use transitions::*;
 pub(in crate::model) use values::*;

@@ -15,6 +15,7 @@ mod potential;
 mod sensor;
 mod switch;
 mod topology;
+mod trained;
 mod transition;
 
 use crate::syntax::ast::{self, Stmt};
