@@ -9,8 +9,10 @@
 //! [`MAX_STEP_FRACTION`] of it in a single step jumps over the forces that
 //! should have stopped it.
 
+use super::error::EngineError;
 use super::forces::BondTerm;
 use super::geometry::Geometry;
+use super::Simulation;
 use crate::potentials::vector::V3;
 
 /// Largest move of one particle in one step, as a fraction of the scene's
@@ -114,6 +116,52 @@ pub fn over_stretched<'b>(
         let stretch = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt() / r0 - 1.0;
         (stretch > max_stretch).then_some((b, stretch))
     })
+}
+
+impl Simulation {
+    /// Stop on a non-finite state, an over-stretched bond or a particle
+    /// that jumped too far in one step ([`guard`]).
+    pub(super) fn guard(&mut self) -> Result<(), EngineError> {
+        if let Some(g) = &mut self.step_guard {
+            let s = &self.state;
+            if let Some(j) = g.check(&s.vel, &s.mobile, self.dt) {
+                return Err(EngineError::Jump {
+                    step: self.step,
+                    particle: j.particle,
+                    path: self.particle_paths[j.particle].clone(),
+                    moved: j.moved,
+                    limit: g.limit,
+                });
+            }
+        }
+        let s = &self.state;
+        if let Some((i, what)) = non_finite(&s.mobile, &s.pos, &s.vel) {
+            return Err(EngineError::NonFinite {
+                step: self.step,
+                particle: i,
+                path: self.particle_paths[i].clone(),
+                what,
+            });
+        }
+        let stretched = over_stretched(
+            &self.forces.bonds,
+            &self.active,
+            &s.pos,
+            &self.geom,
+            self.max_stretch,
+        );
+        if let Some((b, stretch)) = stretched {
+            return Err(EngineError::Stretch {
+                step: self.step,
+                i: b.i as usize,
+                j: b.j as usize,
+                interaction: self.names[b.interaction as usize].clone(),
+                stretch: 100.0 * stretch,
+                limit: 100.0 * self.max_stretch,
+            });
+        }
+        Ok(())
+    }
 }
 
 #[cfg(test)]

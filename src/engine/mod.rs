@@ -551,50 +551,6 @@ impl Simulation {
         self.step_guard.as_ref().map(|g| g.worst)
     }
 
-    /// Stop on a non-finite state, an over-stretched bond or a particle
-    /// that jumped too far in one step ([`guard`]).
-    fn guard(&mut self) -> Result<(), EngineError> {
-        if let Some(g) = &mut self.step_guard {
-            let s = &self.state;
-            if let Some(j) = g.check(&s.vel, &s.mobile, self.dt) {
-                return Err(EngineError::Jump {
-                    step: self.step,
-                    particle: j.particle,
-                    path: self.particle_paths[j.particle].clone(),
-                    moved: j.moved,
-                    limit: g.limit,
-                });
-            }
-        }
-        let s = &self.state;
-        if let Some((i, what)) = guard::non_finite(&s.mobile, &s.pos, &s.vel) {
-            return Err(EngineError::NonFinite {
-                step: self.step,
-                particle: i,
-                path: self.particle_paths[i].clone(),
-                what,
-            });
-        }
-        let stretched = guard::over_stretched(
-            &self.forces.bonds,
-            &self.active,
-            &s.pos,
-            &self.geom,
-            self.max_stretch,
-        );
-        if let Some((b, stretch)) = stretched {
-            return Err(EngineError::Stretch {
-                step: self.step,
-                i: b.i as usize,
-                j: b.j as usize,
-                interaction: self.names[b.interaction as usize].clone(),
-                stretch: 100.0 * stretch,
-                limit: 100.0 * self.max_stretch,
-            });
-        }
-        Ok(())
-    }
-
     /// Whether the model's rigid bonds hold (largest relative length error).
     pub fn max_rod_error(&self) -> f64 {
         self.rigid.max_error(&self.state.pos, &self.geom)
