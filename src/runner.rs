@@ -14,8 +14,9 @@ use serde::Serialize;
 use crate::engine::{Energies, EngineError, Simulation, Stats};
 use crate::interrupt;
 use crate::io::lock::{FolderLock, LockError};
-use crate::io::{atomic, csv, xyz};
-use crate::model::Model;
+use crate::io::trajectory::Trajectory;
+use crate::io::{atomic, csv, names, npy};
+use crate::model::{Model, SignalFormat, TrajectoryFormat};
 use crate::provenance::Provenance;
 
 /// Why a run did not end as planned.
@@ -75,6 +76,16 @@ pub struct RunOptions {
     pub steps: Option<u64>,
     /// Write no trajectory even if the scene asks for one.
     pub no_trajectory: bool,
+    /// A trajectory frame every this many steps, instead of the scene's
+    /// `trajectory` (and also when the scene has none).
+    pub trajectory_every: Option<u64>,
+    /// Trajectory formats instead of the scene's `trajectory_format` (empty:
+    /// the scene's). Named formats write a trajectory even without an
+    /// interval: then the first and last frames.
+    pub trajectory_formats: Vec<TrajectoryFormat>,
+    /// Signal formats instead of the scene's `signal_format` (empty: the
+    /// scene's).
+    pub signal_formats: Vec<SignalFormat>,
     /// Trained networks to drive the scene's `when` switches.
     pub networks: Vec<crate::neural::Trained>,
     /// What the run is made from (for `summary.json`); without it, the
@@ -178,7 +189,6 @@ pub fn run(
         Ok(l) => l,
         Err(e) => return fail(base(), e.into()),
     };
-    let start_model = model;
     let mut sim = match Simulation::new(model) {
         Ok(s) => s,
         Err(e) => return stopped_before_start(model, opts, e.into()),
@@ -189,31 +199,26 @@ pub fn run(
         }
     }
     let total = opts.steps.unwrap_or(model.scene.steps);
-    let traj_every = if opts.no_trajectory {
-        None
-    } else {
-        model.scene.trajectory_every
-    };
-    let traj_path = opts.out.join("trajectory.xyz");
-    let mut traj = match traj_every {
-        Some(_) => match atomic::AtomicFile::create(&traj_path) {
-            Ok(f) => Some(f),
-            Err(e) => return stopped_before_start(model, opts, RunError::Output(e.to_string())),
-        },
+    let plan = TrajectoryPlan::of(model, opts);
+    let mut traj = match &plan {
+        Some(p) => {
+            let frames = p.every.map_or(2, |e| total / e + 2) as usize;
+            match Trajectory::create(model, &sim.state, &opts.out, &p.formats, total, frames) {
+                Ok(t) => Some(t),
+                Err(e) => {
+                    return stopped_before_start(model, opts, RunError::Output(e.to_string()))
+                }
+            }
+        }
         None => None,
     };
+    let traj_every = plan.as_ref().map(|p| p.every);
     let mut io_error: Option<String> = None;
     let write_frame =
-        |traj: &mut Option<atomic::AtomicFile>, sim: &Simulation, io_error: &mut Option<String>| {
-            if let Some(f) = traj.as_mut() {
-                if let Err(e) = xyz::write_frame(
-                    f.writer(),
-                    start_model,
-                    &sim.state,
-                    sim.step_index(),
-                    sim.time(),
-                ) {
-                    *io_error = Some(format!("{}: {e}", traj_path.display()));
+        |traj: &mut Option<Trajectory>, sim: &Simulation, io_error: &mut Option<String>| {
+            if let Some(t) = traj.as_mut() {
+                if let Err(e) = t.frame(&sim.state, sim.step_index(), sim.time()) {
+                    *io_error = Some(e.to_string());
                 }
             }
         };
@@ -233,8 +238,11 @@ pub fn run(
             break;
         }
         let n = sim.step_index();
+        if let Some(t) = traj.as_mut() {
+            t.step(&sim.state);
+        }
         if let Some(every) = traj_every {
-            if n % every == 0 || n == total {
+            if every.is_some_and(|e| n % e == 0) || n == total {
                 write_frame(&mut traj, &sim, &mut io_error);
             }
         }
@@ -245,21 +253,39 @@ pub fn run(
     progress(sim.step_index(), total);
     let wall = clock.elapsed().as_secs_f64();
     // Keep what was computed, also when the run failed or was interrupted.
-    if let Some(f) = traj {
-        // A failed write has already lost frames: the file is not kept.
+    if let Some(t) = traj {
+        // A failed write has already lost frames: the files are not kept.
         if io_error.is_none() {
-            if let Err(e) = f.commit() {
+            if let Err(e) = t.finish() {
                 io_error = Some(e.to_string());
             }
         }
     }
+    let signal_formats = if !opts.signal_formats.is_empty() {
+        opts.signal_formats.clone()
+    } else if !model.scene.signal_formats.is_empty() {
+        model.scene.signal_formats.clone()
+    } else {
+        vec![SignalFormat::Csv, SignalFormat::Npy]
+    };
+    let particle_names = if sim.signals().next().is_some() {
+        names::particle_names(model)
+    } else {
+        Vec::new()
+    };
     let mut signals = Vec::new();
     for s in sim.signals() {
-        let mut bytes = Vec::new();
-        if csv::write_signal(&mut bytes, s).is_ok() {
-            let path = opts.out.join("signals").join(format!("{}.csv", s.name));
-            if let Err(e) = atomic::write(&path, &bytes) {
-                io_error.get_or_insert(e.to_string());
+        for f in &signal_formats {
+            let mut bytes = Vec::new();
+            let (written, ext) = match f {
+                SignalFormat::Csv => (csv::write_signal(&mut bytes, s, &particle_names), "csv"),
+                SignalFormat::Npy => (npy::write_signal(&mut bytes, s), "npy"),
+            };
+            if written.is_ok() {
+                let path = opts.out.join("signals").join(format!("{}.{ext}", s.name));
+                if let Err(e) = atomic::write(&path, &bytes) {
+                    io_error.get_or_insert(e.to_string());
+                }
             }
         }
         signals.push((s.name.clone(), s.frames()));
@@ -342,6 +368,43 @@ pub fn run(
     match error {
         Some(e) => fail(summary, e),
         None => Ok(summary),
+    }
+}
+
+/// Which trajectory a run writes: its formats, and a frame every `every`
+/// steps (`None`: only the first and the last).
+struct TrajectoryPlan {
+    formats: Vec<TrajectoryFormat>,
+    every: Option<u64>,
+}
+
+impl TrajectoryPlan {
+    /// The plan of a run of `model` with `opts`; `None` for no trajectory.
+    /// The options' interval and formats replace the scene's; formats named
+    /// (by either) write a trajectory even with no interval; with none
+    /// named, an interval writes `xyz`.
+    fn of(model: &Model, opts: &RunOptions) -> Option<TrajectoryPlan> {
+        if opts.no_trajectory {
+            return None;
+        }
+        let every = opts.trajectory_every.or(model.scene.trajectory_every);
+        let named = if !opts.trajectory_formats.is_empty() {
+            &opts.trajectory_formats
+        } else {
+            &model.scene.trajectory_formats
+        };
+        if named.is_empty() && every.is_none() {
+            return None;
+        }
+        let formats = if named.is_empty() {
+            vec![TrajectoryFormat::Xyz]
+        } else {
+            named.clone()
+        };
+        Some(TrajectoryPlan {
+            formats,
+            every: every.map(|e| e.max(1)),
+        })
     }
 }
 

@@ -4,7 +4,7 @@ use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use crate::model::Realization;
+use crate::model::{Realization, SignalFormat, TrajectoryFormat};
 use crate::runner::{self, RunError, RunOptions};
 
 /// Arguments of `dmp run`.
@@ -37,12 +37,38 @@ pub struct RunArgs {
     /// Write no trajectory.
     #[arg(long)]
     no_trajectory: bool,
+    /// A trajectory frame every N steps (instead of the scene's
+    /// `trajectory`; also for a scene without one).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=crate::limit::MAX_STEPS))]
+    trajectory_every: Option<u64>,
+    /// Output formats, comma-separated: trajectories `xyz`, `dump` (LAMMPS),
+    /// `vtu` (ParaView); signals `csv`, `npy`. Those named of each kind
+    /// replace the scene's `trajectory_format` or `signal_format`; a
+    /// trajectory format named writes a trajectory (the first and last
+    /// frames if no interval is set).
+    #[arg(long, value_name = "LIST", value_delimiter = ',')]
+    format: Vec<Format>,
     /// A trained network (JSON) that drives the scene's `when` switches.
     #[arg(long)]
     network: Vec<PathBuf>,
     /// No progress bar or summary.
     #[arg(long, short)]
     quiet: bool,
+}
+
+/// An output format of `--format`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum Format {
+    /// Extended XYZ (ASE, OVITO).
+    Xyz,
+    /// LAMMPS text dump (OVITO, LAMMPS tools).
+    Dump,
+    /// VTK unstructured grids and a .pvd collection (ParaView).
+    Vtu,
+    /// Signals as CSV.
+    Csv,
+    /// Signals as NumPy .npy.
+    Npy,
 }
 
 /// Run `dmp run`.
@@ -89,6 +115,36 @@ pub fn run(a: RunArgs) -> ExitCode {
         out: out.clone(),
         steps: a.steps,
         no_trajectory: a.no_trajectory,
+        trajectory_every: a.trajectory_every,
+        trajectory_formats: a
+            .format
+            .iter()
+            .filter_map(|f| match f {
+                Format::Xyz => Some(TrajectoryFormat::Xyz),
+                Format::Dump => Some(TrajectoryFormat::Dump),
+                Format::Vtu => Some(TrajectoryFormat::Vtu),
+                Format::Csv | Format::Npy => None,
+            })
+            .fold(Vec::new(), |mut v, f| {
+                if !v.contains(&f) {
+                    v.push(f);
+                }
+                v
+            }),
+        signal_formats: a
+            .format
+            .iter()
+            .filter_map(|f| match f {
+                Format::Csv => Some(SignalFormat::Csv),
+                Format::Npy => Some(SignalFormat::Npy),
+                _ => None,
+            })
+            .fold(Vec::new(), |mut v, f| {
+                if !v.contains(&f) {
+                    v.push(f);
+                }
+                v
+            }),
         networks,
         provenance: Some(crate::provenance::Provenance::of(&src, seed)),
     };

@@ -36,6 +36,11 @@ impl AtomicFile {
         })
     }
 
+    /// The file it will be once committed.
+    pub fn target(&self) -> &Path {
+        &self.target
+    }
+
     /// The writer.
     pub fn writer(&mut self) -> &mut BufWriter<File> {
         self.writer.as_mut().expect("present until commit")

@@ -140,6 +140,8 @@ impl<'a> Builder<'a> {
                     integrator: Integrator::Verlet,
                     output: String::new(),
                     trajectory_every: None,
+                    trajectory_formats: vec![],
+                    signal_formats: vec![],
                     skin: 0.0,
                     max_stretch: 0.5,
                     seed: 0,

@@ -25,6 +25,8 @@ pub(super) mod keys {
         "integrator",
         "output",
         "trajectory",
+        "trajectory_format",
+        "signal_format",
         "skin",
         "max_stretch",
     ];

@@ -118,6 +118,27 @@ impl<'a> Builder<'a> {
             }
             None => None,
         };
+        if let Some(f) = p.get(self, "trajectory_format") {
+            let words = self.prop_keywords(f, &["xyz", "dump", "vtu"]);
+            self.model.scene.trajectory_formats = words
+                .into_iter()
+                .map(|w| match w {
+                    "dump" => TrajectoryFormat::Dump,
+                    "vtu" => TrajectoryFormat::Vtu,
+                    _ => TrajectoryFormat::Xyz,
+                })
+                .collect();
+        }
+        if let Some(f) = p.get(self, "signal_format") {
+            let words = self.prop_keywords(f, &["csv", "npy"]);
+            self.model.scene.signal_formats = words
+                .into_iter()
+                .map(|w| match w {
+                    "npy" => SignalFormat::Npy,
+                    _ => SignalFormat::Csv,
+                })
+                .collect();
+        }
         self.model.scene.skin = match p.get(self, "skin") {
             Some(k) => self
                 .prop_positive(k, Dimension::LENGTH, true, scope)
@@ -130,6 +151,31 @@ impl<'a> Builder<'a> {
             }
         }
         p.finish(self);
+    }
+
+    /// A list of bare words out of `choices`, `xyz, dump`: each once, in
+    /// the order written; a word that is not a choice is reported and left out.
+    fn prop_keywords(&mut self, prop: &'a Property, choices: &[&'static str]) -> Vec<&'static str> {
+        let mut words: Vec<&'static str> = Vec::new();
+        for arg in &prop.args {
+            match arg {
+                Arg::Expr(e) => {
+                    if let Some(w) = self.keyword(e, &prop.key.name, choices) {
+                        if !words.contains(&w) {
+                            words.push(w);
+                        }
+                    }
+                }
+                Arg::Range(_, _, s) => {
+                    self.error(catalogue::range_given(
+                        *s,
+                        &prop.key.name,
+                        "a list of formats",
+                    ));
+                }
+            }
+        }
+        words
     }
 
     /// `x -10 um .. 270 um, periodic`.

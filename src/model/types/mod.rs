@@ -81,8 +81,17 @@ pub struct Scene {
     pub integrator: Integrator,
     /// Where outputs go, relative to the working directory.
     pub output: String,
-    /// Trajectory frame interval in steps (`None`: no trajectory).
+    /// Trajectory frame interval in steps (`None`: no trajectory, unless
+    /// `trajectory_formats` asks for one: then the first and last frames).
     pub trajectory_every: Option<u64>,
+    /// The trajectory formats the scene asks for (`trajectory_format`);
+    /// empty when it names none (then `xyz`).
+    #[serde(default)]
+    pub trajectory_formats: Vec<TrajectoryFormat>,
+    /// The signal formats the scene asks for (`signal_format`); empty when
+    /// it names none (then `csv` and `npy`).
+    #[serde(default)]
+    pub signal_formats: Vec<SignalFormat>,
     /// Verlet skin for neighbour lists, m; 0 lets the engine choose
     /// (0.3 × the largest cutoff).
     pub skin: f64,
@@ -93,6 +102,29 @@ pub struct Scene {
     pub seed: u64,
     /// Hex FNV-1a hash of every source file's text, in load order.
     pub hash: String,
+}
+
+/// A trajectory file format (`trajectory_format`, `dmp run --format`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TrajectoryFormat {
+    /// Extended XYZ, `trajectory.xyz` (ASE's units: Å, fs, eV, amu).
+    Xyz,
+    /// LAMMPS text dump, `trajectory.lammpstrj` (SI).
+    Dump,
+    /// VTK XML unstructured grids, one `vtu/` file per frame and the
+    /// collection `trajectory.pvd` (SI).
+    Vtu,
+}
+
+/// A signal file format (`signal_format`, `dmp run --format`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SignalFormat {
+    /// `signals/NAME.csv`: a `time` column, then one per channel (SI).
+    Csv,
+    /// `signals/NAME.npy`: the same table as a float64 array (SI).
+    Npy,
 }
 
 /// One axis of the box.

@@ -1,0 +1,150 @@
+//! The trajectory of a run in the formats it asks for: extended XYZ
+//! (`trajectory.xyz`, [`super::xyz`]), a LAMMPS dump
+//! (`trajectory.lammpstrj`, [`super::dump`]) and VTK files
+//! (`vtu/NAME_STEP.vtu` and the collection `trajectory.pvd`, [`super::vtu`]).
+//!
+//! The xyz and the dump are streamed into temporary files that
+//! [`Trajectory::finish`] renames into place, also after a run that failed
+//! or was interrupted, so that what was computed is kept and no truncated
+//! file is ever in place. Each `.vtu` frame is written whole under a
+//! temporary name and renamed; the `.pvd` at the end lists the frames
+//! written. Frames reuse their buffers.
+
+use std::io;
+use std::path::{Path, PathBuf};
+
+use crate::engine::state::State;
+use crate::model::{Model, TrajectoryFormat};
+
+use super::atomic::{self, AtomicFile};
+use super::dump::Dump;
+use super::images::Images;
+use super::vtu::{self, Vtu};
+use super::xyz::Xyz;
+
+/// The trajectory files of one run.
+pub struct Trajectory {
+    xyz: Option<(Xyz, AtomicFile)>,
+    dump: Option<(Dump, AtomicFile)>,
+    vtu: Option<VtuSeries>,
+    images: Images,
+}
+
+struct VtuSeries {
+    writer: Vtu,
+    /// The `.vtu` folder.
+    dir: PathBuf,
+    /// The collection file.
+    pvd: PathBuf,
+    /// Scene name, the start of each file name.
+    stem: String,
+    /// Digits of the step in a file name.
+    digits: usize,
+    /// (time s, file name relative to the collection) of each frame.
+    frames: Vec<(f64, String)>,
+    /// The frame being written.
+    buf: Vec<u8>,
+    /// Its path.
+    path: PathBuf,
+}
+
+/// The file names, relative to the output folder.
+pub const XYZ_FILE: &str = "trajectory.xyz";
+/// The LAMMPS dump's file name.
+pub const DUMP_FILE: &str = "trajectory.lammpstrj";
+/// The VTK collection's file name.
+pub const PVD_FILE: &str = "trajectory.pvd";
+/// The folder of the `.vtu` frames.
+pub const VTU_DIR: &str = "vtu";
+
+impl Trajectory {
+    /// Start the files of `formats` in `out`, for a run of `model` from
+    /// `state` that can reach step `last` and writes about `frames` frames.
+    pub fn create(
+        model: &Model,
+        state: &State,
+        out: &Path,
+        formats: &[TrajectoryFormat],
+        last: u64,
+        frames: usize,
+    ) -> io::Result<Trajectory> {
+        let has = |f| formats.contains(&f);
+        let xyz = match has(TrajectoryFormat::Xyz) {
+            true => Some((Xyz::new(model), AtomicFile::create(&out.join(XYZ_FILE))?)),
+            false => None,
+        };
+        let dump = match has(TrajectoryFormat::Dump) {
+            true => Some((Dump::new(model), AtomicFile::create(&out.join(DUMP_FILE))?)),
+            false => None,
+        };
+        let vtu = match has(TrajectoryFormat::Vtu) {
+            true => {
+                let dir = out.join(VTU_DIR);
+                std::fs::create_dir_all(&dir).map_err(|e| atomic::at(&dir, e))?;
+                Some(VtuSeries {
+                    writer: Vtu::new(model),
+                    path: dir.clone(),
+                    dir,
+                    pvd: out.join(PVD_FILE),
+                    stem: model.scene.name.clone(),
+                    digits: last.max(1).to_string().len(),
+                    frames: Vec::with_capacity(frames.min(1 << 16)),
+                    buf: Vec::new(),
+                })
+            }
+            false => None,
+        };
+        Ok(Trajectory {
+            xyz,
+            dump,
+            vtu,
+            images: Images::new(&model.scene, &state.pos),
+        })
+    }
+
+    /// Follow the particles through one step (the image flags); call it
+    /// after every step.
+    #[inline]
+    pub fn step(&mut self, state: &State) {
+        self.images.update(&state.pos);
+    }
+
+    /// Write the frame of `state` at `step` (`time` s) in every format.
+    pub fn frame(&mut self, state: &State, step: u64, time: f64) -> io::Result<()> {
+        if let Some((w, f)) = &mut self.xyz {
+            w.write_frame(f.writer(), state, &self.images, step, time)
+                .map_err(|e| atomic::at(f.target(), e))?;
+        }
+        if let Some((w, f)) = &mut self.dump {
+            w.write_frame(f.writer(), state, &self.images, step, time)
+                .map_err(|e| atomic::at(f.target(), e))?;
+        }
+        if let Some(v) = &mut self.vtu {
+            v.writer.frame(&mut v.buf, state, &self.images, step, time);
+            let name = format!("{}_{step:0width$}.vtu", v.stem, width = v.digits);
+            v.path.clone_from(&v.dir);
+            v.path.push(&name);
+            atomic::write(&v.path, &v.buf)?;
+            v.frames.push((time, format!("{VTU_DIR}/{name}")));
+        }
+        Ok(())
+    }
+
+    /// Put every file in place: the streamed ones renamed, the collection
+    /// written.
+    pub fn finish(self) -> io::Result<()> {
+        let mut first: io::Result<()> = Ok(());
+        if let Some((_, f)) = self.xyz {
+            first = first.and(f.commit());
+        }
+        if let Some((_, f)) = self.dump {
+            let done = f.commit();
+            first = first.and(done);
+        }
+        if let Some(v) = self.vtu {
+            let done = atomic::write(&v.pvd, &vtu::collection(&v.frames));
+            first = first.and(done);
+        }
+        first
+    }
+}
