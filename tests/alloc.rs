@@ -158,3 +158,46 @@ sensor ends { record position; of chain[0], chain[7]; every 1 us }
     });
     assert_eq!(during, 0, "{during} allocations");
 }
+
+#[test]
+fn writing_trajectory_frames_does_not_allocate() {
+    use dmp::io::{dump::Dump, images::Images, vtu::Vtu, xyz::Xyz};
+    // A periodic box (image flags), a property column, 3-D.
+    let text = r#"
+scene s { dimension 3; x 0 um .. 20 um, periodic; y 0 um .. 20 um, periodic; z 0 um .. 20 um, reflect; timestep 1 us; steps 50 }
+type bead { mass 1e-11 kg; temperature = 300 K }
+rect gas { from (1 um, 1 um, 1 um); to (19 um, 19 um, 19 um); spacing 3 um; type bead; velocity (1 m/s, -0.5 m/s, 0 m/s) }
+"#;
+    let src = model::load_str("alloc.dmp", text).unwrap_or_else(|e| panic!("{:?}", e.1));
+    let m = src
+        .build(&Realization::default())
+        .unwrap_or_else(|d| panic!("{}", src.sources.render(&d, false)));
+    let mut sim = Simulation::new(&m).unwrap();
+    let xyz = Xyz::new(&m);
+    let mut dump = Dump::new(&m);
+    let vtu = Vtu::new(&m);
+    let mut images = Images::new(&m.scene, &sim.state.pos);
+    let mut sink = std::io::sink();
+    let mut buf = Vec::new();
+    // The first frame sizes the buffer.
+    vtu.frame(&mut buf, &sim.state, &images, 0, 0.0);
+    dump.write_frame(&mut sink, &sim.state, &images, 0, 0.0)
+        .unwrap();
+    let during = allocations_during(|| {
+        while sim.step_index() < m.scene.steps {
+            sim.step().unwrap();
+            images.update(&sim.state.pos);
+            let (n, t) = (sim.step_index(), sim.time());
+            xyz.write_frame(&mut sink, &sim.state, &images, n, t)
+                .unwrap();
+            dump.write_frame(&mut sink, &sim.state, &images, n, t)
+                .unwrap();
+            vtu.frame(&mut buf, &sim.state, &images, n, t);
+        }
+    });
+    assert_eq!(during, 0, "{during} allocations writing 50 frames");
+    assert!(
+        images.flags().iter().any(|f| f[0] != 0),
+        "the gas crossed x"
+    );
+}
