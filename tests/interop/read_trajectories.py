@@ -109,10 +109,12 @@ def check_scene(dmp, scene, work):
     axes = sc["axes"]
     pbc = [k < dim and axes[k]["boundary"] == "periodic" for k in range(3)]
     length = np.zeros(3)
+    origin = np.zeros(3)
     for k in range(dim):
         lo, hi = axes[k]["lo"], axes[k]["hi"]
         if lo is not None and hi is not None:
             length[k] = (hi - lo) * 1e10
+            origin[k] = lo * 1e10
 
     # Extended XYZ through ASE.
     xyz = ase.io.read(os.path.join(out, "trajectory.xyz"), index=":")
@@ -123,6 +125,10 @@ def check_scene(dmp, scene, work):
         close(np.diag(atoms.cell[:]), length, 1e-14, "cell")
         assert np.count_nonzero(atoms.cell[:] - np.diag(np.diag(atoms.cell[:]))) == 0
         assert atoms.info["length_unit"] == "Angstrom" and atoms.info["Step"] == f
+        if length.any():
+            close(atoms.info["Origin"], origin, 1e-14, "origin")
+        else:
+            assert "Origin" not in atoms.info and not atoms.cell.any()
         close(atoms.info["Time"], times[f] * 1e15, 1e-14, "time")
         pos = atoms.get_positions()
         close(pos[:, :dim] * 1e-10, sensed[f], 1e-14, f"xyz positions, frame {f}")
@@ -172,6 +178,7 @@ def check_scene(dmp, scene, work):
             assert pd[key].shape == shape, f"vtu {key} {pd[key].shape}"
         assert np.array_equal(pd["id"], np.arange(1, n + 1))
         assert np.array_equal(pd["image"], xyz[f].arrays["image"])
+        assert [types[t - 1] for t in pd["type"]] == list(xyz[f].arrays["dmp_type"])
         close(pd["velocity"] * 1e-5, xyz[f].arrays["velo"], 1e-14, "vtu velocities")
         for p in props:
             assert p in pd or "dmp_" + p in pd, f"vtu property {p}"
