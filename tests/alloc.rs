@@ -235,3 +235,62 @@ drive flow.flow = (1 mm/s * sin(t / 30 us), 0 mm/s)
     });
     assert_eq!(during, 0, "{during} allocations");
 }
+
+#[test]
+fn stepping_with_a_controller_firing_every_interval_does_not_allocate() {
+    use dmp::model::Activation;
+    use dmp::neural::{MinMax, Mlp, Trained};
+    let text = r#"
+scene s { dimension 2; timestep 0.1 us; steps 2000 }
+param F0 = 1e-8 N
+type bead { mass 1e-11 kg }
+particle p { at (0.5 um, 0 um); type bead }
+particle q { at (3 um, 0 um); type bead }
+bond harmonic spring along p, q { k 0.01 N/m }
+fix force push on p { force (0 N, 0 N) }
+sensor where { record position; of p, q; every 1 us; frames 200 }
+network ctl {
+  every 2 us
+  layer input { from where; window 3 }
+  layer hidden { size 4; activation tanh }
+  layer out { size 2; activation logistic }
+}
+drive push.force = (-F0 * (2 * ctl.out[0] - 1), F0 * (ctl.out[1] - 0.5))
+switch spring off when ctl.out[1] > 0.9
+switch spring on when ctl.out[1] <= 0.9
+"#;
+    let src = model::load_str("alloc.dmp", text).unwrap_or_else(|e| panic!("{:?}", e.1));
+    let m = src
+        .build(&Realization::default())
+        .unwrap_or_else(|d| panic!("{}", src.sources.render(&d, false)));
+    let trained = Trained {
+        name: "ctl".into(),
+        scene_hash: String::new(),
+        mlp: Mlp::new(&[6, 4, 2], &[Activation::Tanh, Activation::Logistic], 3),
+        inputs: MinMax {
+            min: vec![-1e-5; 6],
+            max: vec![1e-5; 6],
+        },
+        targets: MinMax::identity(2),
+        loss_history: vec![],
+        restart_losses: vec![],
+        kept_start: 0,
+        provenance: None,
+    };
+    let mut sim = Simulation::new(&m).unwrap();
+    sim.attach(&m, trained).unwrap();
+    for _ in 0..30 {
+        sim.step().unwrap();
+    }
+    let during = allocations_during(|| {
+        while sim.step_index() < m.scene.steps {
+            sim.step().unwrap();
+        }
+    });
+    assert!(
+        sim.networks[0].fires >= 99,
+        "{} fires",
+        sim.networks[0].fires
+    );
+    assert_eq!(during, 0, "{during} allocations");
+}

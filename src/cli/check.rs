@@ -213,9 +213,19 @@ pub fn summary(file: &str, m: &Model) -> String {
             .map(|l| format!("{:?}", l.activation).to_lowercase())
             .collect::<Vec<_>>()
             .join(", ");
-        let input = n.layers[0]
+        let mut input = n.layers[0]
             .from
-            .map_or("?".into(), |i| m.sensors[i as usize].name.clone());
+            .iter()
+            .map(|&i| m.sensors[i as usize].name.clone())
+            .collect::<Vec<_>>()
+            .join(" + ");
+        if let Some(e) = n.every {
+            input = format!(
+                "{input} (its latest {} frame(s)), firing every {}",
+                n.layers[0].window,
+                si(e.interval, Dimension::TIME)
+            );
+        }
         let trained = n
             .trained
             .as_ref()

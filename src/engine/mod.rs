@@ -346,19 +346,22 @@ impl Simulation {
         for r in &mut self.recorders {
             r.observe(self.step, &self.state, &self.geom, t, self.dim)?;
         }
-        // A network fires once, as soon as its sensor is complete.
-        let mut fired = Vec::new();
+        // Networks due fire; the switches whose condition holds act.
+        let mut changed = false;
         for b in &mut self.networks {
-            let rec = &self.recorders[b.sensor];
-            if b.fired_at.is_none() && rec.complete() {
-                fired.extend(b.fire(&rec.signal.values, self.step));
+            if !b.due(self.step, &self.recorders) {
+                continue;
+            }
+            b.fire_on(&self.recorders, self.step);
+            for (targets, on) in b.held() {
+                for &t in targets {
+                    changed |= self.active[t as usize] != on;
+                    self.active[t as usize] = on;
+                }
+                self.stats.switches_applied += 1;
             }
         }
-        for (targets, on) in fired {
-            for t in targets {
-                self.active[t as usize] = on;
-            }
-            self.stats.switches_applied += 1;
+        if changed {
             self.switched()?;
         }
         Ok(())

@@ -1,14 +1,19 @@
-//! Networks inside the time loop: when the sensor that feeds a network has
-//! recorded its last frame, the network's neurons fire once (input layer:
-//! the sensor's frames, frame-major; then each layer in turn) and the
-//! switches wired to its outputs (`switch … when net.layer[i] < x`) act on
-//! the physics from the next force evaluation on.
+//! Networks inside the time loop. A classifier fires once, when the sensors
+//! that feed it have recorded their last frame (input layer: each sensor's
+//! frames, frame-major, the sensors in the order of `from`); a controller
+//! (`every T`) fires at steps n, 2n, … on the latest `window` frames of
+//! each sensor (the earliest frame repeated while fewer are recorded). Then
+//! each layer fires in turn, and the switches wired to its outputs
+//! (`switch … when net.layer[i] < x`) and the drives that read them act on
+//! the physics from the next force evaluation on. Firing allocates nothing:
+//! the input and the activations live in buffers sized when it is wired.
 
 use crate::model::Compare;
 use crate::model::{Model, SwitchTrigger};
 use crate::neural::Trained;
 
 use super::error::{EngineError, SetupError};
+use super::sensors::Recorder;
 
 /// A switch that waits for a neuron.
 #[derive(Debug, Clone)]
@@ -31,16 +36,30 @@ pub struct WiredNetwork {
     pub trained: Trained,
     /// Index of the network in the model.
     pub(super) index: usize,
-    /// Index of the sensor (recorder) feeding the input layer.
-    pub(super) sensor: usize,
+    /// The sensors (recorders) feeding the input layer, in order.
+    pub(super) sensors: Vec<usize>,
+    /// Fires every this many steps; `None`: once, when its sensors are
+    /// complete.
+    pub(super) every: Option<u64>,
+    /// Latest frames read of each sensor (a controller's).
+    window: usize,
     pub(super) switches: Vec<NeuronSwitch>,
-    /// Activations of every layer once fired (input normalised).
-    pub activations: Option<Vec<Vec<f64>>>,
-    /// Step at which it fired.
+    /// Activations of every layer at the last fire (input normalised);
+    /// empty before.
+    activations: Vec<Vec<f64>>,
+    /// The raw input of the last fire (scratch).
+    input: Vec<f64>,
+    /// The normalised input (scratch).
+    scaled: Vec<f64>,
+    /// Step at which it last fired.
     pub fired_at: Option<u64>,
-    /// The switches whose condition held when it fired: indices into
+    /// How many times it fired.
+    pub fires: u64,
+    /// The switches whose condition held when it last fired: indices into
     /// `Model::switches`, in the order written.
     pub fired_switches: Vec<usize>,
+    /// The same, as indices into `switches` (scratch).
+    held: Vec<usize>,
 }
 
 impl WiredNetwork {
@@ -71,12 +90,14 @@ impl WiredNetwork {
             }
             .into());
         }
-        let sensor = net.layers[0]
-            .from
-            .ok_or_else(|| SetupError::NetworkWithoutSensor {
+        let sensors: Vec<usize> = net.layers[0].from.iter().map(|&k| k as usize).collect();
+        if sensors.is_empty() {
+            return Err(SetupError::NetworkWithoutSensor {
                 name: net.name.clone(),
-            })? as usize;
-        let switches = model
+            }
+            .into());
+        }
+        let switches: Vec<NeuronSwitch> = model
             .switches
             .iter()
             .enumerate()
@@ -99,48 +120,116 @@ impl WiredNetwork {
                 _ => None,
             })
             .collect();
+        let inputs = net.layers[0].size;
+        let n_switches = switches.len();
+        let mut activations = Vec::with_capacity(sizes.len());
+        for &k in &sizes {
+            activations.push(Vec::with_capacity(k));
+        }
         Ok(WiredNetwork {
             trained,
             index: n,
-            sensor,
+            sensors,
+            every: net.every.map(|e| e.steps),
+            window: net.layers[0].window,
             switches,
-            activations: None,
+            activations,
+            input: Vec::with_capacity(inputs),
+            scaled: Vec::with_capacity(inputs),
             fired_at: None,
-            fired_switches: Vec::new(),
+            fires: 0,
+            fired_switches: Vec::with_capacity(n_switches),
+            held: Vec::with_capacity(n_switches),
         })
     }
 
-    /// Fire on the sensor's frames: returns the (targets, on) of every
-    /// switch whose condition holds.
-    pub(super) fn fire(&mut self, frames: &[f64], step: u64) -> Vec<(Vec<u32>, bool)> {
-        let x = self.trained.inputs.apply(frames);
-        let acts = self.trained.mlp.forward_all(&x);
-        let held: Vec<&NeuronSwitch> = self
-            .switches
-            .iter()
-            .filter(|s| {
-                let y = acts[s.layer][s.neuron];
-                s.compare.holds(y, s.threshold)
-            })
-            .collect();
-        self.fired_switches = held.iter().map(|s| s.rule).collect();
-        let fired = held.iter().map(|s| (s.targets.clone(), s.on)).collect();
-        self.activations = Some(acts);
+    /// Whether it fires at `step`, with its sensors' recordings.
+    pub(super) fn due(&self, step: u64, recorders: &[Recorder]) -> bool {
+        match self.every {
+            Some(n) => {
+                step > 0
+                    && step.is_multiple_of(n)
+                    && self
+                        .sensors
+                        .iter()
+                        .all(|&k| recorders[k].signal.frames() > 0)
+            }
+            None => {
+                self.fired_at.is_none() && self.sensors.iter().all(|&k| recorders[k].complete())
+            }
+        }
+    }
+
+    /// Gather the input from the sensors' recordings: every frame of each
+    /// (once), or the latest `window` frames of each (every interval).
+    fn gather(&mut self, recorders: &[Recorder]) {
+        self.input.clear();
+        for &k in &self.sensors {
+            let sig = &recorders[k].signal;
+            match self.every {
+                None => self.input.extend_from_slice(&sig.values),
+                Some(_) => {
+                    let ch = sig.channels.len();
+                    let frames = sig.frames();
+                    for w in 0..self.window {
+                        // Frame frames − window + w, or the first while
+                        // fewer are recorded.
+                        let f = (frames + w).saturating_sub(self.window);
+                        self.input
+                            .extend_from_slice(&sig.values[f * ch..(f + 1) * ch]);
+                    }
+                }
+            }
+        }
+    }
+
+    /// Fire on the sensors' recordings at `step`; the indices into
+    /// `switches` whose condition holds are left in `held`.
+    pub(super) fn fire_on(&mut self, recorders: &[Recorder], step: u64) {
+        self.gather(recorders);
+        self.trained
+            .inputs
+            .apply_into(&self.input, &mut self.scaled);
+        self.trained
+            .mlp
+            .forward_into(&self.scaled, &mut self.activations);
+        self.held.clear();
+        self.fired_switches.clear();
+        for (k, s) in self.switches.iter().enumerate() {
+            if s.compare
+                .holds(self.activations[s.layer][s.neuron], s.threshold)
+            {
+                self.held.push(k);
+                self.fired_switches.push(s.rule);
+            }
+        }
         self.fired_at = Some(step);
-        fired
+        self.fires += 1;
+    }
+
+    /// The switches whose condition held at the last fire: (targets, on).
+    pub(super) fn held(&self) -> impl Iterator<Item = (&[u32], bool)> + '_ {
+        self.held
+            .iter()
+            .map(|&k| (self.switches[k].targets.as_slice(), self.switches[k].on))
     }
 
     /// The value of neuron `neuron` of layer `layer` once fired.
     pub fn neuron(&self, layer: usize, neuron: usize) -> Option<f64> {
-        self.activations.as_ref()?.get(layer)?.get(neuron).copied()
+        self.fired_at?;
+        self.activations.get(layer)?.get(neuron).copied()
+    }
+
+    /// Activations of every layer at the last fire (the input normalised),
+    /// once fired.
+    pub fn activations(&self) -> Option<&[Vec<f64>]> {
+        self.fired_at.map(|_| self.activations.as_slice())
     }
 
     /// The network's output layer once fired.
     pub fn output(&self) -> Option<&[f64]> {
-        self.activations
-            .as_ref()
-            .and_then(|a| a.last())
-            .map(|v| v.as_slice())
+        self.fired_at?;
+        self.activations.last().map(|v| v.as_slice())
     }
 }
 

@@ -73,9 +73,8 @@ pub fn simulate(
     let m = model(src, seed, run, population)?;
     let e = &m.experiments[0];
     let net = &m.networks[e.network as usize];
-    let sensor = net.layers[0]
-        .from
-        .expect("the model checks that the input layer reads a sensor") as usize;
+    // The model checks that an experiment's network reads one sensor.
+    let sensor = net.layers[0].from[0] as usize;
     let target = m
         .parameters
         .iter()

@@ -49,7 +49,7 @@ pub fn draw(
         .nominal()
         .map_err(|d| EnsembleError::Setup(src.sources.render(&d, false)))?;
     let net = &nominal.networks[nominal.experiments[0].network as usize];
-    let sensor = &nominal.sensors[net.layers[0].from.unwrap_or(0) as usize];
+    let sensor = &nominal.sensors[net.layers[0].from.first().copied().unwrap_or(0) as usize];
     let channels = sensor.channels.max(1);
     let scale = examples
         .iter()

@@ -65,8 +65,8 @@ pub(super) mod keys {
         "reduce",
         "sample",
     ];
-    pub const NETWORK: &[&str] = &["normalize", "layer"];
-    pub const LAYER: &[&str] = &["from", "size", "activation"];
+    pub const NETWORK: &[&str] = &["normalize", "every", "layer"];
+    pub const LAYER: &[&str] = &["from", "size", "activation", "window"];
     pub const EXPERIMENT: &[&str] = &[
         "runs",
         "train",

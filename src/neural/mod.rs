@@ -165,9 +165,11 @@ pub(crate) mod fixtures {
             name: name.into(),
             size,
             activation,
-            from: None,
+            from: Vec::new(),
+            window: 1,
         };
         Network {
+            every: None,
             name: "n".into(),
             layers: vec![
                 layer("input", sizes[0], Activation::Linear),

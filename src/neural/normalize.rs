@@ -38,10 +38,20 @@ impl MinMax {
 
     /// x ↦ (x − min) / (max − min).
     pub fn apply(&self, x: &[f64]) -> Vec<f64> {
-        x.iter()
-            .zip(self.min.iter().zip(&self.max))
-            .map(|(&x, (&lo, &hi))| if hi > lo { (x - lo) / (hi - lo) } else { 0.0 })
-            .collect()
+        let mut out = Vec::with_capacity(x.len());
+        self.apply_into(x, &mut out);
+        out
+    }
+
+    /// [`Self::apply`] into `out` (cleared; no allocation once it has the
+    /// capacity).
+    pub fn apply_into(&self, x: &[f64], out: &mut Vec<f64>) {
+        out.clear();
+        out.extend(
+            x.iter()
+                .zip(self.min.iter().zip(&self.max))
+                .map(|(&x, (&lo, &hi))| if hi > lo { (x - lo) / (hi - lo) } else { 0.0 }),
+        );
     }
 
     /// y ↦ min + y (max − min).

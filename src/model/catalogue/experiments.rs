@@ -95,3 +95,15 @@ pub(in crate::model) fn momentum_without_sgd(span: Span) -> Diagnostic {
     .label("not used by adam")
     .help("remove it, or use `optimizer sgd`")
 }
+
+/// An experiment whose network fires every interval or reads several
+/// sensors: the supervised trainer reads one fingerprint per run.
+pub(in crate::model) fn experiment_network_not_once(span: Span, network: &str) -> Diagnostic {
+    Diagnostic::new(
+        Code::ValueKind,
+        span,
+        format!("the experiment trains `{network}`, which fires every interval or reads several sensors"),
+    )
+    .label("not a fingerprint classifier")
+    .help("an experiment trains a network that fires once on one sensor's frames: give it one `from` and no `every`")
+}

@@ -196,3 +196,50 @@ pub(in crate::model) fn which_neuron(
     .label("which neuron?")
     .help(format!("write `{net}.{layer}[0]`"))
 }
+
+/// An input layer of `size` neurons reading several sensors (or windows)
+/// that give `values` in all; `parts` lists each sensor's channels and
+/// frames.
+pub(in crate::model) fn inputs_size_mismatch(
+    span: Span,
+    layer: &str,
+    size: usize,
+    values: usize,
+    parts: &[(String, usize, u64)],
+) -> Diagnostic {
+    let list: Vec<String> = parts
+        .iter()
+        .map(|(s, c, f)| format!("`{s}` {c} channels × {f} frames"))
+        .collect();
+    Diagnostic::new(
+        Code::ShapeMismatch,
+        span,
+        format!(
+            "layer `{layer}` has {size} neurons, but its sensors give {values} values ({})",
+            list.join(" + ")
+        ),
+    )
+    .label("sizes differ")
+    .help(format!(
+        "set `size {values}`, or change the sensors' channels, frames or the `window`"
+    ))
+}
+
+/// A `window` on a layer that is not the input of a network firing `every`
+/// interval (`input` false: not the input layer at all).
+pub(in crate::model) fn window_without_every(span: Span, input: bool) -> Diagnostic {
+    let (msg, help) = if input {
+        (
+            "`window` is for a network that fires `every` interval",
+            "add `every 10 ms` to the network, or remove `window`: a network that fires once reads every frame of its sensors",
+        )
+    } else {
+        (
+            "`window` belongs to the input layer",
+            "move it to the first layer, the one with `from`",
+        )
+    };
+    Diagnostic::new(Code::PropertyConflict, span, msg)
+        .label("no effect here")
+        .help(help)
+}

@@ -78,6 +78,17 @@ impl<'a> Builder<'a> {
                 None
             }
         };
+        // Supervised training reads one fingerprint per run: a network that
+        // fires once on one sensor.
+        let network = network.and_then(|k| {
+            let net = &self.model.networks[k as usize];
+            if net.every.is_some() || net.layers[0].from.len() != 1 {
+                let name = net.name.clone();
+                self.error(catalogue::experiment_network_not_once(x.name.span, &name));
+                return None;
+            }
+            Some(k)
+        });
         let mut populations = Vec::new();
         for b in p.blocks("population") {
             let Some(name) = &b.name else {

@@ -18,6 +18,21 @@ impl<'a> Builder<'a> {
             },
             None => Normalize::MinMax,
         };
+        let every = match p.get(self, "every") {
+            Some(x) => {
+                let Some(t) = self.prop_positive(x, crate::units::Dimension::TIME, true, scope)
+                else {
+                    return;
+                };
+                let dt = self.model.scene.timestep;
+                let steps = (t / dt).round().max(1.0) as u64;
+                Some(Every {
+                    interval: steps as f64 * dt,
+                    steps,
+                })
+            }
+            None => None,
+        };
         let blocks = p.blocks("layer");
         p.finish(self);
         if blocks.is_empty() {
@@ -41,6 +56,7 @@ impl<'a> Builder<'a> {
             }
             let from = lp.get(self, "from");
             let size = lp.get(self, "size");
+            let window = lp.get(self, "window");
             let activation = match lp.get(self, "activation") {
                 Some(a) => match self.prop_keyword(a, &["logistic", "tanh", "relu", "linear"]) {
                     Some("logistic") => Some(Activation::Logistic),
@@ -58,8 +74,18 @@ impl<'a> Builder<'a> {
                     .map(|x| Some(x as usize)),
                 None => Some(None),
             };
-            let sensor = match (idx, from) {
-                (0, Some(f)) => self.sensor_ref(f, scope),
+            let window = match (window, every, idx) {
+                (None, _, _) => Some(1),
+                (Some(w), Some(_), 0) => {
+                    self.prop_count(w, 1, 1_000_000, scope).map(|x| x as usize)
+                }
+                (Some(w), _, _) => {
+                    self.error(catalogue::window_without_every(w.key.span, idx == 0));
+                    None
+                }
+            };
+            let sensors = match (idx, from) {
+                (0, Some(f)) => self.sensor_refs(f, scope),
                 (0, None) => {
                     self.error(catalogue::input_without_sensor(b.kind.span));
                     None
@@ -68,27 +94,55 @@ impl<'a> Builder<'a> {
                     self.error(catalogue::sensor_not_input(f.key.span));
                     None
                 }
-                (_, None) => Some(u32::MAX),
+                (_, None) => Some(Vec::new()),
             };
-            let (Some(size), Some(activation), Some(sensor)) = (size, activation, sensor) else {
+            let (Some(size), Some(activation), Some(sensors), Some(window)) =
+                (size, activation, sensors, window)
+            else {
                 ok = false;
                 continue;
             };
             let size = if idx == 0 {
-                let s = &self.model.sensors[sensor as usize];
-                let Some(values) = s.size() else {
-                    self.error(catalogue::sensor_without_frames(b.kind.span, &s.name));
+                // Once: every frame of each sensor; every interval: the
+                // latest `window` frames of each.
+                let mut values = 0;
+                let mut parts = Vec::new();
+                let mut bounded = true;
+                for &k in &sensors {
+                    let s = &self.model.sensors[k as usize];
+                    let n = match every {
+                        Some(_) => Some(window * s.channels),
+                        None => s.size(),
+                    };
+                    let Some(n) = n else {
+                        self.error(catalogue::sensor_without_frames(b.kind.span, &s.name));
+                        bounded = false;
+                        break;
+                    };
+                    let frames = if every.is_some() {
+                        window as u64
+                    } else {
+                        s.frames.unwrap_or(0)
+                    };
+                    parts.push((s.name.clone(), s.channels, frames));
+                    values += n;
+                }
+                if !bounded {
                     ok = false;
                     continue;
-                };
+                }
                 match size {
                     Some(sz) if sz != values => {
-                        let (ch, fr) = (s.channels, s.frames.unwrap_or(0));
-                        let sname = s.name.clone();
                         let span = b.body.span;
-                        self.error(catalogue::input_size_mismatch(
-                            span, &name, sz, &sname, values, ch, fr,
-                        ));
+                        if let [(sname, ch, fr)] = parts.as_slice() {
+                            self.error(catalogue::input_size_mismatch(
+                                span, &name, sz, sname, values, *ch, *fr,
+                            ));
+                        } else {
+                            self.error(catalogue::inputs_size_mismatch(
+                                span, &name, sz, values, &parts,
+                            ));
+                        }
                         ok = false;
                         continue;
                     }
@@ -108,7 +162,8 @@ impl<'a> Builder<'a> {
                 name,
                 size,
                 activation,
-                from: (idx == 0).then_some(sensor),
+                from: sensors,
+                window,
             });
         }
         if !ok {
@@ -131,6 +186,7 @@ impl<'a> Builder<'a> {
             name,
             layers,
             normalize,
+            every,
             trained,
         });
     }

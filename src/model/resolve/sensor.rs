@@ -183,14 +183,46 @@ impl<'a> Builder<'a> {
         });
     }
 
+    /// The sensors a `from` lists, in order.
+    pub(in crate::model) fn sensor_refs(
+        &mut self,
+        f: &ast::Property,
+        scope: &Scope,
+    ) -> Option<Vec<u32>> {
+        let mut out = Vec::with_capacity(f.args.len());
+        let mut ok = true;
+        for a in &f.args {
+            match a {
+                ast::Arg::Expr(e) => match self.sensor_named(e, &f.key.name, scope) {
+                    Some(k) => out.push(k),
+                    None => ok = false,
+                },
+                ast::Arg::Range(_, _, span) => {
+                    self.error(catalogue::not_a_sensor_name(*span, &f.key.name));
+                    ok = false;
+                }
+            }
+        }
+        if out.is_empty() && ok {
+            self.error(catalogue::not_a_sensor_name(f.span, &f.key.name));
+            return None;
+        }
+        ok.then_some(out)
+    }
+
     pub(in crate::model) fn sensor_ref(&mut self, f: &ast::Property, scope: &Scope) -> Option<u32> {
         let e = self.one_arg(f)?;
+        self.sensor_named(e, &f.key.name, scope)
+    }
+
+    /// The sensor an expression names.
+    fn sensor_named(&mut self, e: &ast::Expr, key: &str, scope: &Scope) -> Option<u32> {
         let name = match &e.kind {
             ExprKind::Path(p) => Some(super::super::params::source_text(self.sources, p.span)),
             _ => None,
         };
         let Some(name) = name else {
-            self.error(catalogue::not_a_sensor_name(e.span, &f.key.name));
+            self.error(catalogue::not_a_sensor_name(e.span, key));
             return None;
         };
         let local = qualified(scope, &name);

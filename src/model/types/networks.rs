@@ -27,8 +27,26 @@ pub struct Layer {
     pub size: usize,
     /// Activation (ignored for an input layer).
     pub activation: Activation,
-    /// For the input layer: index of the sensor whose frames feed it.
-    pub from: Option<u32>,
+    /// For the input layer: the sensors whose frames feed it, concatenated
+    /// in this order (empty for the other layers).
+    pub from: Vec<u32>,
+    /// For the input layer of a network that fires `every` interval: how
+    /// many of each sensor's latest frames it reads (1 otherwise).
+    #[serde(default = "one")]
+    pub window: usize,
+}
+
+fn one() -> usize {
+    1
+}
+
+/// How often a controller network fires.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Every {
+    /// The interval, s.
+    pub interval: f64,
+    /// The interval in steps (≥ 1): it fires at steps n, 2n, …
+    pub steps: u64,
 }
 
 /// Input or target normalisation.
@@ -41,7 +59,7 @@ pub enum Normalize {
     MinMax,
 }
 
-/// A fully connected feed-forward network whose first layer reads a sensor.
+/// A fully connected feed-forward network whose first layer reads sensors.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Network {
     /// Network name.
@@ -50,6 +68,10 @@ pub struct Network {
     pub layers: Vec<Layer>,
     /// Input normalisation.
     pub normalize: Normalize,
+    /// A controller fires every interval, reading its sensors' latest
+    /// frames; `None`: it fires once, when its sensors are complete.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub every: Option<Every>,
     /// The file of its trained weights, if the scene names one
     /// (`trained "…"`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
