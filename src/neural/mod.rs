@@ -13,6 +13,7 @@ pub mod mlp;
 pub mod normalize;
 pub mod optim;
 pub mod policy;
+pub mod rl;
 pub mod trainer;
 
 use serde::{Deserialize, Serialize};
