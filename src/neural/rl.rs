@@ -177,12 +177,12 @@ mod tests {
     fn the_ppo_weight_is_the_derivative_of_its_surrogate_loss() {
         let mut rng = ChaCha8Rng::seed_from_u64(1);
         for _ in 0..200 {
-            let old = rng.random_range(-3.0..0.0);
+            let old: f64 = rng.random_range(-3.0..0.0);
             let new = old + rng.random_range(-0.5..0.5);
             let adv = rng.random_range(-2.0..2.0);
             let h = 1e-7;
             // Away from the clip's corners, where the loss has no derivative.
-            let r = (new - old as f64).exp();
+            let r = (new - old).exp();
             if ((r - 1.2).abs() < 1e-4) || ((r - 0.8).abs() < 1e-4) {
                 continue;
             }
