@@ -159,3 +159,43 @@ drive push.rc = 2 um + 1 um * t / 1 ms
     assert_eq!(e.code(), "dmp::run::drive");
     assert_eq!(e.step(), Some(1), "{e}");
 }
+
+#[test]
+fn a_drive_that_reads_a_sensor_is_a_feedback_law() {
+    // F = −K x from a position sensor recorded every step: a spring of
+    // K = 0.01 N/m, T = 2π √(m/K) = 198.7 us, to the one-step delay of the
+    // reading.
+    let m = model(
+        r#"
+scene feedback {
+  dimension 2
+  timestep 0.05 us
+  steps 40000
+}
+param K = 0.01 N/m
+type bead { mass 1e-11 kg }
+particle p { at (0.5 um, 0 um); type bead }
+fix force push on p { force (0 N, 0 N) }
+sensor probe { record position; of p; component x; every 0.05 us }
+drive push.force = (-K * probe, 0 N)
+"#,
+    );
+    let mut s = sim(&m);
+    let mut crossings = Vec::new();
+    let mut prev = (0.0, s.state.pos[0][0]);
+    s.run(|s| {
+        let x = s.state.pos[0][0];
+        if prev.1 < 0.0 && x >= 0.0 {
+            crossings.push(prev.0 + (s.time() - prev.0) * (-prev.1) / (x - prev.1));
+        }
+        prev = (s.time(), x);
+    })
+    .unwrap();
+    let period = 2.0 * std::f64::consts::PI * (1e-11f64 / 0.01).sqrt();
+    let n = crossings.len() - 1;
+    let measured = (crossings[n] - crossings[0]) / n as f64;
+    let rel = (measured - period).abs() / period;
+    eprintln!("sensor feedback: period {measured:.6e} s against {period:.6e} s ({rel:.1e})");
+    assert!(n >= 8);
+    assert!(rel < 1e-4, "period off by {rel:e}");
+}

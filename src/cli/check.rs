@@ -272,6 +272,8 @@ pub fn summary(file: &str, m: &Model) -> String {
     for d in &m.drives {
         let reads = if d.value.iter().any(|e| e.reads_neurons()) {
             "neurons"
+        } else if d.value.iter().any(|e| e.reads_sensors()) {
+            "sensors"
         } else if d.value.iter().all(|e| e.as_constant().is_some()) {
             "constants"
         } else {

@@ -1,5 +1,5 @@
 //! Drives in the time loop: before each force evaluation, every `drive`
-//! reads the time and the latest neuron values, and a parameter whose value
+//! reads the time, the latest neuron values and the sensors' latest frames, and a parameter whose value
 //! changed is written into each potential it names, rebuilt through its
 //! registry entry (so that what a potential derives from its parameters,
 //! a shift or a factor, follows). A drive that reads a neuron leaves the
@@ -11,6 +11,7 @@ use crate::potentials::{Param, Values};
 use super::error::{EngineError, SetupError};
 use super::forces::Forces;
 use super::network::WiredNetwork;
+use super::sensors::Recorder;
 
 /// A term of the compiled forces a drive writes.
 #[derive(Debug, Clone, Copy)]
@@ -82,6 +83,7 @@ impl Drives {
         time: f64,
         step: u64,
         networks: &[WiredNetwork],
+        recorders: &[Recorder],
         forces: &mut Forces,
     ) -> Result<(), EngineError> {
         let neuron = |net: u32, layer: u32, k: u32| {
@@ -90,11 +92,12 @@ impl Drives {
                 .find(|w| w.index == net as usize)
                 .and_then(|w| w.neuron(layer as usize, k as usize))
         };
+        let sensor = |s: u32, c: u32| recorders[s as usize].latest(c as usize);
         for d in &mut self.list {
             let mut x = [0.0; 3];
             let mut ready = true;
             for (c, e) in d.value.iter().enumerate() {
-                match e.eval(time, neuron, &mut self.stack) {
+                match e.eval(time, neuron, sensor, &mut self.stack) {
                     Some(v) => x[c] = v,
                     None => ready = false,
                 }

@@ -323,8 +323,13 @@ impl Simulation {
             return Ok(());
         }
         let time = self.time();
-        self.drives
-            .apply(time, self.step, &self.networks, &mut self.forces)
+        self.drives.apply(
+            time,
+            self.step,
+            &self.networks,
+            &self.recorders,
+            &mut self.forces,
+        )
     }
 
     /// Evaluate the forces; with `energy`, also the potential energies.

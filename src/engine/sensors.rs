@@ -126,6 +126,13 @@ impl Recorder {
             && !self.complete()
     }
 
+    /// The latest recorded value of `channel` (SI), if any frame is.
+    pub fn latest(&self, channel: usize) -> Option<f64> {
+        let ch = self.signal.channels.len();
+        let f = self.signal.frames().checked_sub(1)?;
+        self.signal.values.get(f * ch + channel).copied()
+    }
+
     /// Whether every frame has been recorded.
     pub fn complete(&self) -> bool {
         self.sensor

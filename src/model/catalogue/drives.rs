@@ -92,3 +92,36 @@ pub(in crate::model) fn live_function(span: Span, f: &str, functions: &str) -> D
         "the functions of a live value are {functions}; a random draw goes into a `param`"
     ))
 }
+
+/// A sensor of several channels read without saying which.
+pub(in crate::model) fn which_channel(span: Span, sensor: &str, channels: usize) -> Diagnostic {
+    Diagnostic::new(
+        Code::SelectorNotOne,
+        span,
+        format!("sensor `{sensor}` records {channels} channels: say which one"),
+    )
+    .label("which channel?")
+    .help(format!(
+        "write `{sensor}[0]` … `{sensor}[{}]`",
+        channels - 1
+    ))
+}
+
+/// A sensor channel out of range.
+pub(in crate::model) fn channel_out_of_range(
+    span: Span,
+    sensor: &str,
+    channels: usize,
+    k: i64,
+) -> Diagnostic {
+    Diagnostic::new(
+        Code::ValueRange,
+        span,
+        format!(
+            "sensor `{sensor}` has channels 0 to {}, not {k}",
+            channels - 1
+        ),
+    )
+    .label("no such channel")
+    .help(format!("write an index from 0 to {}", channels - 1))
+}

@@ -1,6 +1,6 @@
 //! `drive`: a parameter of named interactions set during the run from the
-//! time and neurons, its value compiled into a live expression whose
-//! dimension is checked against the parameter's.
+//! time, neurons and sensors, its value compiled into a live expression
+//! whose dimension is checked against the parameter's.
 
 use crate::diagnostics::did_you_mean;
 use crate::potentials::angle::Angle;
@@ -164,7 +164,10 @@ impl<'a> Builder<'a> {
     fn is_live(&self, e: &Expr, scope: &Scope) -> bool {
         match &e.kind {
             ExprKind::Path(p) => match p.as_name() {
-                Some(n) => n.name == "t" && !self.bound(&n.name, scope),
+                Some(n) => {
+                    !self.bound(&n.name, scope)
+                        && (n.name == "t" || self.sensor_at(&n.name, scope).is_some())
+                }
                 None => true,
             },
             ExprKind::Call { args, .. } => args.iter().any(|a| self.is_live(&a.value, scope)),
@@ -178,6 +181,47 @@ impl<'a> Builder<'a> {
             }
             ExprKind::Number { .. } | ExprKind::Bool(_) | ExprKind::Str(_) => false,
         }
+    }
+
+    /// The sensor called `name` here: inside the current instance first.
+    fn sensor_at(&self, name: &str, scope: &Scope) -> Option<u32> {
+        let local = super::qualified(scope, name);
+        let s = &self.model.sensors;
+        s.iter()
+            .position(|x| x.name == local)
+            .or_else(|| s.iter().position(|x| x.name == name))
+            .map(|k| k as u32)
+    }
+
+    /// The sensor a path starts with: `s` or `s[k]` (its channel k).
+    fn sensor_path(&self, p: &ast::Path, scope: &Scope) -> Option<u32> {
+        match p.segments.as_slice() {
+            [] | [ast::Segment::Index(_)] => self.sensor_at(&p.head.name, scope),
+            _ => None,
+        }
+    }
+
+    /// The sensor and channel `s` (one channel) or `s[k]` read.
+    fn sensor_channel(&mut self, p: &ast::Path, scope: &Scope) -> Option<(u32, u32)> {
+        let sensor = self.sensor_path(p, scope)?;
+        let channels = self.model.sensors[sensor as usize].channels;
+        let name = self.model.sensors[sensor as usize].name.clone();
+        let channel = match p.segments.as_slice() {
+            [ast::Segment::Index(i)] => {
+                let k = self.eval_integer(i, scope)?;
+                if k < 0 || k as usize >= channels {
+                    self.error(catalogue::channel_out_of_range(i.span, &name, channels, k));
+                    return None;
+                }
+                k as u32
+            }
+            _ if channels == 1 => 0,
+            _ => {
+                self.error(catalogue::which_channel(p.span, &name, channels));
+                return None;
+            }
+        };
+        Some((sensor, channel))
     }
 
     /// Whether `name` is a variable, a parameter or a constant here.
@@ -202,9 +246,14 @@ impl<'a> Builder<'a> {
             return Some(d);
         }
         match &e.kind {
-            ExprKind::Path(p) if p.as_name().is_some() => {
+            ExprKind::Path(p) if p.as_name().is_some_and(|n| n.name == "t") => {
                 ops.push(LiveOp::Time);
                 Some(Dimension::TIME)
+            }
+            ExprKind::Path(p) if self.sensor_path(p, scope).is_some() => {
+                let (sensor, channel) = self.sensor_channel(p, scope)?;
+                ops.push(LiveOp::Sensor { sensor, channel });
+                Some(self.model.sensors[sensor as usize].dimension)
             }
             ExprKind::Path(_) => {
                 let (network, layer, neuron) = self.neuron_ref(e, scope)?;
@@ -398,7 +447,9 @@ fn depth(ops: &[LiveOp]) -> usize {
     let (mut now, mut most) = (0usize, 0usize);
     for op in ops {
         match op {
-            LiveOp::Const { .. } | LiveOp::Time | LiveOp::Neuron { .. } => now += 1,
+            LiveOp::Const { .. } | LiveOp::Time | LiveOp::Neuron { .. } | LiveOp::Sensor { .. } => {
+                now += 1
+            }
             LiveOp::Neg | LiveOp::Pow { .. } | LiveOp::Call1 { .. } => {}
             _ => now = now.saturating_sub(1),
         }

@@ -1,5 +1,6 @@
 //! Actuators: numeric parameters of interactions set during the run from
-//! the time and the neurons (`drive gate.push.force = (0 N, 5 nN * net.out)`).
+//! the time, the neurons and the sensors
+//! (`drive gate.push.force = (0 N, 5 nN * net.out)`).
 
 use serde::{Deserialize, Serialize};
 
@@ -123,6 +124,13 @@ pub enum LiveOp {
         /// Neuron index in the layer.
         neuron: u32,
     },
+    /// The latest frame of a sensor's channel (SI).
+    Sensor {
+        /// Sensor index in the model.
+        sensor: u32,
+        /// Channel in its frame.
+        channel: u32,
+    },
     /// −a.
     Neg,
     /// a + b.
@@ -176,6 +184,11 @@ impl LiveExpr {
         self.ops.iter().any(|o| matches!(o, LiveOp::Neuron { .. }))
     }
 
+    /// Whether it reads a sensor.
+    pub fn reads_sensors(&self) -> bool {
+        self.ops.iter().any(|o| matches!(o, LiveOp::Sensor { .. }))
+    }
+
     /// Whether it is a constant.
     pub fn as_constant(&self) -> Option<f64> {
         match self.ops.as_slice() {
@@ -184,14 +197,16 @@ impl LiveExpr {
         }
     }
 
-    /// Its value at `time` (s) with neuron values from `neuron` (`None`
-    /// for a neuron that has not fired yet, which makes the whole value
+    /// Its value at `time` (s) with neuron values from `neuron` and sensor
+    /// readings from `sensor` (`None` for a neuron that has not fired or a
+    /// sensor that has not recorded yet, which makes the whole value
     /// `None`), on `stack` (cleared; no allocation once it holds
     /// [`Self::depth`] values).
     pub fn eval(
         &self,
         time: f64,
         neuron: impl Fn(u32, u32, u32) -> Option<f64>,
+        sensor: impl Fn(u32, u32) -> Option<f64>,
         stack: &mut Vec<f64>,
     ) -> Option<f64> {
         stack.clear();
@@ -204,6 +219,7 @@ impl LiveExpr {
                     layer,
                     neuron: k,
                 } => neuron(network, layer, k)?,
+                LiveOp::Sensor { sensor: k, channel } => sensor(k, channel)?,
                 LiveOp::Neg => -stack.pop()?,
                 LiveOp::Pow { exponent } => stack.pop()?.powf(exponent),
                 LiveOp::Call1 { f } => f.apply(stack.pop()?),
