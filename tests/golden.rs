@@ -24,6 +24,8 @@ fn steps_for(name: &str, scene_steps: u64) -> u64 {
         "tether_switch" => scene_steps,
         // 4 500 particles: enough to see the column start to fall.
         "dam_break" => 500,
+        // 0.15 s: the wave's first squeezes reach the capsule.
+        "peristalsis" => 30_000,
         _ => scene_steps.min(5_000),
     }
 }

@@ -279,11 +279,16 @@ pub fn summary(file: &str, m: &Model) -> String {
         } else {
             "the time"
         };
+        let names: Vec<&str> = d
+            .targets
+            .iter()
+            .map(|&t| m.interactions[t as usize].name.as_str())
+            .collect();
         let _ = writeln!(
             s,
-            "  drive      {} in {} interaction(s), from {reads}",
-            d.text,
-            d.targets.len()
+            "  drive      `{}` of {}, from {reads}",
+            d.key,
+            names.join(", ")
         );
     }
     for t in &m.transitions {
