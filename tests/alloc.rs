@@ -294,3 +294,66 @@ switch spring on when ctl.out[1] <= 0.9
     );
     assert_eq!(during, 0, "{during} allocations");
 }
+
+#[test]
+fn a_policy_acting_and_recording_its_episode_does_not_allocate() {
+    use dmp::engine::network::Acting;
+    use dmp::model::{Activation, LiveExpr, LiveOp};
+    use dmp::neural::policy::ActionDistribution;
+    use dmp::neural::{MinMax, Mlp, Trained};
+    let text = r#"
+scene s { dimension 2; timestep 0.1 us; steps 2000 }
+param F0 = 1e-8 N
+type bead { mass 1e-11 kg }
+particle p { at (0.5 um, 0 um); type bead }
+fix force push on p { force (0 N, 0 N) }
+sensor where { record position; of p; component x; every 1 us; frames 200 }
+network ctl {
+  every 2 us
+  layer input { from where; window 2 }
+  layer out { size 1; activation logistic }
+}
+drive push.force = (-F0 * ctl.out, 0 N)
+"#;
+    let src = model::load_str("alloc.dmp", text).unwrap_or_else(|e| panic!("{:?}", e.1));
+    let m = src
+        .build(&Realization::default())
+        .unwrap_or_else(|d| panic!("{}", src.sources.render(&d, false)));
+    let trained = Trained {
+        name: "ctl".into(),
+        scene_hash: String::new(),
+        mlp: Mlp::new(&[2, 1], &[Activation::Logistic], 3),
+        inputs: MinMax::identity(2),
+        targets: MinMax::identity(1),
+        loss_history: vec![],
+        restart_losses: vec![],
+        kept_start: 0,
+        provenance: None,
+    };
+    let reward = LiveExpr {
+        ops: vec![
+            LiveOp::Sensor {
+                sensor: 0,
+                channel: 0,
+            },
+            LiveOp::Neg,
+        ],
+        depth: 1,
+    };
+    let acting = Acting::new(ActionDistribution::Bernoulli, 9, true, Some(reward));
+    let mut sim = Simulation::new(&m).unwrap();
+    sim.attach_policy(&m, trained, acting).unwrap();
+    for _ in 0..30 {
+        sim.step().unwrap();
+    }
+    let during = allocations_during(|| {
+        while sim.step_index() < m.scene.steps {
+            sim.step().unwrap();
+        }
+        sim.finish_episodes();
+    });
+    let e = &sim.networks[0].acting.as_ref().unwrap().episode;
+    assert_eq!(e.len(), 99);
+    assert_eq!(e.rewards.len(), 99);
+    assert_eq!(during, 0, "{during} allocations");
+}

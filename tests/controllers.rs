@@ -126,3 +126,97 @@ network ctl {{
         assert_eq!(g.to_bits(), w.to_bits(), "{got:?} against {want:?}");
     }
 }
+
+/// The spring scene with a two-action policy network (Gaussian) acting
+/// every 2 us on `where`, rewarded by the particle's distance from 0.
+fn policy_run(seed: u64, explore: bool) -> (Simulation, dmp::neural::policy::Policy) {
+    // The scene runs 400 of its steps here.
+    use dmp::model::{LiveExpr, LiveOp};
+    use dmp::neural::policy::{ActionDistribution, Policy};
+    let m = model(&format!(
+        "{SPRING}
+network ctl {{
+  every 2 us
+  layer input {{ from where; window 2 }}
+  layer hidden {{ size 3; activation tanh }}
+  layer out {{ size 2; activation linear }}
+}}
+drive push.force = (-F0 * ctl.out[0], F0 * ctl.out[1])
+"
+    ));
+    let net = Mlp::new(&[2, 3, 2], &[Activation::Tanh, Activation::Linear], 4);
+    let dist = ActionDistribution::Gaussian {
+        log_std: vec![-1.0, -2.0],
+    };
+    let mut t = linear("ctl", &[0.0, 0.0]);
+    t.mlp = net.clone();
+    t.targets = MinMax::identity(2);
+    // The reward: the latest frame of sensor 0 (`where`, x), read as is.
+    let reward = LiveExpr {
+        ops: vec![LiveOp::Sensor {
+            sensor: 0,
+            channel: 0,
+        }],
+        depth: 1,
+    };
+    let acting = dmp::engine::network::Acting::new(dist.clone(), seed, explore, Some(reward));
+    let mut m = m;
+    m.scene.steps = 400;
+    let mut s = Simulation::new(&m).unwrap();
+    s.attach_policy(&m, t, acting).unwrap();
+    s.run(|_| {}).unwrap();
+    s.finish_episodes();
+    (s, Policy { net, dist })
+}
+
+#[test]
+fn a_policy_records_what_it_saw_did_and_earned_and_acts_through_the_drives() {
+    let (s, policy) = policy_run(11, true);
+    let a = s.networks[0].acting.as_ref().unwrap();
+    let e = &a.episode;
+    // Acts at steps 40, 80, …, 360 (not at the last, 400): nine control
+    // steps, each rewarded (the last at the end).
+    assert_eq!(e.len(), 9);
+    assert_eq!(e.rewards.len(), 9);
+    assert_eq!(e.steps, (1..=9).map(|k| 40 * k).collect::<Vec<u64>>());
+    let mut acts = Vec::new();
+    for k in 0..e.len() {
+        // The log-probability recorded is the policy's, bit for bit.
+        let lp = policy.log_prob(e.observation(k), &mut acts, e.action(k));
+        assert_eq!(lp.to_bits(), e.logp[k].to_bits(), "step {k}");
+    }
+    // The action in force is the last one drawn, and it is what the
+    // output layer shows the drive.
+    let out = s.networks[0].output().unwrap();
+    assert_eq!(out, e.action(e.len() - 1));
+    // The last reward is the sensor's last frame, read at the end.
+    let sig = s.signals().next().unwrap();
+    assert_eq!(
+        e.rewards[8].to_bits(),
+        sig.values[sig.values.len() - 1].to_bits()
+    );
+    // Exploring draws differ from the mode.
+    let mut mode = [0.0; 2];
+    policy.mode(e.observation(3), &mut acts, &mut mode);
+    assert_ne!(mode.as_slice(), e.action(3));
+}
+
+#[test]
+fn the_same_seed_gives_the_same_episode_and_evaluation_takes_the_mode() {
+    let (a, _) = policy_run(5, true);
+    let (b, _) = policy_run(5, true);
+    let (c, _) = policy_run(6, true);
+    let ea = &a.networks[0].acting.as_ref().unwrap().episode;
+    let eb = &b.networks[0].acting.as_ref().unwrap().episode;
+    let ec = &c.networks[0].acting.as_ref().unwrap().episode;
+    assert_eq!(ea, eb);
+    assert_ne!(ea.actions, ec.actions);
+    let (d, policy) = policy_run(5, false);
+    let ed = &d.networks[0].acting.as_ref().unwrap().episode;
+    let mut acts = Vec::new();
+    for k in 0..ed.len() {
+        let mut mode = [0.0; 2];
+        policy.mode(ed.observation(k), &mut acts, &mut mode);
+        assert_eq!(mode.as_slice(), ed.action(k));
+    }
+}

@@ -8,8 +8,13 @@
 //! the physics from the next force evaluation on. Firing allocates nothing:
 //! the input and the activations live in buffers sized when it is wired.
 
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
 use crate::model::Compare;
-use crate::model::{Model, SwitchTrigger};
+use crate::model::{LiveExpr, Model, SwitchTrigger};
+use crate::neural::policy::ActionDistribution;
+use crate::neural::rl::Episode;
 use crate::neural::Trained;
 
 use super::error::{EngineError, SetupError};
@@ -26,6 +31,50 @@ pub(super) struct NeuronSwitch {
     pub threshold: f64,
     pub targets: Vec<u32>,
     pub on: bool,
+}
+
+/// A policy acting through a network: its outputs parametrise the
+/// distribution its actions are drawn from (or whose mode they take), the
+/// actions replace the output layer's values (so that switches and drives
+/// read them), and the episode is recorded for training.
+#[derive(Debug, Clone)]
+pub struct Acting {
+    /// How outputs become actions.
+    pub dist: ActionDistribution,
+    /// Draw actions (training) or take the mode (evaluation).
+    pub explore: bool,
+    /// The draws, from the episode's seed.
+    rng: ChaCha8Rng,
+    /// The reward, read at each control step for the action before it and
+    /// at the episode's end.
+    pub(super) reward: Option<LiveExpr>,
+    /// What the policy did.
+    pub episode: Episode,
+    /// Stack of the reward's evaluation.
+    pub(super) stack: Vec<f64>,
+    action: Vec<f64>,
+}
+
+impl Acting {
+    /// A policy of distribution `dist` drawing from `seed`, rewarded by
+    /// `reward`.
+    pub fn new(
+        dist: ActionDistribution,
+        seed: u64,
+        explore: bool,
+        reward: Option<LiveExpr>,
+    ) -> Acting {
+        let depth = reward.as_ref().map_or(0, |r| r.depth);
+        Acting {
+            dist,
+            explore,
+            rng: ChaCha8Rng::seed_from_u64(seed),
+            reward,
+            episode: Episode::default(),
+            stack: Vec::with_capacity(depth),
+            action: Vec::new(),
+        }
+    }
 }
 
 /// A trained network (`neural::Trained`) of a scene's `network`, wired into a
@@ -60,6 +109,9 @@ pub struct WiredNetwork {
     pub fired_switches: Vec<usize>,
     /// The same, as indices into `switches` (scratch).
     held: Vec<usize>,
+    /// A policy acting through it (reinforcement learning); `None`: its
+    /// outputs are its neurons' values.
+    pub acting: Option<Acting>,
 }
 
 impl WiredNetwork {
@@ -140,7 +192,37 @@ impl WiredNetwork {
             fires: 0,
             fired_switches: Vec::with_capacity(n_switches),
             held: Vec::with_capacity(n_switches),
+            acting: None,
         })
+    }
+
+    /// Let `acting` act through this network, in a run of `total_steps`
+    /// steps (its episode's buffers are sized for every control step).
+    pub fn act(&mut self, mut acting: Acting, total_steps: u64) -> Result<(), EngineError> {
+        let outputs = self.trained.mlp.sizes.last().copied().unwrap_or(0);
+        let inputs = self.trained.mlp.sizes.first().copied().unwrap_or(0);
+        if let ActionDistribution::Gaussian { log_std } = &acting.dist {
+            if log_std.len() != outputs {
+                return Err(SetupError::NetworkMalformed {
+                    why: format!("{} spreads for {outputs} outputs", log_std.len()),
+                }
+                .into());
+            }
+        }
+        let Some(every) = self.every else {
+            return Err(SetupError::NetworkMalformed {
+                why: format!(
+                    "`{}` fires once; a policy acts through a network that fires `every` interval",
+                    self.trained.name
+                ),
+            }
+            .into());
+        };
+        let steps = (total_steps / every) as usize + 1;
+        acting.episode = Episode::with_capacity(inputs, outputs, steps);
+        acting.action = vec![0.0; outputs];
+        self.acting = Some(acting);
+        Ok(())
     }
 
     /// Whether it fires at `step`, with its sensors' recordings.
@@ -193,6 +275,23 @@ impl WiredNetwork {
         self.trained
             .mlp
             .forward_into(&self.scaled, &mut self.activations);
+        if let Some(a) = &mut self.acting {
+            let out = self.activations.len() - 1;
+            let logp = if a.explore {
+                a.dist
+                    .sample(&self.activations[out], &mut a.rng, &mut a.action)
+            } else {
+                a.dist.mode(&self.activations[out], &mut a.action);
+                a.dist.log_prob(&self.activations[out], &a.action)
+            };
+            let e = &mut a.episode;
+            e.obs.extend_from_slice(&self.scaled);
+            e.actions.extend_from_slice(&a.action);
+            e.logp.push(logp);
+            e.steps.push(step);
+            // Switches and drives read the actions.
+            self.activations[out].copy_from_slice(&a.action);
+        }
         self.held.clear();
         self.fired_switches.clear();
         for (k, s) in self.switches.iter().enumerate() {

@@ -39,6 +39,59 @@ pub struct Policy {
     pub dist: ActionDistribution,
 }
 
+impl ActionDistribution {
+    /// Draw actions for the network output `out` into `action`; their
+    /// log-probability.
+    pub fn sample(&self, out: &[f64], rng: &mut impl Rng, action: &mut [f64]) -> f64 {
+        match self {
+            ActionDistribution::Gaussian { log_std } => {
+                for (k, a) in action.iter_mut().enumerate() {
+                    *a = out[k] + log_std[k].exp() * standard_normal(rng);
+                }
+            }
+            ActionDistribution::Bernoulli => {
+                for (k, a) in action.iter_mut().enumerate() {
+                    let p = out[k].clamp(P_MIN, 1.0 - P_MIN);
+                    *a = if rng.random::<f64>() < p { 1.0 } else { 0.0 };
+                }
+            }
+        }
+        self.log_prob(out, action)
+    }
+
+    /// The most likely actions for the output `out` (μ, or on where p > ½).
+    pub fn mode(&self, out: &[f64], action: &mut [f64]) {
+        for (k, a) in action.iter_mut().enumerate() {
+            *a = match self {
+                ActionDistribution::Gaussian { .. } => out[k],
+                ActionDistribution::Bernoulli => f64::from(out[k] > 0.5),
+            };
+        }
+    }
+
+    /// log π(action) for the network output `out`.
+    pub fn log_prob(&self, out: &[f64], action: &[f64]) -> f64 {
+        match self {
+            ActionDistribution::Gaussian { log_std } => action
+                .iter()
+                .enumerate()
+                .map(|(k, &a)| {
+                    let z = (a - out[k]) / log_std[k].exp();
+                    -0.5 * z * z - log_std[k] - HALF_LOG_2PI
+                })
+                .sum(),
+            ActionDistribution::Bernoulli => action
+                .iter()
+                .enumerate()
+                .map(|(k, &a)| {
+                    let p = out[k].clamp(P_MIN, 1.0 - P_MIN);
+                    a * p.ln() + (1.0 - a) * (1.0 - p).ln()
+                })
+                .sum(),
+        }
+    }
+}
+
 /// Gradients with the shape of a [`Policy`]'s parameters.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PolicyGrads {
@@ -77,60 +130,19 @@ impl Policy {
         action: &mut [f64],
     ) -> f64 {
         self.net.forward_into(x, acts);
-        let out = &acts[acts.len() - 1];
-        match &self.dist {
-            ActionDistribution::Gaussian { log_std } => {
-                for (k, a) in action.iter_mut().enumerate() {
-                    *a = out[k] + log_std[k].exp() * standard_normal(rng);
-                }
-            }
-            ActionDistribution::Bernoulli => {
-                for (k, a) in action.iter_mut().enumerate() {
-                    let p = out[k].clamp(P_MIN, 1.0 - P_MIN);
-                    *a = if rng.random::<f64>() < p { 1.0 } else { 0.0 };
-                }
-            }
-        }
-        self.log_prob_of(out, action)
+        self.dist.sample(&acts[acts.len() - 1], rng, action)
     }
 
     /// The most likely action for `x` (μ, or on where p > ½).
     pub fn mode(&self, x: &[f64], acts: &mut Vec<Vec<f64>>, action: &mut [f64]) {
         self.net.forward_into(x, acts);
-        let out = &acts[acts.len() - 1];
-        for (k, a) in action.iter_mut().enumerate() {
-            *a = match self.dist {
-                ActionDistribution::Gaussian { .. } => out[k],
-                ActionDistribution::Bernoulli => f64::from(out[k] > 0.5),
-            };
-        }
+        self.dist.mode(&acts[acts.len() - 1], action);
     }
 
     /// log π(action | x), with the forward pass left in `acts`.
     pub fn log_prob(&self, x: &[f64], acts: &mut Vec<Vec<f64>>, action: &[f64]) -> f64 {
         self.net.forward_into(x, acts);
-        self.log_prob_of(&acts[acts.len() - 1], action)
-    }
-
-    fn log_prob_of(&self, out: &[f64], action: &[f64]) -> f64 {
-        match &self.dist {
-            ActionDistribution::Gaussian { log_std } => action
-                .iter()
-                .enumerate()
-                .map(|(k, &a)| {
-                    let z = (a - out[k]) / log_std[k].exp();
-                    -0.5 * z * z - log_std[k] - HALF_LOG_2PI
-                })
-                .sum(),
-            ActionDistribution::Bernoulli => action
-                .iter()
-                .enumerate()
-                .map(|(k, &a)| {
-                    let p = out[k].clamp(P_MIN, 1.0 - P_MIN);
-                    a * p.ln() + (1.0 - a) * (1.0 - p).ln()
-                })
-                .sum(),
-        }
+        self.dist.log_prob(&acts[acts.len() - 1], action)
     }
 
     /// Add `weight` · ∇ log π(action | x) / `n` to `g`, where `acts` is the

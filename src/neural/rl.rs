@@ -21,6 +21,69 @@ use super::optim::Optim;
 use super::policy::{ActionDistribution, Policy, PolicyGrads};
 use crate::model::Optimizer;
 
+/// What a policy did in one episode: at each control step k its
+/// observation (the network's normalised input), its action, the
+/// log-probability of the action, and the reward read at the next control
+/// step (or at the episode's end) for it.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Episode {
+    /// Values per observation.
+    pub obs_size: usize,
+    /// Values per action.
+    pub action_size: usize,
+    /// Observations, step-major.
+    pub obs: Vec<f64>,
+    /// Actions, step-major.
+    pub actions: Vec<f64>,
+    /// log π(action | observation) when it was taken.
+    pub logp: Vec<f64>,
+    /// The reward each action earned (one fewer than the actions until the
+    /// episode is finished).
+    pub rewards: Vec<f64>,
+    /// The simulation step of each control step.
+    pub steps: Vec<u64>,
+}
+
+impl Episode {
+    /// An empty episode with room for `steps` control steps.
+    pub fn with_capacity(obs_size: usize, action_size: usize, steps: usize) -> Episode {
+        Episode {
+            obs_size,
+            action_size,
+            obs: Vec::with_capacity(obs_size * steps),
+            actions: Vec::with_capacity(action_size * steps),
+            logp: Vec::with_capacity(steps),
+            rewards: Vec::with_capacity(steps),
+            steps: Vec::with_capacity(steps),
+        }
+    }
+
+    /// Control steps taken.
+    pub fn len(&self) -> usize {
+        self.logp.len()
+    }
+
+    /// Whether none was taken.
+    pub fn is_empty(&self) -> bool {
+        self.logp.is_empty()
+    }
+
+    /// Observation k.
+    pub fn observation(&self, k: usize) -> &[f64] {
+        &self.obs[k * self.obs_size..(k + 1) * self.obs_size]
+    }
+
+    /// Action k.
+    pub fn action(&self, k: usize) -> &[f64] {
+        &self.actions[k * self.action_size..(k + 1) * self.action_size]
+    }
+
+    /// Σ of the rewards, undiscounted.
+    pub fn total_reward(&self) -> f64 {
+        self.rewards.iter().sum()
+    }
+}
+
 /// G_t = Σ_{k ≥ t} γ^{k−t} r_k.
 pub fn discounted_returns(rewards: &[f64], gamma: f64) -> Vec<f64> {
     let mut out = vec![0.0; rewards.len()];
