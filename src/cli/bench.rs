@@ -132,6 +132,44 @@ fn time(model: &Model, threads: usize, repeats: usize, name: &str) -> Result<Cas
     })
 }
 
+/// The median time of one forward pass (a network's fire) of a network
+/// of layer `sizes`, ns, over `repeats` samples of many passes.
+fn time_forward(sizes: &[usize], repeats: usize) -> f64 {
+    use crate::model::Activation;
+    let acts: Vec<Activation> = (1..sizes.len())
+        .map(|l| {
+            if l + 1 == sizes.len() {
+                Activation::Logistic
+            } else {
+                Activation::Tanh
+            }
+        })
+        .collect();
+    let net = crate::neural::Mlp::new(sizes, &acts, 1);
+    let x: Vec<f64> = (0..sizes[0]).map(|k| (k as f64 * 0.37).sin()).collect();
+    let mut buf = Vec::new();
+    net.forward_into(&x, &mut buf);
+    // Size the sample to about 50 ms.
+    let clock = Instant::now();
+    let mut probe = 0u64;
+    while clock.elapsed().as_secs_f64() < 0.01 {
+        net.forward_into(std::hint::black_box(&x), &mut buf);
+        probe += 1;
+    }
+    let passes = ((0.05 / (clock.elapsed().as_secs_f64() / probe as f64)) as u64).max(10);
+    let mut samples: Vec<f64> = (0..repeats.max(1))
+        .map(|_| {
+            let t = Instant::now();
+            for _ in 0..passes {
+                net.forward_into(std::hint::black_box(&x), &mut buf);
+            }
+            t.elapsed().as_secs_f64() * 1e9 / passes as f64
+        })
+        .collect();
+    samples.sort_by(f64::total_cmp);
+    samples[samples.len() / 2]
+}
+
 /// Run `dmp bench`.
 pub fn run(a: BenchArgs) -> ExitCode {
     let all = std::thread::available_parallelism().map_or(1, |n| n.get());
@@ -201,8 +239,22 @@ pub fn run(a: BenchArgs) -> ExitCode {
             models[0].1.scene.steps
         );
     }
+    // A network's fire: the sorter's classifier, and a controller of the
+    // size a policy over 10 segments has.
+    let mut fires = Vec::new();
+    for (name, sizes) in [
+        ("classifier 165-3-1", vec![165, 3, 1]),
+        ("controller 40-32-32-10", vec![40, 32, 32, 10]),
+    ] {
+        let ns = time_forward(&sizes, a.repeats as usize);
+        println!("network fire, {name}: {ns:.0} ns (median)");
+        fires.push(serde_json::json!({ "network": name, "ns_per_fire": ns }));
+    }
     if let Some(p) = a.json {
-        let json = serde_json::to_vec_pretty(&cases).unwrap_or_default();
+        let json = serde_json::to_vec_pretty(
+            &serde_json::json!({ "cases": cases, "network_fires": fires }),
+        )
+        .unwrap_or_default();
         if let Err(e) = crate::io::atomic::write(&p, &json) {
             eprintln!("error: cannot write {}: {e}", p.display());
             return ExitCode::from(2);
