@@ -125,3 +125,14 @@ pub(in crate::model) fn channel_out_of_range(
     .label("no such channel")
     .help(format!("write an index from 0 to {}", channels - 1))
 }
+
+/// A parameter that an earlier drive already sets.
+pub(in crate::model) fn driven_twice(span: Span, key: &str, name: &str) -> Diagnostic {
+    Diagnostic::new(
+        Code::PropertyConflict,
+        span,
+        format!("`{key}` of `{name}` is driven twice"),
+    )
+    .label("driven again here")
+    .help("write one drive for it, its value the sum or the choice of the two")
+}

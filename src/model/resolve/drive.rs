@@ -136,6 +136,17 @@ impl<'a> Builder<'a> {
                 None => return,
             },
         };
+        // Two drives of one parameter would overwrite each other.
+        if let Some(&id) = targets.iter().find(|&&id| {
+            self.model
+                .drives
+                .iter()
+                .any(|o| o.key == key.name && o.targets.contains(&id))
+        }) {
+            let name = self.model.interactions[id as usize].name.clone();
+            self.error(catalogue::driven_twice(t.span, &key.name, &name));
+            return;
+        }
         let text = super::super::params::source_text(self.sources, t.span);
         self.model.drives.push(Drive {
             text,
