@@ -135,6 +135,9 @@ pub struct Summary {
     pub steps_planned: u64,
     /// Steps done.
     pub steps_done: u64,
+    /// The `stop when` condition that ended the run before its last step.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stopped_by: Option<String>,
     /// Time step, s.
     pub timestep: f64,
     /// Simulated time reached, s.
@@ -249,7 +252,7 @@ pub fn run(
     let mut failure = None;
     let mut interrupted = None;
     let report_every = (total / 200).max(100);
-    while sim.step_index() < total && io_error.is_none() {
+    while sim.step_index() < total && io_error.is_none() && sim.stopped().is_none() {
         if let Some(sig) = interrupt::requested() {
             interrupted = Some(sig);
             break;
@@ -352,6 +355,7 @@ pub fn run(
         hint: error.as_ref().map(|e| e.hint().to_string()),
         steps_planned: total,
         steps_done,
+        stopped_by: sim.stopped().map(|s| s.text.clone()),
         time: sim.time(),
         wall_seconds: wall,
         particle_steps_per_second: if wall > 0.0 {
@@ -569,6 +573,7 @@ fn base_summary(model: &Model, opts: &RunOptions) -> Summary {
         particles: model.particles.len(),
         steps_planned: model.scene.steps,
         steps_done: 0,
+        stopped_by: None,
         timestep: model.scene.timestep,
         time: 0.0,
         wall_seconds: 0.0,

@@ -291,6 +291,9 @@ pub fn summary(file: &str, m: &Model) -> String {
             names.join(", ")
         );
     }
+    for st in &m.stops {
+        let _ = writeln!(s, "  stop       `{}`", st.text);
+    }
     for t in &m.transitions {
         let column = &m.particles.properties[t.property as usize];
         let bond = match &t.bond {

@@ -329,6 +329,14 @@ pub fn run(a: RunArgs) -> ExitCode {
                     if s.threads == 1 { "" } else { "s" },
                     out.display()
                 );
+                if let Some(why) = &s.stopped_by {
+                    println!(
+                        "  stopped at {} (step {} of {}): `{why}` held",
+                        crate::units::format_quantity(s.time, crate::units::Dimension::TIME),
+                        s.steps_done,
+                        s.steps_planned
+                    );
+                }
                 print!("{}", decisions(&s, &from, &model, a.untrained));
             }
             ExitCode::SUCCESS

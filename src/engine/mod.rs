@@ -28,6 +28,7 @@ pub mod properties;
 pub mod rigid;
 pub mod sensors;
 pub mod state;
+pub mod stops;
 pub mod transitions;
 
 use rayon::prelude::*;
@@ -119,6 +120,8 @@ pub struct Simulation {
     step_guard: Option<guard::StepGuard>,
     /// Parameters set during the run.
     drives: drives::Drives,
+    /// Conditions that end the run.
+    stops: stops::Stops,
 }
 
 impl Simulation {
@@ -228,6 +231,7 @@ impl Simulation {
             rebuild: false,
             step_guard: guard::StepGuard::new(cutoff),
             drives,
+            stops: stops::Stops::new(model),
         };
         // Positions outside a periodic or reflecting box are brought in
         // first: the minimum image assumes every particle is inside.
@@ -382,7 +386,15 @@ impl Simulation {
         if changed {
             self.switched()?;
         }
+        let t = self.time();
+        self.stops
+            .check(t, self.step, &self.networks, &self.recorders);
         Ok(())
+    }
+
+    /// Why the run ended before its last step, once a `stop when` held.
+    pub fn stopped(&self) -> Option<&stops::Stopped> {
+        self.stops.stopped.as_ref()
     }
 
     /// Read network `k`'s reward now, for its policy's last action (NaN
@@ -618,7 +630,7 @@ impl Simulation {
 
     /// Run until the scene's step count, calling `each` after every step.
     pub fn run(&mut self, mut each: impl FnMut(&mut Simulation)) -> Result<(), EngineError> {
-        while self.step < self.total_steps {
+        while self.step < self.total_steps && self.stopped().is_none() {
             self.step()?;
             each(self);
         }

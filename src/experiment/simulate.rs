@@ -86,7 +86,7 @@ pub fn simulate(
     }
     let frames = m.sensors[sensor].frames.unwrap_or(0) as usize;
     each(&m, &sim);
-    while sim.step_index() < m.scene.steps {
+    while sim.step_index() < m.scene.steps && sim.stopped().is_none() {
         if let Some(signal) = crate::interrupt::requested() {
             return Err(EnsembleError::Interrupted { signal });
         }

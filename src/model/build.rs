@@ -162,6 +162,7 @@ impl<'a> Builder<'a> {
                 networks: vec![],
                 switches: vec![],
                 drives: vec![],
+                stops: vec![],
                 transitions: vec![],
                 experiments: vec![],
             },

@@ -123,6 +123,8 @@ pub enum Stmt {
     Switch(Switch),
     /// `drive path.key = expr`.
     Drive(Drive),
+    /// `stop when lhs cmp rhs [for T]`.
+    Stop(Stop),
     /// `transition NAME from A to B when property cmp value { … }`.
     Transition(Box<Transition>),
     /// `experiment name { … }`.
@@ -308,6 +310,22 @@ pub struct Drive {
     pub target: Path,
     /// The value, read at every force evaluation.
     pub value: Expr,
+    /// The whole statement.
+    pub span: Span,
+}
+
+/// `stop when lhs cmp rhs [for T]`: the run ends when the condition has
+/// held for T.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Stop {
+    /// Left side.
+    pub lhs: Expr,
+    /// Comparison.
+    pub cmp: Compare,
+    /// Right side.
+    pub rhs: Expr,
+    /// How long it must hold.
+    pub hold: Option<Expr>,
     /// The whole statement.
     pub span: Span,
 }

@@ -76,6 +76,7 @@ fn is_keyword(rule: Rule) -> bool {
             | kw_group
             | kw_switch
             | kw_drive
+            | kw_stop
             | kw_sensor
             | kw_network
             | kw_trained
@@ -365,6 +366,27 @@ impl Lower {
                     target,
                     on,
                     trigger,
+                    span,
+                })
+            }
+            Rule::stop => {
+                let mut it = inner(p);
+                let lhs = self.expr(it.next().expect("stop has a left side"));
+                let cmp = match it.next().expect("stop has an operator").as_str() {
+                    "<" => Compare::Less,
+                    "<=" => Compare::LessEq,
+                    ">" => Compare::Greater,
+                    _ => Compare::GreaterEq,
+                };
+                let rhs = self.expr(it.next().expect("stop has a right side"));
+                let hold = it
+                    .next()
+                    .map(|f| self.expr(inner(f).next().expect("`for` has a time")));
+                Stmt::Stop(Stop {
+                    lhs,
+                    cmp,
+                    rhs,
+                    hold,
                     span,
                 })
             }

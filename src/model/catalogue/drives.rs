@@ -136,3 +136,14 @@ pub(in crate::model) fn driven_twice(span: Span, key: &str, name: &str) -> Diagn
     .label("driven again here")
     .help("write one drive for it, its value the sum or the choice of the two")
 }
+
+/// A `stop when … for T` with T < 0.
+pub(in crate::model) fn negative_hold(span: Span) -> Diagnostic {
+    Diagnostic::new(
+        Code::ValueRange,
+        span,
+        "a condition cannot hold for a negative time",
+    )
+    .label("negative")
+    .help("write a time ≥ 0, or leave `for` out to stop as soon as it holds")
+}

@@ -158,7 +158,13 @@ impl<'a> Builder<'a> {
     }
 
     /// `e` as a live expression of dimension `want`.
-    fn live_of(&mut self, e: &Expr, want: Dimension, why: &str, scope: &Scope) -> Option<LiveExpr> {
+    pub(in crate::model) fn live_of(
+        &mut self,
+        e: &Expr,
+        want: Dimension,
+        why: &str,
+        scope: &Scope,
+    ) -> Option<LiveExpr> {
         let mut ops = Vec::new();
         let got = self.live(e, scope, &mut ops)?;
         if got != want {
@@ -250,7 +256,12 @@ impl<'a> Builder<'a> {
     /// Compile `e` onto `ops`, postfix; its dimension. Parts that do not
     /// read the time or a neuron are evaluated now (random draws included,
     /// once per run).
-    fn live(&mut self, e: &Expr, scope: &Scope, ops: &mut Vec<LiveOp>) -> Option<Dimension> {
+    pub(in crate::model) fn live(
+        &mut self,
+        e: &Expr,
+        scope: &Scope,
+        ops: &mut Vec<LiveOp>,
+    ) -> Option<Dimension> {
         if !self.is_live(e, scope) {
             let (value, d) = self.eval_any_scalar(e, scope)?;
             ops.push(LiveOp::Const { value });
@@ -454,7 +465,7 @@ fn kind_word(k: InteractionKind) -> &'static str {
 }
 
 /// The stack a postfix program needs.
-fn depth(ops: &[LiveOp]) -> usize {
+pub(in crate::model) fn depth(ops: &[LiveOp]) -> usize {
     let (mut now, mut most) = (0usize, 0usize);
     for op in ops {
         match op {

@@ -13,6 +13,7 @@ mod outcome;
 mod pair;
 mod potential;
 mod sensor;
+mod stop;
 mod switch;
 mod topology;
 mod trained;
@@ -33,7 +34,7 @@ impl<'a> Builder<'a> {
             |s| matches!(s, Stmt::Interaction(_) | Stmt::Transition(_)),
             |s| matches!(s, Stmt::Sensor(_)),
             |s| matches!(s, Stmt::Network(_)),
-            |s| matches!(s, Stmt::Switch(_) | Stmt::Drive(_)),
+            |s| matches!(s, Stmt::Switch(_) | Stmt::Drive(_) | Stmt::Stop(_)),
             |s| matches!(s, Stmt::Experiment(_)),
         ];
         for (n, wanted) in order.into_iter().enumerate() {
@@ -59,6 +60,7 @@ impl<'a> Builder<'a> {
                     Stmt::Network(n) => self.network(n, &scope),
                     Stmt::Switch(s) => self.switch(s, &scope),
                     Stmt::Drive(d) => self.drive(d, &scope),
+                    Stmt::Stop(s) => self.stop(s, &scope),
                     Stmt::Experiment(e) => self.experiment(e, &scope),
                     _ => {}
                 }

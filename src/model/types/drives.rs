@@ -257,3 +257,21 @@ pub struct Drive {
     /// turned with the component that placed the statement) for a vector.
     pub value: Vec<LiveExpr>,
 }
+
+/// `stop when LHS CMP RHS [for T]`: the run ends once the condition has held
+/// for `hold_steps` steps in a row (at the first step it holds with 0).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StopRule {
+    /// The statement as written, for messages and summaries.
+    pub text: String,
+    /// Left side.
+    pub lhs: LiveExpr,
+    /// Comparison.
+    pub compare: super::Compare,
+    /// Right side, of the left side's dimension.
+    pub rhs: LiveExpr,
+    /// How long it must hold, s.
+    pub hold: f64,
+    /// The same in steps.
+    pub hold_steps: u64,
+}

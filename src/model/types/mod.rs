@@ -62,6 +62,9 @@ pub struct Model {
     /// Parameters set during the run (`drive`).
     #[serde(default)]
     pub drives: Vec<Drive>,
+    /// Conditions that end the run (`stop when`).
+    #[serde(default)]
+    pub stops: Vec<StopRule>,
     /// Rules that change a particle's type when a property crosses a threshold.
     #[serde(default)]
     pub transitions: Vec<Transition>,

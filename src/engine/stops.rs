@@ -1,0 +1,84 @@
+//! `stop when`: after every step's sensors and networks, each condition is
+//! read; one that has held for its number of steps in a row ends the run.
+
+use crate::model::{Model, StopRule};
+
+use super::network::WiredNetwork;
+use super::sensors::Recorder;
+
+/// Why a run ended before its last step.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Stopped {
+    /// The condition, as written.
+    pub text: String,
+    /// The step at which it had held long enough.
+    pub step: u64,
+}
+
+/// The scene's stop conditions and how long each has held.
+#[derive(Debug, Clone, Default)]
+pub struct Stops {
+    rules: Vec<StopRule>,
+    /// Steps in a row each has held.
+    held: Vec<u64>,
+    stack: Vec<f64>,
+    /// Set once a condition ends the run.
+    pub stopped: Option<Stopped>,
+}
+
+impl Stops {
+    /// The model's conditions.
+    pub fn new(model: &Model) -> Stops {
+        let depth = model
+            .stops
+            .iter()
+            .map(|s| s.lhs.depth.max(s.rhs.depth))
+            .max()
+            .unwrap_or(0);
+        Stops {
+            rules: model.stops.clone(),
+            held: vec![0; model.stops.len()],
+            stack: Vec::with_capacity(depth),
+            stopped: None,
+        }
+    }
+
+    /// Read every condition at `step` (time `time`); a condition whose
+    /// sides cannot be read yet (a sensor without frames, a network that
+    /// has not fired) does not hold.
+    pub fn check(
+        &mut self,
+        time: f64,
+        step: u64,
+        networks: &[WiredNetwork],
+        recorders: &[Recorder],
+    ) {
+        if self.rules.is_empty() || self.stopped.is_some() {
+            return;
+        }
+        let neuron = |net: u32, layer: u32, k: u32| {
+            networks
+                .iter()
+                .find(|w| w.index == net as usize)
+                .and_then(|w| w.neuron(layer as usize, k as usize))
+        };
+        let sensor = |s: u32, c: u32| recorders[s as usize].latest(c as usize);
+        for (k, r) in self.rules.iter().enumerate() {
+            let l = r.lhs.eval(time, neuron, sensor, &mut self.stack);
+            let rhs = r.rhs.eval(time, neuron, sensor, &mut self.stack);
+            let holds = matches!((l, rhs), (Some(a), Some(b)) if r.compare.holds(a, b));
+            if !holds {
+                self.held[k] = 0;
+                continue;
+            }
+            if self.held[k] >= r.hold_steps {
+                self.stopped = Some(Stopped {
+                    text: r.text.clone(),
+                    step,
+                });
+                return;
+            }
+            self.held[k] += 1;
+        }
+    }
+}
