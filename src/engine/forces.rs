@@ -488,8 +488,7 @@ impl Forces {
                 continue;
             }
             let [i, j, l] = a.p.map(|x| x as usize);
-            let (en, g) = a.potential.eval(theta);
-            let (en, f) = arms.forces(en, g);
+            let (en, f) = a.potential.forces(arms, theta);
             e.angle += en;
             add(force, i, f[0]);
             add(force, j, f[1]);

@@ -17,6 +17,9 @@
 //! precision and LAMMPS clamps sin θ at 1e-3. At an exactly straight or
 //! folded joint the direction is undefined: with g = 0 the force is zero;
 //! otherwise any perpendicular is a valid subgradient and one is chosen.
+//!
+//! `angle harmonic` with `sin_floor` > 0 takes LAMMPS's geometry instead
+//! ([`Arms::forces_sin_floor`]), for runs that follow LAMMPS to rounding.
 
 use super::vector::{atan2_upper, cross, dot, norm, scale, sub, V3};
 use super::{family, Potential};
@@ -117,11 +120,73 @@ impl Arms {
     }
 }
 
+impl Angle {
+    /// The energy (J) and the forces on a, b, c (N) at `arms`, whose angle
+    /// is `theta` (rad, [`Arms::angle`]): the exact gradient, or for a
+    /// harmonic spring with a `sin_floor`, LAMMPS's convention.
+    #[inline(always)]
+    pub fn forces(&self, arms: &Arms, theta: f64) -> (f64, [V3; 3]) {
+        match self {
+            Angle::Harmonic(h) if h.sin_floor > 0.0 => {
+                arms.forces_sin_floor(h.k, h.theta0, h.sin_floor)
+            }
+            _ => {
+                let (e, g) = self.eval(theta);
+                arms.forces(e, g)
+            }
+        }
+    }
+}
+
+impl Arms {
+    /// The energy (J) and the forces on a, b, c (N) of a harmonic spring
+    /// E = ½ k (θ − θ0)² (k in J/rad², θ0 in rad) computed as LAMMPS's
+    /// `AngleHarmonic::compute` does, operation by operation, with K = k/2:
+    /// c = u·v/(|u||v|) clamped to [−1, 1], s = max(√(1 − c²), `floor`),
+    /// θ = acos c, a = −2 K (θ − θ0)/s, F_a = a c/|u|² u − a/(|u||v|) v,
+    /// F_c = a c/|v|² v − a/(|u||v|) u. Nothing when an arm has no length.
+    #[inline]
+    pub fn forces_sin_floor(&self, k: f64, theta0: f64, floor: f64) -> (f64, [V3; 3]) {
+        let Arms { u, v, uu, vv, .. } = *self;
+        if uu == 0.0 || vv == 0.0 {
+            return (0.0, [[0.0; 3]; 3]);
+        }
+        let (r1, r2) = (uu.sqrt(), vv.sqrt());
+        // LAMMPS sums the products in this order.
+        let mut c = u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
+        c /= r1 * r2;
+        c = c.clamp(-1.0, 1.0);
+        let mut s = (1.0 - c * c).sqrt();
+        if s < floor {
+            s = floor;
+        }
+        s = 1.0 / s;
+        let dtheta = c.acos() - theta0;
+        let tk = (0.5 * k) * dtheta;
+        let energy = tk * dtheta;
+        let a = -2.0 * tk * s;
+        let a11 = a * c / uu;
+        let a12 = -a / (r1 * r2);
+        let a22 = a * c / vv;
+        let fa = [
+            a11 * u[0] + a12 * v[0],
+            a11 * u[1] + a12 * v[1],
+            a11 * u[2] + a12 * v[2],
+        ];
+        let fc = [
+            a22 * v[0] + a12 * u[0],
+            a22 * v[1] + a12 * u[1],
+            a22 * v[2] + a12 * u[2],
+        ];
+        let fb = [-(fa[0] + fc[0]), -(fa[1] + fc[1]), -(fa[2] + fc[2])];
+        (energy, [fa, fb, fc])
+    }
+}
+
 /// Energy (J) and forces on a, b, c (N) of `pot` at the triple (a, b, c).
 pub fn evaluate(pot: &Angle, a: V3, b: V3, c: V3) -> (f64, [V3; 3]) {
     let arms = Arms::new(sub(a, b), sub(c, b));
-    let (e, g) = pot.eval(arms.angle());
-    arms.forces(e, g)
+    pot.forces(&arms, arms.angle())
 }
 
 /// The angle at b, rad, in [0, π].
@@ -138,7 +203,54 @@ mod tests {
     use crate::potentials::fd::{max_rel_error, Lcg};
 
     fn spring(k: f64, theta0: f64) -> Angle {
-        Angle::Harmonic(Harmonic { k, theta0 })
+        Angle::Harmonic(Harmonic {
+            k,
+            theta0,
+            sin_floor: 0.0,
+        })
+    }
+
+    #[test]
+    fn the_sin_floor_weakens_the_force_of_nearly_straight_joints_as_lammps_does() {
+        let (k, pi) = (2.5e-14, std::f64::consts::PI);
+        let floored = Angle::Harmonic(Harmonic {
+            k,
+            theta0: pi,
+            sin_floor: 1e-3,
+        });
+        let b = [0.0, 0.0, 0.0];
+        let a = [-2e-6, 0.0, 0.0];
+        // Bent by 0.3 rad: sin θ ≫ 1e-3, the same force as the exact one.
+        for eps in [0.3f64, 0.01] {
+            let c = [2e-6 * eps.cos(), 2e-6 * eps.sin(), 0.0];
+            let (e0, f0) = evaluate(&spring(k, pi), a, b, c);
+            let (e1, f1) = evaluate(&floored, a, b, c);
+            assert!((e1 - e0).abs() < 1e-9 * e0, "{e1} vs {e0}");
+            for p in 0..3 {
+                for x in 0..3 {
+                    assert!((f1[p][x] - f0[p][x]).abs() < 1e-8 * norm(f0[2]));
+                }
+            }
+        }
+        // Bent by 1e-5 rad: sin θ ≈ 1e-5 < 1e-3, the force is k ε / (s |v|),
+        // times sin θ: 1e-5 / 1e-3 of the exact one.
+        let eps: f64 = 1e-5;
+        let c = [2e-6 * eps.cos(), 2e-6 * eps.sin(), 0.0];
+        let (_, f) = evaluate(&floored, a, b, c);
+        let exact = k * eps / 2e-6;
+        let got = norm(f[2]);
+        let expected = exact * eps.sin() / 1e-3;
+        // acos near −1 keeps about half the digits of π − θ.
+        assert!(
+            (got - expected).abs() < 1e-4 * expected,
+            "{got:e} vs {expected:e}"
+        );
+        let sum: V3 = [0, 1, 2].map(|x| f[0][x] + f[1][x] + f[2][x]);
+        assert!(norm(sum) < 1e-12 * exact);
+        // A straight joint at rest feels nothing.
+        let (e, f) = evaluate(&floored, a, b, [2e-6, 0.0, 0.0]);
+        assert_eq!(e, 0.0);
+        assert!(f.iter().flatten().all(|&x| x == 0.0));
     }
 
     fn energy(pot: Angle) -> impl Fn(&[V3]) -> f64 {
