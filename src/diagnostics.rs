@@ -47,6 +47,7 @@ pub enum Code {
     ShapeMismatch,
     SceneMissing,
     Limit,
+    ExportUnsupported,
 }
 
 impl Code {
@@ -81,6 +82,7 @@ impl Code {
             Code::ShapeMismatch => "dmp::shape::mismatch",
             Code::SceneMissing => "dmp::scene::missing",
             Code::Limit => "dmp::limit",
+            Code::ExportUnsupported => "dmp::export::unsupported",
         }
     }
 }

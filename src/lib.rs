@@ -17,6 +17,7 @@ pub mod diagnostics;
 pub mod engine;
 pub mod experiment;
 pub mod figures;
+pub mod interop;
 pub mod interrupt;
 pub mod io;
 pub mod limit;

@@ -17,7 +17,7 @@ const LAYERS: &[&[&str]] = &[
     &["engine"],
     &["io"],
     &["experiment"],
-    &["figures", "runner"],
+    &["figures", "runner", "interop"],
     &["cli"],
 ];
 

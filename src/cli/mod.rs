@@ -4,6 +4,7 @@
 mod bench;
 mod check;
 mod ensemble;
+mod export;
 mod run;
 
 use std::io::IsTerminal;
@@ -43,6 +44,8 @@ enum Command {
     Ensemble(ensemble::EnsembleArgs),
     /// Time the engine: particle-steps per second on the sorter and on soft-disk gases.
     Bench(bench::BenchArgs),
+    /// Write a scene as another tool's input: `dmp export lammps SCENE --out DIR`.
+    Export(export::ExportArgs),
     /// Print the typed model of a scene as JSON.
     Model {
         /// Scene file.
@@ -93,6 +96,7 @@ fn command(cli: Cli) -> ExitCode {
         Command::Run(args) => run::run(args),
         Command::Bench(args) => bench::run(args),
         Command::Ensemble(args) => ensemble::run(args),
+        Command::Export(args) => export::run(args),
         Command::Model {
             file,
             set,

@@ -68,6 +68,7 @@ impl<'a> Builder<'a> {
             kind,
             style: i.style.name.clone(),
             active,
+            span: i.span,
         });
         Some(self.model.interactions.len() as u32 - 1)
     }

@@ -240,6 +240,7 @@ impl<'a> Builder<'a> {
             kind: InteractionKind::Bond,
             style: "harmonic".into(),
             active: true,
+            span: b.span,
         });
         let mut path = scope.prefix.clone();
         path.push(Key::Name(

@@ -31,6 +31,10 @@ pub struct Interaction {
     pub style: String,
     /// Whether it acts from the start.
     pub active: bool,
+    /// The statement it comes from (not serialised: the model's JSON is
+    /// unchanged), for tools that point at it (`dmp export`).
+    #[serde(skip)]
+    pub span: crate::source::Span,
 }
 
 /// A bond between particles `i` and `j`.
