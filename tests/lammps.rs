@@ -13,11 +13,14 @@
 //!   (the box on bounded axes, the particles' extent elsewhere), and over
 //!   the largest distance a particle moved.
 
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use dmp::engine::Simulation;
 use dmp::interop::lammps::export::{self, DumpRow};
+use dmp::interop::lammps::import::{self, Imported, Options};
+use dmp::interop::lammps::units::LjScale;
 use dmp::model::{self, Model, SceneSource};
 
 fn required() -> bool {
@@ -353,4 +356,434 @@ fn every_mapping_cross_checks_with_lammps() {
         let c = cross_check(name, &src, &m, 1000, Some(1e-20));
         assert!(c.force < 1e-10 && c.position < 1e-8, "{c:?}");
     }
+}
+
+/// The LAMMPS examples of Debian's `lammps-examples` package.
+fn examples() -> Option<PathBuf> {
+    let p = PathBuf::from("/usr/share/lammps/examples");
+    if p.join("micelle/data.micelle").is_file() {
+        return Some(p);
+    }
+    assert!(
+        !required(),
+        "DMP_REQUIRE_LAMMPS=1 but the LAMMPS examples are not installed (apt-get install lammps-examples)"
+    );
+    println!("note: LAMMPS's examples (/usr/share/lammps/examples) are not installed: skipped");
+    None
+}
+
+fn lj() -> Option<LjScale> {
+    Some(LjScale {
+        sigma: 1e-9,
+        epsilon: 4e-21,
+        mass: 1e-25,
+    })
+}
+
+fn import(opts: &Options) -> (Imported, SceneSource, Model) {
+    let im = import::import(opts).unwrap_or_else(|e| panic!("{}: {e}", opts.data.display()));
+    let (src, m) = load_text("imported.dmp", &im.scene);
+    (im, src, m)
+}
+
+/// Data files no one here wrote: LAMMPS's own examples, each with its
+/// input script. The scene builds, with every atom, and the bonds, angles
+/// and dihedrals of the styles dmp maps; what is not mapped is listed.
+#[test]
+fn lammps_examples_import() {
+    let Some(ex) = examples() else { return };
+    struct Case {
+        data: &'static str,
+        input: &'static str,
+        vars: &'static [(&'static str, &'static str)],
+        counts: [usize; 4],
+        unmapped: &'static [&'static str],
+    }
+    let cases = [
+        // 2-D surfactants: atom style bond without a style comment, lj units,
+        // a soft push-off run before the Lennard-Jones run.
+        Case {
+            data: "micelle/data.micelle",
+            input: "micelle/in.micelle",
+            vars: &[],
+            counts: [1200, 300, 0, 0],
+            unmapped: &[
+                "velocity all create",
+                "temp/rescale",
+                "run 1000",
+                "shift no",
+            ],
+        },
+        // A solvated peptide: atom style full, real units, CHARMM styles,
+        // SHAKE and PPPM (not mapped); the 64 dihedrals of zero force
+        // (of 207) are left out.
+        Case {
+            data: "peptide/data.peptide",
+            input: "peptide/in.peptide",
+            vars: &[],
+            counts: [2004, 1365, 786, 143],
+            unmapped: &[
+                "kspace_style pppm",
+                "shake",
+                "impropers",
+                "charges",
+                "Urey",
+                "nvt",
+            ],
+        },
+        // 32,000 Kremer–Grest beads: FENE, WCA, a Langevin bath, atoms wrapped
+        // with image flags, a variable given on the command line.
+        Case {
+            data: "COUPLE/multiple/data.chain",
+            input: "COUPLE/multiple/in.chain",
+            vars: &[("t", "1.0")],
+            counts: [32000, 31680, 0, 0],
+            unmapped: &["langevin"],
+        },
+        // Rigid bodies: atomic style, `Pair Coeffs` in the data file,
+        // groups by `id <>`.
+        Case {
+            data: "rigid/data.rigid",
+            input: "rigid/in.rigid",
+            vars: &[],
+            counts: [81, 0, 0, 0],
+            unmapped: &["fix rigid", "velocity all create"],
+        },
+    ];
+    for c in &cases {
+        let opts = Options {
+            data: ex.join(c.data),
+            input: Some(ex.join(c.input)),
+            vars: c
+                .vars
+                .iter()
+                .map(|(k, v)| (k.to_string(), vec![v.to_string()]))
+                .collect(),
+            lj: lj(),
+            ..Options::default()
+        };
+        let (im, _, m) = import(&opts);
+        assert_eq!(im.counts, c.counts, "{}", c.data);
+        assert_eq!(m.particles.len(), c.counts[0], "{}", c.data);
+        assert_eq!(m.bonds.len(), c.counts[1], "{}", c.data);
+        assert_eq!(m.angles.len(), c.counts[2], "{}", c.data);
+        assert_eq!(m.dihedrals.len(), c.counts[3], "{}", c.data);
+        for want in c.unmapped {
+            assert!(
+                im.unmapped
+                    .iter()
+                    .any(|u| u.text.contains(want) || u.why.contains(want)),
+                "{}: `{want}` should be listed as not mapped: {:#?}",
+                c.data,
+                im.unmapped
+            );
+        }
+        // Listed in the scene too, with the line.
+        for u in &im.unmapped {
+            assert!(im.scene.contains(&format!("//   {}: ", u.at)), "{}", u.at);
+        }
+        println!(
+            "{}: {} atoms, {} bonds, {} angles, {} dihedrals imported; {} commands not mapped, {} ignored",
+            c.data,
+            c.counts[0],
+            c.counts[1],
+            c.counts[2],
+            c.counts[3],
+            im.unmapped.len(),
+            im.ignored.len()
+        );
+    }
+    // The micelle's kernels are LAMMPS's pair coefficients: seven sets of
+    // (ε, σ, rc) over the ten type pairs, in SI.
+    let opts = Options {
+        data: ex.join("micelle/data.micelle"),
+        input: Some(ex.join("micelle/in.micelle")),
+        lj: lj(),
+        ..Options::default()
+    };
+    let (_, _, m) = import(&opts);
+    let mut seen: Vec<(f64, f64)> = m
+        .pairs
+        .iter()
+        .map(|p| match p.style {
+            dmp::model::PairStyle::Central(dmp::potentials::pair::Pair::Lj(l)) => {
+                (l.sigma / 1e-9, l.rc / 1e-9)
+            }
+            _ => panic!("lj only"),
+        })
+        .collect();
+    seen.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    let want = [
+        (0.5, 2.5),
+        (0.67, 2.5),
+        (0.75, 1.12246),
+        (0.75, 2.5),
+        (0.88, 1.12246),
+        (1.0, 1.12246),
+        (1.0, 2.5),
+    ];
+    for (g, w) in seen.iter().zip(want) {
+        assert!(
+            (g.0 - w.0).abs() < 1e-12 && (g.1 - w.1).abs() < 1e-12,
+            "{seen:?}"
+        );
+    }
+    assert_eq!(seen.len(), want.len());
+}
+
+/// One frame of a `dump custom` text file: the step and the columns of
+/// each atom by ID.
+/// A dump's frame: the step, each atom's row by ID, the column names.
+type Frame = (u64, HashMap<u64, Vec<f64>>, Vec<String>);
+
+fn dump_frames(text: &str) -> Vec<Frame> {
+    let mut frames = Vec::new();
+    let mut lines = text.lines();
+    while let Some(l) = lines.next() {
+        if l.starts_with("ITEM: TIMESTEP") {
+            let step: u64 = lines
+                .next()
+                .and_then(|s| s.trim().parse().ok())
+                .expect("a step");
+            lines.next();
+            let n: usize = lines
+                .next()
+                .and_then(|s| s.trim().parse().ok())
+                .expect("a count");
+            // The box's header and three lines, and the columns' header.
+            for _ in 0..5 {
+                lines.next();
+            }
+            let cols: Vec<String> = text
+                .lines()
+                .find(|l| l.starts_with("ITEM: ATOMS"))
+                .expect("columns")
+                .split_whitespace()
+                .skip(2)
+                .map(str::to_string)
+                .collect();
+            let mut rows = HashMap::new();
+            for _ in 0..n {
+                let w: Vec<f64> = lines
+                    .next()
+                    .expect("a row")
+                    .split_whitespace()
+                    .map(|x| x.parse().expect("a number"))
+                    .collect();
+                rows.insert(w[0] as u64, w);
+            }
+            frames.push((step, rows, cols));
+        }
+    }
+    frames
+}
+
+fn sorter_files(dir: &Path) {
+    for f in ["device.data", "params.lmp"] {
+        std::fs::copy(
+            repo(&format!("tests/interop/lammps-sorter/{f}")),
+            dir.join(f),
+        )
+        .expect("copy");
+    }
+    // Full precision in the dumps (the model's own input writes 12 digits).
+    let input =
+        std::fs::read_to_string(repo("tests/interop/lammps-sorter/in.device")).expect("in.device");
+    std::fs::write(dir.join("in.device"), input.replace("%.12g", "%.17g")).expect("write");
+}
+
+/// The sorter device as a LAMMPS model (tests/interop/lammps-sorter, from
+/// ../shared/bench): imported, it has LAMMPS's particles, bonds, angles and
+/// coefficients, and its run follows LAMMPS's own run of `in.device` as
+/// closely as LAMMPS follows itself when one cell atom is moved by 1e-15 m.
+#[test]
+fn sorter_device_import_matches_lammps() {
+    let dir = repo("tests/interop/lammps-sorter");
+    let opts = |pert: Option<&str>| Options {
+        data: dir.join("device.data"),
+        input: Some(dir.join("in.device")),
+        vars: pert
+            .map(|p| vec![("pert".to_string(), vec![p.to_string()])])
+            .unwrap_or_default(),
+        ..Options::default()
+    };
+    let (im, _, m) = import(&opts(None));
+    assert!(im.unmapped.is_empty(), "{:#?}", im.unmapped);
+    // Counts and coefficients, as in.device, params.lmp and device.data
+    // give them (LAMMPS's K = k/2).
+    assert_eq!(m.particles.len(), 1018);
+    assert_eq!(m.bonds.len(), 198);
+    assert_eq!(m.angles.len(), 198);
+    assert_eq!(m.scene.timestep, 1e-6);
+    assert_eq!(m.scene.steps, 260_000);
+    assert_eq!(m.scene.skin, 5e-7);
+    for b in &m.bonds {
+        match b.style {
+            dmp::model::BondStyle::Potential(dmp::potentials::bond::Bond::Harmonic(h)) => {
+                assert_eq!((h.k, h.r0), (0.2, 2e-6))
+            }
+            s => panic!("{s:?}"),
+        }
+    }
+    let (mut cilia, mut cell) = (0, 0);
+    for a in &m.angles {
+        let dmp::potentials::angle::Angle::Harmonic(h) = a.potential else {
+            panic!("harmonic angles")
+        };
+        assert_eq!(h.sin_floor, 1e-3);
+        if h.k == 2.5e-14 && h.theta0 == std::f64::consts::PI {
+            cilia += 1;
+        } else if h.k == 1e-14 && h.theta0 == 172.0 / 180.0 * std::f64::consts::PI {
+            cell += 1;
+        } else {
+            panic!("{h:?}");
+        }
+    }
+    assert_eq!((cilia, cell), (154, 44));
+    let names: Vec<&str> = m.types.iter().map(|t| t.name.as_str()).collect();
+    assert_eq!(names, ["wall", "roots", "cilia", "cell", "gates"]);
+    let frozen: Vec<bool> = m.types.iter().map(|t| t.frozen).collect();
+    assert_eq!(frozen, [true, false, false, false, true]);
+    // Soft pairs, A = 5e-15 J, rc = 2 µm, bonded pairs excluded, between
+    // every pair of types except wall–wall, wall–root, wall–gate, gate–gate.
+    let kind = &m.particles.kind;
+    let mut joined = std::collections::BTreeSet::new();
+    for p in &m.pairs {
+        let dmp::model::PairStyle::Central(dmp::potentials::pair::Pair::Soft(s)) = p.style else {
+            panic!("soft pairs")
+        };
+        assert_eq!((s.a, s.rc), (5e-15, 2e-6));
+        assert!(p.exclude.bonded && !p.exclude.angles);
+        let types = |sel: &dmp::model::Selection| -> std::collections::BTreeSet<u32> {
+            match sel {
+                dmp::model::Selection::All => (0..5).collect(),
+                dmp::model::Selection::Members(v) => v.iter().map(|&i| kind[i as usize]).collect(),
+            }
+        };
+        for &a in &types(&p.a) {
+            for &b in &types(&p.b) {
+                joined.insert((a.min(b), a.max(b)));
+            }
+        }
+    }
+    // Pairs of two frozen types never interact in dmp, joined or not.
+    joined.retain(|&(a, b)| !(frozen[a as usize] && frozen[b as usize]));
+    let mut want = std::collections::BTreeSet::new();
+    for a in 0..5u32 {
+        for b in a..5 {
+            if !(frozen[a as usize] && frozen[b as usize]) && (a, b) != (0, 1) {
+                want.insert((a, b));
+            }
+        }
+    }
+    assert_eq!(joined, want);
+    let on = |style: &str| -> Vec<usize> {
+        m.fixes
+            .iter()
+            .filter(|f| f.style.name() == style)
+            .map(|f| match &f.on {
+                dmp::model::Selection::Members(v) => v.len(),
+                dmp::model::Selection::All => 1018,
+            })
+            .collect()
+    };
+    assert_eq!(on("tether"), [11]);
+    assert_eq!(on("force"), [44]);
+    assert_eq!(on("drag"), [44]);
+    if !lammps() {
+        return;
+    }
+
+    // LAMMPS's run and its run with cell atom 955 moved by 1e-15 m: the
+    // first 20,000 steps (DMP_SORTER_STEPS=260000 runs the whole pass, about
+    // 12 s of LAMMPS and 6 s of dmp per run here).
+    let steps: u64 = std::env::var("DMP_SORTER_STEPS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(20_000);
+    let n = steps.to_string();
+    let base = scratch("sorter");
+    sorter_files(&base);
+    run_lmp(&base, "in.device", &[("nsteps", &n)]);
+    let pert = scratch("sorter_perturbed");
+    sorter_files(&pert);
+    run_lmp(&pert, "in.device", &[("nsteps", &n), ("pert", "1e-15")]);
+    let frames = |d: &Path| {
+        dump_frames(&std::fs::read_to_string(d.join("run.mobile.dump")).expect("the mobile dump"))
+    };
+    let (lmp, lmp_pert) = (frames(&base), frames(&pert));
+    // dmp's runs of the imported scene, and of it imported with the same
+    // perturbation.
+    let run = |m: &Model| {
+        let mut sim = Simulation::new(m).expect("sets up");
+        let mut out = Vec::new();
+        while sim.step_index() < steps {
+            sim.step().expect("runs");
+            if sim.step_index().is_multiple_of(2000) {
+                out.push((sim.step_index(), sim.state.pos.clone()));
+            }
+        }
+        (out, sim.geom.clone())
+    };
+    let (dmp_run, geom) = run(&m);
+    let (_, _, m_pert) = import(&opts(Some("1e-15")));
+    let (dmp_pert, _) = run(&m_pert);
+    // And with dmp's exact angle gradient instead of LAMMPS's floor.
+    let (_, _, m_exact) = import(&Options {
+        exact_angles: true,
+        ..opts(None)
+    });
+    let (dmp_exact, _) = run(&m_exact);
+    let mobile: Vec<u64> = lmp[0].1.keys().copied().collect();
+    // Atom ID → dmp particle: each atom is `particle a<ID>`, a group.
+    let index: HashMap<u64, usize> = m
+        .groups
+        .iter()
+        .filter_map(|g| {
+            Some((
+                g.path.strip_prefix('a')?.parse().ok()?,
+                g.members[0] as usize,
+            ))
+        })
+        .collect();
+    assert_eq!(index.len(), 1018);
+    let at = |id: u64| index[&id];
+    let worst = |a: &HashMap<u64, Vec<f64>>, b: &dyn Fn(u64) -> [f64; 3]| {
+        mobile
+            .iter()
+            .map(|&id| {
+                let x = [a[&id][3], a[&id][4], 0.0];
+                norm(geom.delta(x, b(id)))
+            })
+            .fold(0.0, f64::max)
+    };
+    println!("sorter (1018 atoms, 209 mobile), largest position difference of a mobile atom, m:");
+    println!("  step   dmp–LAMMPS  LAMMPS–LAMMPS(1e-15 m)  dmp–dmp(1e-15 m)  dmp without sin_floor–LAMMPS");
+    let mut ok = true;
+    for (k, (step, pos)) in dmp_run.iter().enumerate() {
+        let f = lmp
+            .iter()
+            .find(|f| f.0 == *step)
+            .expect("a frame at this step");
+        let fp = lmp_pert
+            .iter()
+            .find(|f| f.0 == *step)
+            .expect("a frame at this step");
+        let d_dl = worst(&f.1, &|id| pos[at(id)]);
+        let d_ll = worst(&f.1, &|id| [fp.1[&id][3], fp.1[&id][4], 0.0]);
+        let p2 = &dmp_pert[k].1;
+        let d_dd = mobile
+            .iter()
+            .map(|&id| norm(geom.delta(pos[at(id)], p2[at(id)])))
+            .fold(0.0, f64::max);
+        let d_exact = worst(&f.1, &|id| dmp_exact[k].1[at(id)]);
+        println!(
+            "  {step:>6}  {d_dl:.3e}   {d_ll:.3e}               {d_dd:.3e}         {d_exact:.3e}"
+        );
+        ok &= d_dl <= d_ll;
+    }
+    assert!(
+        ok,
+        "dmp departs from LAMMPS by more than LAMMPS's own sensitivity"
+    );
 }

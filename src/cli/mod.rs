@@ -5,6 +5,7 @@ mod bench;
 mod check;
 mod ensemble;
 mod export;
+mod import;
 mod run;
 
 use std::io::IsTerminal;
@@ -44,6 +45,8 @@ enum Command {
     Ensemble(ensemble::EnsembleArgs),
     /// Time the engine: particle-steps per second on the sorter and on soft-disk gases.
     Bench(bench::BenchArgs),
+    /// Write a scene from another tool's input: `dmp import lammps DATA --input IN --out SCENE.dmp`.
+    Import(import::ImportArgs),
     /// Write a scene as another tool's input: `dmp export lammps SCENE --out DIR`.
     Export(export::ExportArgs),
     /// Print the typed model of a scene as JSON.
@@ -97,6 +100,7 @@ fn command(cli: Cli) -> ExitCode {
         Command::Bench(args) => bench::run(args),
         Command::Ensemble(args) => ensemble::run(args),
         Command::Export(args) => export::run(args),
+        Command::Import(args) => import::run(args),
         Command::Model {
             file,
             set,
