@@ -787,3 +787,89 @@ fn sorter_device_import_matches_lammps() {
         "dmp departs from LAMMPS by more than LAMMPS's own sensitivity"
     );
 }
+
+/// `dmp import lammps` reads what `dmp export lammps` writes: the same
+/// particles (positions and velocities bit for bit), bonds, angles,
+/// dihedrals and forces at step 0. Needs no LAMMPS.
+#[test]
+fn export_then_import_gives_the_scene_back() {
+    let helix = "scene helix { dimension 3; x -20 um .. 20 um, periodic; y -20 um .. 20 um, periodic; z -20 um .. 30 um, open; timestep 0.5 us; steps 100 }
+    type bead { mass 1e-12 kg }
+    type wall { mass 1e-12 kg; frozen }
+    component mono(t = 0) { particle p { at (3 um * cos(t), 3 um * sin(t), 0.8 um * t); type bead; velocity (1 mm/s * cos(t), 0 mm/s, 0 mm/s) } }
+    for i in 0..30 { place mono(t = 0.7 * i) as c[i] }
+    line floor { from (-10 um, -10 um, -5 um); to (10 um, -10 um, -5 um); spacing 1 um; type wall }
+    bond harmonic along c[*].p { k 0.05 N/m }
+    angle harmonic along c[*].p { k 1e-18 J; theta0 150 deg; sin_floor 1e-3 }
+    dihedral cosine along c[*].p { k 1e-19 J; n 2; phi0 180 deg }
+    pair soft between all { A 1e-17 J; rc 2.5 um; exclude bonded, angles }
+    fix drag on all { gamma 1e-9 kg/s }
+    fix tether on c[0].p { k 0.01 N/m }
+    fix force on c[5].p { force (1 pN, 0 pN, 0 pN) }";
+    let polymer = std::fs::read_to_string(repo("scenes/polymer.dmp")).expect("polymer");
+    for (name, text) in [("helix", helix.to_string()), ("polymer", polymer)] {
+        let (src, m) = load_text(&format!("{name}.dmp"), &text);
+        let e = export::export(&src, &m, Some(100)).expect("exports");
+        let dir = scratch(&format!("round_trip_{name}"));
+        std::fs::write(dir.join("data.lammps"), &e.data).expect("write");
+        std::fs::write(dir.join("in.lammps"), &e.input).expect("write");
+        let (im, _, back) = import(&Options {
+            data: dir.join("data.lammps"),
+            input: Some(dir.join("in.lammps")),
+            ..Options::default()
+        });
+        let index: HashMap<u64, usize> = back
+            .groups
+            .iter()
+            .filter_map(|g| {
+                Some((
+                    g.path.strip_prefix('a')?.parse().ok()?,
+                    g.members[0] as usize,
+                ))
+            })
+            .collect();
+        let n = m.particles.len();
+        assert_eq!(back.particles.len(), n, "{name}");
+        for i in 0..n {
+            let j = index[&(i as u64 + 1)];
+            assert_eq!(
+                m.particles.position[i], back.particles.position[j],
+                "{name}: particle {i}"
+            );
+            let frozen = m.types[m.particles.kind[i] as usize].frozen;
+            if !frozen {
+                assert_eq!(
+                    m.particles.velocity[i], back.particles.velocity[j],
+                    "{name}: particle {i}"
+                );
+            }
+            assert_eq!(
+                m.types[m.particles.kind[i] as usize].mass,
+                back.types[back.particles.kind[j] as usize].mass
+            );
+        }
+        assert_eq!(
+            (m.bonds.len(), m.angles.len(), m.dihedrals.len()),
+            (back.bonds.len(), back.angles.len(), back.dihedrals.len()),
+            "{name}"
+        );
+        assert_eq!(back.scene.timestep, m.scene.timestep);
+        assert_eq!(back.scene.steps, 100);
+        let a = Simulation::new(&m).expect("sets up");
+        let b = Simulation::new(&back).expect("sets up");
+        let fmax = (0..n).map(|i| norm(a.state.force[i])).fold(0.0, f64::max);
+        let worst = (0..n)
+            .map(|i| {
+                let (f, g) = (a.state.force[i], b.state.force[index[&(i as u64 + 1)]]);
+                norm([f[0] - g[0], f[1] - g[1], f[2] - g[2]])
+            })
+            .fold(0.0, f64::max);
+        println!(
+            "{name}: exported and imported, step-0 forces {:.1e} of the largest; {} not mapped: {:?}",
+            worst / fmax,
+            im.unmapped.len(),
+            im.unmapped.iter().map(|u| &u.why).collect::<Vec<_>>()
+        );
+        assert!(worst <= 1e-12 * fmax, "{name}: {worst:e} of {fmax:e}");
+    }
+}

@@ -765,7 +765,7 @@ impl Importer {
             }
             "special_bonds" => self.special(c)?,
             "neighbor" => {
-                self.state.skin = Some(self.number(c, &arg(1), "skin")? * self.units().length);
+                self.state.skin = Some(self.units().len(self.number(c, &arg(1), "skin")?));
             }
             "neigh_modify" => self.neigh_modify(c)?,
             "group" => self.group(c)?,
@@ -1118,14 +1118,14 @@ impl Importer {
         };
         Ok(match style.name.as_str() {
             "soft" => {
-                let (a, rc) = (f(0, "A")? * u.energy, cut(1, 0)? * u.length);
+                let (a, rc) = (f(0, "A")? * u.energy, u.len(cut(1, 0)?));
                 (a > 0.0).then(|| ("soft", format!("A {} J; rc {} m", num(a), num(rc)), rc))
             }
             "lj/cut" => {
                 let (e, s, rc) = (
                     f(0, "epsilon")? * u.energy,
-                    f(1, "sigma")? * u.length,
-                    cut(2, 0)? * u.length,
+                    u.len(f(1, "sigma")?),
+                    u.len(cut(2, 0)?),
                 );
                 (e > 0.0).then(|| {
                     (
@@ -1139,8 +1139,8 @@ impl Importer {
                 let (d0, al, r0, rc) = (
                     f(0, "D0")? * u.energy,
                     f(1, "alpha")? / u.length,
-                    f(2, "r0")? * u.length,
-                    cut(3, 0)? * u.length,
+                    u.len(f(2, "r0")?),
+                    u.len(cut(3, 0)?),
                 );
                 (d0 > 0.0).then(|| {
                     (
@@ -1158,7 +1158,7 @@ impl Importer {
             }
             "yukawa" => {
                 let kappa = g(0)? / u.length;
-                let (a, rc) = (f(0, "A")? * u.energy * u.length, cut(1, 1)? * u.length);
+                let (a, rc) = (f(0, "A")? * u.energy * u.length, u.len(cut(1, 1)?));
                 (a != 0.0).then(|| {
                     (
                         "yukawa",
@@ -1176,7 +1176,7 @@ impl Importer {
                 let (a, b, rc) = (
                     f(0, "A")? * u.energy,
                     f(1, "B")? / (u.length * u.length),
-                    cut(2, 0)? * u.length,
+                    u.len(cut(2, 0)?),
                 );
                 (a != 0.0 && b > 0.0).then(|| {
                     let sigma = (0.5 / b).sqrt();
@@ -1510,11 +1510,12 @@ impl Importer {
                             .map(|&t| format!("type({})", names[t]))
                             .collect::<Vec<_>>()
                             .join(" + ");
-                        kernels.push((
-                            *s,
-                            format!("between type({}), {sel}", names[i]),
-                            block.clone(),
-                        ));
+                        let between = if partners == [i] {
+                            format!("between type({})", names[i])
+                        } else {
+                            format!("between type({}), {sel}", names[i])
+                        };
+                        kernels.push((*s, between, block.clone()));
                     }
                 }
                 if !st.pair_shift && blocks.values().any(|(s, _)| *s != "soft") {
@@ -1658,7 +1659,7 @@ impl Importer {
                     format!(
                         "k {} N/m; length {} m",
                         num(2.0 * k * u.stiffness()),
-                        num(r0 * u.length)
+                        num(u.len(r0))
                     ),
                 )),
                 ("fene", Some(k), Some(r0), Some(e), Some(s)) => Some((
@@ -1667,16 +1668,12 @@ impl Importer {
                         format!(
                             "K {} N/m; R0 {} m; epsilon {} J; sigma {} m",
                             num(k * u.stiffness()),
-                            num(r0 * u.length),
+                            num(u.len(r0)),
                             num(e * u.energy),
-                            num(s * u.length)
+                            num(u.len(s))
                         )
                     } else {
-                        format!(
-                            "K {} N/m; R0 {} m",
-                            num(k * u.stiffness()),
-                            num(r0 * u.length)
-                        )
+                        format!("K {} N/m; R0 {} m", num(k * u.stiffness()), num(u.len(r0)))
                     },
                 )),
                 _ => None,
@@ -1966,7 +1963,16 @@ impl Importer {
             {
                 continue;
             }
-            let mut fname = dmp_name(&f.id).unwrap_or_else(|| "fix".into());
+            let mut fname = dmp_name(&f.id)
+                .map(|n| {
+                    if f.id.starts_with(|c: char| c.is_ascii_digit()) {
+                        format!("f{}", f.id)
+                    } else {
+                        n
+                    }
+                })
+                .filter(|n| dmp_name(n).as_deref() == Some(n.as_str()))
+                .unwrap_or_else(|| "fix".into());
             while fix_names.contains(&fname) || taken.contains(&fname) {
                 fname.push('_');
             }
@@ -2224,7 +2230,7 @@ impl Importer {
             if b.len() > 1 && !b.starts_with('p') && !reflect[k] {
                 note_boundary(&mut self.ignored, &file, axis, b);
             }
-            let (lo, hi) = (d.bounds[k][0] * u.length, d.bounds[k][1] * u.length);
+            let (lo, hi) = (u.len(d.bounds[k][0]), u.len(d.bounds[k][1]));
             if kind == "periodic"
                 && max_cut > 0.0
                 && hi - lo < 2.0 * (max_cut + st.skin.unwrap_or(0.3 * max_cut))
@@ -2237,7 +2243,7 @@ impl Importer {
             }
             let _ = writeln!(scene, "  {axis} {} m .. {} m, {kind}", num(lo), num(hi));
         }
-        let dt = st.timestep.unwrap_or(u.default_timestep) * u.time;
+        let dt = u.dur(st.timestep.unwrap_or(u.default_timestep));
         let steps = st.run.as_ref().map_or(0, |r| r.1);
         let _ = writeln!(scene, "  timestep {} s\n  steps {steps}", num(dt));
         if let Some(s) = st.skin {
@@ -2285,7 +2291,7 @@ impl Importer {
                 let n = if dim == 2 { 2 } else { 3 };
                 let at = a.x[..n]
                     .iter()
-                    .map(|x| format!("{} m", num(x * u.length)))
+                    .map(|x| format!("{} m", num(u.len(*x))))
                     .collect::<Vec<_>>()
                     .join(", ");
                 let v = velocity(a.id);
@@ -2525,6 +2531,173 @@ mod tests {
         });
         want.sort();
         assert_eq!(got, want);
+    }
+
+    /// Write `files` into a fresh folder and import its `d.data` with `in.x`.
+    fn import_files(
+        name: &str,
+        files: &[(&str, &str)],
+        lj: Option<LjScale>,
+    ) -> Result<Imported, LammpsError> {
+        let dir = std::env::temp_dir().join(format!("dmp-import-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).expect("temp folder");
+        for (f, text) in files {
+            std::fs::write(dir.join(f), text).expect("write");
+        }
+        let r = import(&Options {
+            data: dir.join("d.data"),
+            input: files
+                .iter()
+                .any(|f| f.0 == "in.x")
+                .then(|| dir.join("in.x")),
+            lj,
+            ..Options::default()
+        });
+        let _ = std::fs::remove_dir_all(&dir);
+        r
+    }
+
+    const DATA: &str = "t\n\n4 atoms\n3 bonds\n2 angles\n\n3 atom types\n1 bond types\n1 angle types\n\n0 40 xlo xhi\n0 40 ylo yhi\n-1 1 zlo zhi\n\nMasses\n\n1 12.0 # carbon\n2 1.0\n3 1.0\n\nAtoms # molecular\n\n1 1 1 1 1 0\n2 1 1 2.5 1 0\n3 1 2 4 1 0\n4 1 3 39.5 1 0 -1 0 0\n\nBonds\n\n1 1 1 2\n2 1 2 3\n3 1 3 4\n\nAngles\n\n1 1 1 2 3\n2 1 2 3 4\n";
+
+    #[test]
+    fn units_styles_and_exclusions_come_in() {
+        let input = "units real\ndimension 2\natom_style molecular\nread_data d.data\n\
+            pair_style lj/cut 10.0\npair_coeff * * 0.1 3.0\npair_coeff 1 3 0.2 3.5 8.0\n\
+            neigh_modify exclude type 2 2\nbond_style harmonic\nbond_coeff 1 100.0 1.5\n\
+            angle_style harmonic\nangle_coeff 1 50.0 120.0\nspecial_bonds lj 0 0 1\n\
+            group heavy type 1\nfix 1 all nve\nfix 2 heavy spring/self 5.0\ntimestep 2.0\nrun 100\n";
+        let im =
+            import_files("units", &[("d.data", DATA), ("in.x", input)], None).expect("imports");
+        let s = &im.scene;
+        // kcal/mol → J, Å → m: 0.1 kcal/mol = 6.947695e-22 J.
+        let kcal = 4184.0 / 6.02214076e23;
+        assert!(
+            s.contains(&format!("epsilon {} J; sigma 3e-10 m", num(0.1 * kcal))),
+            "{s}"
+        );
+        assert!(
+            s.contains(&format!(
+                "epsilon {} J; sigma 3.5e-10 m; rc 8e-10 m",
+                num(0.2 * kcal)
+            )),
+            "{s}"
+        );
+        // K = k/2 for bonds and angles; the spring/self's K is k.
+        let stiff = kcal / 1e-10 / 1e-10;
+        assert!(
+            s.contains(&format!(
+                "k {} N/m; length 1.5e-10 m",
+                num(2.0 * 100.0 * stiff)
+            )),
+            "{s}"
+        );
+        assert!(
+            s.contains(&format!(
+                "k {} J; theta0 {} rad; sin_floor 1e-3",
+                num(100.0 * kcal),
+                num(120.0 / 180.0 * std::f64::consts::PI)
+            )),
+            "{s}"
+        );
+        assert!(
+            s.contains(&format!(
+                "fix tether f2 on type(heavy) {{ k {} N/m }}",
+                num(5.0 * stiff)
+            )),
+            "{s}"
+        );
+        assert!(s.contains("exclude bonded, angles"), "{s}");
+        assert!(
+            s.contains("timestep 2e-15 s") && s.contains("steps 100"),
+            "{s}"
+        );
+        // 2-2 excluded; the pair 2-2 appears in no kernel.
+        assert!(!s.contains("between type(t2), type(t2)"), "{s}");
+        // Atom 4 is unwrapped by its image flag (x = 39.5 − 40 Å): its bond
+        // to atom 3 is then 4.5 Å, not 35.5 Å.
+        assert!(s.contains("particle a4 { at (-5e-11 m, 1e-10 m)"), "{s}");
+        // Only LAMMPS's unshifted energies differ.
+        assert_eq!(im.unmapped.len(), 1, "{:#?}", im.unmapped);
+        assert!(im.unmapped[0].why.contains("shift no"));
+        // The scene builds.
+        let src = crate::model::load_str("i.dmp", s).expect("parses");
+        let m = src.nominal().expect("builds");
+        assert_eq!(
+            (m.particles.len(), m.bonds.len(), m.angles.len()),
+            (4, 3, 2)
+        );
+    }
+
+    #[test]
+    fn what_cannot_be_read_or_mapped_is_said_with_its_line() {
+        // lj units without scales.
+        let e = import_files(
+            "lj",
+            &[
+                ("d.data", DATA),
+                ("in.x", "atom_style molecular\nread_data d.data\n"),
+            ],
+            None,
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("`units lj` is reduced units"), "{e}");
+        let scale = Some(LjScale {
+            sigma: 1e-9,
+            epsilon: 1e-21,
+            mass: 1e-26,
+        });
+        // An unknown variable, at its line.
+        let e = import_files(
+            "var",
+            &[
+                ("d.data", DATA),
+                (
+                    "in.x",
+                    "units si\natom_style molecular\nread_data d.data\npair_style soft ${rc}\n",
+                ),
+            ],
+            scale,
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.contains("in.x:4:") && e.contains("`rc` is not defined"),
+            "{e}"
+        );
+        // A triclinic box.
+        let tilted = DATA.replace("-1 1 zlo zhi\n", "-1 1 zlo zhi\n1 0 0 xy xz yz\n");
+        let e = import_files("tilt", &[("d.data", &tilted)], scale)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("d.data:14:") && e.contains("triclinic"), "{e}");
+        // Commands that are not mapped are listed with their line.
+        let im = import_files(
+            "unmapped",
+            &[("d.data", DATA), ("in.x", "units lj\natom_style molecular\nread_data d.data\nvelocity all create 1.0 1234\nfix 1 all nvt temp 1 1 1\nfix 2 all momentum 1 linear 1 1 1\nkspace_style ewald 1e-4\ndump 1 all atom 10 x.dump\nrun 10\n")],
+            scale,
+        )
+        .expect("imports");
+        let lines: Vec<&str> = im
+            .unmapped
+            .iter()
+            .map(|u| u.at.rsplit(':').next().unwrap_or(""))
+            .collect();
+        for l in ["4", "5", "6", "7"] {
+            assert!(lines.contains(&l), "line {l}: {:#?}", im.unmapped);
+        }
+        assert!(
+            im.scene.contains("in.x:8: dump 1 all atom 10 x.dump"),
+            "{}",
+            im.scene
+        );
+        // Without bond and angle styles, the topology is listed too.
+        assert!(
+            im.unmapped.iter().any(|u| u.text == "3 bonds"),
+            "{:#?}",
+            im.unmapped
+        );
     }
 
     #[test]

@@ -103,6 +103,18 @@ impl Units {
         })
     }
 
+    /// A length `x` in this style's unit, in m: divided by the exact
+    /// power of ten when the unit is one (Å = 1/1e10 m), so that `3.5` Å is
+    /// the `f64` nearest 3.5e-10 m.
+    pub fn len(&self, x: f64) -> f64 {
+        to_si(x, self.length)
+    }
+
+    /// A time `x` in this style's unit, in s (as [`Self::len`]).
+    pub fn dur(&self, x: f64) -> f64 {
+        to_si(x, self.time)
+    }
+
     /// Velocity, m/s.
     pub fn velocity(&self) -> f64 {
         self.length / self.time
@@ -129,9 +141,30 @@ impl Units {
     }
 }
 
+/// `x` units of `factor` SI each: `x / 10^n` when `factor` is 10^−n (exact
+/// in binary up to 10^22, so the quotient is correctly rounded), else
+/// `x · factor`.
+fn to_si(x: f64, factor: f64) -> f64 {
+    let inv = 1.0 / factor;
+    if factor < 1.0 && inv == inv.round() && inv <= 1e22 && inv.log10().fract() == 0.0 {
+        x / inv
+    } else {
+        x * factor
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn lengths_in_angstrom_are_correctly_rounded() {
+        let real = Units::of("real", None).unwrap();
+        assert_eq!(real.len(3.5), 3.5e-10);
+        assert_eq!(real.len(1.12246), 1.12246e-10);
+        assert_eq!(real.dur(2.0), 2e-15);
+        assert_eq!(Units::of("si", None).unwrap().len(2e-6), 2e-6);
+    }
 
     #[test]
     fn real_and_metal_give_the_textbook_factors() {
