@@ -274,6 +274,11 @@ fn shipped_scenes_cross_check_with_lammps() {
     let (src, m) = load(&repo("scenes/tether_switch.dmp"));
     let c = cross_check("tether_switch", &src, &m, 1000, None);
     assert!(c.force < 1e-10 && c.position < 1e-8, "{c:?}");
+    // Past its switch (step 40,000 of 100,000): LAMMPS unfixes the spring
+    // between two runs, so the step of the switch takes its second half
+    // kick with the spring's force, which dmp has already dropped.
+    let c = cross_check("tether_switch_whole", &src, &m, m.scene.steps, None);
+    assert!(c.force < 1e-10 && c.moved < 1e-3, "{c:?}");
     // The polymer's Langevin bath draws other random numbers in LAMMPS:
     // its potentials (FENE, WCA, cosine angles, the CHARMM dihedral) are
     // checked on the chain without its bath.
@@ -780,7 +785,16 @@ fn sorter_device_import_matches_lammps() {
         println!(
             "  {step:>6}  {d_dl:.3e}   {d_ll:.3e}               {d_dd:.3e}         {d_exact:.3e}"
         );
-        ok &= d_dl <= d_ll;
+        // Over the first 20,000 steps dmp stays within LAMMPS's own
+        // sensitivity. Beyond, the device is chaotic (the cell meets the
+        // cilia): every run departs from every other at the same rate, and
+        // dmp's distance to LAMMPS stays of the size of LAMMPS's to itself
+        // and dmp's to itself (up to 1.5 times over 260,000 steps).
+        ok &= if *step <= 20_000 {
+            d_dl <= d_ll
+        } else {
+            d_dl <= 3.0 * d_ll.max(d_dd)
+        };
     }
     assert!(
         ok,
