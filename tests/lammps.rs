@@ -887,3 +887,108 @@ fn export_then_import_gives_the_scene_back() {
         assert!(worst <= 1e-12 * fmax, "{name}: {worst:e} of {fmax:e}");
     }
 }
+
+/// The two commands as a user meets them: files written, exit codes, what
+/// is refused or not mapped on standard error.
+#[test]
+fn the_commands_write_their_files_and_say_what_they_refuse() {
+    let dmp = |args: &[&str]| {
+        Command::new(env!("CARGO_BIN_EXE_dmp"))
+            .args(args)
+            .current_dir(repo(""))
+            .output()
+            .expect("dmp runs")
+    };
+    let dir = scratch("cli");
+    let out = dir.join("soft");
+    let o = dmp(&[
+        "export",
+        "lammps",
+        "scenes/soft_disks.dmp",
+        "--out",
+        out.to_str().unwrap(),
+        "--steps",
+        "10",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(out.join("data.lammps").is_file() && out.join("in.lammps").is_file());
+    assert!(std::fs::read_to_string(out.join("in.lammps"))
+        .unwrap()
+        .contains("run             10"));
+    // Refused, at the statement, exit 1.
+    let o = dmp(&[
+        "export",
+        "lammps",
+        "scenes/chain_3d.dmp",
+        "--out",
+        dir.join("chain").to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("dmp::export::unsupported") && err.contains("chain_3d.dmp:28"),
+        "{err}"
+    );
+    assert!(!dir.join("chain/in.lammps").exists());
+    // Import: the scene written, what is not mapped on stderr.
+    let scene = dir.join("device.dmp");
+    let o = dmp(&[
+        "import",
+        "lammps",
+        "tests/interop/lammps-sorter/device.data",
+        "--input",
+        "tests/interop/lammps-sorter/in.device",
+        "--out",
+        scene.to_str().unwrap(),
+        "--var",
+        "gcil",
+        "2e-9",
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    // With a drag on the cilia (`-var gcil 2e-9`), its `if` defines a group and a fix.
+    let text = std::fs::read_to_string(&scene).expect("written");
+    assert!(
+        text.contains("fix drag dragc on type(roots) + type(cilia) { gamma 2e-9 kg/s }"),
+        "{text}"
+    );
+    let o = dmp(&["check", "-q", scene.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // A line that cannot be read: exit 2, with its file and line.
+    std::fs::write(
+        dir.join("in.bad"),
+        "units si\nread_data device.data\npair_style soft ${rc}\n",
+    )
+    .unwrap();
+    std::fs::copy(
+        repo("tests/interop/lammps-sorter/device.data"),
+        dir.join("device.data"),
+    )
+    .unwrap();
+    let o = dmp(&[
+        "import",
+        "lammps",
+        dir.join("device.data").to_str().unwrap(),
+        "--input",
+        dir.join("in.bad").to_str().unwrap(),
+        "--out",
+        dir.join("bad.dmp").to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("in.bad:3") && err.contains("variable `rc`"),
+        "{err}"
+    );
+    // lj units without their scales: a usage error that says what to give.
+    let o = dmp(&[
+        "import",
+        "lammps",
+        dir.join("device.data").to_str().unwrap(),
+        "--out",
+        dir.join("lj.dmp").to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("--lj-sigma"), "{err}");
+}
