@@ -49,6 +49,7 @@ pub enum Code {
     Limit,
     NetworkFile,
     NetworkMismatch,
+    ExportUnsupported,
 }
 
 impl Code {
@@ -85,6 +86,7 @@ impl Code {
             Code::Limit => "dmp::limit",
             Code::NetworkFile => "dmp::network::file",
             Code::NetworkMismatch => "dmp::network::mismatch",
+            Code::ExportUnsupported => "dmp::export::unsupported",
         }
     }
 }

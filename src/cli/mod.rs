@@ -4,6 +4,8 @@
 mod bench;
 mod check;
 mod ensemble;
+mod export;
+mod import;
 mod run;
 
 use std::io::IsTerminal;
@@ -46,6 +48,10 @@ enum Command {
     Ensemble(ensemble::EnsembleArgs),
     /// Time the engine: particle-steps per second on the sorter and on soft-disk gases.
     Bench(bench::BenchArgs),
+    /// Write a scene from another tool's input: `dmp import lammps DATA --input IN --out SCENE.dmp`.
+    Import(import::ImportArgs),
+    /// Write a scene as another tool's input: `dmp export lammps SCENE --out DIR`.
+    Export(export::ExportArgs),
     /// Print the typed model of a scene as JSON.
     Model {
         /// Scene file.
@@ -101,6 +107,8 @@ fn command(cli: Cli) -> ExitCode {
         Command::Run(args) => run::run(args),
         Command::Bench(args) => bench::run(args),
         Command::Ensemble(args) => ensemble::run(args),
+        Command::Export(args) => export::run(args),
+        Command::Import(args) => import::run(args),
         Command::Model {
             file,
             set,
