@@ -70,8 +70,10 @@ def check_scene(dmp, scene, work):
             f"\nsensor {SENSOR} {{ record position; of all; component all; every {dt!r} s }}\n"
         )
     out = os.path.join(work, "out", name)
+    # The copy hashes differently from the scene, so a network file the
+    # scene names (trained on the scene) would be refused: run without it.
     run([dmp, "run", copy, "--steps", str(STEPS), "--trajectory-every", "1",
-         "--format", "xyz,dump,vtu,csv,npy", "--out", out, "--quiet"])
+         "--format", "xyz,dump,vtu,csv,npy", "--out", out, "--quiet", "--untrained"])
     frames = STEPS + 1
 
     # The sensor: positions in m, by frame.
