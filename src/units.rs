@@ -3,6 +3,10 @@
 //! Every quantity in a scene is stored as an `f64` in SI base units together
 //! with its [`Dimension`]: the exponents of metre, kilogram, second, ampere,
 //! kelvin and mole. Angles are dimensionless (radians); `deg` is π/180.
+//! Amount of substance is a dimension of its own: `kcal/mol` is a molar
+//! energy (J/mol), which Avogadro's constant `N_A` (1/mol) turns into the
+//! energy of one particle, `1 kcal/mol / N_A`. The Celsius scale is an
+//! offset, not a factor, so it is refused ([`offset_scale`]).
 
 use std::fmt;
 
@@ -48,6 +52,14 @@ impl Dimension {
     pub const KINEMATIC_VISCOSITY: Dimension = Dimension([2, 0, -1, 0, 0, 0]);
     pub const CHARGE: Dimension = Dimension([0, 0, 1, 1, 0, 0]);
     pub const VOLTAGE: Dimension = Dimension([2, 1, -3, -1, 0, 0]);
+    /// J/mol: `kcal/mol`.
+    pub const MOLAR_ENERGY: Dimension = Dimension([2, 1, -2, 0, 0, -1]);
+    /// kg/mol: `g/mol`.
+    pub const MOLAR_MASS: Dimension = Dimension([0, 1, 0, 0, 0, -1]);
+    /// 1/mol: Avogadro's constant.
+    pub const PER_AMOUNT: Dimension = Dimension([0, 0, 0, 0, 0, -1]);
+    /// N/m = J/m²: a pressure in 2-D (a force per length of boundary).
+    pub const PRESSURE_2D: Dimension = Dimension([0, 1, -2, 0, 0, 0]);
 }
 
 impl Dimension {
@@ -163,6 +175,9 @@ const NAMED: &[(Dimension, &str, &str)] = &[
     (Dimension::VOLTAGE, "voltage", "V"),
     (Dimension::INVERSE_LENGTH, "inverse length", "1/m"),
     (Dimension::ENERGY_LENGTH, "energy times length", "J*m"),
+    (Dimension::MOLAR_ENERGY, "molar energy", "J/mol"),
+    (Dimension::MOLAR_MASS, "molar mass", "kg/mol"),
+    (Dimension::PER_AMOUNT, "per amount of substance", "1/mol"),
 ];
 
 impl fmt::Display for Dimension {
@@ -279,12 +294,26 @@ const PREFIXES: &[(&str, f64)] = &[
     ("y", 1e-24),
 ];
 
+/// The unified atomic mass unit (dalton), kg (CODATA 2018).
+pub const DALTON: f64 = 1.660_539_066_60e-27;
+/// The thermochemical calorie, J.
+pub const CALORIE: f64 = 4.184;
+/// The standard atmosphere, Pa.
+pub const ATMOSPHERE: f64 = 101_325.0;
+/// Avogadro's constant, 1/mol (exact in the SI since 2019).
+pub const AVOGADRO: f64 = 6.022_140_76e23;
+/// 0 °C in kelvin: the offset of the Celsius scale.
+pub const CELSIUS_ZERO: f64 = 273.15;
+
 /// Units that take SI prefixes. Kept in step with `si_unit` in the grammar.
 const SI_UNITS: &[(&str, f64, Dimension)] = &[
     ("mol", 1.0, Dimension::AMOUNT),
     ("Hz", 1.0, Dimension::FREQUENCY),
     ("Pa", 1.0, Dimension::PRESSURE),
     ("eV", 1.602_176_634e-19, Dimension::ENERGY),
+    ("Da", DALTON, Dimension::MASS),
+    ("bar", 1e5, Dimension::PRESSURE),
+    ("cal", CALORIE, Dimension::ENERGY),
     ("g", 1e-3, Dimension::MASS),
     ("m", 1.0, Dimension::LENGTH),
     ("s", 1.0, Dimension::TIME),
@@ -296,6 +325,8 @@ const SI_UNITS: &[(&str, f64, Dimension)] = &[
     ("V", 1.0, Dimension::VOLTAGE),
     ("C", 1.0, Dimension::CHARGE),
     ("L", 1e-3, Dimension::VOLUME),
+    // The poise, 0.1 Pa·s, for `cP` (1 mPa·s, water at 20 °C).
+    ("P", 0.1, Dimension::VISCOSITY),
 ];
 
 /// Units without prefixes. Kept in step with `plain_unit` in the grammar.
@@ -306,7 +337,27 @@ const PLAIN_UNITS: &[(&str, f64, Dimension)] = &[
     ("min", 60.0, Dimension::TIME),
     ("h", 3600.0, Dimension::TIME),
     ("%", 0.01, Dimension::NONE),
+    ("u", DALTON, Dimension::MASS),
+    ("atm", ATMOSPHERE, Dimension::PRESSURE),
+    // The ångström, as the letter (U+00C5) and as the sign (U+212B).
+    ("\u{c5}", 1e-10, Dimension::LENGTH),
+    ("\u{212b}", 1e-10, Dimension::LENGTH),
 ];
+
+/// The spellings of the Celsius scale, which the grammar reads so that it
+/// can be refused with a reason.
+const CELSIUS: &[&str] = &["degC", "°C", "℃"];
+
+/// The Celsius spelling among the factors of `unit`, if any. The Celsius
+/// scale is an offset (T/K = t/°C + 273.15), not a factor: `20 degC` (an
+/// absolute temperature, 293.15 K) and a difference of 20 °C (20 K) would
+/// need different factors, and a product such as `J/degC` has no offset at
+/// all, so no factor can stand for it. Scenes write kelvin.
+pub fn offset_scale(unit: &str) -> Option<&'static str> {
+    unit.split(['*', '/', '·'])
+        .map(|f| f.split_once('^').map_or(f, |(n, _)| n))
+        .find_map(|name| CELSIUS.iter().find(|c| **c == name).copied())
+}
 
 fn atom(text: &str) -> Option<Unit> {
     let find = |table: &[(&str, f64, Dimension)], s: &str| {
@@ -351,6 +402,11 @@ pub fn parse_unit(text: &str) -> Result<Unit, String> {
             ),
             None => (piece, 1),
         };
+        if CELSIUS.contains(&name) {
+            return Err(format!(
+                "`{name}` is an offset scale, not a unit: write the temperature in K"
+            ));
+        }
         let u = atom(name).ok_or_else(|| format!("unknown unit `{name}`"))?;
         let exp = if divide { -exp } else { exp };
         let overflow = || format!("the exponent in `{piece}` is too large");
@@ -414,6 +470,53 @@ mod tests {
             std::f64::consts::PI / 180.0
         ));
         assert!(close(parse_unit("%").unwrap().factor, 0.01));
+    }
+
+    #[test]
+    fn the_units_of_chemistry_and_of_other_codes() {
+        let is = |text: &str, factor: f64, dim: Dimension| {
+            let u = parse_unit(text).unwrap_or_else(|e| panic!("{text}: {e}"));
+            assert!(close(u.factor, factor), "{text}: {:e}", u.factor);
+            assert_eq!(u.dim, dim, "{text}");
+        };
+        is("u", 1.660_539_066_60e-27, Dimension::MASS);
+        is("Da", 1.660_539_066_60e-27, Dimension::MASS);
+        is("kDa", 1.660_539_066_60e-24, Dimension::MASS);
+        is("\u{c5}", 1e-10, Dimension::LENGTH);
+        is("\u{212b}", 1e-10, Dimension::LENGTH);
+        is("\u{c5}/fs", 1e5, Dimension::VELOCITY);
+        is("A", 1.0, Dimension::CURRENT);
+        is("bar", 1e5, Dimension::PRESSURE);
+        is("mbar", 100.0, Dimension::PRESSURE);
+        is("atm", 101_325.0, Dimension::PRESSURE);
+        is("cal", 4.184, Dimension::ENERGY);
+        is("kcal", 4184.0, Dimension::ENERGY);
+        is("kcal/mol", 4184.0, Dimension::MOLAR_ENERGY);
+        is("g/mol", 1e-3, Dimension::MOLAR_MASS);
+        is("mol", 1.0, Dimension::AMOUNT);
+        is("cP", 1e-3, Dimension::VISCOSITY);
+        is("P", 0.1, Dimension::VISCOSITY);
+        // Still themselves: pascal, micrometre, hour, hectopascal, minute.
+        is("Pa", 1.0, Dimension::PRESSURE);
+        is("um", 1e-6, Dimension::LENGTH);
+        is("h", 3600.0, Dimension::TIME);
+        is("hPa", 100.0, Dimension::PRESSURE);
+        is("min", 60.0, Dimension::TIME);
+        // 1 kcal/mol per particle: 4184 J / 6.02214076e23 = 6.9477e-21 J.
+        let per = parse_unit("kcal/mol").unwrap().factor / AVOGADRO;
+        assert!((per - 6.947_695_457_055_374e-21).abs() < 1e-33, "{per:e}");
+        assert_eq!(Dimension::MOLAR_ENERGY.to_string(), "molar energy (J/mol)");
+    }
+
+    #[test]
+    fn celsius_is_an_offset_and_refused() {
+        for text in ["degC", "°C", "℃", "J/degC", "degC^2"] {
+            assert!(offset_scale(text).is_some(), "{text}");
+            let e = parse_unit(text).expect_err(text);
+            assert!(e.contains("offset scale"), "{text}: {e}");
+        }
+        assert_eq!(offset_scale("J/K"), None);
+        assert_eq!(offset_scale("deg"), None);
     }
 
     #[test]

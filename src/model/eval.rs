@@ -3,7 +3,7 @@
 use crate::diagnostics::did_you_mean;
 use crate::syntax::ast::{BinOp, CallArg, Expr, ExprKind, Ident};
 use crate::syntax::Span;
-use crate::units::{parse_unit, Dimension};
+use crate::units::{offset_scale, parse_unit, Dimension, AVOGADRO};
 
 use super::build::{Builder, Scope, POISON};
 use super::catalogue;
@@ -20,6 +20,7 @@ const FUNCTIONS: &[&str] = &[
 pub(super) const CONSTANTS: &[(&str, f64, Dimension)] = &[
     ("pi", std::f64::consts::PI, Dimension::NONE),
     ("k_B", 1.380_649e-23, Dimension::HEAT_CAPACITY),
+    ("N_A", AVOGADRO, Dimension::PER_AMOUNT),
 ];
 
 impl<'a> Builder<'a> {
@@ -37,6 +38,11 @@ impl<'a> Builder<'a> {
         match &e.kind {
             ExprKind::Number { value, unit } => match unit {
                 None => Some(Value::number(*value)),
+                Some((u, span)) if offset_scale(u).is_some() => {
+                    let scale = offset_scale(u).unwrap_or_default();
+                    self.error(catalogue::offset_unit(*span, scale, *value, u == scale));
+                    None
+                }
                 Some((u, span)) => match parse_unit(u) {
                     Ok(u) => Some(Value::Scalar(value * u.factor, u.dim)),
                     Err(msg) => {

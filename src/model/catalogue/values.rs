@@ -68,13 +68,28 @@ pub(in crate::model) fn wrong_dimension(
     found: Dimension,
     why: &str,
 ) -> Diagnostic {
-    let help = if why.is_empty() {
+    let molar = expected.per(Dimension::AMOUNT) == Some(found);
+    let help = if !why.is_empty() {
+        why.to_string()
+    } else if molar {
+        // `0.2 kcal/mol` where an energy is read: per mole, not per particle.
+        let example = if expected == Dimension::ENERGY {
+            let e = 0.2e3 * crate::units::CALORIE / crate::units::AVOGADRO;
+            format!(
+                " (`0.2 kcal/mol / N_A` is {})",
+                crate::units::format_quantity(e, Dimension::ENERGY)
+            )
+        } else {
+            String::new()
+        };
+        format!(
+            "this is per mole of particles: divide by Avogadro's constant for one particle, `… / N_A`{example}"
+        )
+    } else {
         format!(
             "write the value in a unit of {expected}, e.g. `{}`",
             unit_example(expected)
         )
-    } else {
-        why.to_string()
     };
     Diagnostic::new(
         Code::UnitMismatch,
@@ -96,6 +111,32 @@ fn unit_example(d: Dimension) -> String {
 /// units, so this guards the two drifting apart); `msg` is the table's.
 pub(in crate::model) fn bad_unit(span: Span, msg: String) -> Diagnostic {
     Diagnostic::new(Code::UnitPower, span, msg).label("bad unit")
+}
+
+/// A number written in an offset scale (`degC`, `°C`): not a factor, so
+/// refused. `value` is the number before it; `alone` whether the scale is
+/// the whole unit (then the help gives the value in kelvin).
+pub(in crate::model) fn offset_unit(
+    span: Span,
+    scale: &str,
+    value: f64,
+    alone: bool,
+) -> Diagnostic {
+    let help = if alone {
+        format!(
+            "write kelvin: {value} {scale} is {} K as a temperature, and a difference of {value} {scale} is {value} K",
+            crate::units::format_quantity(value + crate::units::CELSIUS_ZERO, Dimension::NONE)
+        )
+    } else {
+        format!("write kelvin: a difference of 1 {scale} is 1 K (`J/K`, not `J/{scale}`)")
+    };
+    Diagnostic::new(
+        Code::UnitMismatch,
+        span,
+        format!("`{scale}` is an offset scale, not a unit"),
+    )
+    .label("temperatures are written in K")
+    .help(help)
 }
 
 /// A power with an exponent that is not a plain number; `msg` is the
