@@ -21,10 +21,10 @@ use crate::limit::MAX_PAIR_KERNELS;
 use crate::potentials::angle::{Angle, Arms};
 use crate::potentials::bond::Bond;
 use crate::potentials::fixes::Fix;
-use crate::potentials::vector::V3;
+use crate::potentials::vector::{dot, V3};
 pub use dihedrals::DihedralTerm;
 pub use pairs::PairTerm;
-use pairs::Row;
+use pairs::{PairTally, Row};
 
 /// A bond potential between two particles.
 #[derive(Debug, Clone, Copy)]
@@ -115,8 +115,17 @@ pub struct Forces {
     pub dihedrals: Vec<DihedralTerm>,
     /// Fixes (freeze fixes are applied to the state instead).
     pub fixes: Vec<FixTerm>,
-    /// Pair energy of each mobile particle in the last evaluation (scratch).
-    pair_energy: Vec<f64>,
+    /// The pair energies and virial of each chunk of mobile particles in
+    /// the last evaluation with energies (scratch).
+    pair_tally: Vec<PairTally>,
+    /// Potential energy of each model interaction in the last evaluation
+    /// with energies, J (0 for one that is off or has none).
+    pub energy_of: Vec<f64>,
+    /// The virial Σ_pairs r_ij · f_ij of the internal forces (central pair
+    /// kernels, bonds, angles, dihedrals) in the last evaluation with
+    /// energies, J. Not the particle methods', nor the constraint forces'
+    /// of rigid bonds, nor the one-body fixes' (external forces).
+    pub virial: f64,
     /// Pair force on each mobile particle (scratch), N.
     mobile_force: Vec<V3>,
     /// The arms of each angle, and its angle θ (rad), in the last
@@ -273,7 +282,9 @@ impl Forces {
                 angles,
                 dihedrals: dihedrals::compile(model),
                 fixes,
-                pair_energy: Vec::new(),
+                pair_tally: Vec::with_capacity(n.div_ceil(CHUNK)),
+                energy_of: vec![0.0; model.interactions.len()],
+                virial: 0.0,
                 mobile_force: Vec::new(),
                 arms: Vec::new(),
                 bend: Vec::new(),
@@ -358,8 +369,9 @@ impl Forces {
     /// model interaction k acts. Drag uses the velocities in `state.vel`;
     /// `with_drag` = false leaves drag out (the overdamped integrator treats
     /// it implicitly). With `energy`, also returns the potential energies
-    /// (kinetic left 0); without, the pair energy is left 0 and the forces
-    /// are the same.
+    /// (kinetic left 0) and fills [`Self::energy_of`] and [`Self::virial`];
+    /// without, the pair energy is left 0, those two are left as they were,
+    /// and the forces are the same.
     pub fn compute(
         &mut self,
         state: &mut State,
@@ -371,6 +383,10 @@ impl Forces {
     ) -> Energies {
         let mut e = Energies::default();
         state.torque.iter_mut().for_each(|t| *t = [0.0; 3]);
+        if energy {
+            self.energy_of.fill(0.0);
+            self.virial = 0.0;
+        }
 
         // Pairs: each mobile particle sums its own row, in order, into a
         // buffer over the mobile particles. Frozen particles need no force:
@@ -391,45 +407,58 @@ impl Forces {
             }
         }
         self.mobile_force.resize(mobile.len(), [0.0; 3]);
-        self.pair_energy.resize(mobile.len(), 0.0);
-        let rows = |((mc, fc), ec): ((&[u32], &mut [V3]), &mut [f64])| {
-            for ((&i, f), en) in mc.iter().zip(fc).zip(ec) {
-                let row = Row {
-                    pairs,
-                    mask: pair_mask,
-                    pos,
-                    frozen,
-                    geom,
-                };
-                (*f, *en) = if energy {
-                    row.sum::<true>(i as usize, nl.row(i as usize))
-                } else {
-                    row.sum::<false>(i as usize, nl.row(i as usize))
-                };
+        self.pair_tally
+            .resize(mobile.len().div_ceil(CHUNK), PairTally::default());
+        let rows = |((mc, fc), tally): ((&[u32], &mut [V3]), &mut PairTally)| {
+            let row = Row {
+                pairs,
+                mask: pair_mask,
+                pos,
+                frozen,
+                geom,
+            };
+            if energy {
+                *tally = PairTally::default();
+                for (&i, f) in mc.iter().zip(fc) {
+                    *f = row.sum::<true>(i as usize, nl.row(i as usize), tally);
+                }
+            } else {
+                for (&i, f) in mc.iter().zip(fc) {
+                    *f = row.sum::<false>(i as usize, nl.row(i as usize), tally);
+                }
             }
         };
         if pair_mask == 0 {
             // No central kernel acts: nothing to look up in the rows.
             self.mobile_force.iter_mut().for_each(|f| *f = [0.0; 3]);
-            self.pair_energy.iter_mut().for_each(|e| *e = 0.0);
+            self.pair_tally.fill(PairTally::default());
         } else if mobile.len() < PAR_MIN {
             mobile
                 .chunks(CHUNK)
                 .zip(self.mobile_force.chunks_mut(CHUNK))
-                .zip(self.pair_energy.chunks_mut(CHUNK))
+                .zip(self.pair_tally.iter_mut())
                 .for_each(rows);
         } else {
             mobile
                 .par_chunks(CHUNK)
                 .zip(self.mobile_force.par_chunks_mut(CHUNK))
-                .zip(self.pair_energy.par_chunks_mut(CHUNK))
+                .zip(self.pair_tally.par_iter_mut())
                 .for_each(rows);
         }
         for (&i, f) in mobile.iter().zip(&self.mobile_force) {
             force[i as usize] = *f;
         }
-        // Fixed-order sum: the same on any number of threads.
-        e.pair = self.pair_energy.iter().sum();
+        if energy {
+            // Fixed-order sums, chunk by chunk: the same on any number of
+            // threads.
+            for t in &self.pair_tally {
+                for (p, &en) in pairs.iter().zip(&t.energy) {
+                    e.pair += en;
+                    self.energy_of[p.interaction as usize] += en;
+                }
+                self.virial += t.virial;
+            }
+        }
 
         for m in &mut self.methods {
             if active[m.interaction as usize] {
@@ -463,8 +492,14 @@ impl Forces {
             }
             let (i, j) = (b.i as usize, b.j as usize);
             let d = geom.delta(pos[i], pos[j]);
-            let (en, f) = b.potential.eval(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+            let r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+            let (en, f) = b.potential.eval(r2);
             e.bond += en;
+            if energy {
+                self.energy_of[b.interaction as usize] += en;
+                // r_ij · f_ij, the force on i being f d.
+                self.virial += f * r2;
+            }
             add(force, i, [f * d[0], f * d[1], f * d[2]]);
             add(force, j, [-f * d[0], -f * d[1], -f * d[2]]);
         }
@@ -491,11 +526,18 @@ impl Forces {
             let (en, g) = a.potential.eval(theta);
             let (en, f) = arms.forces(en, g);
             e.angle += en;
+            if energy {
+                self.energy_of[a.interaction as usize] += en;
+                // Σ x_a · f_a from the vertex (the forces sum to zero).
+                let (u, v) = (geom.delta(pos[i], pos[j]), geom.delta(pos[l], pos[j]));
+                self.virial += dot(u, f[0]) + dot(v, f[2]);
+            }
             add(force, i, f[0]);
             add(force, j, f[1]);
             add(force, l, f[2]);
         }
-        e.dihedral = dihedrals::apply(&self.dihedrals, pos, force, frozen, geom, active);
+        let tally = energy.then_some((&mut self.energy_of[..], &mut self.virial));
+        e.dihedral = dihedrals::apply(&self.dihedrals, pos, force, frozen, geom, active, tally);
 
         for &i in &self.tethered {
             tether_force[i as usize] = [0.0; 3];
@@ -513,6 +555,7 @@ impl Forces {
                 continue;
             }
             let (anchored, recorded) = (body.anchored(), body.recorded());
+            let mut own = 0.0;
             for &i in &fx.on {
                 let i = i as usize;
                 let offset = if anchored {
@@ -521,7 +564,7 @@ impl Forces {
                     [0.0; 3]
                 };
                 let (en, f) = body.force(offset, vel[i], mass[i]);
-                e.tether += en;
+                own += en;
                 if recorded {
                     let t = &mut tether_force[i];
                     t[0] += f[0];
@@ -529,6 +572,10 @@ impl Forces {
                     t[2] += f[2];
                 }
                 add(force, i, f);
+            }
+            e.tether += own;
+            if energy {
+                self.energy_of[fx.interaction as usize] += own;
             }
         }
         e

@@ -4,7 +4,11 @@
 
 use crate::model::Model;
 use crate::potentials::dihedral::{Dihedral, Torsion};
-use crate::potentials::vector::V3;
+use crate::potentials::vector::{dot, V3};
+
+fn add(a: V3, b: V3) -> V3 {
+    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
+}
 
 use super::super::geometry::Geometry;
 
@@ -33,7 +37,9 @@ pub(super) fn compile(model: &Model) -> Vec<DihedralTerm> {
 }
 
 /// Add the forces (N) of the active dihedrals to the mobile particles
-/// (`frozen` ones receive none); returns their energy, J.
+/// (`frozen` ones receive none); returns their energy, J. With `tally`,
+/// also adds each torsion's energy to its interaction's slot and its
+/// virial Σ_a (x_a − x_i) · f_a (J) to the second.
 pub(super) fn apply(
     terms: &[DihedralTerm],
     pos: &[V3],
@@ -41,6 +47,7 @@ pub(super) fn apply(
     frozen: &[bool],
     geom: &Geometry,
     active: &[bool],
+    mut tally: Option<(&mut [f64], &mut f64)>,
 ) -> f64 {
     let mut energy = 0.0;
     for t in terms {
@@ -48,14 +55,24 @@ pub(super) fn apply(
             continue;
         }
         let [i, j, k, l] = t.p.map(|x| x as usize);
-        let torsion = Torsion::new(
+        let (b1, b2, b3) = (
             geom.delta(pos[j], pos[i]),
             geom.delta(pos[k], pos[j]),
             geom.delta(pos[l], pos[k]),
         );
+        let torsion = Torsion::new(b1, b2, b3);
         let (e, g) = t.potential.eval(torsion.angle());
         energy += e;
-        for (p, f) in [i, j, k, l].into_iter().zip(torsion.forces(g)) {
+        let forces = torsion.forces(g);
+        if let Some((by, virial)) = tally.as_mut() {
+            by[t.interaction as usize] += e;
+            // The positions from x_i: b1, b1 + b2, b1 + b2 + b3 (the
+            // forces sum to zero, so any origin gives the same virial).
+            let xk = add(b1, b2);
+            let xl = add(xk, b3);
+            **virial += dot(b1, forces[1]) + dot(xk, forces[2]) + dot(xl, forces[3]);
+        }
+        for (p, f) in [i, j, k, l].into_iter().zip(forces) {
             if !frozen[p] {
                 let a = &mut force[p];
                 a[0] += f[0];

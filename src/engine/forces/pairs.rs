@@ -3,8 +3,19 @@
 
 use crate::engine::geometry::Geometry;
 use crate::engine::neighbors::Neighbor;
+use crate::limit::MAX_PAIR_KERNELS;
 use crate::model::PairStyle;
 use crate::potentials::vector::V3;
+
+/// What an evaluation with energies sums over a chunk of rows: the pair
+/// energy of each kernel (J) and the pair virial Σ r_ij · f_ij (J), each
+/// pair counted once (half from each row, or whole from the row of a
+/// partner of a frozen particle, which has no row).
+#[derive(Debug, Clone, Copy, Default)]
+pub(super) struct PairTally {
+    pub energy: [f64; MAX_PAIR_KERNELS],
+    pub virial: f64,
+}
 
 /// A pair kernel ready to evaluate.
 #[derive(Debug, Clone, Copy)]
@@ -51,13 +62,19 @@ pub(super) struct Row<'a> {
 
 impl Row<'_> {
     /// The pair force on particle i (N) from its neighbours, summed in the
-    /// order of the list, and with `ENERGY` its share of the pair energy (J;
-    /// the whole of a pair with a frozen partner, which has no row).
+    /// order of the list; with `ENERGY` its share of each kernel's pair
+    /// energy and of the virial is added to `tally` (the whole of a pair
+    /// with a frozen partner, which has no row). The force is the same
+    /// either way, bit for bit.
     #[inline(always)]
-    pub(super) fn sum<const ENERGY: bool>(&self, i: usize, neighbors: &[Neighbor]) -> (V3, f64) {
+    pub(super) fn sum<const ENERGY: bool>(
+        &self,
+        i: usize,
+        neighbors: &[Neighbor],
+        tally: &mut PairTally,
+    ) -> V3 {
         let xi = self.pos[i];
         let mut acc = [0.0; 3];
-        let mut ei = 0.0;
         for nb in neighbors {
             let mut mask = nb.kernels & self.mask;
             if mask == 0 {
@@ -71,7 +88,10 @@ impl Row<'_> {
                 mask &= mask - 1;
                 let fp = if ENERGY {
                     let (ep, fp) = self.pairs[k].eval(r2);
-                    ei += if self.frozen[j] { ep } else { 0.5 * ep };
+                    let share = if self.frozen[j] { 1.0 } else { 0.5 };
+                    tally.energy[k] += share * ep;
+                    // r_ij · f_ij with f_ij = fp d, d = x_i − x_j.
+                    tally.virial += share * fp * r2;
                     fp
                 } else {
                     self.pairs[k].force(r2)
@@ -81,6 +101,6 @@ impl Row<'_> {
                 acc[2] += fp * d[2];
             }
         }
-        (acc, ei)
+        acc
     }
 }
