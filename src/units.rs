@@ -58,8 +58,6 @@ impl Dimension {
     pub const MOLAR_MASS: Dimension = Dimension([0, 1, 0, 0, 0, -1]);
     /// 1/mol: Avogadro's constant.
     pub const PER_AMOUNT: Dimension = Dimension([0, 0, 0, 0, 0, -1]);
-    /// N/m = J/m²: a pressure in 2-D (a force per length of boundary).
-    pub const PRESSURE_2D: Dimension = Dimension([0, 1, -2, 0, 0, 0]);
 }
 
 impl Dimension {
@@ -300,6 +298,8 @@ pub const DALTON: f64 = 1.660_539_066_60e-27;
 pub const CALORIE: f64 = 4.184;
 /// The standard atmosphere, Pa.
 pub const ATMOSPHERE: f64 = 101_325.0;
+/// Boltzmann's constant, J/K (exact in the SI since 2019).
+pub const BOLTZMANN: f64 = 1.380_649e-23;
 /// Avogadro's constant, 1/mol (exact in the SI since 2019).
 pub const AVOGADRO: f64 = 6.022_140_76e23;
 /// 0 °C in kelvin: the offset of the Celsius scale.

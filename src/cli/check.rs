@@ -195,10 +195,10 @@ pub fn summary(file: &str, m: &Model) -> String {
         };
         let _ = writeln!(
             s,
-            "  sensor     {}: {} of {} particles, {} channels, {frames} every {} from {}{}",
+            "  sensor     {}: {} of {}, {} channels, {frames} every {} from {}{}",
             x.name,
             x.quantity.name(),
-            x.of.len(),
+            x.reads(),
             x.channels,
             si(x.every, Dimension::TIME),
             si(x.start, Dimension::TIME),

@@ -179,15 +179,7 @@ impl Simulation {
         let recorders = model
             .sensors
             .iter()
-            .map(|s| {
-                Recorder::new(
-                    s,
-                    model.scene.dimension,
-                    model.scene.timestep,
-                    model.scene.steps,
-                    &property_names,
-                )
-            })
+            .map(|s| Recorder::new(s, model, &property_names))
             .collect();
         // The innermost (longest) group path of each particle.
         let mut particle_paths = vec![String::new(); n];
@@ -243,7 +235,7 @@ impl Simulation {
         sim.apply_drives()?;
         sim.nl
             .build(&sim.state.pos, &sim.state.frozen, &sim.topo, &sim.geom);
-        sim.compute_forces(false);
+        sim.compute_forces(sim.energy_due(0));
         sim.record()?;
         Ok(sim)
     }
@@ -327,6 +319,13 @@ impl Simulation {
             .apply(time, self.step, &self.networks, &mut self.forces)
     }
 
+    /// Whether the force evaluation of step `n` must give the energies
+    /// and the virial: a sensor that reads them samples that step.
+    #[inline]
+    fn energy_due(&self, n: u64) -> bool {
+        self.recorders.iter().any(|r| r.evaluates_at(n))
+    }
+
     /// Evaluate the forces; with `energy`, also the potential energies.
     fn compute_forces(&mut self, energy: bool) {
         let with_drag = self.integrator.drag_as_force();
@@ -343,8 +342,17 @@ impl Simulation {
 
     fn record(&mut self) -> Result<(), EngineError> {
         let t = self.time();
+        let frame = sensors::Frame {
+            state: &self.state,
+            geom: &self.geom,
+            dim: self.dim,
+            energy_of: &self.forces.energy_of,
+            virial: self.forces.virial,
+            rods: &self.rigid.rods,
+            active: &self.active,
+        };
         for r in &mut self.recorders {
-            r.observe(self.step, &self.state, &self.geom, t, self.dim)?;
+            r.observe(self.step, &frame, t)?;
         }
         // Networks due fire; the switches whose condition holds act.
         let mut changed = false;
@@ -476,7 +484,7 @@ impl Simulation {
             self.nl
                 .build(&self.state.pos, &self.state.frozen, &self.topo, &self.geom);
         }
-        self.compute_forces(false);
+        self.compute_forces(self.energy_due(next));
         // 6. Finish the step: the second half kick and RATTLE. The baths'
         // noise of this half counts the step reached.
         let phase = Phase {

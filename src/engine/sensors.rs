@@ -1,13 +1,46 @@
 //! Sensors: quantities recorded into named signals during a run.
+//!
+//! A per-particle quantity is read particle by particle from the state and
+//! combined by the sensor's reduction; a collective one
+//! ([`crate::potentials::quantities::collective`]) reads a whole
+//! [`Observed`] frame, which adds to the state the energies and the virial
+//! of the step's force evaluation, the box's volume and the degrees of
+//! freedom of the sensor's selection. The energies are evaluated only at
+//! the steps such a sensor samples ([`Recorder::evaluates_at`]): a step no
+//! sensor samples computes forces alone.
 
 use crate::limit::{MAX_SENSOR_VALUES, SENSOR_RESERVE_VALUES};
-use crate::model::{Reduce, Sampling, Sensor, SensorComponent, SensorQuantity};
+use crate::model::{Model, Operands, Reduce, Sampling, Sensor, SensorComponent, SensorQuantity};
 
 use super::error::EngineError;
 use super::geometry::Geometry;
+use super::rigid::Rod;
 use super::state::State;
+use crate::potentials::quantities::collective::Observed;
 use crate::potentials::quantities::Reading;
 use crate::potentials::vector::V3;
+
+/// What the recorders read of a step: the state and the box, and of the
+/// step's force evaluation the potential energy of each interaction and
+/// the virial (J; meaningful at the steps some recorder
+/// [`Recorder::evaluates_at`]), the rigid bonds and which interactions act.
+#[derive(Debug, Clone, Copy)]
+pub struct Frame<'a> {
+    /// The particles.
+    pub state: &'a State,
+    /// The box.
+    pub geom: &'a Geometry,
+    /// Space dimension, 2 or 3.
+    pub dim: usize,
+    /// Potential energy of each model interaction, J.
+    pub energy_of: &'a [f64],
+    /// Virial of the internal forces, J.
+    pub virial: f64,
+    /// The rigid bonds (each takes a degree of freedom while it acts).
+    pub rods: &'a [Rod],
+    /// Whether each model interaction acts.
+    pub active: &'a [bool],
+}
 
 /// The frames a sensor has recorded.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -46,6 +79,13 @@ pub struct Recorder {
     count: u64,
     /// One step's values, before they are summed (capacity: the channels).
     scratch: Vec<f64>,
+    /// For a collective quantity of a selection: whether each particle is
+    /// in `of` (its degrees of freedom count the rigid bonds' shares).
+    /// Empty otherwise.
+    member: Vec<bool>,
+    /// For a quantity of the box: its volume, m³ (in 2-D the area times
+    /// the sensor's thickness, or the area alone, m²).
+    volume: f64,
 }
 
 impl Recorder {
@@ -54,13 +94,12 @@ impl Recorder {
     /// [`SENSOR_RESERVE_VALUES`] values, so that recording allocates nothing
     /// when they fit; past that the buffer grows as frames arrive (amortised
     /// doubling), never sized from the duration.
-    pub fn new(
-        sensor: &Sensor,
-        dim: usize,
-        dt: f64,
-        steps: u64,
-        property_names: &[String],
-    ) -> Recorder {
+    pub fn new(sensor: &Sensor, model: &Model, property_names: &[String]) -> Recorder {
+        let (dim, dt, steps) = (
+            model.scene.dimension,
+            model.scene.timestep,
+            model.scene.steps,
+        );
         let first = (sensor.start / dt).round() as u64;
         let possible = if steps >= first {
             (steps - first) / sensor.every_steps + 1
@@ -82,12 +121,21 @@ impl Recorder {
             SensorComponent::Magnitude => vec!["norm"],
         };
         let scalar = !sensor.quantity.vector();
-        let who: Vec<String> = match sensor.reduce {
-            Reduce::None => sensor.of.iter().map(|i| format!("p{i}")).collect(),
-            Reduce::Sum => vec!["sum".into()],
-            Reduce::Mean => vec!["mean".into()],
-            Reduce::Max => vec!["max".into()],
-            Reduce::Min => vec!["min".into()],
+        let operands = sensor.quantity.collective().map(|q| q.operands());
+        let who: Vec<String> = match (sensor.reduce, operands) {
+            // One channel per interaction, named by it.
+            (Reduce::None, Some(Operands::Interactions)) => sensor
+                .interactions
+                .iter()
+                .map(|&k| model.interactions[k as usize].name.clone())
+                .collect(),
+            // One value of many particles, named by its quantity.
+            (Reduce::None, Some(_)) => vec![sensor.quantity.name().to_string()],
+            (Reduce::None, None) => sensor.of.iter().map(|i| format!("p{i}")).collect(),
+            (Reduce::Sum, _) => vec!["sum".into()],
+            (Reduce::Mean, _) => vec!["mean".into()],
+            (Reduce::Max, _) => vec!["max".into()],
+            (Reduce::Min, _) => vec!["min".into()],
         };
         for w in &who {
             if scalar {
@@ -102,6 +150,15 @@ impl Recorder {
             SensorQuantity::Property(p) => property_names.iter().position(|n| n == p),
             _ => None,
         };
+        let mut member = Vec::new();
+        if operands == Some(Operands::Of) {
+            member = vec![false; model.particles.len()];
+            for &i in &sensor.of {
+                member[i as usize] = true;
+            }
+        }
+        let area: f64 = model.scene.axes.iter().map(|a| a.hi - a.lo).product();
+        let volume = area * sensor.thickness.unwrap_or(1.0);
         Recorder {
             sensor: sensor.clone(),
             first,
@@ -115,6 +172,27 @@ impl Recorder {
             acc: vec![0.0; sensor.channels],
             count: 0,
             scratch: Vec::with_capacity(2 * sensor.channels),
+            member,
+            volume,
+        }
+    }
+
+    /// Whether the force evaluation of step `n` must also give the
+    /// potential energies and the virial: this sensor reads them and
+    /// samples step `n` (its frame, or a step of a `sample mean` interval).
+    #[inline]
+    pub fn evaluates_at(&self, n: u64) -> bool {
+        if !self
+            .sensor
+            .quantity
+            .collective()
+            .is_some_and(|q| q.evaluates())
+        {
+            return false;
+        }
+        match self.sensor.sample {
+            Sampling::Instant => self.due(n),
+            Sampling::Mean => !self.complete() && n + self.sensor.every_steps > self.first,
         }
     }
 
@@ -163,25 +241,18 @@ impl Recorder {
         grown.map_err(|e| full(self, e.to_string()))
     }
 
-    /// Observe step `n` (at `time`) of `state` in the box `geom`: record a
-    /// frame if one is due; for
-    /// `sample mean`, add the step to the current frame's interval first.
-    /// Allocates nothing while the frames fit the reserve ([`Self::new`]).
-    pub fn observe(
-        &mut self,
-        n: u64,
-        state: &State,
-        geom: &Geometry,
-        time: f64,
-        dim: usize,
-    ) -> Result<(), EngineError> {
+    /// Observe step `n` (at `time`) of `frame`: record a frame if one is
+    /// due; for `sample mean`, add the step to the current frame's interval
+    /// first. Allocates nothing while the frames fit the reserve
+    /// ([`Self::new`]).
+    pub fn observe(&mut self, n: u64, frame: &Frame<'_>, time: f64) -> Result<(), EngineError> {
         match self.sensor.sample {
             Sampling::Instant => {
                 if self.due(n) {
                     self.room(n)?;
                     self.signal.times.push(time);
                     let mut out = std::mem::take(&mut self.signal.values);
-                    self.sample(state, geom, dim, &mut out);
+                    self.sample(frame, &mut out);
                     self.signal.values = out;
                 }
             }
@@ -192,7 +263,7 @@ impl Recorder {
                 }
                 let mut scratch = std::mem::take(&mut self.scratch);
                 scratch.clear();
-                self.sample(state, geom, dim, &mut scratch);
+                self.sample(frame, &mut scratch);
                 for (a, v) in self.acc.iter_mut().zip(&scratch) {
                     *a += v;
                 }
@@ -211,20 +282,79 @@ impl Recorder {
         Ok(())
     }
 
-    /// Append one step's values, channel by channel, to `out`.
-    fn sample(&self, state: &State, geom: &Geometry, dim: usize, out: &mut Vec<f64>) {
-        let s = &self.sensor;
-        let view = state.particles(geom.periods());
-        let read = |i: usize| -> Reading {
-            match s.quantity {
-                SensorQuantity::Builtin(q) => q.read(&view, i),
-                SensorQuantity::Property(_) => {
-                    Reading::Scalar(self.column.map_or(f64::NAN, |c| state.props[c][i]))
+    /// The degrees of freedom of the selection `of` in `frame`: D per
+    /// particle that moves and has a mass (1/m > 0), less one per acting
+    /// rigid bond, shared equally between its moving ends.
+    fn dof(&self, frame: &Frame<'_>) -> f64 {
+        let inv = &frame.state.inv_mass;
+        let moving = |i: u32| inv[i as usize] > 0.0;
+        let free = self.sensor.of.iter().filter(|&&i| moving(i)).count();
+        let mut dof = (frame.dim * free) as f64;
+        for r in frame.rods {
+            if !frame.active[r.interaction as usize] {
+                continue;
+            }
+            let ends = moving(r.i) as u8 + moving(r.j) as u8;
+            if ends == 0 {
+                continue;
+            }
+            let share = 1.0 / ends as f64;
+            for p in [r.i, r.j] {
+                if moving(p) && self.member[p as usize] {
+                    dof -= share;
                 }
             }
-        };
-        let vector = |i: usize| read(i).vector();
-        let scalar = |i: usize| read(i).scalar();
+        }
+        dof
+    }
+
+    /// Append one step's values, channel by channel, to `out`.
+    fn sample(&self, frame: &Frame<'_>, out: &mut Vec<f64>) {
+        let s = &self.sensor;
+        let state = frame.state;
+        let view = state.particles(frame.geom.periods());
+        match s.quantity {
+            SensorQuantity::Collective(q) => {
+                let o = Observed {
+                    particles: view,
+                    dim: frame.dim,
+                    energy: frame.energy_of,
+                    virial: frame.virial,
+                    volume: self.volume,
+                    of: &s.of,
+                    dof: if self.member.is_empty() {
+                        0.0
+                    } else {
+                        self.dof(frame)
+                    },
+                    from: &s.from,
+                    to: &s.to,
+                };
+                if q.operands() == Operands::Interactions {
+                    self.fold(&s.interactions, |k| q.read(&o, k), frame.dim, out);
+                } else {
+                    // One value: a single member, which `reduce none` (the
+                    // only reduction such a sensor has) writes as it is.
+                    self.fold(&[0], |_| q.read(&o, 0), frame.dim, out);
+                }
+            }
+            SensorQuantity::Builtin(q) => {
+                self.fold(&s.of, |i| q.read(&view, i as usize), frame.dim, out);
+            }
+            SensorQuantity::Property(_) => {
+                let column = self.column.map(|c| &state.props[c]);
+                let read = |i: u32| Reading::Scalar(column.map_or(f64::NAN, |c| c[i as usize]));
+                self.fold(&s.of, read, frame.dim, out);
+            }
+        }
+    }
+
+    /// Append the values of `members` read by `read` (particles, or
+    /// interactions), combined by the sensor's reduction, to `out`.
+    fn fold(&self, members: &[u32], read: impl Fn(u32) -> Reading, dim: usize, out: &mut Vec<f64>) {
+        let s = &self.sensor;
+        let vector = |i: u32| read(i).vector();
+        let scalar = |i: u32| read(i).scalar();
         let is_scalar = !s.quantity.vector();
         let comps = |v: V3, out: &mut Vec<f64>| match s.component {
             SensorComponent::All => out.extend_from_slice(&v[..dim]),
@@ -237,8 +367,7 @@ impl Recorder {
         };
         match s.reduce {
             Reduce::None => {
-                for &i in &s.of {
-                    let i = i as usize;
+                for &i in members {
                     if is_scalar {
                         out.push(scalar(i));
                     } else {
@@ -248,17 +377,17 @@ impl Recorder {
             }
             Reduce::Sum | Reduce::Mean => {
                 let div = if s.reduce == Reduce::Mean {
-                    s.of.len() as f64
+                    members.len() as f64
                 } else {
                     1.0
                 };
                 if is_scalar {
-                    let total: f64 = s.of.iter().map(|&i| scalar(i as usize)).sum();
+                    let total: f64 = members.iter().map(|&i| scalar(i)).sum();
                     out.push(total / div);
                 } else {
                     let mut acc = [0.0; 3];
-                    for &i in &s.of {
-                        let v = vector(i as usize);
+                    for &i in members {
+                        let v = vector(i);
                         for c in 0..3 {
                             acc[c] += v[c];
                         }
@@ -278,8 +407,7 @@ impl Recorder {
                         a.min(b)
                     }
                 };
-                for (k, &i) in s.of.iter().enumerate() {
-                    let i = i as usize;
+                for (k, &i) in members.iter().enumerate() {
                     let at = out.len();
                     if is_scalar {
                         out.push(scalar(i));

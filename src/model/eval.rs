@@ -3,7 +3,7 @@
 use crate::diagnostics::did_you_mean;
 use crate::syntax::ast::{BinOp, CallArg, Expr, ExprKind, Ident};
 use crate::syntax::Span;
-use crate::units::{offset_scale, parse_unit, Dimension, AVOGADRO};
+use crate::units::{offset_scale, parse_unit, Dimension, AVOGADRO, BOLTZMANN};
 
 use super::build::{Builder, Scope, POISON};
 use super::catalogue;
@@ -19,7 +19,7 @@ const FUNCTIONS: &[&str] = &[
 /// Constants visible everywhere, with their dimensions.
 pub(super) const CONSTANTS: &[(&str, f64, Dimension)] = &[
     ("pi", std::f64::consts::PI, Dimension::NONE),
-    ("k_B", 1.380_649e-23, Dimension::HEAT_CAPACITY),
+    ("k_B", BOLTZMANN, Dimension::HEAT_CAPACITY),
     ("N_A", AVOGADRO, Dimension::PER_AMOUNT),
 ];
 

@@ -64,6 +64,10 @@ pub(super) mod keys {
         "component",
         "reduce",
         "sample",
+        "from",
+        "to",
+        "interactions",
+        "thickness",
     ];
     pub const NETWORK: &[&str] = &["normalize", "every", "layer"];
     pub const LAYER: &[&str] = &["from", "size", "activation", "window"];

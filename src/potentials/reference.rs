@@ -10,6 +10,7 @@ use super::dihedral::Dihedral;
 use super::fixes::Fix;
 use super::methods::Method;
 use super::pair::Pair;
+use super::quantities::collective::{Collective, Operands};
 use super::quantities::Quantity;
 use super::{Default, Entry, Param, Range};
 use crate::units::format_quantity;
@@ -43,6 +44,7 @@ pub fn tables() -> Vec<(&'static str, String)> {
         ("method", methods()),
         ("fix", family("fix", Fix::REGISTRY, "")),
         ("quantity", quantities()),
+        ("collective", collectives()),
     ]
 }
 
@@ -61,6 +63,37 @@ fn quantities() -> String {
             e.doc,
             e.dimension.unit()
         );
+    }
+    s + "\n"
+}
+
+/// The table of collective sensor quantities (`record NAME` of many
+/// particles at once), with the keys each reads.
+fn collectives() -> String {
+    let mut s = String::from("| `record` | reads | unit | keys | kind |\n|---|---|---|---|---|\n");
+    for e in Collective::REGISTRY {
+        let keys = match e.operands {
+            Operands::System => "—",
+            Operands::Box => "`thickness` (2-D, optional)",
+            Operands::Of => "`of`",
+            Operands::FromTo => "`from`, `to`",
+            Operands::Interactions => "`interactions` (optional), `reduce`",
+        };
+        let unit = if e.operands == Operands::Box {
+            format!(
+                "{} (2-D without `thickness`: {})",
+                e.dimension.unit(),
+                e.quantity.dimension(2, false).unit()
+            )
+        } else {
+            e.dimension.unit()
+        };
+        let kind = if e.vector {
+            "vector: `component` applies"
+        } else {
+            "scalar"
+        };
+        s += &format!("| `{}` | {} | {unit} | {keys} | {kind} |\n", e.name, e.doc);
     }
     s + "\n"
 }

@@ -38,6 +38,138 @@ pub(in crate::model) fn sensor_property_not_carried(
     ))
 }
 
+/// A sensor key (`of`, `from`, `to`, `interactions`, `thickness`,
+/// `reduce`) that the quantity `quantity` does not read; `help` says what
+/// it reads instead.
+pub(in crate::model) fn sensor_key_not_for(
+    span: Span,
+    key: &str,
+    quantity: &str,
+    help: String,
+) -> Diagnostic {
+    Diagnostic::new(
+        Code::PropertyConflict,
+        span,
+        format!("`{key}` does not apply to `record {quantity}`"),
+    )
+    .label("not read by this quantity")
+    .help(help)
+}
+
+/// An entry of `interactions` that is not a path naming interactions.
+pub(in crate::model) fn not_an_interaction_name(span: Span) -> Diagnostic {
+    Diagnostic::new(
+        Code::ValueKind,
+        span,
+        "`interactions` takes the names of interactions",
+    )
+    .label("not a name")
+    .help("name them as a `switch` does: `interactions springs, cells[*].lj`")
+}
+
+/// `interactions` names `name`, which has no potential energy (`why`).
+pub(in crate::model) fn no_potential_energy(span: Span, name: &str, why: &str) -> Diagnostic {
+    Diagnostic::new(
+        Code::ValueKind,
+        span,
+        format!("`{name}` has no potential energy to record"),
+    )
+    .label("no potential energy")
+    .help(format!(
+        "{why}; name the pair, bond, angle, dihedral and tether interactions"
+    ))
+}
+
+/// A sensor of `quantity`, an energy of every interaction, in a scene with
+/// `kernel`, whose energy is not computed (so the total would lack it).
+pub(in crate::model) fn sensor_energy_not_computed(
+    span: Span,
+    quantity: &str,
+    kernel: &str,
+) -> Diagnostic {
+    Diagnostic::new(
+        Code::ValueKind,
+        span,
+        format!("`{quantity}` of every interaction would leave out `{kernel}`"),
+    )
+    .label("its energy is not computed")
+    .help(
+        "the energy of the particle methods (`pair sph`, `pair dem`) is not computed; record `potential_energy` naming the other interactions in `interactions`, and `kinetic_energy` with `reduce sum`",
+    )
+}
+
+/// A `potential_energy` of every interaction in a scene with none that
+/// has one.
+pub(in crate::model) fn no_interaction_with_energy(span: Span, quantity: &str) -> Diagnostic {
+    Diagnostic::new(
+        Code::ValueKind,
+        span,
+        format!("no interaction of this scene has a `{quantity}`"),
+    )
+    .label("nothing to record")
+    .help("pair, bond, angle, dihedral and tether interactions have a potential energy")
+}
+
+/// A quantity that reads velocities as thermal motion, under the
+/// overdamped integrator.
+pub(in crate::model) fn sensor_needs_inertia(span: Span, quantity: &str) -> Diagnostic {
+    Diagnostic::new(
+        Code::ValueKind,
+        span,
+        format!("`{quantity}` needs the velocities of inertial motion"),
+    )
+    .label("the overdamped integrator has none")
+    .help("under `integrator overdamped` a velocity is F/γ plus noise, not thermal motion; record it under `integrator verlet` (a Langevin bath's temperature is its `temperature`)")
+}
+
+/// A quantity of the box in a box open along `axis`.
+pub(in crate::model) fn sensor_needs_bounded_box(
+    span: Span,
+    quantity: &str,
+    axis: &str,
+) -> Diagnostic {
+    Diagnostic::new(
+        Code::ValueKind,
+        span,
+        format!("`{quantity}` needs the box's volume, and the box is open along {axis}"),
+    )
+    .label("no volume")
+    .help(format!(
+        "bound {axis} in the scene, `{axis} lo .. hi, periodic` or `, reflect`: particles free to leave along an axis have no volume"
+    ))
+}
+
+/// A `pressure` in a scene with `what` (a rigid bond, a particle method),
+/// whose virial is not computed (`why`).
+pub(in crate::model) fn sensor_virial_not_computed(
+    span: Span,
+    quantity: &str,
+    what: &str,
+    why: &str,
+) -> Diagnostic {
+    Diagnostic::new(
+        Code::ValueKind,
+        span,
+        format!("`{quantity}` cannot be recorded in a scene with `{what}`"),
+    )
+    .label("its virial is missing")
+    .help(format!(
+        "{why}, and a pressure without it would be wrong; only the virial of central pair kernels, bonds, angles and dihedrals is computed"
+    ))
+}
+
+/// A sensor `sensor` of `quantity` whose selection has no degree of
+/// freedom (every particle frozen, massless, or held by rigid bonds).
+pub(in crate::model) fn sensor_no_freedom(span: Span, sensor: &str, quantity: &str) -> Diagnostic {
+    Diagnostic::new(
+        Code::ValueKind,
+        span,
+        format!("sensor `{sensor}` reads `{quantity}` of particles with no degree of freedom"),
+    )
+    .label("nothing moves")
+    .help("its selection is frozen, massless or held entirely by rigid bonds; select particles that move")
+}
+
 /// A property `key` that names a sensor (`from`, `of`) given something
 /// other than a name.
 pub(in crate::model) fn not_a_sensor_name(span: Span, key: &str) -> Diagnostic {

@@ -172,8 +172,7 @@ impl<'a> Builder<'a> {
     fn outcome_axes(&mut self, sensor: u32, b: &ast::Block) -> Option<Vec<&'static str>> {
         let s = &self.model.sensors[sensor as usize];
         let d = self.model.scene.dimension;
-        let one_point = s.reduce != Reduce::None || s.of.len() == 1;
-        if s.component == SensorComponent::All && one_point {
+        if s.component == SensorComponent::All && s.one_point() {
             return Some(["x", "y", "z"][..d].to_vec());
         }
         if s.channels == 1 {

@@ -1,6 +1,7 @@
 //! `sensor`: recorders, and references to them.
 
 use crate::diagnostics::did_you_mean;
+use crate::potentials::methods::Method;
 use crate::syntax::ast::{self, ExprKind};
 use crate::units::Dimension;
 
@@ -23,17 +24,36 @@ impl<'a> Builder<'a> {
             if let Some(q) = word.as_deref().and_then(Quantity::find) {
                 return Some(SensorQuantity::Builtin(q));
             }
+            if let Some(q) = word.as_deref().and_then(Collective::find) {
+                return Some(SensorQuantity::Collective(q));
+            }
             match word.as_deref() {
                 Some(w) if self.particles.properties.iter().any(|c| c.name == w) => {
                     Some(SensorQuantity::Property(w.to_string()))
                 }
                 _ => {
-                    let mut names: Vec<String> = Quantity::names().map(String::from).collect();
+                    let mut names: Vec<String> = Quantity::names()
+                        .chain(Collective::names())
+                        .map(String::from)
+                        .collect();
                     names.extend(self.particles.properties.iter().map(|c| c.name.clone()));
                     let w = word.unwrap_or_default();
-                    let help = did_you_mean(&w, names.iter().map(|s| s.as_str()), || {
-                        format!("a sensor records one of {}", names.join(", "))
-                    });
+                    // What other codes call them (LAMMPS's thermo keywords).
+                    let alias = match w.as_str() {
+                        "temperature" | "temp" | "T" => Some("kinetic_temperature"),
+                        "pe" | "epair" | "energy" => Some("potential_energy"),
+                        "ke" => Some("kinetic_energy"),
+                        "etotal" | "total" => Some("total_energy"),
+                        "press" | "P" => Some("pressure"),
+                        "end_to_end" | "separation" => Some("distance"),
+                        _ => None,
+                    };
+                    let help = match alias {
+                        Some(a) => format!("did you mean `{a}`?"),
+                        None => did_you_mean(&w, names.iter().map(|s| s.as_str()), || {
+                            format!("a sensor records one of {}", names.join(", "))
+                        }),
+                    };
                     self.error(catalogue::unknown_name(
                         e.span,
                         "quantity",
@@ -45,10 +65,74 @@ impl<'a> Builder<'a> {
                 }
             }
         });
-        let of = p
-            .require(self, "of", "GROUP")
-            .and_then(|o| self.chain(o, scope))
-            .map(dedupe);
+        // The keys a collective quantity's operands take instead of `of`;
+        // an unknown quantity (already reported) reads `of` as before.
+        let operands = quantity
+            .as_ref()
+            .and_then(SensorQuantity::collective)
+            .map(Collective::operands);
+        let name = quantity.as_ref().map_or("", |q| q.name()).to_string();
+        let of = match operands {
+            None | Some(Operands::Of) => p
+                .require(self, "of", "GROUP")
+                .and_then(|o| self.chain(o, scope))
+                .map(dedupe),
+            Some(o) => {
+                self.not_for(&mut p, "of", &name, o);
+                Some(Vec::new())
+            }
+        };
+        let (from, to) = if operands == Some(Operands::FromTo) {
+            let mut side = |key: &'static str, example: &str| {
+                p.require(self, key, example)
+                    .and_then(|o| self.chain(o, scope))
+                    .map(dedupe)
+            };
+            (side("from", "chain[0]"), side("to", "chain[-1]"))
+        } else {
+            if let Some(o) = operands {
+                self.not_for(&mut p, "from", &name, o);
+                self.not_for(&mut p, "to", &name, o);
+            } else if quantity.is_some() {
+                self.not_for_particles(&mut p, &["from", "to"], &name);
+            }
+            (Some(Vec::new()), Some(Vec::new()))
+        };
+        let interactions = if operands == Some(Operands::Interactions) {
+            match p.get(self, "interactions") {
+                Some(list) => self.energy_interactions(list, scope),
+                None => self.every_energy_interaction(s.name.span, &name),
+            }
+        } else {
+            if let Some(o) = operands {
+                self.not_for(&mut p, "interactions", &name, o);
+            } else if quantity.is_some() {
+                self.not_for_particles(&mut p, &["interactions"], &name);
+            }
+            Some(Vec::new())
+        };
+        let thickness = match (operands, p.get(self, "thickness")) {
+            (_, None) => Some(None),
+            // The quantity is unknown (and reported).
+            (None, Some(_)) if quantity.is_none() => None,
+            (Some(Operands::Box), Some(t)) if self.dim == 2 => self
+                .prop_positive(t, Dimension::LENGTH, true, scope)
+                .map(Some),
+            (_, Some(t)) => {
+                let help = if operands == Some(Operands::Box) {
+                    format!("remove it: a 3-D box has a volume, and `{name}` is per volume")
+                } else {
+                    "remove it: `thickness` is the slab of a 2-D `pressure`".to_string()
+                };
+                self.error(catalogue::sensor_key_not_for(
+                    t.key.span,
+                    "thickness",
+                    &name,
+                    help,
+                ));
+                None
+            }
+        };
         let every = p
             .require(self, "every", "10 ms")
             .and_then(|e| self.prop_positive(e, Dimension::TIME, true, scope));
@@ -86,7 +170,23 @@ impl<'a> Builder<'a> {
                 SensorComponent::X
             }),
         };
+        let single = operands.is_some_and(|o| o != Operands::Interactions);
         let reduce = match p.get(self, "reduce") {
+            Some(r) if single => {
+                let help = format!(
+                    "remove it: `{name}` is one value of {} already",
+                    match operands {
+                        Some(Operands::Of) => "its selection",
+                        Some(Operands::FromTo) => "its two selections",
+                        Some(Operands::Box) => "the box",
+                        _ => "the system",
+                    }
+                );
+                self.error(catalogue::sensor_key_not_for(
+                    r.key.span, "reduce", &name, help,
+                ));
+                None
+            }
             Some(r) => match self.prop_keyword(r, &["none", "sum", "mean", "max", "min"]) {
                 Some("sum") => Some(Reduce::Sum),
                 Some("mean") => Some(Reduce::Mean),
@@ -109,6 +209,10 @@ impl<'a> Builder<'a> {
         let (
             Some(quantity),
             Some(of),
+            Some(from),
+            Some(to),
+            Some(interactions),
+            Some(thickness),
             Some(every),
             Some(frames),
             Some(start),
@@ -116,21 +220,47 @@ impl<'a> Builder<'a> {
             Some(reduce),
             Some(sample),
         ) = (
-            quantity, of, every, frames, start, component, reduce, sample,
+            quantity,
+            of,
+            from,
+            to,
+            interactions,
+            thickness,
+            every,
+            frames,
+            start,
+            component,
+            reduce,
+            sample,
         )
         else {
             return;
         };
-        if of.is_empty() {
+        let empty = match operands {
+            None | Some(Operands::Of) => of.is_empty(),
+            Some(Operands::FromTo) => from.is_empty() || to.is_empty(),
+            _ => false,
+        };
+        if empty {
             self.error(empty_group(s.name.span, "this sensor reads an empty group"));
             return;
+        }
+        if let Some(q) = quantity.collective() {
+            if !self.collective_applies(q, &s.name, &of) {
+                return;
+            }
         }
         let per = if component == SensorComponent::All {
             self.dim
         } else {
             1
         };
-        let channels = per * if reduce == Reduce::None { of.len() } else { 1 };
+        let members = match operands {
+            None => of.len(),
+            Some(Operands::Interactions) => interactions.len(),
+            Some(_) => 1,
+        };
+        let channels = per * if reduce == Reduce::None { members } else { 1 };
         let dt = self.model.scene.timestep;
         let every_steps = (every / dt).round().max(1.0) as u64;
         // What is recorded: a whole number of steps.
@@ -155,6 +285,7 @@ impl<'a> Builder<'a> {
         }
         let dimension = match &quantity {
             SensorQuantity::Builtin(q) => q.dimension(),
+            SensorQuantity::Collective(q) => q.dimension(self.dim, thickness.is_some()),
             SensorQuantity::Property(n) => self
                 .particles
                 .properties
@@ -174,6 +305,10 @@ impl<'a> Builder<'a> {
             reduce,
             sample,
             of,
+            from,
+            to,
+            interactions,
+            thickness,
             start,
             every,
             every_steps,
@@ -181,6 +316,308 @@ impl<'a> Builder<'a> {
             channels,
             dimension,
         });
+    }
+
+    /// Refuse `key` if given: the collective quantity `name` reads `operands`
+    /// instead.
+    fn not_for(&mut self, p: &mut Props<'a>, key: &'static str, name: &str, operands: Operands) {
+        if let Some(prop) = p.get(self, key) {
+            let reads = match operands {
+                Operands::System => "the whole system, no selection".to_string(),
+                Operands::Box => "the whole box, no selection".to_string(),
+                Operands::Of => "one selection, `of`".to_string(),
+                Operands::FromTo => "two selections, `from` and `to`".to_string(),
+                Operands::Interactions => {
+                    "interactions, named by `interactions` (every one with a potential energy if none is named)".to_string()
+                }
+            };
+            let help = format!("remove `{key}`: `{name}` reads {reads}");
+            self.error(catalogue::sensor_key_not_for(
+                prop.key.span,
+                key,
+                name,
+                help,
+            ));
+        }
+    }
+
+    /// Refuse the collective quantities' keys on a per-particle quantity
+    /// `name`.
+    fn not_for_particles(&mut self, p: &mut Props<'a>, keys: &[&'static str], name: &str) {
+        for &key in keys {
+            if let Some(prop) = p.get(self, key) {
+                let help = format!(
+                    "`{name}` is read particle by particle from `of`; `from` and `to` are the selections of `distance`, `interactions` those of `potential_energy`"
+                );
+                self.error(catalogue::sensor_key_not_for(
+                    prop.key.span,
+                    key,
+                    name,
+                    help,
+                ));
+            }
+        }
+    }
+
+    /// Why interaction `k` has no potential energy dmp computes, if it has
+    /// none.
+    fn no_potential_energy(&self, k: u32) -> Option<String> {
+        let i = &self.model.interactions[k as usize];
+        match i.kind {
+            InteractionKind::Angle | InteractionKind::Dihedral => None,
+            InteractionKind::Bond => (i.style == "rigid").then(|| {
+                "a rigid bond is a constraint: it holds a length and stores no energy".to_string()
+            }),
+            InteractionKind::Pair => {
+                let style = self
+                    .model
+                    .pairs
+                    .iter()
+                    .find(|p| p.interaction == k)
+                    .map(|p| p.style);
+                match style {
+                    Some(PairStyle::Method(m)) => Some(match m.method {
+                        Method::Sph(_) | Method::Dem(_) => format!(
+                            "the energy of `pair {}` is not computed (its forces are not those of a potential energy of the pairs alone)",
+                            i.style
+                        ),
+                        _ => format!("`pair {}` exerts no force: it has no potential energy", i.style),
+                    }),
+                    _ => None,
+                }
+            }
+            InteractionKind::Fix => {
+                let style = self
+                    .model
+                    .fixes
+                    .iter()
+                    .find(|f| f.interaction == k)
+                    .map(|f| f.style);
+                match style {
+                    Some(FixStyle::Body(f)) if f.anchored() => None,
+                    _ => Some(format!(
+                        "a `fix {}` has no potential energy (only a tether's spring stores one)",
+                        i.style
+                    )),
+                }
+            }
+        }
+    }
+
+    /// The first pair kernel whose forces have no potential energy dmp
+    /// computes (SPH, DEM), as its interaction's name.
+    fn uncomputed_forces(&self) -> Option<String> {
+        self.model
+            .pairs
+            .iter()
+            .find(|p| {
+                matches!(
+                    p.style,
+                    PairStyle::Method(m) if matches!(m.method, Method::Sph(_) | Method::Dem(_))
+                )
+            })
+            .map(|p| {
+                let i = &self.model.interactions[p.interaction as usize];
+                format!("pair {} {}", i.style, i.name)
+            })
+    }
+
+    /// The interactions an `interactions` key names, each with a potential
+    /// energy. A path with `*` keeps the matches that have one; a plain
+    /// path that names one without is refused.
+    fn energy_interactions(&mut self, list: &ast::Property, scope: &Scope) -> Option<Vec<u32>> {
+        let mut out = Vec::new();
+        let mut ok = true;
+        for a in &list.args {
+            let path = match a {
+                ast::Arg::Expr(e) => match &e.kind {
+                    ExprKind::Path(path) => Some(path),
+                    _ => None,
+                },
+                ast::Arg::Range(..) => None,
+            };
+            let Some(path) = path else {
+                let span = match a {
+                    ast::Arg::Expr(e) => e.span,
+                    ast::Arg::Range(_, _, s) => *s,
+                };
+                self.error(catalogue::not_an_interaction_name(span));
+                ok = false;
+                continue;
+            };
+            let Some(found) =
+                self.interactions_at(&path.head, &path.segments, path.span, "record", scope)
+            else {
+                ok = false;
+                continue;
+            };
+            let wild = path
+                .segments
+                .iter()
+                .any(|g| matches!(g, ast::Segment::AnyField(_) | ast::Segment::AnyIndex(_)));
+            let with: Vec<u32> = found
+                .iter()
+                .copied()
+                .filter(|&k| self.no_potential_energy(k).is_none())
+                .collect();
+            if with.is_empty() || (!wild && with.len() < found.len()) {
+                let k = found
+                    .iter()
+                    .copied()
+                    .find(|&k| self.no_potential_energy(k).is_some())
+                    .unwrap_or(found[0]);
+                let why = self.no_potential_energy(k).unwrap_or_default();
+                let name = self.model.interactions[k as usize].name.clone();
+                self.error(catalogue::no_potential_energy(path.span, &name, &why));
+                ok = false;
+                continue;
+            }
+            out.extend(with);
+        }
+        ok.then(|| dedupe(out))
+    }
+
+    /// Every interaction with a potential energy, for a `potential_energy`
+    /// that names none; refused when a kernel's energy is not computed
+    /// (the total would leave it out).
+    fn every_energy_interaction(
+        &mut self,
+        at: crate::syntax::Span,
+        name: &str,
+    ) -> Option<Vec<u32>> {
+        if let Some(kernel) = self.uncomputed_forces() {
+            self.error(catalogue::sensor_energy_not_computed(at, name, &kernel));
+            return None;
+        }
+        let all: Vec<u32> = (0..self.model.interactions.len() as u32)
+            .filter(|&k| self.no_potential_energy(k).is_none())
+            .collect();
+        if all.is_empty() {
+            self.error(catalogue::no_interaction_with_energy(at, name));
+            return None;
+        }
+        Some(all)
+    }
+
+    /// Whether collective quantity `q` can be recorded in this scene (and
+    /// of the selection `of`), after reporting why not.
+    fn collective_applies(&mut self, q: Collective, sensor: &ast::Ident, of: &[u32]) -> bool {
+        let name = q.name();
+        let e = q.entry();
+        if e.thermal && self.model.scene.integrator == Integrator::Overdamped {
+            self.error(catalogue::sensor_needs_inertia(sensor.span, name));
+            return false;
+        }
+        match e.operands {
+            Operands::Box => {
+                let open = self
+                    .model
+                    .scene
+                    .axes
+                    .iter()
+                    .position(|a| a.boundary == Boundary::Open || !(a.hi - a.lo).is_finite());
+                if let Some(k) = open {
+                    self.error(catalogue::sensor_needs_bounded_box(
+                        sensor.span,
+                        name,
+                        ["x", "y", "z"][k],
+                    ));
+                    return false;
+                }
+                let rigid = self
+                    .model
+                    .bonds
+                    .iter()
+                    .find(|b| matches!(b.style, BondStyle::Rigid { .. }));
+                if let Some(b) = rigid {
+                    let n = self.model.interactions[b.interaction as usize].name.clone();
+                    self.error(catalogue::sensor_virial_not_computed(
+                        sensor.span,
+                        name,
+                        &format!("bond rigid {n}"),
+                        "the virial of the constraint forces of rigid bonds is not computed",
+                    ));
+                    return false;
+                }
+                if let Some(kernel) = self.uncomputed_forces() {
+                    self.error(catalogue::sensor_virial_not_computed(
+                        sensor.span,
+                        name,
+                        &kernel,
+                        "the virial of the particle methods' forces is not computed",
+                    ));
+                    return false;
+                }
+            }
+            Operands::System if e.evaluates => {
+                if let Some(kernel) = self.uncomputed_forces() {
+                    self.error(catalogue::sensor_energy_not_computed(
+                        sensor.span,
+                        name,
+                        &kernel,
+                    ));
+                    return false;
+                }
+            }
+            Operands::Of if self.degrees_of_freedom(of) <= 0.0 => {
+                self.error(catalogue::sensor_no_freedom(
+                    sensor.span,
+                    &sensor.name,
+                    name,
+                ));
+                return false;
+            }
+            _ => {}
+        }
+        true
+    }
+
+    /// The degrees of freedom of `of` at the start of the run: D per
+    /// particle that is not frozen and has a mass, less one per rigid bond
+    /// that acts from the start, shared between its moving ends (the
+    /// engine counts the same at every frame).
+    fn degrees_of_freedom(&self, of: &[u32]) -> f64 {
+        let n = self.particles.len();
+        let mut moving: Vec<bool> = (0..n)
+            .map(|i| {
+                let t = &self.types[self.particles.kind[i] as usize];
+                !t.frozen && t.mass > 0.0
+            })
+            .collect();
+        for f in &self.model.fixes {
+            if matches!(f.style, FixStyle::Freeze)
+                && self.model.interactions[f.interaction as usize].active
+            {
+                match &f.on {
+                    Selection::All => moving.iter_mut().for_each(|m| *m = false),
+                    Selection::Members(ms) => ms.iter().for_each(|&i| moving[i as usize] = false),
+                }
+            }
+        }
+        let mut member = vec![false; n];
+        for &i in of {
+            member[i as usize] = true;
+        }
+        let mut dof = self.dim as f64 * of.iter().filter(|&&i| moving[i as usize]).count() as f64;
+        for b in &self.model.bonds {
+            if !matches!(b.style, BondStyle::Rigid { .. })
+                || !self.model.interactions[b.interaction as usize].active
+            {
+                continue;
+            }
+            let (i, j) = (b.i as usize, b.j as usize);
+            let ends = moving[i] as u8 + moving[j] as u8;
+            if ends == 0 {
+                continue;
+            }
+            let share = 1.0 / ends as f64;
+            for p in [i, j] {
+                if moving[p] && member[p] {
+                    dof -= share;
+                }
+            }
+        }
+        dof
     }
 
     /// The sensors a `from` lists, in order.

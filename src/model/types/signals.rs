@@ -3,6 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::*;
+pub use crate::potentials::quantities::collective::{Collective, Operands};
 pub use crate::potentials::quantities::Quantity;
 
 /// What a sensor reads.
@@ -14,6 +15,10 @@ pub enum SensorQuantity {
     /// A registered quantity ([`Quantity::REGISTRY`]), SI.
     #[serde(untagged)]
     Builtin(Quantity),
+    /// A registered quantity of many particles at once
+    /// ([`Collective::REGISTRY`]), SI.
+    #[serde(untagged)]
+    Collective(Collective),
 }
 
 impl SensorQuantity {
@@ -21,6 +26,7 @@ impl SensorQuantity {
     pub fn name(&self) -> &str {
         match self {
             SensorQuantity::Builtin(q) => q.name(),
+            SensorQuantity::Collective(q) => q.name(),
             SensorQuantity::Property(p) => p,
         }
     }
@@ -28,7 +34,19 @@ impl SensorQuantity {
     /// Whether it is a vector (a sensor's `component` applies); a property
     /// is a scalar.
     pub fn vector(&self) -> bool {
-        matches!(self, SensorQuantity::Builtin(q) if q.vector())
+        match self {
+            SensorQuantity::Builtin(q) => q.vector(),
+            SensorQuantity::Collective(q) => q.vector(),
+            SensorQuantity::Property(_) => false,
+        }
+    }
+
+    /// The collective quantity, if it is one.
+    pub fn collective(&self) -> Option<Collective> {
+        match self {
+            SensorQuantity::Collective(q) => Some(*q),
+            _ => None,
+        }
     }
 }
 
@@ -90,8 +108,24 @@ pub struct Sensor {
     pub reduce: Reduce,
     /// Instantaneous frames, or means over each frame's interval.
     pub sample: Sampling,
-    /// Particles read, in channel order.
+    /// Particles read, in channel order (for a collective quantity, the
+    /// selection `of` when it reads one, else empty).
     pub of: Vec<u32>,
+    /// For a collective quantity of two selections (`distance`): the
+    /// particles of `from` and of `to`.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub from: Vec<u32>,
+    /// See `from`.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub to: Vec<u32>,
+    /// For a quantity of interactions (`potential_energy`): the model
+    /// interactions read, in channel order.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub interactions: Vec<u32>,
+    /// For a quantity of the box in 2-D (`pressure`): the thickness of the
+    /// slab its volume is the area times, m (`None`: per area).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub thickness: Option<f64>,
     /// Time of the first frame, s.
     pub start: f64,
     /// Interval between frames, s (> 0).
@@ -110,5 +144,35 @@ impl Sensor {
     /// Total number of values (channels × frames), when the frames are bounded.
     pub fn size(&self) -> Option<usize> {
         self.frames.map(|f| f as usize * self.channels)
+    }
+
+    /// Whether a frame is one value or one vector, not one per particle or
+    /// interaction: reduced, of one particle, or a collective quantity
+    /// other than one per interaction.
+    pub fn one_point(&self) -> bool {
+        match self.quantity.collective() {
+            Some(q) if q.operands() == Operands::Interactions => {
+                self.reduce != Reduce::None || self.interactions.len() == 1
+            }
+            Some(_) => true,
+            None => self.reduce != Reduce::None || self.of.len() == 1,
+        }
+    }
+
+    /// What it reads, for summaries: `12 particles`, `3 interactions`,
+    /// `the box`, `2 and 1 particles` (`from` and `to`).
+    pub fn reads(&self) -> String {
+        let many = |n: usize, what: &str| format!("{n} {what}{}", if n == 1 { "" } else { "s" });
+        match self.quantity.collective().map(Collective::operands) {
+            None | Some(Operands::Of) => many(self.of.len(), "particle"),
+            Some(Operands::FromTo) => format!(
+                "{} and {}",
+                self.from.len(),
+                many(self.to.len(), "particle")
+            ),
+            Some(Operands::Interactions) => many(self.interactions.len(), "interaction"),
+            Some(Operands::Box) => "the box".into(),
+            Some(Operands::System) => "the system".into(),
+        }
     }
 }

@@ -12,7 +12,9 @@
 //! matches on the generated [`Quantity`] enum, so dispatch is static.
 //!
 //! A declared per-particle property (`record temperature`) is not a
-//! registered quantity: the model reads it as its own case.
+//! registered quantity: the model reads it as its own case. Quantities of
+//! many particles at once (a temperature, a pressure, an energy, a
+//! distance between selections) are the second registry, [`collective`].
 //!
 //! Adding a quantity: write `quantities/NAME.rs` with a unit struct
 //! implementing [`PerParticle`], and add one line `Name(name::Name),` to
@@ -20,6 +22,8 @@
 //! [`Particles`] and in the engine's `State::particles`).
 
 use serde::{Deserialize, Serialize};
+
+pub mod collective;
 
 use super::vector::V3;
 use crate::units::Dimension;
