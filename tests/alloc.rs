@@ -160,6 +160,79 @@ sensor ends { record position; of chain[0], chain[7]; every 1 us }
 }
 
 #[test]
+fn stepping_with_every_collective_sensor_does_not_allocate() {
+    // Energies, temperature (with rigid bonds), pressure and distances,
+    // sampled both ways, with pairs, bonds, angles, dihedrals and a tether
+    // whose energies and virial are evaluated at the sampled steps.
+    let mut text = String::from(
+        r#"
+scene s { dimension 3; x -20 um .. 20 um, periodic; y -20 um .. 20 um, periodic; z -20 um .. 20 um, reflect; timestep 0.1 us; steps 400 }
+type bead { mass 1e-11 kg }
+component turn(t = 0) {
+  particle p { at (1 um * cos(t), 1 um * sin(t), 0.5 um * t); type bead; velocity (1 mm/s * cos(3 * t), 0 mm/s, 0 mm/s) }
+}
+for i in 0 .. 8 { place turn(t = 0.9 * i) as chain[i] }
+line pair2 { from (10 um, 10 um, 0 um); to (11 um, 10 um, 0 um); count 2; type bead }
+bond harmonic backbone along chain { k 2e-2 N/m }
+bond rigid rod along pair2
+angle cosine bend along chain { k 1e-16 J }
+dihedral harmonic twist along chain { k 1e-16 J }
+pair soft repel between all { A 1e-17 J; rc 1.5 um; exclude bonded }
+fix tether hold on chain[0] { k 0.01 N/m }
+fix langevin bath { on pair2; temperature 300 K; gamma 1e-9 kg/s }
+"#,
+    );
+    let mut k = 0;
+    for sample in ["instant", "mean"] {
+        for every in ["1 us", "0.3 us"] {
+            for body in [
+                "record potential_energy",
+                "record potential_energy; interactions backbone, twist, hold; reduce sum",
+                "record kinetic_temperature; of all",
+                "record kinetic_temperature; of pair2[0]",
+                "record distance; from chain[0]; to chain[-1]; component all",
+                "record distance; from chain; to pair2",
+            ] {
+                text.push_str(&format!(
+                    "sensor c{k} {{ {body}; sample {sample}; every {every} }}\n"
+                ));
+                k += 1;
+            }
+        }
+    }
+    // A pressure is refused beside a rigid bond: total energy and pressure
+    // in a second scene, the rod made a spring.
+    let src = model::load_str("alloc.dmp", &text).unwrap_or_else(|e| panic!("{:?}", e.1));
+    let m = src
+        .build(&Realization::default())
+        .unwrap_or_else(|d| panic!("{}", src.sources.render(&d, false)));
+    let no_rigid = text.replace(
+        "bond rigid rod along pair2",
+        "bond harmonic rod along pair2 { k 1e-3 N/m }",
+    ) + "sensor e1 { record total_energy; every 1 us }\n\
+           sensor e2 { record total_energy; every 0.3 us; sample mean }\n\
+           sensor p1 { record pressure; every 1 us }\n\
+           sensor p2 { record pressure; every 0.3 us; sample mean }\n";
+    let src2 = model::load_str("alloc.dmp", &no_rigid).unwrap_or_else(|e| panic!("{:?}", e.1));
+    let m2 = src2
+        .build(&Realization::default())
+        .unwrap_or_else(|d| panic!("{}", src2.sources.render(&d, false)));
+    for m in [&m, &m2] {
+        let mut sim = Simulation::new(m).unwrap();
+        for _ in 0..5 {
+            sim.step().unwrap();
+        }
+        let during = allocations_during(|| {
+            while sim.step_index() < m.scene.steps {
+                sim.step().unwrap();
+            }
+        });
+        assert_eq!(during, 0, "{during} allocations");
+        assert!(sim.signals().all(|s| s.frames() >= 40));
+    }
+}
+
+#[test]
 fn writing_trajectory_frames_does_not_allocate() {
     use dmp::io::{dump::Dump, images::Images, vtu::Vtu, xyz::Xyz};
     // A periodic box (image flags), a property column, 3-D.
