@@ -62,18 +62,20 @@ fn mean(x: &[f64]) -> f64 {
 // ---------------------------------------------------------------------
 
 /// Non-interacting beads on a lattice in a box of side 100 um, periodic
-/// along x (and z), between reflecting walls along y, in a Langevin bath at
+/// (in 2-D between reflecting walls along y), in a Langevin bath at
 /// 300 K, with a pressure and a temperature sensor every 2 relaxation times
 /// (m/γ = 10 ms) after 10 of them.
 fn ideal_gas(dim: usize, thickness: &str) -> String {
-    let (z_axis, to, spacing) = if dim == 3 {
+    // 2-D between walls along y, 3-D periodic on every axis.
+    let (y_axis, z_axis, to, spacing) = if dim == 3 {
         (
+            "periodic",
             "z 0 um .. 100 um, periodic",
             "(95 um, 95 um, 95 um)",
             "16 um",
         )
     } else {
-        ("", "(95 um, 95 um)", "7 um")
+        ("reflect", "", "(95 um, 95 um)", "7 um")
     };
     let from = if dim == 3 {
         "(1 um, 1 um, 1 um)"
@@ -81,7 +83,7 @@ fn ideal_gas(dim: usize, thickness: &str) -> String {
         "(1 um, 1 um)"
     };
     format!(
-        "scene gas {{ dimension {dim}; x 0 um .. 100 um, periodic; y 0 um .. 100 um, reflect; {z_axis}\n\
+        "scene gas {{ dimension {dim}; x 0 um .. 100 um, periodic; y 0 um .. 100 um, {y_axis}; {z_axis}\n\
            timestep 0.1 ms; steps 100000 }}\n\
          type bead {{ mass 1e-11 kg; radius 0.1 um }}\n\
          rect gas {{ from {from}; to {to}; spacing {spacing}; type bead }}\n\
@@ -126,7 +128,12 @@ fn an_ideal_gas_has_pv_equal_to_nkt() {
         let sigma = (2.0 / (dim as f64 * n * p.len() as f64)).sqrt();
         let z = (ratio - 1.0) / sigma;
         println!(
-            "ideal gas {dim}-D {thickness}: N = {n}, {} frames: <P> V / (N k_B T) = {ratio:.5} (σ = {sigma:.5}, {z:+.2} σ)",
+            "ideal gas {dim}-D{}: N = {n}, {} frames: <P> V / (N k_B T) = {ratio:.5} (σ = {sigma:.5}, {z:+.2} σ)",
+            if thickness.is_empty() {
+                String::new()
+            } else {
+                format!(" ({})", thickness.trim_end_matches(';'))
+            },
             p.len()
         );
         assert!(z.abs() < 4.0, "{ratio} is {z} σ from 1");
