@@ -182,15 +182,7 @@ impl Simulation {
         let recorders = model
             .sensors
             .iter()
-            .map(|s| {
-                Recorder::new(
-                    s,
-                    model.scene.dimension,
-                    model.scene.timestep,
-                    model.scene.steps,
-                    &property_names,
-                )
-            })
+            .map(|s| Recorder::new(s, model, &property_names))
             .collect();
         // The innermost (longest) group path of each particle.
         let mut particle_paths = vec![String::new(); n];
@@ -247,7 +239,7 @@ impl Simulation {
         sim.apply_drives()?;
         sim.nl
             .build(&sim.state.pos, &sim.state.frozen, &sim.topo, &sim.geom);
-        sim.compute_forces(false);
+        sim.compute_forces(sim.energy_due(0));
         sim.record()?;
         Ok(sim)
     }
@@ -336,6 +328,13 @@ impl Simulation {
         )
     }
 
+    /// Whether the force evaluation of step `n` must give the energies
+    /// and the virial: a sensor that reads them samples that step.
+    #[inline]
+    fn energy_due(&self, n: u64) -> bool {
+        self.recorders.iter().any(|r| r.evaluates_at(n))
+    }
+
     /// Evaluate the forces; with `energy`, also the potential energies.
     fn compute_forces(&mut self, energy: bool) {
         let with_drag = self.integrator.drag_as_force();
@@ -352,8 +351,17 @@ impl Simulation {
 
     fn record(&mut self) -> Result<(), EngineError> {
         let t = self.time();
+        let frame = sensors::Frame {
+            state: &self.state,
+            geom: &self.geom,
+            dim: self.dim,
+            energy_of: &self.forces.energy_of,
+            virial: self.forces.virial,
+            rods: &self.rigid.rods,
+            active: &self.active,
+        };
         for r in &mut self.recorders {
-            r.observe(self.step, &self.state, &self.geom, t, self.dim)?;
+            r.observe(self.step, &frame, t)?;
         }
         // A policy is rewarded for its last action before it acts again.
         for k in 0..self.networks.len() {
@@ -565,7 +573,7 @@ impl Simulation {
             self.nl
                 .build(&self.state.pos, &self.state.frozen, &self.topo, &self.geom);
         }
-        self.compute_forces(false);
+        self.compute_forces(self.energy_due(next));
         // 6. Finish the step: the second half kick and RATTLE. The baths'
         // noise of this half counts the step reached.
         let phase = Phase {
