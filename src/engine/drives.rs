@@ -196,14 +196,12 @@ fn compile(
     };
     for &id in &d.targets {
         let kind = model.interactions[id as usize].kind;
-        let mut found = false;
         let mut add = |term: Term, params: &'static [Param], flat: Vec<f64>| {
             declared = Some(params[d.param as usize]);
             slots.push(Slot {
                 term,
                 values: Values::from_flat(params, &flat),
             });
-            found = true;
         };
         match kind {
             InteractionKind::Pair => {
@@ -275,7 +273,6 @@ fn compile(
                 }
             }
         }
-        let _ = found;
     }
     let Some(declared) = declared else {
         return Err(refuse(

@@ -3,6 +3,7 @@
 
 mod angle;
 mod bond;
+mod collective;
 mod dihedral;
 mod drive;
 mod experiment;
