@@ -349,6 +349,7 @@ switch spring on when ctl.out[1] <= 0.9
         restart_losses: vec![],
         kept_start: 0,
         provenance: None,
+        policy: None,
     };
     let mut sim = Simulation::new(&m).unwrap();
     sim.attach(&m, trained).unwrap();
@@ -402,6 +403,7 @@ drive push.force = (-F0 * ctl.out, 0 N)
         restart_losses: vec![],
         kept_start: 0,
         provenance: None,
+        policy: None,
     };
     let reward = LiveExpr {
         ops: vec![

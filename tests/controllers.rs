@@ -37,6 +37,7 @@ fn linear(name: &str, w: &[f64]) -> Trained {
         restart_losses: vec![],
         kept_start: 0,
         provenance: None,
+        policy: None,
     }
 }
 

@@ -51,10 +51,13 @@ pub fn run(a: EnsembleArgs) -> ExitCode {
             return ExitCode::from(1);
         }
     };
+    let learns = nominal.experiments.is_empty() && !nominal.learning.is_empty();
     let name = nominal
         .experiments
         .first()
-        .map_or("experiment".to_string(), |e| e.name.clone());
+        .map(|e| e.name.clone())
+        .or_else(|| nominal.learning.first().map(|l| l.name.clone()))
+        .unwrap_or_else(|| "experiment".to_string());
     let out = a
         .out
         .clone()
@@ -85,13 +88,29 @@ pub fn run(a: EnsembleArgs) -> ExitCode {
     let bar = show.then(|| {
         let b = indicatif::ProgressBar::new(0);
         b.set_style(
-            indicatif::ProgressStyle::with_template(
-                "{spinner} {wide_bar} {pos}/{len} runs  eta {eta}",
-            )
+            indicatif::ProgressStyle::with_template(if learns {
+                "{spinner} {wide_bar} {pos}/{len} episodes  eta {eta}"
+            } else {
+                "{spinner} {wide_bar} {pos}/{len} runs  eta {eta}"
+            })
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
         );
         b
     });
+    if learns {
+        let result = pool.install(|| {
+            experiment::learning::run(&src, &opts, |done, total| {
+                if let Some(b) = &bar {
+                    b.set_length(total as u64);
+                    b.set_position(done as u64);
+                }
+            })
+        });
+        if let Some(b) = bar {
+            b.finish_and_clear();
+        }
+        return super::learn::finish(result, &out);
+    }
     let result = pool.install(|| {
         experiment::run(&src, &opts, |done, total| {
             if let Some(b) = &bar {

@@ -6,6 +6,7 @@ mod check;
 mod ensemble;
 mod export;
 mod import;
+mod learn;
 mod run;
 
 use std::io::IsTerminal;

@@ -364,11 +364,11 @@ impl Simulation {
         for r in &mut self.recorders {
             r.observe(self.step, &frame, t)?;
         }
-        // A policy is rewarded for its last action before it acts again.
+        // A policy is rewarded for its last action before it acts again
+        // (before its first, the reward's `change`s take their start).
         for k in 0..self.networks.len() {
             let w = &self.networks[k];
-            if w.fires > 0
-                && w.acting.is_some()
+            if w.acting.is_some()
                 && w.due(self.step, &self.recorders)
                 && self.step < self.total_steps
             {
@@ -383,7 +383,7 @@ impl Simulation {
             if !b.due(self.step, &self.recorders) || (last && b.acting.is_some()) {
                 continue;
             }
-            b.fire_on(&self.recorders, self.step);
+            b.fire_on(&self.recorders, self.step, t);
             for (targets, on) in b.held() {
                 for &t in targets {
                     changed |= self.active[t as usize] != on;
@@ -447,7 +447,13 @@ impl Simulation {
         model: &Model,
         trained: crate::neural::Trained,
     ) -> Result<(), EngineError> {
-        self.networks.push(WiredNetwork::new(model, trained)?);
+        let policy = trained.policy.clone();
+        let mut w = WiredNetwork::new(model, trained)?;
+        // A learnt policy acts with its distribution's mode.
+        if let Some(dist) = policy {
+            w.act(network::Acting::new(dist, 0, false, None), self.total_steps)?;
+        }
+        self.networks.push(w);
         Ok(())
     }
 

@@ -8,7 +8,7 @@
 //! the physics from the next force evaluation on. Firing allocates nothing:
 //! the input and the activations live in buffers sized when it is wired.
 
-use rand::SeedableRng;
+use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use crate::model::Compare;
@@ -33,24 +33,45 @@ pub(super) struct NeuronSwitch {
     pub on: bool,
 }
 
+/// Where a policy's actions come from.
+#[derive(Debug, Clone)]
+pub enum ActionSource {
+    /// The network: actions drawn from its distribution (training) or its
+    /// mode (evaluation).
+    Policy {
+        /// Draw (true) or take the mode.
+        explore: bool,
+    },
+    /// A baseline: every action 0.
+    Zero,
+    /// A baseline: actions drawn without reading the network (on or off
+    /// with probability ½, or normal about 0 with the distribution's σ).
+    Random,
+    /// A baseline: each action an expression of the time and the sensors.
+    Exprs(Vec<LiveExpr>),
+}
+
 /// A policy acting through a network: its outputs parametrise the
 /// distribution its actions are drawn from (or whose mode they take), the
 /// actions replace the output layer's values (so that switches and drives
-/// read them), and the episode is recorded for training.
+/// read them), and the episode is recorded for training. A baseline acts
+/// in its place through the same outputs.
 #[derive(Debug, Clone)]
 pub struct Acting {
     /// How outputs become actions.
     pub dist: ActionDistribution,
-    /// Draw actions (training) or take the mode (evaluation).
-    pub explore: bool,
+    /// Where the actions come from.
+    pub source: ActionSource,
     /// The draws, from the episode's seed.
     rng: ChaCha8Rng,
     /// The reward, read at each control step for the action before it and
     /// at the episode's end.
     pub(super) reward: Option<LiveExpr>,
+    /// The memory of the reward's `change(…)`s.
+    pub(super) memory: Vec<f64>,
     /// What the policy did.
     pub episode: Episode,
-    /// Stack of the reward's evaluation.
+    /// Stack of the reward's (and a baseline's actions') evaluation.
     pub(super) stack: Vec<f64>,
     action: Vec<f64>,
 }
@@ -64,16 +85,67 @@ impl Acting {
         explore: bool,
         reward: Option<LiveExpr>,
     ) -> Acting {
+        Acting::with_source(dist, ActionSource::Policy { explore }, seed, reward)
+    }
+
+    /// Actions from `source` (a baseline, or the policy), rewarded by
+    /// `reward`; `dist` says how the network's outputs would be read.
+    pub fn with_source(
+        dist: ActionDistribution,
+        source: ActionSource,
+        seed: u64,
+        reward: Option<LiveExpr>,
+    ) -> Acting {
         let depth = reward.as_ref().map_or(0, |r| r.depth);
+        let depth = match &source {
+            ActionSource::Exprs(v) => v.iter().map(|e| e.depth).fold(depth, usize::max),
+            _ => depth,
+        };
+        let slots = reward.as_ref().map_or(0, |r| r.slots());
         Acting {
             dist,
-            explore,
+            source,
             rng: ChaCha8Rng::seed_from_u64(seed),
             reward,
+            memory: vec![f64::NAN; slots],
             episode: Episode::default(),
             stack: Vec::with_capacity(depth),
             action: Vec::new(),
         }
+    }
+
+    /// Choose the actions for the network output `out` at `time`; their
+    /// log-probability under the policy.
+    fn choose(&mut self, out: &[f64], time: f64, recorders: &[Recorder]) -> f64 {
+        match &self.source {
+            ActionSource::Policy { explore: true } => {
+                return self.dist.sample(out, &mut self.rng, &mut self.action)
+            }
+            ActionSource::Policy { explore: false } => self.dist.mode(out, &mut self.action),
+            ActionSource::Zero => self.action.fill(0.0),
+            ActionSource::Random => match &self.dist {
+                ActionDistribution::Bernoulli => {
+                    for a in self.action.iter_mut() {
+                        *a = f64::from(self.rng.random::<f64>() < 0.5);
+                    }
+                }
+                ActionDistribution::Gaussian { log_std } => {
+                    for (k, a) in self.action.iter_mut().enumerate() {
+                        *a = log_std[k].exp()
+                            * crate::neural::policy::standard_normal(&mut self.rng);
+                    }
+                }
+            },
+            ActionSource::Exprs(exprs) => {
+                let sensor = |s: u32, c: u32| recorders[s as usize].latest(c as usize);
+                for (k, e) in exprs.iter().enumerate() {
+                    self.action[k] = e
+                        .eval(time, |_, _, _| None, sensor, &mut self.stack)
+                        .unwrap_or(0.0);
+                }
+            }
+        }
+        self.dist.log_prob(out, &self.action)
     }
 }
 
@@ -267,7 +339,7 @@ impl WiredNetwork {
 
     /// Fire on the sensors' recordings at `step`; the indices into
     /// `switches` whose condition holds are left in `held`.
-    pub(super) fn fire_on(&mut self, recorders: &[Recorder], step: u64) {
+    pub(super) fn fire_on(&mut self, recorders: &[Recorder], step: u64, time: f64) {
         self.gather(recorders);
         self.trained
             .inputs
@@ -277,13 +349,7 @@ impl WiredNetwork {
             .forward_into(&self.scaled, &mut self.activations);
         if let Some(a) = &mut self.acting {
             let out = self.activations.len() - 1;
-            let logp = if a.explore {
-                a.dist
-                    .sample(&self.activations[out], &mut a.rng, &mut a.action)
-            } else {
-                a.dist.mode(&self.activations[out], &mut a.action);
-                a.dist.log_prob(&self.activations[out], &a.action)
-            };
+            let logp = a.choose(&self.activations[out], time, recorders);
             let e = &mut a.episode;
             e.obs.extend_from_slice(&self.scaled);
             e.actions.extend_from_slice(&a.action);

@@ -2,9 +2,10 @@
 //! particle, component) is a pure function of those four, so thermal noise
 //! is the same whatever the thread count and whatever else the run draws.
 
-/// SplitMix64's finaliser: a bijective mix of 64 bits.
+/// SplitMix64's finaliser: a bijective mix of 64 bits (also how seeds of
+/// other streams, such as a policy's draws, are derived).
 #[inline]
-fn mix(mut z: u64) -> u64 {
+pub fn mix(mut z: u64) -> u64 {
     z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
     z ^ (z >> 31)

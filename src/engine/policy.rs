@@ -9,13 +9,16 @@ use super::Simulation;
 
 impl Simulation {
     /// Read network `k`'s reward now, for its policy's last action (NaN
-    /// while a neuron or sensor it reads has no value yet).
+    /// while a neuron or sensor it reads has no value yet); before its
+    /// first action, only to start the reward's `change`s from now.
     pub(super) fn reward(&mut self, k: usize) {
+        let acted = self.networks[k].fires > 0;
         let Some(a) = self.networks[k].acting.as_mut() else {
             return;
         };
         // Moved out for the evaluation, which reads every network.
         let mut stack = std::mem::take(&mut a.stack);
+        let mut memory = std::mem::take(&mut a.memory);
         let t = self.time();
         let (networks, recorders) = (&self.networks, &self.recorders);
         let neuron = |net: u32, layer: u32, n: u32| {
@@ -29,10 +32,14 @@ impl Simulation {
             .acting
             .as_ref()
             .and_then(|a| a.reward.as_ref())
-            .map(|e| e.eval(t, neuron, sensor, &mut stack).unwrap_or(f64::NAN));
+            .map(|e| {
+                e.eval_with(t, neuron, sensor, &mut stack, &mut memory)
+                    .unwrap_or(f64::NAN)
+            });
         if let Some(a) = self.networks[k].acting.as_mut() {
             a.stack = stack;
-            if let Some(r) = r {
+            a.memory = memory;
+            if let (Some(r), true) = (r, acted) {
                 a.episode.rewards.push(r);
             }
         }

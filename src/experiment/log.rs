@@ -5,10 +5,28 @@ use std::io::Write;
 use std::path::Path;
 use std::sync::Mutex;
 
+use serde::de::DeserializeOwned;
 use serde::Serialize;
 
 use super::{EnsembleError, RunResult};
 use crate::provenance::Provenance;
+
+/// A row of a durable log: what made it, and its index.
+pub(super) trait Row: Serialize + DeserializeOwned {
+    /// What it was made from.
+    fn provenance(&self) -> &Provenance;
+    /// Its index (a run's, an episode's).
+    fn index(&self) -> u64;
+}
+
+impl Row for RunResult {
+    fn provenance(&self) -> &Provenance {
+        &self.provenance
+    }
+    fn index(&self) -> u64 {
+        self.run
+    }
+}
 
 /// What `--resume` made of the log.
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
@@ -65,13 +83,13 @@ fn lines(ls: &[usize]) -> String {
 /// that cannot be read or do not fit are redone. The log is rewritten with
 /// the kept rows only, so that the next row starts on a line of its own and
 /// the dropped ones are not met again.
-pub(super) fn read_log(
+pub(super) fn read_log<T: Row>(
     path: &Path,
     now: &Provenance,
-    fits: impl Fn(&RunResult) -> bool,
+    fits: impl Fn(&T) -> bool,
     needed: usize,
-) -> Result<(Vec<Option<RunResult>>, Resumed), EnsembleError> {
-    let mut done: Vec<Option<RunResult>> = vec![None; needed];
+) -> Result<(Vec<Option<T>>, Resumed), EnsembleError> {
+    let mut done: Vec<Option<T>> = (0..needed).map(|_| None).collect();
     let mut resumed = Resumed::default();
     let bytes = match std::fs::read(path) {
         Ok(b) => b,
@@ -93,17 +111,17 @@ pub(super) fn read_log(
         let row = (!last)
             .then(|| std::str::from_utf8(seg).ok())
             .flatten()
-            .and_then(|t| serde_json::from_str::<RunResult>(t).ok());
+            .and_then(|t| serde_json::from_str::<T>(t).ok());
         let Some(r) = row else {
             resumed.redone_lines.push(line);
             continue;
         };
-        if let Some(d) = now.difference(&r.provenance) {
+        if let Some(d) = now.difference(r.provenance()) {
             foreign.push(line);
             why.get_or_insert(d);
             continue;
         }
-        let k = r.run as usize;
+        let k = r.index() as usize;
         if k < needed && fits(&r) {
             // A later row of the same run (a validation run redone with a
             // new network) replaces the earlier.
@@ -152,9 +170,9 @@ impl Log {
         self.file.lock().map_or(0, |g| g.1)
     }
 
-    pub fn append(
+    pub fn append<T: Serialize>(
         &self,
-        r: &RunResult,
+        r: &T,
         progress: &(impl Fn(usize, usize) + Sync),
     ) -> std::io::Result<()> {
         let mut line = serde_json::to_string(r).map_err(std::io::Error::other)?;

@@ -13,6 +13,7 @@
 //! by counts ([`crate::neural::schedule`]), so the report depends only on
 //! the runs' results, never on `--jobs` or the order runs finish in.
 
+pub mod learning;
 mod log;
 pub mod report;
 mod schedule;
@@ -284,7 +285,9 @@ fn run_locked(
     let (mut done, resumed) = read_log(
         &log_path,
         &provenance,
-        |r| r.fingerprint.len() == input && r.population == pops[r.run as usize % pops.len()],
+        |r: &RunResult| {
+            r.fingerprint.len() == input && r.population == pops[r.run as usize % pops.len()]
+        },
         needed,
     )?;
     let reused = resumed.kept;

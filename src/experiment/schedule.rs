@@ -3,7 +3,7 @@
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 
-use super::{EnsembleError, RunResult};
+use super::EnsembleError;
 use crate::interrupt;
 
 /// Run `f` on every index of `todo` on the worker threads, handing out the
@@ -11,10 +11,10 @@ use crate::interrupt;
 /// trainer's stages can start while later runs still simulate (rayon's
 /// `par_iter` would split the range in halves). The results come back in
 /// no particular order; the first error stops the hand-out.
-pub(super) fn in_order(
+pub(super) fn in_order<T: Send>(
     todo: &[u64],
-    f: impl Fn(u64) -> Result<RunResult, EnsembleError> + Sync,
-) -> Result<Vec<RunResult>, EnsembleError> {
+    f: impl Fn(u64) -> Result<T, EnsembleError> + Sync,
+) -> Result<Vec<T>, EnsembleError> {
     let next = AtomicUsize::new(0);
     let out = Mutex::new(Vec::with_capacity(todo.len()));
     let failed: Mutex<Option<EnsembleError>> = Mutex::new(None);

@@ -32,17 +32,17 @@ pub fn network_hash(t: &Trained) -> String {
     format!("{:016x}", crate::model::fnv1a(&bytes))
 }
 
-/// The model of run `run` of `population`.
+/// The model of run `run` (of `population`, if the experiment has them).
 pub fn model(
     src: &SceneSource,
     seed: Option<u64>,
     run: u64,
-    population: &str,
+    population: Option<&str>,
 ) -> Result<Model, EnsembleError> {
     let r = Realization {
         seed,
         run_index: Some(run),
-        population: Some(population.to_string()),
+        population: population.map(str::to_string),
     };
     src.build(&r).map_err(|d| EnsembleError::Run {
         run,
@@ -70,7 +70,7 @@ pub fn simulate(
     network: Option<(&Trained, &str)>,
     mut each: impl FnMut(&Model, &Simulation),
 ) -> Result<RunResult, EnsembleError> {
-    let m = model(src, seed, run, population)?;
+    let m = model(src, seed, run, Some(population))?;
     let e = &m.experiments[0];
     let net = &m.networks[e.network as usize];
     // The model checks that an experiment's network reads one sensor.

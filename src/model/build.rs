@@ -97,11 +97,16 @@ pub(super) struct Builder<'a> {
     /// Name spans of the networks and experiments built, parallel to the model's lists.
     pub network_spans: Vec<Span>,
     pub experiment_spans: Vec<Span>,
+    /// The same, of the reinforcement-learning experiments.
+    pub learning_spans: Vec<Span>,
     /// Full names of every sensor declared, built or not: a reference to one
     /// that failed to build is no new error.
     pub declared_sensors: std::collections::HashSet<String>,
     /// Groups made by `ring`: `along` them closes the loop.
     pub rings: std::collections::HashSet<Vec<Key>>,
+    /// While a reward is compiled: the memory slots its `change(…)`s took
+    /// so far; `None` elsewhere, where `change` is refused.
+    pub change_slots: Option<u32>,
     pub model: Model,
 }
 
@@ -128,8 +133,10 @@ impl<'a> Builder<'a> {
             interaction_set: Default::default(),
             network_spans: vec![],
             experiment_spans: vec![],
+            learning_spans: vec![],
             declared_sensors: Default::default(),
             rings: Default::default(),
+            change_slots: None,
             model: Model {
                 scene: Scene {
                     name: String::new(),
@@ -165,6 +172,7 @@ impl<'a> Builder<'a> {
                 stops: vec![],
                 transitions: vec![],
                 experiments: vec![],
+                learning: vec![],
             },
         }
     }

@@ -81,6 +81,46 @@ pub(super) mod keys {
         "population",
         "training",
         "outcome",
+        // Read to say that they belong to reinforcement learning.
+        "episodes",
+        "evaluate",
+        "baseline",
+    ];
+    /// An experiment with `reward`: reinforcement learning.
+    pub const LEARNING: &[&str] = &[
+        "network",
+        "reward",
+        "episodes",
+        "evaluate",
+        "baseline",
+        "training",
+        // Read to say that they belong to a supervised experiment.
+        "runs",
+        "train",
+        "validate",
+        "target",
+        "normalize",
+        "population",
+        "outcome",
+    ];
+    pub const BASELINE: &[&str] = &["action"];
+    pub const RL_TRAINING: &[&str] = &[
+        "method",
+        "actions",
+        "spread",
+        "batch",
+        "epochs",
+        "learning_rate",
+        "gamma",
+        "lambda",
+        "clip",
+        "value",
+        "entropy",
+        // Read to say that they belong to supervised training.
+        "optimizer",
+        "momentum",
+        "loss",
+        "restarts",
     ];
     pub const OUTCOME: &[&str] = &["of", "region"];
     pub const REGION: &[&str] = &["x", "y", "z", "value"];
@@ -93,6 +133,15 @@ pub(super) mod keys {
         "optimizer",
         "loss",
         "restarts",
+        // Read to say that they belong to reinforcement learning.
+        "method",
+        "actions",
+        "spread",
+        "gamma",
+        "lambda",
+        "clip",
+        "value",
+        "entropy",
     ];
 }
 
@@ -200,6 +249,21 @@ impl<'a> Props<'a> {
         out
     }
 
+    /// Every property `key` (a key that may be written several times).
+    pub fn all(&mut self, key: &'static str) -> Vec<&'a Property> {
+        debug_assert!(self.known.contains(&key));
+        let mut out = vec![];
+        for (i, e) in self.body.entries.iter().enumerate() {
+            if let Entry::Property(p) = e {
+                if p.key.name == key {
+                    self.used[i] = true;
+                    out.push(p);
+                }
+            }
+        }
+        out
+    }
+
     /// All nested blocks of this kind.
     pub fn blocks(&mut self, kind: &'static str) -> Vec<&'a Block> {
         debug_assert!(self.known.contains(&kind));
@@ -284,6 +348,7 @@ impl<'a> Props<'a> {
 /// takes values.
 const BLOCKS: &[&str] = &[
     "layer",
+    "baseline",
     "population",
     "training",
     "outcome",

@@ -9,6 +9,7 @@
 //! normalisation of inputs and targets fitted on the training set, and the
 //! hash of the scene it was trained on.
 
+pub mod learner;
 pub mod mlp;
 pub mod normalize;
 pub mod optim;
@@ -70,6 +71,11 @@ pub struct Trained {
     /// What it was trained from (set by `dmp ensemble`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub provenance: Option<crate::provenance::Provenance>,
+    /// A policy learnt by reinforcement: how its outputs become actions.
+    /// A run then acts with the distribution's mode (μ, or on where
+    /// p > ½), as the evaluation episodes did.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub policy: Option<policy::ActionDistribution>,
 }
 
 impl Trained {

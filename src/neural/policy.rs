@@ -185,6 +185,34 @@ impl Policy {
         self.net.backward(acts, &dy, n, &mut g.net);
     }
 
+    /// Add `weight` · ∇H / `n` to `g`, H the entropy of the action
+    /// distribution at the forward pass `acts` ([`Self::entropy`]).
+    pub fn add_entropy_grad(&self, acts: &[Vec<f64>], weight: f64, n: f64, g: &mut PolicyGrads) {
+        match &self.dist {
+            // H = Σ log σ_k + const: ∂H/∂ log σ_k = 1, and μ does not enter.
+            ActionDistribution::Gaussian { .. } => {
+                for d in g.log_std.iter_mut() {
+                    *d += weight / n;
+                }
+            }
+            ActionDistribution::Bernoulli => {
+                let out = &acts[acts.len() - 1];
+                let dy: Vec<f64> = out
+                    .iter()
+                    .map(|&p| {
+                        if p <= P_MIN || p >= 1.0 - P_MIN {
+                            0.0
+                        } else {
+                            // ∂/∂p of −p ln p − (1 − p) ln(1 − p).
+                            weight * ((1.0 - p) / p).ln()
+                        }
+                    })
+                    .collect();
+                self.net.backward(acts, &dy, n, &mut g.net);
+            }
+        }
+    }
+
     /// The entropy of the action distribution at the last forward pass
     /// `acts`, nats.
     pub fn entropy(&self, acts: &[Vec<f64>]) -> f64 {
@@ -308,6 +336,55 @@ mod tests {
                 "{:?}: relative gradient error {worst:e}",
                 p.dist
             );
+        }
+    }
+
+    #[test]
+    fn entropy_gradients_match_finite_differences() {
+        let mut rng = ChaCha8Rng::seed_from_u64(12);
+        for p in policies() {
+            let xs: Vec<Vec<f64>> = (0..5)
+                .map(|_| (0..4).map(|_| rng.random_range(-1.0..1.0)).collect())
+                .collect();
+            let total = |q: &Policy| {
+                let mut acts = Vec::new();
+                xs.iter()
+                    .map(|x| {
+                        q.net.forward_into(x, &mut acts);
+                        q.entropy(&acts)
+                    })
+                    .sum::<f64>()
+            };
+            let mut g = p.zero_grads();
+            let mut acts = Vec::new();
+            for x in &xs {
+                p.net.forward_into(x, &mut acts);
+                p.add_entropy_grad(&acts, 1.0, 1.0, &mut g);
+            }
+            let h = 1e-6;
+            let mut worst = 0.0f64;
+            for l in 0..p.net.weights.len() {
+                for k in 0..p.net.weights[l].len() {
+                    let (mut a, mut b) = (p.clone(), p.clone());
+                    a.net.weights[l][k] += h;
+                    b.net.weights[l][k] -= h;
+                    let fd = (total(&a) - total(&b)) / (2.0 * h);
+                    worst = worst.max((fd - g.net.weights[l][k]).abs() / fd.abs().max(1e-4));
+                }
+            }
+            if let ActionDistribution::Gaussian { log_std } = &p.dist {
+                for k in 0..log_std.len() {
+                    let (mut a, mut b) = (p.clone(), p.clone());
+                    for (q, d) in [(&mut a, h), (&mut b, -h)] {
+                        if let ActionDistribution::Gaussian { log_std } = &mut q.dist {
+                            log_std[k] += d;
+                        }
+                    }
+                    let fd = (total(&a) - total(&b)) / (2.0 * h);
+                    worst = worst.max((fd - g.log_std[k]).abs() / fd.abs().max(1e-4));
+                }
+            }
+            assert!(worst < 1e-5, "{:?}: relative error {worst:e}", p.dist);
         }
     }
 

@@ -25,7 +25,7 @@ use crate::model::Optimizer;
 /// observation (the network's normalised input), its action, the
 /// log-probability of the action, and the reward read at the next control
 /// step (or at the episode's end) for it.
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Episode {
     /// Values per observation.
     pub obs_size: usize,

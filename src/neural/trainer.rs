@@ -189,6 +189,7 @@ impl Trainer {
             targets: self.targets,
             loss_history: best.history,
             provenance: None,
+            policy: None,
             restart_losses: if restart_losses.len() > 1 {
                 restart_losses
             } else {

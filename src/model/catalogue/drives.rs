@@ -147,3 +147,15 @@ pub(in crate::model) fn negative_hold(span: Span) -> Diagnostic {
     .label("negative")
     .help("write a time ≥ 0, or leave `for` out to stop as soon as it holds")
 }
+
+/// `change(…)` outside an experiment's `reward`, the one expression read
+/// once per control step.
+pub(in crate::model) fn change_outside_reward(span: Span) -> Diagnostic {
+    Diagnostic::new(
+        Code::ValueKind,
+        span,
+        "`change` is read only in an experiment's `reward`",
+    )
+    .label("no previous value here")
+    .help("`change(x)` is x minus its value at the previous control step; elsewhere, read the value itself or record it with a sensor")
+}

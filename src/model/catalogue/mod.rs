@@ -25,6 +25,7 @@
 mod drives;
 mod experiments;
 mod interactions;
+mod learning;
 mod methods;
 mod names;
 mod networks;
@@ -40,6 +41,7 @@ mod values;
 pub(in crate::model) use drives::*;
 pub(in crate::model) use experiments::*;
 pub(in crate::model) use interactions::*;
+pub(in crate::model) use learning::*;
 pub(in crate::model) use methods::*;
 pub(in crate::model) use names::*;
 pub(in crate::model) use networks::*;

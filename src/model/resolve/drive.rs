@@ -187,7 +187,9 @@ impl<'a> Builder<'a> {
                 }
                 None => true,
             },
-            ExprKind::Call { args, .. } => args.iter().any(|a| self.is_live(&a.value, scope)),
+            ExprKind::Call { name, args } => {
+                name.name == "change" || args.iter().any(|a| self.is_live(&a.value, scope))
+            }
             ExprKind::Vector(items) => items.iter().any(|x| self.is_live(x, scope)),
             ExprKind::Neg(x) => self.is_live(x, scope),
             ExprKind::Binary { lhs, rhs, .. } => {
@@ -298,7 +300,20 @@ impl<'a> Builder<'a> {
                     return None;
                 }
                 let f = name.name.as_str();
-                if let Some(g) = Fn1::named(f) {
+                if f == "change" {
+                    let Some(slot) = self.change_slots else {
+                        self.error(catalogue::change_outside_reward(name.span));
+                        return None;
+                    };
+                    if args.len() != 1 {
+                        self.error(catalogue::function_arity(e.span, f, 1, args.len()));
+                        return None;
+                    }
+                    let d = self.live(&args[0].value, scope, ops)?;
+                    self.change_slots = Some(slot + 1);
+                    ops.push(LiveOp::Change { slot });
+                    Some(d)
+                } else if let Some(g) = Fn1::named(f) {
                     if args.len() != 1 {
                         self.error(catalogue::function_arity(e.span, f, 1, args.len()));
                         return None;
@@ -472,7 +487,7 @@ pub(in crate::model) fn depth(ops: &[LiveOp]) -> usize {
             LiveOp::Const { .. } | LiveOp::Time | LiveOp::Neuron { .. } | LiveOp::Sensor { .. } => {
                 now += 1
             }
-            LiveOp::Neg | LiveOp::Pow { .. } | LiveOp::Call1 { .. } => {}
+            LiveOp::Neg | LiveOp::Pow { .. } | LiveOp::Call1 { .. } | LiveOp::Change { .. } => {}
             _ => now = now.saturating_sub(1),
         }
         most = most.max(now);

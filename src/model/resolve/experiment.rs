@@ -11,7 +11,23 @@ use super::super::types::*;
 
 impl<'a> Builder<'a> {
     pub(in crate::model) fn experiment(&mut self, x: &'a ast::Named, scope: &Scope) {
+        let learns = x
+            .body
+            .entries
+            .iter()
+            .any(|e| matches!(e, ast::Entry::Property(p) if p.key.name == "reward"));
+        if learns {
+            return self.learning(x, scope);
+        }
         let mut p = Props::new(&x.body, "experiment", keys::EXPERIMENT);
+        for key in ["episodes", "evaluate", "baseline"] {
+            for q in p.all(key) {
+                self.error(catalogue::learning_key(q.key.span, key));
+            }
+            for b in p.blocks(key) {
+                self.error(catalogue::learning_key(b.kind.span, key));
+            }
+        }
         let runs = p
             .require(self, "runs", "300")
             .and_then(|r| self.prop_count(r, 1, 10_000_000, scope));
@@ -49,35 +65,7 @@ impl<'a> Builder<'a> {
             },
             None => Normalize::MinMax,
         };
-        let network = match p.get(self, "network") {
-            Some(n) => {
-                let e = self.one_arg(n);
-                e.and_then(|e| {
-                    let text = super::super::params::source_text(self.sources, e.span);
-                    match self.model.networks.iter().position(|n| n.name == text) {
-                        Some(i) => Some(i as u32),
-                        None => {
-                            let names: Vec<&str> = self
-                                .model
-                                .networks
-                                .iter()
-                                .map(|n| n.name.as_str())
-                                .collect();
-                            let help = did_you_mean(&text, names.iter().copied(), || {
-                                "declare it with `network NAME { … }`".into()
-                            });
-                            self.error(catalogue::unknown_network(e.span, &text, help));
-                            None
-                        }
-                    }
-                })
-            }
-            None if self.model.networks.len() == 1 => Some(0),
-            None => {
-                self.error(catalogue::experiment_without_network(x.name.span));
-                None
-            }
-        };
+        let network = self.experiment_network(&mut p, x);
         // Supervised training reads one fingerprint per run: a network that
         // fires once on one sensor.
         let network = network.and_then(|k| {
@@ -197,6 +185,15 @@ impl<'a> Builder<'a> {
         scope: &Scope,
     ) -> Option<Training> {
         let mut p = Props::new(&t.body, "training", keys::TRAINING);
+        for key in [
+            "method", "actions", "spread", "gamma", "lambda", "clip", "value", "entropy",
+        ] {
+            if let Some(q) = p.get(self, key) {
+                self.error(catalogue::training_key_of_other_kind(
+                    q.key.span, key, false,
+                ));
+            }
+        }
         let batch = match p.get(self, "batch") {
             Some(b) => self.prop_count(b, 1, 1_000_000, scope),
             None => Some(100),

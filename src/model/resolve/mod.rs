@@ -8,6 +8,7 @@ mod dihedral;
 mod drive;
 mod experiment;
 mod fix;
+mod learning;
 mod methods;
 mod network;
 mod outcome;

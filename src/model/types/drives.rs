@@ -156,6 +156,14 @@ pub enum LiveOp {
         /// The function.
         f: Fn2,
     },
+    /// `change(a)`: a minus its value at the previous evaluation, kept in
+    /// slot `slot` of the evaluation's memory (NaN at the first). Only a
+    /// reward reads it, once per control step, so it is the change since
+    /// the last action.
+    Change {
+        /// Memory slot.
+        slot: u32,
+    },
 }
 
 /// An expression evaluated during the run, in SI units: the parts known
@@ -189,6 +197,18 @@ impl LiveExpr {
         self.ops.iter().any(|o| matches!(o, LiveOp::Sensor { .. }))
     }
 
+    /// Memory slots its `change(…)`s need ([`Self::eval_with`]).
+    pub fn slots(&self) -> usize {
+        self.ops
+            .iter()
+            .filter_map(|o| match o {
+                LiveOp::Change { slot } => Some(*slot as usize + 1),
+                _ => None,
+            })
+            .max()
+            .unwrap_or(0)
+    }
+
     /// Whether it is a constant.
     pub fn as_constant(&self) -> Option<f64> {
         match self.ops.as_slice() {
@@ -209,6 +229,20 @@ impl LiveExpr {
         sensor: impl Fn(u32, u32) -> Option<f64>,
         stack: &mut Vec<f64>,
     ) -> Option<f64> {
+        self.eval_with(time, neuron, sensor, stack, &mut [])
+    }
+
+    /// [`Self::eval`] with the memory of its `change(…)`s ([`Self::slots`]
+    /// values, NaN before the first evaluation); a `change` without its
+    /// slot makes the value `None`.
+    pub fn eval_with(
+        &self,
+        time: f64,
+        neuron: impl Fn(u32, u32, u32) -> Option<f64>,
+        sensor: impl Fn(u32, u32) -> Option<f64>,
+        stack: &mut Vec<f64>,
+        memory: &mut [f64],
+    ) -> Option<f64> {
         stack.clear();
         for op in &self.ops {
             let x = match *op {
@@ -223,6 +257,13 @@ impl LiveExpr {
                 LiveOp::Neg => -stack.pop()?,
                 LiveOp::Pow { exponent } => stack.pop()?.powf(exponent),
                 LiveOp::Call1 { f } => f.apply(stack.pop()?),
+                LiveOp::Change { slot } => {
+                    let now = stack.pop()?;
+                    let before = memory.get_mut(slot as usize)?;
+                    let d = now - *before;
+                    *before = now;
+                    d
+                }
                 LiveOp::Add | LiveOp::Sub | LiveOp::Mul | LiveOp::Div | LiveOp::Call2 { .. } => {
                     let b = stack.pop()?;
                     let a = stack.pop()?;

@@ -23,6 +23,8 @@ mod experiment;
 pub use experiment::*;
 mod drives;
 pub use drives::*;
+mod learning;
+pub use learning::*;
 
 /// A scene built for one run.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -70,6 +72,9 @@ pub struct Model {
     pub transitions: Vec<Transition>,
     /// Ensemble experiments.
     pub experiments: Vec<Experiment>,
+    /// Reinforcement-learning experiments.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub learning: Vec<Learning>,
 }
 
 /// Scene-wide settings.

@@ -1,0 +1,236 @@
+//! Reinforcement learning: an experiment whose network is a policy that
+//! acts on the physics every control step, trained from its episodes while
+//! they run, then evaluated against the baselines the scene declares.
+//!
+//! The schedule depends only on counts. Training episodes 0 … E − 1 come in
+//! batches of `batch`; every episode of batch b acts with the policy of
+//! update b, so the batch's episodes simulate in parallel (on the worker
+//! threads, or on any worker that can build the scene: an episode is a pure
+//! function of its indices and the policy's weights), and update b + 1 is
+//! made from batch b in episode-index order. The training log, the policy
+//! and the report are therefore the same whatever `--jobs` is.
+//!
+//! Every finished episode is appended to `episodes.jsonl` and flushed
+//! before the next is recorded. `--resume` keeps each logged episode whose
+//! provenance is the current one and that was made by the policy now in
+//! force at its batch (replaying the updates from the logged episodes
+//! recomputes those policies exactly), so it redoes nothing that was
+//! finished, and an interrupted experiment ends as an uninterrupted one.
+
+pub mod episode;
+pub mod report;
+
+use std::sync::Mutex;
+use std::time::Instant;
+
+use super::log::{read_log, Log};
+use super::schedule::in_order;
+use super::{EnsembleError, EnsembleOptions, Resumed};
+use crate::io::lock::FolderLock;
+use crate::model::SceneSource;
+use crate::neural::learner::{Learner, UpdateStats};
+use crate::provenance::Provenance;
+
+pub use episode::{Controller, EpisodeRow, EpisodeSpec};
+pub use report::{Evaluated, LearningReport};
+
+/// What a reinforcement-learning experiment gives.
+#[derive(Debug, Clone)]
+pub struct Learned {
+    /// The report (also in `results.json` and `results.md`).
+    pub report: LearningReport,
+    /// The learnt policy (also in `policy.json`).
+    pub policy: crate::neural::Trained,
+    /// Every episode, by row.
+    pub rows: Vec<EpisodeRow>,
+    /// Episodes simulated now (not taken from a resumed log).
+    pub simulated: usize,
+    /// Wall-clock seconds.
+    pub seconds: f64,
+    /// Worker threads.
+    pub threads: usize,
+    /// What `--resume` made of the log.
+    pub resumed: Option<Resumed>,
+}
+
+/// Run the scene's reinforcement-learning experiment. `progress(done,
+/// total)` is called as episodes finish. The output folder is locked
+/// meanwhile.
+pub fn run(
+    src: &SceneSource,
+    opts: &EnsembleOptions,
+    progress: impl Fn(usize, usize) + Sync,
+) -> Result<Learned, EnsembleError> {
+    let clock = Instant::now();
+    let nominal = src
+        .nominal()
+        .map_err(|d| EnsembleError::Setup(src.sources.render(&d, false)))?;
+    let Some(l) = nominal.learning.first().cloned() else {
+        return Err(EnsembleError::Setup(
+            "the scene declares no experiment with a `reward`".into(),
+        ));
+    };
+    let episodes = opts.runs.unwrap_or(l.episodes);
+    let batch = l.training.batch.min(episodes).max(1);
+    let evaluate = l.evaluate;
+    let controllers = 1 + l.baselines.len();
+    let needed = episodes + controllers * evaluate;
+    if needed > crate::limit::MAX_RUNS {
+        return Err(EnsembleError::Setup(format!(
+            "the experiment makes {needed} episodes; at most {} are allowed",
+            crate::limit::MAX_RUNS
+        )));
+    }
+    let _lock = FolderLock::acquire(&opts.out)?;
+    let seed = opts.seed.unwrap_or(nominal.scene.seed);
+    let provenance = Provenance::of(src, seed);
+    let log_path = opts.out.join("episodes.jsonl");
+    if !opts.resume && log_path.exists() {
+        std::fs::remove_file(&log_path).map_err(|e| crate::io::atomic::at(&log_path, e))?;
+    }
+    let net = &nominal.networks[l.network as usize];
+    let inputs = net.layers[0].size;
+    let outputs = net.layers.last().map_or(0, |x| x.size);
+    let (mut done, resumed) = read_log::<EpisodeRow>(
+        &log_path,
+        &provenance,
+        |r| {
+            r.episode.obs_size == inputs
+                && r.episode.action_size == outputs
+                && r.controller == controller_at(&l, episodes, evaluate, r.index).name()
+        },
+        needed,
+    )?;
+    let file = std::fs::OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(&log_path)
+        .map_err(|e| crate::io::atomic::at(&log_path, e))?;
+    let log = Log {
+        file: Mutex::new((file, resumed.kept)),
+        total: needed,
+    };
+    let mut learner = Learner::new(net, &l.training, seed);
+    let initial = learner.policy.dist.clone();
+    let hash_of = |learner: &Learner| {
+        let t = learner.trained(&net.name, &nominal.scene.hash);
+        let h = super::network_hash(&t);
+        (t, h)
+    };
+    let mut simulated = 0;
+    let mut curve: Vec<UpdateStats> = Vec::new();
+
+    // Training: batch b acts with the policy of update b.
+    let mut start = 0;
+    while start < episodes {
+        let end = (start + batch).min(episodes);
+        let (policy, hash) = hash_of(&learner);
+        let spec = EpisodeSpec {
+            src,
+            seed: opts.seed,
+            seed_used: seed,
+            learning: &l,
+            policy: &policy,
+            policy_hash: &hash,
+            initial: &initial,
+        };
+        let todo: Vec<u64> = (start as u64..end as u64)
+            .filter(|&i| done[i as usize].as_ref().is_none_or(|r| r.policy != hash))
+            .collect();
+        simulated += todo.len();
+        let fresh = in_order(&todo, |i| {
+            let r = episode::simulate(&spec, i, i, Controller::Explore)?;
+            log.append(&r, &progress)?;
+            Ok(r)
+        })?;
+        for r in fresh {
+            let k = r.index as usize;
+            done[k] = Some(r);
+        }
+        let rows: Vec<&crate::neural::rl::Episode> = done[start..end]
+            .iter()
+            .map(|r| {
+                &r.as_ref()
+                    .expect("every episode of the batch is done")
+                    .episode
+            })
+            .collect();
+        curve.push(learner.update(&rows));
+        start = end;
+    }
+
+    // Evaluation: the policy's mode and each baseline on the same new runs.
+    let (policy, hash) = hash_of(&learner);
+    let spec = EpisodeSpec {
+        src,
+        seed: opts.seed,
+        seed_used: seed,
+        learning: &l,
+        policy: &policy,
+        policy_hash: &hash,
+        initial: &initial,
+    };
+    let todo: Vec<u64> = (episodes as u64..needed as u64)
+        .filter(|&i| match &done[i as usize] {
+            None => true,
+            Some(r) => r.controller == "policy" && r.policy != hash,
+        })
+        .collect();
+    simulated += todo.len();
+    let fresh = in_order(&todo, |i| {
+        let who = controller_at(&l, episodes, evaluate, i);
+        let run = episodes as u64 + (i - episodes as u64) % evaluate.max(1) as u64;
+        let r = episode::simulate(&spec, i, run, who)?;
+        log.append(&r, &progress)?;
+        Ok(r)
+    })?;
+    for r in fresh {
+        let k = r.index as usize;
+        done[k] = Some(r);
+    }
+    let rows: Vec<EpisodeRow> = done
+        .into_iter()
+        .map(|r| r.expect("every episode is done"))
+        .collect();
+    let report = report::judge(
+        &l,
+        provenance.clone(),
+        &hash,
+        learner.reward_scale,
+        curve,
+        &rows,
+        episodes,
+        evaluate,
+    );
+    let mut trained = policy;
+    trained.provenance = Some(provenance);
+    crate::io::network::save(&trained, &opts.out.join("policy.json"))?;
+    report::write(&report, &rows[..episodes], &opts.out)?;
+    Ok(Learned {
+        report,
+        policy: trained,
+        rows,
+        simulated,
+        seconds: clock.elapsed().as_secs_f64(),
+        threads: rayon::current_num_threads(),
+        resumed: opts.resume.then_some(resumed),
+    })
+}
+
+/// Who acts in row `index`: the policy exploring (training), then, for
+/// `evaluate` rows each, the policy's mode and each baseline in turn.
+pub fn controller_at(
+    l: &crate::model::Learning,
+    episodes: usize,
+    evaluate: usize,
+    index: u64,
+) -> Controller<'_> {
+    let i = index as usize;
+    if i < episodes {
+        return Controller::Explore;
+    }
+    match (i - episodes) / evaluate.max(1) {
+        0 => Controller::Greedy,
+        j => Controller::Baseline(j - 1, &l.baselines[j - 1].name),
+    }
+}
