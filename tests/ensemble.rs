@@ -31,6 +31,7 @@ fn ensemble_with(runs: usize, dir: &Path, resume: bool, jobs: usize, figures: bo
         seed: None,
         resume,
         figures,
+        ..EnsembleOptions::default()
     };
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs)
@@ -276,6 +277,7 @@ fn a_network_without_physics_learns_xor_in_the_same_machinery() {
         seed: None,
         resume: false,
         figures: false,
+        ..EnsembleOptions::default()
     };
     let r = experiment::run(&src, &opts, |_, _| {})
         .unwrap_or_else(|e| panic!("{e}"))

@@ -344,6 +344,31 @@ pub fn summary(file: &str, m: &Model) -> String {
             );
         }
     }
+    for l in &m.learning {
+        let t = &l.training;
+        let method = match t.method {
+            crate::model::RlMethod::Ppo => "PPO",
+            crate::model::RlMethod::Reinforce => "REINFORCE",
+        };
+        let actions = match t.actions {
+            crate::model::Actions::Bernoulli => "on/off actions".to_string(),
+            crate::model::Actions::Gaussian { spread } => {
+                format!("Gaussian actions (σ from {spread})")
+            }
+        };
+        let baselines: Vec<&str> = l.baselines.iter().map(|b| b.name.as_str()).collect();
+        let _ = writeln!(
+            s,
+            "  experiment {}: policy {} learns by {method} with {actions}: {} episodes in batches of {}, then {} evaluation episodes each against baselines [{}]; reward in {}",
+            l.name,
+            m.networks[l.network as usize].name,
+            l.episodes,
+            t.batch,
+            l.evaluate,
+            baselines.join(", "),
+            l.reward_dimension.unit()
+        );
+    }
     for p in &m.parameters {
         let value = match p.value.as_slice() {
             [] => p.source.clone(),

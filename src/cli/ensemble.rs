@@ -12,8 +12,10 @@ pub struct EnsembleArgs {
     /// Scene file with an `experiment`.
     file: PathBuf,
     /// Runs in all (default: the experiment's; at most 1e7); train and
-    /// validate keep their proportions.
-    #[arg(long, value_parser = super::count(1, crate::limit::MAX_RUNS))]
+    /// validate keep their proportions. For an experiment with a `reward`,
+    /// the training episodes (0: evaluate the untrained policy and the
+    /// baselines only).
+    #[arg(long, value_parser = super::count(0, crate::limit::MAX_RUNS))]
     runs: Option<usize>,
     /// Simulations at once (default: all cores; at most 1024).
     #[arg(long, value_parser = super::count(1, crate::limit::MAX_THREADS))]
@@ -30,6 +32,10 @@ pub struct EnsembleArgs {
     /// Override a parameter (repeatable).
     #[arg(long = "set", value_name = "NAME=VALUE")]
     set: Vec<String>,
+    /// Evaluation episodes per controller, for an experiment with a
+    /// `reward` (default: its `evaluate`).
+    #[arg(long, value_parser = super::count(0, crate::limit::MAX_RUNS))]
+    evaluate: Option<usize>,
     /// Draw no figures.
     #[arg(long)]
     no_figures: bool,
@@ -68,6 +74,7 @@ pub fn run(a: EnsembleArgs) -> ExitCode {
         seed: a.seed,
         resume: a.resume,
         figures: !a.no_figures,
+        evaluate: a.evaluate,
     };
     if let Err(e) = crate::interrupt::install() {
         eprintln!("error: cannot catch SIGINT and SIGTERM: {e}");

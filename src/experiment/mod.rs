@@ -76,6 +76,9 @@ pub struct EnsembleOptions {
     pub resume: bool,
     /// Draw the figures into `out/figures/` (the CLI does, after the run).
     pub figures: bool,
+    /// Evaluation episodes per controller of a reinforcement-learning
+    /// experiment (the experiment's `evaluate` by default).
+    pub evaluate: Option<usize>,
 }
 
 /// Wall-clock times of an ensemble, s (written to `timing.json`, apart

@@ -72,7 +72,7 @@ pub fn run(
     };
     let episodes = opts.runs.unwrap_or(l.episodes);
     let batch = l.training.batch.min(episodes).max(1);
-    let evaluate = l.evaluate;
+    let evaluate = opts.evaluate.unwrap_or(l.evaluate);
     let controllers = 1 + l.baselines.len();
     let needed = episodes + controllers * evaluate;
     if needed > crate::limit::MAX_RUNS {

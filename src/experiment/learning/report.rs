@@ -137,12 +137,12 @@ pub fn markdown(r: &LearningReport) -> String {
     let _ = writeln!(s, "|---|---|---|---|");
     let policy = r.evaluation.first().map_or(f64::NAN, |e| e.mean);
     for e in &r.evaluation {
-        let ratio = if e.controller == "policy" {
+        // A mean a billion times smaller than the policy's is no
+        // transport at all (rounding): no ratio is meaningful.
+        let ratio = if e.controller == "policy" || e.mean.abs() <= 1e-9 * policy.abs() {
             "—".to_string()
-        } else if e.mean.abs() > 0.0 {
-            format!("{:.2}", policy / e.mean)
         } else {
-            "∞".to_string()
+            format!("{:.2}", policy / e.mean)
         };
         let _ = writeln!(
             s,
