@@ -41,6 +41,12 @@ struct Compiled {
     slots: Vec<Slot>,
     /// The value last written (NaN before the first).
     last: [f64; 3],
+    /// `smooth`: the fraction of the way to the value the parameter goes
+    /// each step, 1 − e^(−Δt/τ); `None`: all of it.
+    follow: Option<f64>,
+    /// Under `smooth`, the parameter now (NaN until the drive is first
+    /// ready: then it starts from the value the interaction's block gave).
+    now: [f64; 3],
 }
 
 /// The scene's drives.
@@ -102,10 +108,33 @@ impl Drives {
                     None => ready = false,
                 }
             }
-            if !ready
-                || x.iter()
-                    .zip(&d.last)
-                    .all(|(a, b)| a.to_bits() == b.to_bits())
+            if !ready {
+                continue;
+            }
+            if let Some(f) = d.follow {
+                if d.now[0].is_nan() {
+                    let v = &d.slots[0].values;
+                    d.now = if d.declared.vector {
+                        v.vector(&d.key)
+                    } else {
+                        [v.value(&d.key), 0.0, 0.0]
+                    };
+                }
+                for c in 0..3 {
+                    let gap = x[c] - d.now[c];
+                    // Within rounding of the value: there (so that a
+                    // settled parameter is not rebuilt at every step).
+                    d.now[c] = if gap.abs() <= 1e-9 * x[c].abs().max(d.now[c].abs()) {
+                        x[c]
+                    } else {
+                        d.now[c] + f * gap
+                    };
+                }
+                x = d.now;
+            }
+            if x.iter()
+                .zip(&d.last)
+                .all(|(a, b)| a.to_bits() == b.to_bits())
             {
                 continue;
             }
@@ -285,6 +314,10 @@ fn compile(
         param: d.param as usize,
         declared,
         value: d.value.clone(),
+        follow: d
+            .smooth
+            .map(|tau| 1.0 - (-model.scene.timestep / tau).exp()),
+        now: [f64::NAN; 3],
         slots,
         last: [f64::NAN; 3],
     })

@@ -310,6 +310,9 @@ pub struct Drive {
     pub target: Path,
     /// The value, read at every force evaluation.
     pub value: Expr,
+    /// `smooth TAU`: the parameter follows the value with this time
+    /// constant.
+    pub smooth: Option<Expr>,
     /// The whole statement.
     pub span: Span,
 }

@@ -147,6 +147,25 @@ impl<'a> Builder<'a> {
             self.error(catalogue::driven_twice(t.span, &key.name, &name));
             return;
         }
+        let smooth = match &d.smooth {
+            Some(e) => {
+                let tau = self.eval_scalar(e, Dimension::TIME, scope);
+                match tau {
+                    Some(x) if x > 0.0 => Some(x),
+                    Some(x) => {
+                        self.error(catalogue::not_positive(
+                            e.span,
+                            "smooth",
+                            true,
+                            &super::super::readers::show(x, Dimension::TIME),
+                        ));
+                        return;
+                    }
+                    None => return,
+                }
+            }
+            None => None,
+        };
         let text = super::super::params::source_text(self.sources, t.span);
         self.model.drives.push(Drive {
             text,
@@ -154,6 +173,7 @@ impl<'a> Builder<'a> {
             key: key.name.clone(),
             param: k,
             value,
+            smooth,
         });
     }
 

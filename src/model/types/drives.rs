@@ -297,6 +297,11 @@ pub struct Drive {
     /// The value: one expression for a scalar, three (x, y, z, already
     /// turned with the component that placed the statement) for a vector.
     pub value: Vec<LiveExpr>,
+    /// `smooth TAU`: the parameter relaxes towards the value with time
+    /// constant TAU (s), a first-order lag (an actuator's response time);
+    /// `None`: it takes the value at once.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub smooth: Option<f64>,
 }
 
 /// `stop when LHS CMP RHS [for T]`: the run ends once the condition has held
