@@ -1,5 +1,5 @@
 //! The commands that set up the run: units, styles and coefficients,
-//! `special_bonds`, `neigh_modify`, `run`, … (each into the [`State`]).
+//! `special_bonds`, `neigh_modify`, `run`, … (each into the importer's `State`).
 
 use super::{note, Coeff, Importer, Style, Unmapped, OUTPUT};
 use crate::interop::lammps::data::{AtomStyle, DataFile};

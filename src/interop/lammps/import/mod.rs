@@ -23,15 +23,24 @@
 //! its file and line, as not mapped; outputs and performance settings as
 //! ignored. Both lists head the scene as comments.
 //!
-//! Here the options, the [`Imported`] scene, the state the commands build
-//! and [`import`]; the commands are run in `commands.rs` and `atoms.rs`,
-//! the scene is written in `scene.rs`.
+//! Here the options, the [`Imported`] scene, the tables of command and fix
+//! styles, the state the commands build and [`import`]. The commands are
+//! run in `commands.rs` and `atoms.rs`; the scene is written by the stages
+//! of `scene.rs`'s `SceneWriter`, in `types.rs` (which atoms move, the
+//! types), `pairs.rs` (pair styles and kernels), `topology.rs` (exclusions,
+//! bond, angle and dihedral styles, `along` chains), `fixes.rs` and
+//! `scene.rs` itself (the scene block, types, particles, groups). The unit
+//! tests are in `tests.rs`.
 
 mod atoms;
 mod commands;
+mod fixes;
+mod pairs;
 mod scene;
 #[cfg(test)]
 mod tests;
+mod topology;
+mod types;
 
 use std::collections::{BTreeMap, BTreeSet, HashMap};
 use std::fmt::Write as _;

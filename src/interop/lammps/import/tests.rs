@@ -1,7 +1,7 @@
 //! The importer's unit tests.
 
 use super::commands::type_range;
-use super::scene::chains;
+use super::topology::chains;
 use super::*;
 use crate::interop::lammps::num;
 use crate::interop::lammps::units::LjScale;
