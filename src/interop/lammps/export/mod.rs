@@ -26,24 +26,34 @@
 //! (their LAMMPS styles, `quadratic` and `cosine/shift`, are in the
 //! EXTRA-MOLECULE package, which Debian's build lacks), and kernels that
 //! disagree on their exclusions.
+//!
+//! Here [`export`], its stages in order; the refusals in `refusals.rs`,
+//! the coefficient writers in `coeffs.rs`, the dumps read back in
+//! `dump.rs`, the unit tests in `tests.rs`.
+
+mod coeffs;
+mod dump;
+mod refusals;
+#[cfg(test)]
+mod tests;
 
 use std::collections::{BTreeMap, BTreeSet, HashMap};
 use std::fmt::Write as _;
 
 use super::data::{Atom, AtomStyle, DataFile, Topo};
 use super::num;
-use crate::diagnostics::{Code, Diagnostic};
+use crate::diagnostics::Diagnostic;
 use crate::model::{
     BondStyle, Boundary, FixStyle, Integrator, InteractionKind, Model, PairStyle, SceneSource,
     Selection, SwitchTrigger,
 };
 use crate::potentials::angle::Angle;
-use crate::potentials::bond::Bond;
 use crate::potentials::dihedral::Dihedral;
 use crate::potentials::fixes::Fix;
-use crate::potentials::pair::Pair;
-use crate::source::Span;
-use crate::syntax::ast;
+use coeffs::{bond_coeffs, pair_coeffs, whole_degrees, zero_coeffs};
+use refusals::{refuse, Located};
+
+pub use dump::{read_dump, DumpRow};
 
 /// The files of an export and what the user should know about them.
 #[derive(Debug, Clone)]
@@ -68,83 +78,6 @@ pub const DUMP_LAST: &str = "last.dump";
 
 /// LAMMPS allows 32 groups, `all` included.
 const MAX_GROUPS: usize = 32;
-
-fn refuse(span: Span, message: impl Into<String>, help: impl Into<String>) -> Diagnostic {
-    Diagnostic::new(Code::ExportUnsupported, span, message)
-        .label("LAMMPS cannot run this as dmp does")
-        .help(help)
-}
-
-/// Statements the model does not keep a location for, found in the parsed
-/// source: the scene block, its `integrator`, types, switches, drives and
-/// transitions.
-#[derive(Default)]
-struct Located {
-    scene: Option<Span>,
-    integrator: Option<Span>,
-    types: HashMap<String, Span>,
-    when_switches: Vec<Span>,
-    drives: Vec<Span>,
-    stops: Vec<Span>,
-    transitions: Vec<Span>,
-}
-
-impl Located {
-    fn of(src: &SceneSource) -> Located {
-        let mut l = Located::default();
-        for (k, f) in src.sources.files().iter().enumerate() {
-            let id = crate::source::FileId(k as u32);
-            let Ok(file) = crate::syntax::parse(&f.text, id) else {
-                continue;
-            };
-            for item in &file.items {
-                match item {
-                    ast::Item::Scene(s) => {
-                        l.scene = Some(s.span);
-                        for e in &s.body.entries {
-                            if let ast::Entry::Property(p) = e {
-                                if p.key.name == "integrator" {
-                                    l.integrator = Some(p.span);
-                                }
-                            }
-                        }
-                    }
-                    ast::Item::Type(t) => {
-                        l.types.insert(t.name.name.clone(), t.span);
-                    }
-                    ast::Item::Component(c) => l.statements(&c.body),
-                    ast::Item::Stmt(s) => l.statements(std::slice::from_ref(s)),
-                    _ => {}
-                }
-            }
-        }
-        l
-    }
-
-    fn statements(&mut self, body: &[ast::Stmt]) {
-        for s in body {
-            match s {
-                ast::Stmt::For(f) => self.statements(&f.body),
-                ast::Stmt::Group(g) => {
-                    if let ast::GroupContent::Body(b) = &g.content {
-                        self.statements(b)
-                    }
-                }
-                ast::Stmt::Switch(w) if matches!(w.trigger, ast::Trigger::When { .. }) => {
-                    self.when_switches.push(w.span)
-                }
-                ast::Stmt::Drive(d) => self.drives.push(d.span),
-                ast::Stmt::Stop(st) => self.stops.push(st.span),
-                ast::Stmt::Transition(t) => self.transitions.push(t.span),
-                _ => {}
-            }
-        }
-    }
-
-    fn scene(&self) -> Span {
-        self.scene.unwrap_or_default()
-    }
-}
 
 /// A LAMMPS atom type: particles dmp treats alike.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -201,88 +134,6 @@ fn members(s: &Selection, n: usize) -> Vec<u32> {
     v.sort_unstable();
     v.dedup();
     v
-}
-
-/// A pair potential as a LAMMPS pair style: (style, its global arguments,
-/// the coefficients of a `pair_coeff`, whether its energy needs
-/// `pair_modify shift yes` to be dmp's).
-fn pair_coeffs(p: &Pair) -> (&'static str, String, String, bool) {
-    let rc = p.cutoff();
-    match p {
-        Pair::Soft(s) => ("soft", num(rc), format!("{} {}", num(s.a), num(rc)), false),
-        Pair::Lj(l) => (
-            "lj/cut",
-            num(rc),
-            format!("{} {} {}", num(l.epsilon), num(l.sigma), num(rc)),
-            true,
-        ),
-        Pair::Wca(w) => (
-            "lj/cut",
-            num(rc),
-            format!("{} {} {}", num(w.epsilon), num(w.sigma), num(rc)),
-            true,
-        ),
-        Pair::Morse(m) => (
-            "morse",
-            num(rc),
-            format!("{} {} {} {}", num(m.d0), num(m.alpha), num(m.r0), num(rc)),
-            true,
-        ),
-        Pair::Yukawa(y) => (
-            "yukawa",
-            format!("{} {}", num(y.kappa), num(rc)),
-            format!("{} {}", num(y.a), num(rc)),
-            true,
-        ),
-        Pair::Gauss(g) => (
-            "gauss",
-            num(rc),
-            format!(
-                "{} {} {}",
-                num(-g.a),
-                num(1.0 / (2.0 * g.sigma * g.sigma)),
-                num(rc)
-            ),
-            true,
-        ),
-    }
-}
-
-/// A zero-strength `pair_coeff` of a plain style, for a type pair no
-/// kernel joins (LAMMPS wants every pair set; the pair is also excluded).
-fn zero_coeffs(p: &Pair) -> String {
-    let rc = num(p.cutoff());
-    match p {
-        Pair::Soft(_) | Pair::Yukawa(_) => format!("0 {rc}"),
-        Pair::Lj(l) => format!("0 {} {rc}", num(l.sigma)),
-        Pair::Wca(w) => format!("0 {} {rc}", num(w.sigma)),
-        Pair::Morse(m) => format!("0 {} {} {rc}", num(m.alpha), num(m.r0)),
-        Pair::Gauss(g) => format!("0 {} {rc}", num(1.0 / (2.0 * g.sigma * g.sigma))),
-    }
-}
-
-/// A bond potential as a LAMMPS bond style and coefficients.
-fn bond_coeffs(b: &Bond) -> (&'static str, String) {
-    match b {
-        Bond::Harmonic(h) => ("harmonic", format!("{} {}", num(0.5 * h.k), num(h.r0))),
-        Bond::Fene(f) => (
-            "fene",
-            format!(
-                "{} {} {} {}",
-                num(f.k),
-                num(f.r0),
-                num(f.epsilon),
-                num(f.sigma)
-            ),
-        ),
-    }
-}
-
-/// The whole number of degrees `x` rad is, if it is one (to 1e-9 deg).
-fn whole_degrees(x: f64) -> Option<i64> {
-    let d = x.to_degrees();
-    let r = d.round();
-    ((d - r).abs() < 1e-9).then_some(r as i64)
 }
 
 /// Export `model` (built from `src`) for `steps` steps (default: the
@@ -1293,187 +1144,4 @@ pub fn export(
         notes,
         types,
     })
-}
-
-/// One row of a dump written by `in.lammps`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct DumpRow {
-    /// Atom ID (dmp's particle index + 1).
-    pub id: u64,
-    /// Position, m.
-    pub x: [f64; 3],
-    /// Velocity, m/s.
-    pub v: [f64; 3],
-    /// Force, N.
-    pub f: [f64; 3],
-}
-
-/// Read a dump of [`DUMP_STEP0`]'s or [`DUMP_LAST`]'s columns.
-pub fn read_dump(file: &str, text: &str) -> Result<Vec<DumpRow>, super::LammpsError> {
-    let err = |line: usize, message: String| super::LammpsError::Input {
-        file: file.to_string(),
-        line,
-        message,
-        help: None,
-    };
-    let mut rows = Vec::new();
-    let mut in_atoms = false;
-    for (k, line) in text.lines().enumerate() {
-        if line.starts_with("ITEM: ATOMS") {
-            if line.split_whitespace().skip(2).collect::<Vec<_>>()
-                != ["id", "x", "y", "z", "vx", "vy", "vz", "fx", "fy", "fz"]
-            {
-                return Err(err(
-                    k + 1,
-                    format!("expected the columns id x y z vx vy vz fx fy fz: `{line}`"),
-                ));
-            }
-            in_atoms = true;
-            continue;
-        }
-        if line.starts_with("ITEM:") {
-            in_atoms = false;
-            continue;
-        }
-        if !in_atoms {
-            continue;
-        }
-        let w: Vec<&str> = line.split_whitespace().collect();
-        if w.len() != 10 {
-            return Err(err(k + 1, format!("expected 10 columns: `{line}`")));
-        }
-        let f = |i: usize| {
-            w[i].parse::<f64>()
-                .map_err(|_| err(k + 1, format!("`{}` is not a number", w[i])))
-        };
-        rows.push(DumpRow {
-            id: w[0]
-                .parse()
-                .map_err(|_| err(k + 1, format!("`{}` is not an atom ID", w[0])))?,
-            x: [f(1)?, f(2)?, f(3)?],
-            v: [f(4)?, f(5)?, f(6)?],
-            f: [f(7)?, f(8)?, f(9)?],
-        });
-    }
-    Ok(rows)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn export_text(text: &str) -> Result<Export, Vec<String>> {
-        let src = crate::model::load_str("t.dmp", text)
-            .map_err(|e| e.1.iter().map(|d| d.message.clone()).collect::<Vec<_>>())?;
-        let m = src
-            .nominal()
-            .map_err(|d| d.iter().map(|d| d.message.clone()).collect::<Vec<_>>())?;
-        export(&src, &m, Some(10)).map_err(|d| {
-            d.iter()
-                .map(|d| {
-                    let (l, _) = src.sources.line_col(d.span.file, d.span.start);
-                    format!("{l}: {}", d.message)
-                })
-                .collect()
-        })
-    }
-
-    #[test]
-    fn ranges_of_ids() {
-        assert_eq!(id_ranges(&[0, 1, 2, 4, 6, 7]), vec!["1:3", "5", "7:8"]);
-        assert_eq!(ident("cilia.up[3].bond@12"), "cilia_up_3__bond_12");
-    }
-
-    #[test]
-    fn a_soft_gas_with_a_tether_and_drag() {
-        let e = export_text(
-            "scene s { dimension 2; x 0 um .. 20 um, periodic; y 0 um .. 20 um, reflect; timestep 1 us; steps 10 }
-             type bead { mass 1e-11 kg }
-             type wall { mass 1e-11 kg; frozen }
-             rect gas { from (1 um, 1 um); to (9 um, 9 um); spacing 2 um; type bead; velocity (1 mm/s, 0 mm/s) }
-             line floor { from (0 um, 0 um); to (18 um, 0 um); spacing 2 um; type wall }
-             pair soft between all { A 5e-15 J; rc 2.2 um }
-             fix tether hold on gas[0] { k 0.01 N/m }
-             fix drag on gas { gamma 2e-8 kg/s; flow (1 mm/s, 0 mm/s) }
-             fix accel g on gas { accel (0 m/s^2, -9.81 m/s^2) }",
-        )
-        .expect("exports");
-        let i = &e.input;
-        assert!(i.contains("boundary        p f p"), "{i}");
-        assert!(i.contains("pair_style      soft 2.2e-6"), "{i}");
-        assert!(
-            i.contains("fix             hold g1 spring/self 0.01"),
-            "{i}"
-        );
-        assert!(i.contains("viscous 2e-8"), "{i}");
-        assert!(
-            i.contains("_flow mobile addforce 2.0000000000000002e-11 0 0"),
-            "{i}"
-        );
-        assert!(i.contains("wall/reflect ylo EDGE yhi EDGE"), "{i}");
-        assert!(i.contains("neigh_modify    exclude type 2 2"), "{i}");
-        let d = super::super::data::read("data.lammps", &e.data, None).expect("reads back");
-        assert_eq!(d.atoms.len(), 25 + 10);
-        assert_eq!(d.style, AtomStyle::Atomic);
-        assert_eq!(d.velocities.len(), 35);
-        assert_eq!(d.velocities[0].1, [1e-3, 0.0, 0.0]);
-        assert_eq!(d.velocities[30].1, [0.0; 3], "frozen particles do not move");
-    }
-
-    #[test]
-    fn bonds_angles_and_their_coefficients() {
-        let e = export_text(
-            "scene s { dimension 2; timestep 1 us; steps 10 }
-             type bead { mass 1e-11 kg }
-             line l { from (0 um, 0 um); to (8 um, 0 um); count 5; type bead }
-             bond harmonic along l { k 0.2 N/m; length 2 um }
-             angle harmonic along l { k 2.5e-14 J; theta0 180 deg; sin_floor 1e-3 }
-             pair soft between all { A 5e-15 J; rc 2 um; exclude bonded, angles }",
-        )
-        .expect("exports");
-        assert!(
-            e.input.contains("bond_coeff       1 0.1 2e-6"),
-            "{}",
-            e.input
-        );
-        assert!(
-            e.input.contains("angle_coeff      1 1.25e-14 180"),
-            "{}",
-            e.input
-        );
-        assert!(
-            e.input.contains("special_bonds   lj 0.0 0.0 1.0"),
-            "{}",
-            e.input
-        );
-        assert!(
-            e.notes.iter().all(|n| !n.contains("sin_floor")),
-            "{:?}",
-            e.notes
-        );
-        assert!(e.input.contains("boundary        m m p"), "{}", e.input);
-    }
-
-    #[test]
-    fn what_lammps_cannot_run_is_refused_where_it_is_written() {
-        let e = export_text(
-            "scene s { dimension 2; timestep 1 us; steps 10; integrator overdamped }
-             type bead { mass 1e-11 kg }
-             line l { from (0 um, 0 um); to (8 um, 0 um); count 5; type bead }
-             bond rigid along l
-             fix drag on l { gamma 1e-8 kg/s }
-             angle cosine bend along l { k 1e-19 J; theta0 120 deg }",
-        )
-        .expect_err("refused");
-        assert!(
-            e.iter()
-                .any(|m| m.starts_with("1: `integrator overdamped`")),
-            "{e:?}"
-        );
-        assert!(e.iter().any(|m| m.starts_with("4: a rigid bond")), "{e:?}");
-        assert!(
-            e.iter().any(|m| m.starts_with("6: `angle cosine`")),
-            "{e:?}"
-        );
-    }
 }
