@@ -8,11 +8,12 @@
 //! - [`export`]: a model as LAMMPS input, refusing what LAMMPS cannot run
 //!   as dmp does.
 //!
-//! A style mapping is one function in each direction: `import::pair_style`
-//! (and its bond, angle, dihedral and fix siblings) read a LAMMPS style's
-//! coefficients into a dmp block, and `export::pair_coeffs` (and its
-//! siblings) write a registry entry's parameters as a LAMMPS style's
-//! coefficients. See `ARCHITECTURE.md`.
+//! A style mapping is one function in each direction: `import`'s
+//! `pairs::pair_block` (and `topology::bond`, `angle` and `dihedral`; the
+//! fixes in `fixes.rs`) read a LAMMPS style's coefficients into a dmp
+//! block, and `export`'s `coeffs::pair_coeffs` (and its bond, angle and
+//! dihedral siblings; the fixes in `fixes.rs`) write a registry entry's
+//! parameters as a LAMMPS style's coefficients. See `ARCHITECTURE.md`.
 
 pub mod data;
 pub mod export;

@@ -1,10 +1,12 @@
 //! What LAMMPS cannot run as dmp does: [`refuse`] makes the diagnostic,
-//! [`Located`] finds the statements the model keeps no location for.
+//! [`Located`] finds the statements the model keeps no location for, and
+//! the first stage refuses the constructs of the scene as a whole.
 
 use std::collections::HashMap;
 
+use super::Exporter;
 use crate::diagnostics::{Code, Diagnostic};
-use crate::model::SceneSource;
+use crate::model::{Integrator, SceneSource};
 use crate::source::Span;
 use crate::syntax::ast;
 
@@ -25,13 +27,13 @@ pub(super) fn refuse(
 /// transitions.
 #[derive(Default)]
 pub(super) struct Located {
-    pub(super) scene: Option<Span>,
-    pub(super) integrator: Option<Span>,
-    pub(super) types: HashMap<String, Span>,
-    pub(super) when_switches: Vec<Span>,
-    pub(super) drives: Vec<Span>,
-    pub(super) stops: Vec<Span>,
-    pub(super) transitions: Vec<Span>,
+    scene: Option<Span>,
+    integrator: Option<Span>,
+    types: HashMap<String, Span>,
+    when_switches: Vec<Span>,
+    drives: Vec<Span>,
+    stops: Vec<Span>,
+    transitions: Vec<Span>,
 }
 
 impl Located {
@@ -88,5 +90,64 @@ impl Located {
 
     pub(super) fn scene(&self) -> Span {
         self.scene.unwrap_or_default()
+    }
+}
+
+impl Exporter<'_> {
+    /// What LAMMPS has no counterpart for: the overdamped integrator,
+    /// neurons, switches driven by networks, drives, `stop when` and
+    /// transitions.
+    pub(super) fn refusals(&mut self) {
+        let (model, loc, sc) = (self.model, &self.loc, &self.model.scene);
+        if sc.integrator == Integrator::Overdamped {
+            self.errors.push(refuse(
+                loc.integrator.unwrap_or(loc.scene()),
+                "`integrator overdamped` has no LAMMPS integrator",
+                "LAMMPS integrates with velocity Verlet (`fix nve`); write `integrator verlet`",
+            ));
+        }
+        for t in &model.types {
+            if t.neuron
+                && model
+                    .particles
+                    .kind
+                    .iter()
+                    .any(|&k| model.types[k as usize].name == t.name)
+            {
+                self.errors.push(refuse(
+                    loc.types.get(&t.name).copied().unwrap_or(loc.scene()),
+                    format!("type `{}` is a neuron: LAMMPS has no neurons", t.name),
+                    "export a scene of particles only",
+                ));
+            }
+        }
+        for s in &loc.when_switches {
+            self.errors.push(refuse(
+                *s,
+                "a switch driven by a network output: LAMMPS has no network in its time loop",
+                "a switch at a time (`switch … at t`) of a fix can be exported",
+            ));
+        }
+        for s in &loc.drives {
+            self.errors.push(refuse(
+                *s,
+                "a drive sets a parameter during the run: not exported",
+                "LAMMPS's `fix adapt` changes some parameters in time, but not as dmp's drives do; export the scene without it",
+            ));
+        }
+        for s in &loc.stops {
+            self.errors.push(refuse(
+                *s,
+                "a `stop when` ends the run on a condition: not exported",
+                "LAMMPS's `fix halt` stops on some thermodynamic conditions, not on dmp's sensors; export the scene without it",
+            ));
+        }
+        for s in &loc.transitions {
+            self.errors.push(refuse(
+                *s,
+                "a transition changes particles' types during the run: LAMMPS cannot",
+                "export the scene without it",
+            ));
+        }
     }
 }

@@ -1,6 +1,7 @@
 //! The exporter's unit tests.
 
 use super::*;
+use crate::interop::lammps::data::AtomStyle;
 
 fn export_text(text: &str) -> Result<Export, Vec<String>> {
     let src = crate::model::load_str("t.dmp", text)
