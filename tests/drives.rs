@@ -60,6 +60,41 @@ drive push.force = (F0 * sin(w * t), 0 N)
 }
 
 #[test]
+fn a_smoothed_drive_follows_a_step_with_the_lag_of_its_time_constant() {
+    // A constant force F0 switched on at t = 0 through `smooth tau`: the
+    // force is F0 (1 − e^(−t/τ)), so a free particle at rest reaches
+    // x(t) = F0/m (t²/2 − τ t + τ² (1 − e^(−t/τ))).
+    let m = model(&format!(
+        "{PUSH}
+param tau = 0.2 ms
+particle p {{ at (0 um, 0 um); type bead }}
+fix force push on p {{ force (0 N, 0 N) }}
+drive push.force = (F0, 0 N) smooth tau
+"
+    ));
+    let mut s = sim(&m);
+    let (f0, mass, tau) = (1e-11, 1e-11, 2e-4);
+    let exact = |t: f64| f0 / mass * (t * t / 2.0 - tau * t + tau * tau * (1.0 - (-t / tau).exp()));
+    let mut worst = 0.0f64;
+    s.run(|s| {
+        let t = s.time();
+        worst = worst.max((s.state.pos[0][0] - exact(t)).abs() / exact(2e-3));
+    })
+    .unwrap();
+    // Without the lag the particle would be ahead by F0/m (τ t − τ²), 22 %
+    // of x at 2 ms; the discrete lag and the half-step kicks leave 1e-3.
+    let unlagged = f0 / mass * 2e-3 * 2e-3 / 2.0;
+    eprintln!(
+        "smoothed step: largest error {worst:.2e} of x(2 ms); no lag would be {:.2}",
+        (unlagged - exact(2e-3)) / exact(2e-3)
+    );
+    assert!(
+        worst < 2e-3,
+        "x(t) departs from the lagged integral by {worst:e}"
+    );
+}
+
+#[test]
 fn a_drive_in_a_rotated_component_turns_with_it() {
     let m = model(&format!(
         "{PUSH}

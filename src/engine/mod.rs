@@ -12,6 +12,7 @@
 //! neighbour list, every other sum runs in a fixed order, and parallel work
 //! is split in fixed chunks.
 
+mod constraints;
 pub mod drives;
 pub mod error;
 pub mod forces;
@@ -540,50 +541,6 @@ impl Simulation {
         Ok(())
     }
 
-    /// Hold the rigid bonds' lengths after the drift (SHAKE).
-    fn shake(&mut self, next: u64) -> Result<(), EngineError> {
-        if self.rigid.is_empty() {
-            return Ok(());
-        }
-        let State { pos, vel, .. } = &mut self.state;
-        self.rigid
-            .shake(
-                pos,
-                &self.old,
-                vel,
-                self.integrator.weights(),
-                self.dt,
-                &self.geom,
-                &self.active,
-            )
-            .map_err(|e| constraint_error(&self.names, next, e))?;
-        self.stats.max_constraint_iterations = self
-            .stats
-            .max_constraint_iterations
-            .max(self.rigid.last_iterations);
-        self.stats.constraint_iterations += self.rigid.last_iterations as u64;
-        Ok(())
-    }
-
-    /// Hold the rigid bonds' length rates after the last kick (RATTLE;
-    /// under velocity Verlet only).
-    fn rattle(&mut self, next: u64) -> Result<(), EngineError> {
-        if self.rigid.is_empty() || !self.integrator.rattles() {
-            return Ok(());
-        }
-        let State { pos, vel, .. } = &mut self.state;
-        self.rigid
-            .rattle(
-                pos,
-                vel,
-                self.integrator.weights(),
-                self.dt,
-                &self.geom,
-                &self.active,
-            )
-            .map_err(|e| constraint_error(&self.names, next, e))
-    }
-
     /// Run until the scene's step count, calling `each` after every step.
     pub fn run(&mut self, mut each: impl FnMut(&mut Simulation)) -> Result<(), EngineError> {
         while self.step < self.total_steps && self.stopped().is_none() {
@@ -597,21 +554,5 @@ impl Simulation {
     /// interaction range (`None` without pair interactions).
     pub fn max_step_fraction(&self) -> Option<f64> {
         self.step_guard.as_ref().map(|g| g.worst)
-    }
-
-    /// Whether the model's rigid bonds hold (largest relative length error).
-    pub fn max_rod_error(&self) -> f64 {
-        self.rigid.max_error(&self.state.pos, &self.geom)
-    }
-}
-
-/// A constraint that did not converge, as the run's error.
-fn constraint_error(names: &[String], step: u64, e: rigid::NoConvergence) -> EngineError {
-    EngineError::Constraint {
-        step,
-        i: e.rod.i as usize,
-        j: e.rod.j as usize,
-        interaction: names[e.rod.interaction as usize].clone(),
-        error: e.error,
     }
 }

@@ -394,9 +394,7 @@ impl Lower {
                 let mut it = inner(p);
                 let target = self.path(it.next().expect("drive has a target"));
                 let value = self.expr(it.next().expect("drive has a value"));
-                let smooth = it
-                    .find(|e| e.as_rule() == Rule::expr)
-                    .map(|e| self.expr(e));
+                let smooth = it.find(|e| e.as_rule() == Rule::expr).map(|e| self.expr(e));
                 Stmt::Drive(Drive {
                     target,
                     value,
