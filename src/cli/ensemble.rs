@@ -116,6 +116,12 @@ pub fn run(a: EnsembleArgs) -> ExitCode {
         if let Some(b) = bar {
             b.finish_and_clear();
         }
+        let result = result.and_then(|mut l| {
+            if opts.figures {
+                l.figures = crate::figures::draw_learning(&src, &opts, &l)?;
+            }
+            Ok(l)
+        });
         return super::learn::finish(result, &out);
     }
     let result = pool.install(|| {

@@ -22,6 +22,9 @@ pub fn finish(result: Result<Learned, EnsembleError>, out: &Path) -> ExitCode {
                 l.threads,
                 if l.threads == 1 { "" } else { "s" }
             );
+            for f in &l.figures {
+                println!("  figure {}", f.display());
+            }
             println!("results in {}", out.display());
             ExitCode::SUCCESS
         }

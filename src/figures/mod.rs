@@ -12,6 +12,7 @@ mod canvas;
 mod device;
 mod fingerprint;
 mod fit;
+mod learning;
 mod loss;
 mod passage;
 
@@ -83,6 +84,71 @@ pub fn draw(
             put(&format!("device_{}.png", r.population), p.snapshot()?)?;
             put(&format!("passage_{}.gif", r.population), p.animation()?)?;
         }
+    }
+    Ok(written)
+}
+
+/// Draw the figures of a reinforcement-learning experiment: the learning
+/// curve, and a kymograph of the first evaluation episode of the policy
+/// and of each baseline, each with its data as CSV beside it.
+pub fn draw_learning(
+    src: &SceneSource,
+    opts: &EnsembleOptions,
+    l: &crate::experiment::learning::Learned,
+) -> Result<Vec<PathBuf>, EnsembleError> {
+    use std::fmt::Write as _;
+    let dir = folder(&opts.out);
+    let mut written = Vec::new();
+    let mut put = |name: &str, bytes: &[u8]| -> std::io::Result<()> {
+        let path = dir.join(name);
+        crate::io::atomic::write(&path, bytes)?;
+        written.push(path);
+        Ok(())
+    };
+    let nominal = src
+        .nominal()
+        .map_err(|d| EnsembleError::Setup(src.sources.render(&d, false)))?;
+    let dimension = nominal.learning[0].reward_dimension;
+    let episodes = l.report.episodes;
+    let training = &l.rows[..episodes.min(l.rows.len())];
+    put(
+        "learning_curve.png",
+        &learning::curve(&l.report, training, dimension)?,
+    )?;
+    let mut csv = format!(
+        "episode,return_{}\n",
+        dimension.unit().replace('/', "_per_")
+    );
+    for e in training {
+        let _ = writeln!(csv, "{},{:e}", e.index, e.total_reward);
+    }
+    put("learning_curve.csv", csv.as_bytes())?;
+    let evaluate = l.report.evaluation.first().map_or(0, |e| e.returns.len());
+    let dt = nominal.scene.timestep;
+    for (k, ev) in l.report.evaluation.iter().enumerate() {
+        let Some(row) = l.rows.get(episodes + k * evaluate) else {
+            continue;
+        };
+        let name = ev.controller.replace(' ', "_");
+        let title = format!("{}: actions of run {}", ev.controller, row.run);
+        put(
+            &format!("kymograph_{name}.png"),
+            &learning::kymograph(row, dt, &title)?,
+        )?;
+        let e = &row.episode;
+        let mut csv = String::from("time_s");
+        for j in 0..e.action_size {
+            let _ = write!(csv, ",action_{j}");
+        }
+        csv.push('\n');
+        for (i, &step) in e.steps.iter().enumerate() {
+            let _ = write!(csv, "{:e}", step as f64 * dt);
+            for a in e.action(i) {
+                let _ = write!(csv, ",{a:e}");
+            }
+            csv.push('\n');
+        }
+        put(&format!("kymograph_{name}.csv"), csv.as_bytes())?;
     }
     Ok(written)
 }

@@ -51,6 +51,8 @@ pub struct Learned {
     pub threads: usize,
     /// What `--resume` made of the log.
     pub resumed: Option<Resumed>,
+    /// Figures written (the CLI draws them, after the run).
+    pub figures: Vec<std::path::PathBuf>,
 }
 
 /// Run the scene's reinforcement-learning experiment. `progress(done,
@@ -214,6 +216,7 @@ pub fn run(
         seconds: clock.elapsed().as_secs_f64(),
         threads: rayon::current_num_threads(),
         resumed: opts.resume.then_some(resumed),
+        figures: vec![],
     })
 }
 
