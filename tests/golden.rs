@@ -24,7 +24,7 @@ fn steps_for(name: &str, scene_steps: u64) -> u64 {
         "tether_switch" => scene_steps,
         // 4 500 particles: enough to see the column start to fall.
         "dam_break" => 500,
-        // 0.15 s: the wave's first squeezes reach the capsule.
+        // 0.15 s: the hand-written wave's first squeezes reach the capsule.
         "peristalsis" => 30_000,
         _ => scene_steps.min(5_000),
     }
@@ -36,6 +36,11 @@ fn run(path: &std::path::Path) -> Value {
     let name = path.file_stem().unwrap().to_string_lossy().to_string();
     let steps = steps_for(&name, m.scene.steps);
     let mut sim = Simulation::new(&m).unwrap_or_else(|e| panic!("{name}: {e}"));
+    // A scene that learns a policy runs its first hand-written baseline
+    // through the policy network (the network is otherwise untrained).
+    if let Some(l) = m.learning.first() {
+        attach_baseline(&m, l, &mut sim);
+    }
     while sim.step_index() < steps {
         sim.step().unwrap_or_else(|e| panic!("{name}: {e}"));
     }
@@ -71,6 +76,29 @@ fn run(path: &std::path::Path) -> Value {
         "centroid": centroid,
         "signals": signals,
     })
+}
+
+/// Act with the experiment's first `baseline NAME { action … }` through its
+/// policy network.
+fn attach_baseline(m: &dmp::model::Model, l: &dmp::model::Learning, sim: &mut Simulation) {
+    use dmp::engine::network::{Acting, ActionSource};
+    use dmp::model::BaselineKind;
+    let Some(actions) = l.baselines.iter().find_map(|b| match &b.kind {
+        BaselineKind::Actions { actions } => Some(actions.clone()),
+        _ => None,
+    }) else {
+        return;
+    };
+    let net = &m.networks[l.network as usize];
+    let learner = dmp::neural::learner::Learner::new(net, &l.training, 1);
+    let mut trained = learner.trained(&net.name, "");
+    let dist = trained
+        .policy
+        .take()
+        .expect("a learner's network is a policy");
+    let acting = Acting::with_source(dist, ActionSource::Exprs(actions), 0, None);
+    sim.attach_policy(m, trained, acting)
+        .unwrap_or_else(|e| panic!("{e}"));
 }
 
 /// Compare numbers with the stated tolerance; return the first difference.

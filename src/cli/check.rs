@@ -284,9 +284,13 @@ pub fn summary(file: &str, m: &Model) -> String {
             .iter()
             .map(|&t| m.interactions[t as usize].name.as_str())
             .collect();
+        let lag = d
+            .smooth
+            .map(|tau| format!(", following with a lag of {}", si(tau, Dimension::TIME)))
+            .unwrap_or_default();
         let _ = writeln!(
             s,
-            "  drive      `{}` of {}, from {reads}",
+            "  drive      `{}` of {}, from {reads}{lag}",
             d.key,
             names.join(", ")
         );

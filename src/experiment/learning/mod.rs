@@ -63,6 +63,54 @@ pub fn run(
     opts: &EnsembleOptions,
     progress: impl Fn(usize, usize) + Sync,
 ) -> Result<Learned, EnsembleError> {
+    let mut ending = Ending::default();
+    let result = run_locked(src, opts, progress, &mut ending);
+    // However it ends (but on a lock held by another), `summary.json` says
+    // how, and from what, as an ensemble's does.
+    if ending.lock.is_some() {
+        let summary = super::EnsembleSummary {
+            status: match &result {
+                Ok(_) => "ok",
+                Err(EnsembleError::Interrupted { .. }) => "interrupted",
+                Err(_) => "failed",
+            },
+            error: result.as_ref().err().map(|e| e.to_string()),
+            provenance: ending.provenance.clone(),
+            runs_needed: ending.needed,
+            runs_logged: ending.logged(),
+            resumed: ending.resumed.clone(),
+        };
+        let json = serde_json::to_vec_pretty(&summary).map_err(std::io::Error::other)?;
+        let written = crate::io::atomic::write(&opts.out.join("summary.json"), &json);
+        if let (Ok(_), Err(e)) = (&result, written) {
+            return Err(e.into());
+        }
+    }
+    result
+}
+
+/// What an experiment knew when it ended, for its summary.
+#[derive(Default)]
+struct Ending {
+    lock: Option<FolderLock>,
+    provenance: Provenance,
+    needed: usize,
+    log: Option<std::sync::Arc<Log>>,
+    resumed: Option<Resumed>,
+}
+
+impl Ending {
+    fn logged(&self) -> usize {
+        self.log.as_ref().map_or(0, |l| l.logged())
+    }
+}
+
+fn run_locked(
+    src: &SceneSource,
+    opts: &EnsembleOptions,
+    progress: impl Fn(usize, usize) + Sync,
+    ending: &mut Ending,
+) -> Result<Learned, EnsembleError> {
     let clock = Instant::now();
     let nominal = src
         .nominal()
@@ -83,9 +131,15 @@ pub fn run(
             crate::limit::MAX_RUNS
         )));
     }
-    let _lock = FolderLock::acquire(&opts.out)?;
+    let lock = FolderLock::acquire(&opts.out)?;
     let seed = opts.seed.unwrap_or(nominal.scene.seed);
     let provenance = Provenance::of(src, seed);
+    *ending = Ending {
+        lock: Some(lock),
+        provenance: provenance.clone(),
+        needed,
+        ..Ending::default()
+    };
     let log_path = opts.out.join("episodes.jsonl");
     if !opts.resume && log_path.exists() {
         std::fs::remove_file(&log_path).map_err(|e| crate::io::atomic::at(&log_path, e))?;
@@ -108,10 +162,12 @@ pub fn run(
         .append(true)
         .open(&log_path)
         .map_err(|e| crate::io::atomic::at(&log_path, e))?;
-    let log = Log {
+    let log = std::sync::Arc::new(Log {
         file: Mutex::new((file, resumed.kept)),
         total: needed,
-    };
+    });
+    ending.log = Some(log.clone());
+    ending.resumed = opts.resume.then(|| resumed.clone());
     let mut learner = Learner::new(net, &l.training, seed);
     let initial = learner.policy.dist.clone();
     let hash_of = |learner: &Learner| {
