@@ -129,8 +129,13 @@ fn the_hash_leaves_out_the_trained_clauses_and_nothing_else() {
     );
     assert_eq!(
         hash(&net("\n  trained \"n.network.json\"")),
-        hash(&net("\n  ")),
-        "the clause's bytes are left out"
+        bare,
+        "a clause on a line of its own is left out with its line"
+    );
+    assert_eq!(
+        hash(&net(" trained \"n.network.json\"")),
+        hash(&net(" ")),
+        "a clause beside other text: its bytes are left out"
     );
     assert_eq!(
         hash(&net("; trained \"n.network.json\"")),
@@ -381,4 +386,27 @@ fn a_network_file_that_cannot_be_used_is_an_error_at_its_clause() {
         "{err}"
     );
     let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn the_shipped_policy_was_learnt_on_its_scene_as_it_is() {
+    let scene = "scenes/peristalsis.dmp";
+    let src = load(Path::new(scene));
+    let m = src.nominal().expect("the scene builds");
+    let file = m.networks[0]
+        .trained
+        .as_ref()
+        .expect("the scene names its policy");
+    let t = dmp::io::network::load(&file.path).expect("the policy loads");
+    let hint = "stale: run scripts/retrain-networks peristalsis and review the diff";
+    assert_eq!(t.scene_hash, src.hash(), "{scene}'s policy is {hint}");
+    assert!(t.policy.is_some(), "a policy records how it acts");
+    let p = t
+        .provenance
+        .as_ref()
+        .expect("the experiment records provenance");
+    assert_eq!(p.scene_hash, src.hash(), "{hint}");
+    assert!(p.overrides.is_empty(), "learnt without --set");
+    let out = dmp(&["check", "-q", scene]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
 }

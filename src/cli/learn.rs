@@ -16,11 +16,13 @@ pub fn finish(result: Result<Learned, EnsembleError>, out: &Path) -> ExitCode {
             }
             print!("{}", report::markdown(&l.report));
             println!(
-                "\n{} episodes simulated in {:.1} s on {} thread{}",
+                "\n{} episodes simulated in {:.1} s on {} thread{} (training {:.1} s, evaluation {:.1} s)",
                 l.simulated,
                 l.seconds,
                 l.threads,
-                if l.threads == 1 { "" } else { "s" }
+                if l.threads == 1 { "" } else { "s" },
+                l.training_seconds,
+                l.seconds - l.training_seconds
             );
             for f in &l.figures {
                 println!("  figure {}", f.display());

@@ -137,15 +137,21 @@ pub fn scene_networks(
 /// The commands that write `file` anew, one a line, when the scene's
 /// experiment (the first, the one `dmp ensemble` runs) trains network
 /// `index`: the ensemble of the scene with its overrides, then its
-/// `network.json` copied over.
+/// `network.json` (or a policy's `policy.json`) copied over.
 fn regenerate(
     src: &SceneSource,
     model: &Model,
     index: usize,
     file: &TrainedFile,
 ) -> Option<String> {
-    let x = model.experiments.first()?;
-    if x.network as usize != index {
+    // The experiment `dmp ensemble` runs: the supervised one, or else the
+    // reinforcement-learning one, whose policy is `policy.json`.
+    let (network, made) = match (model.experiments.first(), model.learning.first()) {
+        (Some(x), _) => (x.network, "network.json"),
+        (None, Some(l)) => (l.network, "policy.json"),
+        (None, None) => return None,
+    };
+    if network as usize != index {
         return None;
     }
     let scene = &src.sources.files().first()?.name;
@@ -159,7 +165,7 @@ fn regenerate(
         .map(|s| format!(" --set {}", quote(s)))
         .collect();
     Some(format!(
-        "  dmp ensemble {}{sets} --out {}\n  cp {}/network.json {}",
+        "  dmp ensemble {}{sets} --out {}\n  cp {}/{made} {}",
         quote(scene),
         quote(&out),
         quote(&out),

@@ -234,12 +234,13 @@ impl SceneSource {
     /// A hash of every file's text, in load order, and of the overrides.
     ///
     /// The bytes of every `trained "…"` clause (from `trained` to the
-    /// closing quote, as the parsed files' spans give them) are left out: a
-    /// network records the hash of the scene it was trained on, and naming
-    /// its file in that scene must not change the hash. So a scene hashes
-    /// the same with the clause and without it, and the file a clause names
-    /// may be moved or renamed without retraining; the text of a file that
-    /// has no clause is hashed whole, as before clauses existed.
+    /// closing quote, as the parsed files' spans give them, and the whole
+    /// line when the clause stands alone on one) are left out: a network
+    /// records the hash of the scene it was trained on, and naming its file
+    /// in that scene must not change the hash. So a scene hashes the same
+    /// with the clause and without it, and the file a clause names may be
+    /// moved or renamed without retraining; the text of a file that has no
+    /// clause is hashed whole, as before clauses existed.
     pub fn hash(&self) -> String {
         let mut bytes = Vec::new();
         for id in &self.order {
@@ -247,7 +248,7 @@ impl SceneSource {
             let mut at = 0;
             if let Some(file) = &self.files[id.0 as usize] {
                 for t in file.trained_clauses() {
-                    let (start, end) = (t.span.start as usize, t.span.end as usize);
+                    let (start, end) = own_line(text, t.span.start as usize, t.span.end as usize);
                     if start >= at && end <= text.len() {
                         bytes.extend_from_slice(&text[at..start]);
                         at = end;
@@ -281,5 +282,26 @@ impl SceneSource {
     /// The nominal model: every distribution at its mean.
     pub fn nominal(&self) -> Result<Model, Vec<Diagnostic>> {
         self.build(&Realization::default())
+    }
+}
+
+/// The bytes `[start, end)` of a clause, widened to its whole line (the
+/// indentation before it, the spaces after it and the newline) when
+/// nothing else stands on that line: so that a clause written on a line of
+/// its own leaves the text as it was without it.
+fn own_line(text: &[u8], start: usize, end: usize) -> (usize, usize) {
+    let blank = |b: &u8| *b == b' ' || *b == b'\t' || *b == b'\r';
+    let line_start = text[..start]
+        .iter()
+        .rposition(|&b| b == b'\n')
+        .map_or(0, |k| k + 1);
+    if !text[line_start..start].iter().all(blank) {
+        return (start, end);
+    }
+    let rest = &text[end.min(text.len())..];
+    match rest.iter().position(|b| !blank(b)) {
+        Some(k) if rest[k] == b'\n' => (line_start, end + k + 1),
+        None => (line_start, text.len()),
+        _ => (start, end),
     }
 }

@@ -45,8 +45,10 @@ pub struct Learned {
     pub rows: Vec<EpisodeRow>,
     /// Episodes simulated now (not taken from a resumed log).
     pub simulated: usize,
-    /// Wall-clock seconds.
+    /// Wall-clock seconds, in all.
     pub seconds: f64,
+    /// Of which training (the training episodes and the updates).
+    pub training_seconds: f64,
     /// Worker threads.
     pub threads: usize,
     /// What `--resume` made of the log.
@@ -217,6 +219,8 @@ fn run_locked(
         start = end;
     }
 
+    let training_seconds = clock.elapsed().as_secs_f64();
+
     // Evaluation: the policy's mode and each baseline on the same new runs.
     let (policy, hash) = hash_of(&learner);
     let spec = EpisodeSpec {
@@ -270,6 +274,7 @@ fn run_locked(
         rows,
         simulated,
         seconds: clock.elapsed().as_secs_f64(),
+        training_seconds,
         threads: rayon::current_num_threads(),
         resumed: opts.resume.then_some(resumed),
         figures: vec![],
