@@ -123,6 +123,7 @@ fn constant_network(m: &Model, output: f64) -> dmp::neural::Trained {
         restart_losses: vec![],
         kept_start: 0,
         provenance: None,
+        policy: None,
     }
 }
 

@@ -133,8 +133,8 @@ fn the_hash_leaves_out_the_trained_clauses_and_nothing_else() {
         "a clause on a line of its own is left out with its line"
     );
     assert_eq!(
-        hash(&net(" trained \"n.network.json\"")),
-        hash(&net(" ")),
+        hash(&net("; trained \"n.network.json\"")),
+        hash(&net("; ")),
         "a clause beside other text: its bytes are left out"
     );
     assert_eq!(

@@ -64,6 +64,15 @@ pub fn run(a: EnsembleArgs) -> ExitCode {
         .map(|e| e.name.clone())
         .or_else(|| nominal.learning.first().map(|l| l.name.clone()))
         .unwrap_or_else(|| "experiment".to_string());
+    // Zero training episodes evaluate a policy; a supervised ensemble has
+    // nothing to do without runs: a usage error, as clap's ranges are.
+    if !learns && a.runs == Some(0) {
+        eprintln!(
+            "error: invalid value '0' for '--runs <RUNS>': an experiment without a `reward` makes 1..={} runs",
+            crate::limit::MAX_RUNS
+        );
+        return ExitCode::from(2);
+    }
     let out = a
         .out
         .clone()

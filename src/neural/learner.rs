@@ -87,7 +87,7 @@ impl Learner {
         let value = Mlp::new(
             &[sizes[0] + 1, t.value_hidden, 1],
             &[Activation::Tanh, Activation::Linear],
-            seed ^ 0x5eed_0f_7a1e,
+            seed ^ 0x005e_ed0f_7a1e,
         );
         let adam = Optimizer::Adam {
             beta1: 0.9,
