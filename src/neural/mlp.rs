@@ -4,6 +4,10 @@
 //!
 //! Layer l maps a_{l-1} to a_l = σ_l(W_l a_{l-1} + b_l); W_l is stored row
 //! by row (output neuron by output neuron). The input layer has no weights.
+//! A recurrent (Elman) layer also reads its own activations of the step
+//! before: a_l(t) = σ_l(W_l a_{l-1}(t) + U_l a_l(t−1) + b_l), with
+//! a_l(−1) = 0; its forward step and backpropagation through time are in
+//! [`super::recurrent`].
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -60,6 +64,10 @@ pub struct Mlp {
     pub weights: Vec<Vec<f64>>,
     /// b_l for l = 1..L.
     pub biases: Vec<Vec<f64>>,
+    /// U_l, `sizes[l] × sizes[l]`, row-major, for l = 1..L: empty for a
+    /// feed-forward layer; the whole list empty for a feed-forward network.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub recurrent: Vec<Vec<f64>>,
 }
 
 /// Gradients with the shape of an [`Mlp`]'s parameters.
@@ -69,6 +77,8 @@ pub struct Grads {
     pub weights: Vec<Vec<f64>>,
     /// ∂L/∂b_l.
     pub biases: Vec<Vec<f64>>,
+    /// ∂L/∂U_l (the shape of [`Mlp::recurrent`]).
+    pub recurrent: Vec<Vec<f64>>,
 }
 
 impl Grads {
@@ -77,6 +87,7 @@ impl Grads {
         Grads {
             weights: net.weights.iter().map(|w| vec![0.0; w.len()]).collect(),
             biases: net.biases.iter().map(|b| vec![0.0; b.len()]).collect(),
+            recurrent: net.recurrent.iter().map(|u| vec![0.0; u.len()]).collect(),
         }
     }
 }
@@ -108,6 +119,7 @@ impl Mlp {
             activations: activations.to_vec(),
             weights,
             biases,
+            recurrent: vec![],
         }
     }
 

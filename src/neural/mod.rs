@@ -14,6 +14,7 @@ pub mod mlp;
 pub mod normalize;
 pub mod optim;
 pub mod policy;
+pub mod recurrent;
 pub mod rl;
 pub mod trainer;
 

@@ -17,10 +17,7 @@ pub struct Optim {
 }
 
 fn zeros_like(net: &Mlp) -> Grads {
-    Grads {
-        weights: net.weights.iter().map(|w| vec![0.0; w.len()]).collect(),
-        biases: net.biases.iter().map(|b| vec![0.0; b.len()]).collect(),
-    }
+    Grads::zeros(net)
 }
 
 impl Optim {
@@ -69,6 +66,14 @@ impl Optim {
                 &g.biases[l],
                 &mut self.m.biases[l],
                 &mut self.v.biases[l],
+            );
+        }
+        for l in 0..net.recurrent.len() {
+            apply(
+                &mut net.recurrent[l],
+                &g.recurrent[l],
+                &mut self.m.recurrent[l],
+                &mut self.v.recurrent[l],
             );
         }
     }
