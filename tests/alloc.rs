@@ -432,3 +432,86 @@ drive push.force = (-F0 * ctl.out, 0 N)
     assert_eq!(e.rewards.len(), 99);
     assert_eq!(during, 0, "{during} allocations");
 }
+
+#[test]
+fn a_recurrent_policy_rewarded_by_a_change_does_not_allocate() {
+    use dmp::engine::network::Acting;
+    use dmp::model::{Activation, LiveExpr, LiveOp};
+    use dmp::neural::policy::ActionDistribution;
+    use dmp::neural::{MinMax, Mlp, Trained};
+    let text = r#"
+scene s { dimension 2; timestep 0.1 us; steps 2000 }
+param F0 = 1e-8 N
+type bead { mass 1e-11 kg }
+particle p { at (0.5 um, 0 um); type bead }
+fix force push on p { force (0 N, 0 N) }
+sensor where { record position; of p; component x; every 1 us }
+network ctl {
+  every 2 us
+  layer input { from where; window 2 }
+  layer memory { size 3; activation tanh; recurrent }
+  layer out { size 1; activation logistic }
+}
+drive push.force = (-F0 * ctl.out, 0 N) smooth 1 us
+"#;
+    let src = model::load_str("alloc.dmp", text).unwrap_or_else(|e| panic!("{:?}", e.1));
+    let m = src
+        .build(&Realization::default())
+        .unwrap_or_else(|d| panic!("{}", src.sources.render(&d, false)));
+    assert!(m.networks[0].layers[1].recurrent);
+    let trained = Trained {
+        name: "ctl".into(),
+        scene_hash: String::new(),
+        mlp: Mlp::new(&[2, 3, 1], &[Activation::Tanh, Activation::Logistic], 3)
+            .with_recurrent(&[true, false], 5),
+        inputs: MinMax::identity(2),
+        targets: MinMax::identity(1),
+        loss_history: vec![],
+        restart_losses: vec![],
+        kept_start: 0,
+        provenance: None,
+        policy: None,
+    };
+    // −change(where): the bead's approach to x = 0 since the last action.
+    let reward = LiveExpr {
+        ops: vec![
+            LiveOp::Sensor {
+                sensor: 0,
+                channel: 0,
+            },
+            LiveOp::Change { slot: 0 },
+            LiveOp::Neg,
+        ],
+        depth: 1,
+    };
+    let acting = Acting::new(ActionDistribution::Bernoulli, 9, true, Some(reward));
+    let mut sim = Simulation::new(&m).unwrap();
+    sim.attach_policy(&m, trained, acting).unwrap();
+    for _ in 0..30 {
+        sim.step().unwrap();
+    }
+    let during = allocations_during(|| {
+        while sim.step_index() < m.scene.steps {
+            sim.step().unwrap();
+        }
+        sim.finish_episodes();
+    });
+    let e = &sim.networks[0].acting.as_ref().unwrap().episode;
+    assert_eq!(e.len(), 99);
+    assert_eq!(e.rewards.len(), 99);
+    assert!(
+        e.rewards.iter().all(|r| r.is_finite()),
+        "every change has a start"
+    );
+    // The rewards add up to the whole approach since the first action.
+    let total: f64 = e.rewards.iter().sum();
+    let x = |s: &Simulation| s.signals().next().unwrap().values.clone();
+    let xs = x(&sim);
+    let first = 2; // the frame of the first fire, at 2 us
+    let approach = xs[first] - xs[xs.len() - 1];
+    assert!(
+        (total - approach).abs() <= 1e-12 * approach.abs().max(1e-12),
+        "{total} vs {approach}"
+    );
+    assert_eq!(during, 0, "{during} allocations");
+}

@@ -96,6 +96,28 @@ fn a_policy_learns_to_steer_a_bead_to_the_origin() {
     }
 }
 
+#[test]
+fn a_recurrent_policy_learns_the_same_steering_through_time() {
+    // The hidden layer reads its own last fire: the policy is trained by
+    // backpropagation through each episode.
+    let text = std::fs::read_to_string("tests/learning/center.dmp").unwrap();
+    let text = text.replace(
+        "layer hidden { size 8; activation tanh }",
+        "layer hidden { size 8; activation tanh; recurrent }",
+    );
+    assert!(text.contains("recurrent"));
+    let dir = out("center-recurrent");
+    std::fs::create_dir_all(&dir).unwrap();
+    let scene = dir.join("center.dmp");
+    std::fs::write(&scene, text).unwrap();
+    let src = source(&scene);
+    let l = learn(&src, &dir.join("out"), None, Some(16), 2, false);
+    assert!(l.policy.mlp.is_recurrent());
+    let (policy, ideal) = (mean_of(&l, "policy"), mean_of(&l, "baseline ideal"));
+    eprintln!("recurrent: policy {policy:e}, ideal {ideal:e} m");
+    assert!(policy > 0.85 * ideal, "policy {policy} vs ideal {ideal}");
+}
+
 /// The jobs and resume checks run on a reduced tube: 3 segments, 60 ms.
 fn reduced_tube() -> String {
     let text = std::fs::read_to_string("scenes/peristalsis.dmp").unwrap();

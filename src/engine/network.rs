@@ -168,6 +168,9 @@ pub struct WiredNetwork {
     /// Activations of every layer at the last fire (input normalised);
     /// empty before.
     activations: Vec<Vec<f64>>,
+    /// The activations of the fire before, which recurrent layers read
+    /// (swapped with `activations` at each fire; empty before the second).
+    previous: Vec<Vec<f64>>,
     /// The raw input of the last fire (scratch).
     input: Vec<f64>,
     /// The normalised input (scratch).
@@ -247,8 +250,10 @@ impl WiredNetwork {
         let inputs = net.layers[0].size;
         let n_switches = switches.len();
         let mut activations = Vec::with_capacity(sizes.len());
+        let mut previous = Vec::with_capacity(sizes.len());
         for &k in &sizes {
             activations.push(Vec::with_capacity(k));
+            previous.push(Vec::with_capacity(k));
         }
         Ok(WiredNetwork {
             trained,
@@ -258,6 +263,7 @@ impl WiredNetwork {
             window: net.layers[0].window,
             switches,
             activations,
+            previous,
             input: Vec::with_capacity(inputs),
             scaled: Vec::with_capacity(inputs),
             fired_at: None,
@@ -344,9 +350,18 @@ impl WiredNetwork {
         self.trained
             .inputs
             .apply_into(&self.input, &mut self.scaled);
-        self.trained
-            .mlp
-            .forward_into(&self.scaled, &mut self.activations);
+        if self.trained.mlp.is_recurrent() {
+            // The fire before is the memory (none before the first).
+            std::mem::swap(&mut self.activations, &mut self.previous);
+            let prev: &[Vec<f64>] = if self.fires > 0 { &self.previous } else { &[] };
+            self.trained
+                .mlp
+                .forward_step(&self.scaled, prev, &mut self.activations);
+        } else {
+            self.trained
+                .mlp
+                .forward_into(&self.scaled, &mut self.activations);
+        }
         if let Some(a) = &mut self.acting {
             let out = self.activations.len() - 1;
             let logp = a.choose(&self.activations[out], time, recorders);

@@ -70,7 +70,7 @@ pub(super) mod keys {
         "thickness",
     ];
     pub const NETWORK: &[&str] = &["normalize", "every", "layer"];
-    pub const LAYER: &[&str] = &["from", "size", "activation", "window"];
+    pub const LAYER: &[&str] = &["from", "size", "activation", "window", "recurrent"];
     pub const EXPERIMENT: &[&str] = &[
         "runs",
         "train",

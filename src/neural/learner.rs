@@ -78,8 +78,11 @@ impl Learner {
                 log_std: vec![spread.ln(); outputs],
             },
         };
+        // Recurrent layers draw their weights from a stream of their own,
+        // so a feed-forward policy starts as it always did.
+        let memory: Vec<bool> = net.layers[1..].iter().map(|l| l.recurrent).collect();
         let policy = Policy {
-            net: Mlp::new(&sizes, &acts, seed),
+            net: Mlp::new(&sizes, &acts, seed).with_recurrent(&memory, seed ^ 0x00e1_3a4d),
             dist,
         };
         // The value network reads the observation and the fraction of the
@@ -169,6 +172,13 @@ impl Learner {
             let mut h = 0.0;
             let mut s = 0;
             for e in &batch {
+                if self.policy.net.is_recurrent() {
+                    let (l, hh) = self.sequence_grads(e, &adv[s..s + e.len()], n, &mut g);
+                    loss += l;
+                    h += hh;
+                    s += e.len();
+                    continue;
+                }
                 for k in 0..e.len() {
                     let (obs, action) = (e.observation(k), e.action(k));
                     let logp = self.policy.log_prob(obs, &mut acts, action);
@@ -208,6 +218,14 @@ impl Learner {
         }
         let mut kl = 0.0;
         for e in &batch {
+            if self.policy.net.is_recurrent() {
+                let seq = self.policy.net.forward_sequence(&observations(e));
+                for (k, a) in seq.iter().enumerate() {
+                    let out = &a[a.len() - 1];
+                    kl += e.logp[k] - self.policy.dist.log_prob(out, e.action(k));
+                }
+                continue;
+            }
             for k in 0..e.len() {
                 kl += e.logp[k]
                     - self
@@ -226,6 +244,50 @@ impl Learner {
         };
         self.updates += 1;
         stats
+    }
+
+    /// A recurrent policy's gradient over one episode, by backpropagation
+    /// through time from a zero state at its first control step (as it
+    /// acted): added to `g`; the episode's summed surrogate loss and
+    /// entropy.
+    fn sequence_grads(
+        &self,
+        e: &Episode,
+        adv: &[f64],
+        n: f64,
+        g: &mut super::policy::PolicyGrads,
+    ) -> (f64, f64) {
+        let seq = self.policy.net.forward_sequence(&observations(e));
+        let mut dys = Vec::with_capacity(e.len());
+        let (mut loss, mut h) = (0.0, 0.0);
+        for (k, acts) in seq.iter().enumerate() {
+            let out = &acts[acts.len() - 1];
+            let action = e.action(k);
+            let logp = self.policy.dist.log_prob(out, action);
+            let (w, l) = match self.t.method {
+                RlMethod::Reinforce => (-adv[k], -adv[k] * logp),
+                RlMethod::Ppo => (
+                    ppo_weight(logp, e.logp[k], adv[k], self.t.clip),
+                    ppo_loss(logp, e.logp[k], adv[k], self.t.clip),
+                ),
+            };
+            let mut dy = self.policy.log_prob_dy(out, action, w, n, &mut g.log_std);
+            if self.t.entropy > 0.0 {
+                if let Some(d) = self
+                    .policy
+                    .entropy_dy(out, -self.t.entropy, n, &mut g.log_std)
+                {
+                    for (a, b) in dy.iter_mut().zip(d) {
+                        *a += b;
+                    }
+                }
+            }
+            dys.push(dy);
+            loss += l;
+            h += self.policy.entropy(acts);
+        }
+        self.policy.net.backward_sequence(&seq, &dys, n, &mut g.net);
+        (loss, h)
     }
 
     /// Fit the input normalisation and the reward scale on the first batch.
@@ -284,6 +346,11 @@ impl Learner {
     }
 }
 
+/// An episode's observations, in order.
+fn observations(e: &Episode) -> Vec<&[f64]> {
+    (0..e.len()).map(|k| e.observation(k)).collect()
+}
+
 /// The value network's input at control step k: the observation and the
 /// fraction of the episode's control steps gone.
 fn value_input(e: &Episode, k: usize) -> Vec<f64> {
@@ -298,5 +365,127 @@ fn finite(x: f64) -> f64 {
         x
     } else {
         0.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{Layer, Network};
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    fn network(recurrent: bool) -> Network {
+        let layer = |name: &str, size, activation, recurrent| Layer {
+            name: name.into(),
+            size,
+            activation,
+            from: vec![],
+            window: 1,
+            recurrent,
+        };
+        Network {
+            name: "p".into(),
+            layers: vec![
+                layer("in", 2, Activation::Linear, false),
+                layer("memory", 4, Activation::Tanh, recurrent),
+                layer("out", 3, Activation::Logistic, false),
+            ],
+            normalize: Normalize::None,
+            every: None,
+            trained: None,
+        }
+    }
+
+    /// An episode of `steps` control steps drawn from the learner's policy.
+    fn episode(l: &Learner, steps: usize, rng: &mut ChaCha8Rng) -> Episode {
+        let mut e = Episode::with_capacity(2, 3, steps);
+        let obs: Vec<Vec<f64>> = (0..steps)
+            .map(|_| vec![rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0)])
+            .collect();
+        let rows: Vec<&[f64]> = obs.iter().map(|o| o.as_slice()).collect();
+        for (k, acts) in l.policy.net.forward_sequence(&rows).iter().enumerate() {
+            let mut a = vec![0.0; 3];
+            let logp = l.policy.dist.sample(&acts[acts.len() - 1], rng, &mut a);
+            e.obs.extend_from_slice(&obs[k]);
+            e.actions.extend_from_slice(&a);
+            e.logp.push(logp);
+            e.rewards.push(rng.random_range(-1.0..1.0));
+            e.steps.push(k as u64);
+        }
+        e
+    }
+
+    #[test]
+    fn a_recurrent_policys_gradient_over_an_episode_matches_finite_differences() {
+        let t = RlTraining {
+            method: RlMethod::Reinforce,
+            entropy: 0.05,
+            ..RlTraining::default()
+        };
+        let l = Learner::new(&network(true), &t, 4);
+        assert!(l.policy.net.is_recurrent());
+        let mut rng = ChaCha8Rng::seed_from_u64(2);
+        let e = episode(&l, 7, &mut rng);
+        let adv: Vec<f64> = (0..7).map(|_| rng.random_range(-1.0..1.0)).collect();
+        // The loss whose gradient sequence_grads adds: Σ_k −A_k log π(a_k)
+        // − entropy · H_k, over the sequence from a zero state, / n.
+        let n = 7.0;
+        let loss = |p: &Policy| {
+            let rows = observations(&e);
+            p.net
+                .forward_sequence(&rows)
+                .iter()
+                .enumerate()
+                .map(|(k, acts)| {
+                    let out = &acts[acts.len() - 1];
+                    -adv[k] * p.dist.log_prob(out, e.action(k)) - 0.05 * p.entropy(acts)
+                })
+                .sum::<f64>()
+                / n
+        };
+        let mut g = l.policy.zero_grads();
+        l.sequence_grads(&e, &adv, n, &mut g);
+        let h = 1e-6;
+        let mut worst = 0.0f64;
+        let net = &l.policy.net;
+        for layer in 0..net.weights.len() {
+            for (part, len) in [
+                (0, net.weights[layer].len()),
+                (1, net.biases[layer].len()),
+                (2, net.recurrent[layer].len()),
+            ] {
+                for k in 0..len {
+                    let bumped = |d: f64| {
+                        let mut p = l.policy.clone();
+                        match part {
+                            0 => p.net.weights[layer][k] += d,
+                            1 => p.net.biases[layer][k] += d,
+                            _ => p.net.recurrent[layer][k] += d,
+                        }
+                        p
+                    };
+                    let fd = (loss(&bumped(h)) - loss(&bumped(-h))) / (2.0 * h);
+                    let an = match part {
+                        0 => g.net.weights[layer][k],
+                        1 => g.net.biases[layer][k],
+                        _ => g.net.recurrent[layer][k],
+                    };
+                    worst = worst.max((fd - an).abs() / fd.abs().max(1e-4));
+                }
+            }
+        }
+        assert!(worst < 1e-5, "relative gradient error {worst:e}");
+    }
+
+    #[test]
+    fn a_feed_forward_policy_starts_as_before_recurrent_layers_existed() {
+        let t = RlTraining::default();
+        let l = Learner::new(&network(false), &t, 4);
+        assert!(l.policy.net.recurrent.is_empty());
+        assert_eq!(
+            l.policy.net,
+            Mlp::new(&[2, 4, 3], &[Activation::Tanh, Activation::Logistic], 4)
+        );
     }
 }

@@ -126,6 +126,20 @@ impl Trained {
                 ));
             }
         }
+        if !m.recurrent.is_empty() {
+            if m.recurrent.len() != s.len() - 1 {
+                return Err("one recurrent matrix (or none) per layer after the input".into());
+            }
+            for l in 1..s.len() {
+                let u = m.recurrent[l - 1].len();
+                if u != 0 && u != s[l] * s[l] {
+                    return Err(format!(
+                        "layer {l}: the recurrent weights do not match {0} x {0}",
+                        s[l]
+                    ));
+                }
+            }
+        }
         let (n_in, n_out) = (s[0], s[s.len() - 1]);
         if self.inputs.min.len() != n_in || self.inputs.max.len() != n_in {
             return Err(format!(
@@ -175,6 +189,7 @@ pub(crate) mod fixtures {
             activation,
             from: Vec::new(),
             window: 1,
+            recurrent: false,
         };
         Network {
             every: None,

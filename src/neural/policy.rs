@@ -156,7 +156,22 @@ impl Policy {
         g: &mut PolicyGrads,
     ) {
         let out = &acts[acts.len() - 1];
-        let dy: Vec<f64> = match &self.dist {
+        let dy = self.log_prob_dy(out, action, weight, n, &mut g.log_std);
+        self.net.backward(acts, &dy, n, &mut g.net);
+    }
+
+    /// `weight` · ∂ log π(action)/∂ output for the network output `out`
+    /// (what backpropagation takes), with `weight` · ∂ log π/∂ log σ / `n`
+    /// added to `log_std` (Gaussian).
+    pub fn log_prob_dy(
+        &self,
+        out: &[f64],
+        action: &[f64],
+        weight: f64,
+        n: f64,
+        log_std_grad: &mut [f64],
+    ) -> Vec<f64> {
+        match &self.dist {
             ActionDistribution::Gaussian { log_std } => action
                 .iter()
                 .enumerate()
@@ -164,7 +179,7 @@ impl Policy {
                     let s = log_std[k].exp();
                     let z = (a - out[k]) / s;
                     // ∂/∂ log σ of −½ z² − log σ is z² − 1.
-                    g.log_std[k] += weight * (z * z - 1.0) / n;
+                    log_std_grad[k] += weight * (z * z - 1.0) / n;
                     weight * z / s
                 })
                 .collect(),
@@ -181,24 +196,38 @@ impl Policy {
                     }
                 })
                 .collect(),
-        };
-        self.net.backward(acts, &dy, n, &mut g.net);
+        }
     }
 
     /// Add `weight` · ∇H / `n` to `g`, H the entropy of the action
     /// distribution at the forward pass `acts` ([`Self::entropy`]).
     pub fn add_entropy_grad(&self, acts: &[Vec<f64>], weight: f64, n: f64, g: &mut PolicyGrads) {
+        let out = &acts[acts.len() - 1];
+        if let Some(dy) = self.entropy_dy(out, weight, n, &mut g.log_std) {
+            self.net.backward(acts, &dy, n, &mut g.net);
+        }
+    }
+
+    /// `weight` · ∂H/∂ output for the network output `out`, or `None` where
+    /// the output does not enter H (Gaussian: then `weight` / `n` is added
+    /// to each ∂/∂ log σ).
+    pub fn entropy_dy(
+        &self,
+        out: &[f64],
+        weight: f64,
+        n: f64,
+        log_std_grad: &mut [f64],
+    ) -> Option<Vec<f64>> {
         match &self.dist {
             // H = Σ log σ_k + const: ∂H/∂ log σ_k = 1, and μ does not enter.
             ActionDistribution::Gaussian { .. } => {
-                for d in g.log_std.iter_mut() {
+                for d in log_std_grad.iter_mut() {
                     *d += weight / n;
                 }
+                None
             }
-            ActionDistribution::Bernoulli => {
-                let out = &acts[acts.len() - 1];
-                let dy: Vec<f64> = out
-                    .iter()
+            ActionDistribution::Bernoulli => Some(
+                out.iter()
                     .map(|&p| {
                         if p <= P_MIN || p >= 1.0 - P_MIN {
                             0.0
@@ -207,9 +236,8 @@ impl Policy {
                             weight * ((1.0 - p) / p).ln()
                         }
                     })
-                    .collect();
-                self.net.backward(acts, &dy, n, &mut g.net);
-            }
+                    .collect(),
+            ),
         }
     }
 

@@ -375,3 +375,22 @@ pub(in crate::model) fn window_without_every(span: Span, input: bool) -> Diagnos
         .label("no effect here")
         .help(help)
 }
+
+/// `recurrent` on the input or output layer (`edge`), or on a network that
+/// fires once.
+pub(in crate::model) fn recurrent_misplaced(span: Span, edge: bool) -> Diagnostic {
+    let (msg, help) = if edge {
+        (
+            "`recurrent` is for a hidden layer",
+            "the input layer reads the sensors and the output layer drives the physics: put the memory in a layer between them",
+        )
+    } else {
+        (
+            "`recurrent` is for a network that fires `every` interval",
+            "a recurrent layer remembers its last fire: add `every 10 ms` to the network, or remove `recurrent`",
+        )
+    };
+    Diagnostic::new(Code::PropertyConflict, span, msg)
+        .label("no memory here")
+        .help(help)
+}

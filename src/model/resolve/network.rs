@@ -57,6 +57,7 @@ impl<'a> Builder<'a> {
             let from = lp.get(self, "from");
             let size = lp.get(self, "size");
             let window = lp.get(self, "window");
+            let recurrent = lp.get(self, "recurrent");
             let activation = match lp.get(self, "activation") {
                 Some(a) => match self.prop_keyword(a, &["logistic", "tanh", "relu", "linear"]) {
                     Some("logistic") => Some(Activation::Logistic),
@@ -84,6 +85,18 @@ impl<'a> Builder<'a> {
                     None
                 }
             };
+            // Memory between fires: a hidden layer of a controller.
+            let last = idx + 1 == blocks.len();
+            let recurrent = match recurrent {
+                None => Some(false),
+                Some(r) => match self.prop_flag(r, scope) {
+                    Some(true) if idx == 0 || last || every.is_none() => {
+                        self.error(catalogue::recurrent_misplaced(r.key.span, idx == 0 || last));
+                        None
+                    }
+                    x => x,
+                },
+            };
             let sensors = match (idx, from) {
                 (0, Some(f)) => self.sensor_refs(f, scope),
                 (0, None) => {
@@ -96,8 +109,8 @@ impl<'a> Builder<'a> {
                 }
                 (_, None) => Some(Vec::new()),
             };
-            let (Some(size), Some(activation), Some(sensors), Some(window)) =
-                (size, activation, sensors, window)
+            let (Some(size), Some(activation), Some(sensors), Some(window), Some(recurrent)) =
+                (size, activation, sensors, window, recurrent)
             else {
                 ok = false;
                 continue;
@@ -164,6 +177,7 @@ impl<'a> Builder<'a> {
                 activation,
                 from: sensors,
                 window,
+                recurrent,
             });
         }
         if !ok {

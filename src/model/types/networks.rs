@@ -34,6 +34,10 @@ pub struct Layer {
     /// many of each sensor's latest frames it reads (1 otherwise).
     #[serde(default = "one")]
     pub window: usize,
+    /// A hidden layer of a controller that also reads its own activations
+    /// of the fire before (an Elman layer: the network's memory).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub recurrent: bool,
 }
 
 fn one() -> usize {
