@@ -210,7 +210,14 @@ pub fn summary(file: &str, m: &Model) -> String {
             .layers
             .iter()
             .skip(1)
-            .map(|l| format!("{:?}", l.activation).to_lowercase())
+            .map(|l| {
+                let a = format!("{:?}", l.activation).to_lowercase();
+                if l.recurrent {
+                    format!("{a} recurrent")
+                } else {
+                    a
+                }
+            })
             .collect::<Vec<_>>()
             .join(", ");
         let mut input = n.layers[0]
