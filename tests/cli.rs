@@ -196,10 +196,18 @@ fn an_ensemble_killed_midway_resumes_to_the_same_report() {
         resumed.push("--resume".into());
         let b = dmp(&resumed.iter().map(|s| s.as_str()).collect::<Vec<_>>());
         assert!(b.status.success(), "{}", String::from_utf8_lossy(&b.stderr));
-        let said = String::from_utf8_lossy(&b.stdout);
+        // Quiet: nothing on standard output; the count is in timing.json.
         assert!(
-            said.contains(&format!("{} runs simulated", 12 - kept)),
-            "the resumed ensemble redid runs already logged ({kept} were): {said}"
+            b.stdout.is_empty(),
+            "-q printed {}",
+            String::from_utf8_lossy(&b.stdout)
+        );
+        let timing: serde_json::Value =
+            serde_json::from_slice(&read(&cut, "timing.json")).expect("timing.json");
+        assert_eq!(
+            timing["simulated"],
+            12 - kept,
+            "the resumed ensemble redid runs already logged ({kept} were)"
         );
         assert_eq!(read(&whole, "results.json"), read(&cut, "results.json"));
         assert_eq!(read(&whole, "network.json"), read(&cut, "network.json"));
@@ -226,4 +234,100 @@ fn an_ensemble_killed_midway_resumes_to_the_same_report() {
     assert!(said.contains("outcome: region `soft`"), "{said}");
     let _ = std::fs::remove_dir_all(&one);
     let _ = std::fs::remove_dir_all(&whole);
+}
+
+#[test]
+fn completions_and_manual_pages_come_from_the_commands_definitions() {
+    for shell in ["bash", "zsh", "fish"] {
+        let o = dmp(&["completions", shell]);
+        assert_eq!(o.status.code(), Some(0), "{shell}");
+        let text = String::from_utf8_lossy(&o.stdout);
+        assert!(
+            text.contains("ensemble") && text.contains("resume"),
+            "{shell}: {text}"
+        );
+    }
+    assert_eq!(dmp(&["completions", "tcsh"]).status.code(), Some(2));
+    let dir = tmp("man");
+    let o = dmp(&["man", "--out", dir.to_str().unwrap()]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    for page in ["dmp.1", "dmp-run.1", "dmp-ensemble.1", "dmp-check.1"] {
+        let text = String::from_utf8(read(&dir, page)).unwrap();
+        assert!(
+            text.starts_with(".ie") || text.contains(".TH"),
+            "{page} is roff"
+        );
+    }
+    let one = dmp(&["man"]);
+    assert!(String::from_utf8_lossy(&one.stdout).contains(".TH dmp 1"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn check_reads_standard_input_and_speaks_json() {
+    use std::io::Write;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_dmp"))
+        .args(["check", "-"])
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("dmp runs");
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(&std::fs::read("scenes/xor.dmp").unwrap())
+        .unwrap();
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(String::from_utf8_lossy(&o.stdout).contains("scene `xor`"));
+
+    let o = dmp(&[
+        "check",
+        "--json",
+        "scenes/xor.dmp",
+        "tests/bad/unit_mismatch_timestep.dmp",
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("one JSON document");
+    assert_eq!(v[0]["status"], "ok");
+    assert_eq!(v[0]["scene"], "xor");
+    assert_eq!(v[1]["status"], "errors");
+    let d = &v[1]["diagnostics"][0];
+    assert_eq!(d["code"], "dmp::unit::mismatch");
+    assert!(d["line"].as_u64().unwrap() > 0 && d["column"].as_u64().unwrap() > 0);
+    assert!(o.stderr.is_empty(), "JSON mode prints nothing else");
+    let o = dmp(&["check", "--json", "no/such/file.dmp"]);
+    assert_eq!(o.status.code(), Some(2));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v[0]["status"], "unreadable");
+}
+
+#[test]
+fn output_into_a_closed_pipe_ends_quietly() {
+    // `dmp model … | head -c 1`: the reader goes away early.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_dmp"))
+        .args(["model", "scenes/sorter_case1.dmp"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("dmp runs");
+    let mut out = child.stdout.take().unwrap();
+    let mut one = [0u8; 1];
+    std::io::Read::read_exact(&mut out, &mut one).unwrap();
+    drop(out);
+    let o = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!err.contains("panicked"), "{err}");
 }

@@ -44,6 +44,81 @@ pub fn run(files: &[PathBuf], set: &[String], quiet: bool, untrained: bool) -> E
     ExitCode::from(worst)
 }
 
+/// `dmp check --json`: one JSON document on standard output, the same exit
+/// codes as [`run`].
+pub fn json(files: &[PathBuf], set: &[String], untrained: bool) -> ExitCode {
+    use serde_json::{json, Value};
+    let mut worst = 0u8;
+    let mut out = Vec::new();
+    let diagnostics = |src: &crate::model::SceneSource,
+                       diags: &[crate::diagnostics::Diagnostic]| {
+        diags
+            .iter()
+            .map(|d| {
+                let (line, column) = src.sources.line_col(d.span.file, d.span.start);
+                json!({
+                    "code": d.code.as_str(),
+                    "message": d.message,
+                    "file": src.sources.get(d.span.file).name,
+                    "line": line,
+                    "column": column,
+                    "label": d.label,
+                    "help": d.help,
+                })
+            })
+            .collect::<Vec<Value>>()
+    };
+    for f in files {
+        let file = f.display().to_string();
+        let src = match super::try_load(f, set) {
+            Ok(s) => s,
+            Err(super::Unloaded::Usage(why)) => {
+                worst = 2;
+                out.push(json!({ "file": file, "status": "unreadable", "error": why }));
+                continue;
+            }
+            Err(super::Unloaded::Invalid(src, diags)) => {
+                worst = worst.max(1);
+                out.push(json!({ "file": file, "status": "errors", "diagnostics": diagnostics(&src, &diags) }));
+                continue;
+            }
+        };
+        let checked = src.nominal().and_then(|m| {
+            if untrained {
+                return Ok(m);
+            }
+            crate::io::network::scene_networks(&src, &m, &[]).map(|_| m)
+        });
+        match checked {
+            Ok(m) => out.push(json!({
+                "file": file,
+                "status": "ok",
+                "scene": m.scene.name,
+                "hash": src.hash(),
+                "dimension": m.scene.dimension,
+                "particles": m.particles.len(),
+                "steps": m.scene.steps,
+                "timestep_s": m.scene.timestep,
+                "networks": m.networks.iter().map(|n| n.name.clone()).collect::<Vec<_>>(),
+                "experiments": m.experiments.iter().map(|e| e.name.clone())
+                    .chain(m.learning.iter().map(|l| l.name.clone())).collect::<Vec<_>>(),
+            })),
+            Err(diags) => {
+                worst = worst.max(1);
+                out.push(json!({ "file": file, "status": "errors", "diagnostics": diagnostics(&src, &diags) }));
+            }
+        }
+    }
+    match serde_json::to_string_pretty(&out) {
+        Ok(text) => println!("{text}"),
+        Err(e) => {
+            eprintln!("error: cannot write JSON: {e}");
+            return ExitCode::from(2);
+        }
+    }
+    ExitCode::from(worst)
+}
+
 fn count_line<'a>(items: impl Iterator<Item = &'a str>) -> String {
     let mut counts: BTreeMap<&str, usize> = BTreeMap::new();
     for i in items {

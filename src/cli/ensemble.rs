@@ -131,7 +131,7 @@ pub fn run(a: EnsembleArgs) -> ExitCode {
             }
             Ok(l)
         });
-        return super::learn::finish(result, &out);
+        return super::learn::finish(result, &out, a.quiet);
     }
     let result = pool.install(|| {
         experiment::run(&src, &opts, |done, total| {
@@ -160,6 +160,10 @@ pub fn run(a: EnsembleArgs) -> ExitCode {
         Ok(e) => {
             if let Some(note) = e.resumed.as_ref().and_then(|r| r.note()) {
                 eprintln!("warning: {note}");
+            }
+            // Quiet means quiet: the report is in OUT/results.md.
+            if a.quiet {
+                return ExitCode::SUCCESS;
             }
             print!("{}", experiment::markdown(&e.report));
             let t = &e.timing;

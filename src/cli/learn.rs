@@ -7,12 +7,17 @@ use std::process::ExitCode;
 use crate::experiment::learning::{report, Learned};
 use crate::experiment::EnsembleError;
 
-/// Print the report of a reinforcement-learning experiment, or its error.
-pub fn finish(result: Result<Learned, EnsembleError>, out: &Path) -> ExitCode {
+/// Print the report of a reinforcement-learning experiment (not when
+/// `quiet`), or its error.
+pub fn finish(result: Result<Learned, EnsembleError>, out: &Path, quiet: bool) -> ExitCode {
     match result {
         Ok(l) => {
             if let Some(note) = l.resumed.as_ref().and_then(|r| r.note()) {
                 eprintln!("warning: {}", note.replace("runs.jsonl", "episodes.jsonl"));
+            }
+            // Quiet means quiet: the report is in OUT/results.md.
+            if quiet {
+                return ExitCode::SUCCESS;
             }
             print!("{}", report::markdown(&l.report));
             println!(

@@ -7,6 +7,7 @@ mod ensemble;
 mod export;
 mod import;
 mod learn;
+mod man;
 mod run;
 
 use std::io::IsTerminal;
@@ -30,7 +31,8 @@ pub struct Cli {
 enum Command {
     /// Parse and validate scenes; print a summary of each.
     Check {
-        /// Scene files.
+        /// Scene files (`-`: standard input, its imports relative to the
+        /// working folder).
         #[arg(required = true)]
         files: Vec<PathBuf>,
         /// Override a parameter: `--set k_cell=2e-15J` (repeatable).
@@ -42,6 +44,10 @@ enum Command {
         /// Do not read the trained networks the scenes name (`trained "…"`).
         #[arg(long)]
         untrained: bool,
+        /// Print one JSON document for scripts instead: per file its status
+        /// and diagnostics (code, message, file, line, column, label, help).
+        #[arg(long)]
+        json: bool,
     },
     /// Run one realization of a scene and write its outputs.
     Run(run::RunArgs),
@@ -53,6 +59,18 @@ enum Command {
     Import(import::ImportArgs),
     /// Write a scene as another tool's input: `dmp export lammps SCENE --out DIR`.
     Export(export::ExportArgs),
+    /// Print a shell's completion script: `dmp completions bash > /etc/bash_completion.d/dmp`.
+    Completions {
+        /// The shell.
+        shell: clap_complete::Shell,
+    },
+    /// Write the manual pages: `dmp.1` and one per command (to standard
+    /// output, `dmp.1` alone, without `--out`).
+    Man {
+        /// Folder for `dmp.1`, `dmp-run.1`, … (`man -l DIR/dmp.1` reads one).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Print the typed model of a scene as JSON.
     Model {
         /// Scene file.
@@ -79,6 +97,15 @@ enum Command {
 /// selections and brackets, and the deepest input within the limits needs
 /// more than that.
 pub fn main() -> ExitCode {
+    // Rust ignores SIGPIPE, so that printing into a closed pipe
+    // (`dmp model s.dmp | head`) panics; a command-line tool ends quietly
+    // there instead, as `cat` does.
+    #[cfg(unix)]
+    // SAFETY: restoring a signal's default disposition before any thread
+    // starts touches no memory.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     let cli = Cli::parse();
     let worker = std::thread::Builder::new()
         .name("dmp".into())
@@ -104,12 +131,26 @@ fn command(cli: Cli) -> ExitCode {
             set,
             quiet,
             untrained,
-        } => check::run(&files, &set, quiet, untrained),
+            json,
+        } => {
+            if json {
+                check::json(&files, &set, untrained)
+            } else {
+                check::run(&files, &set, quiet, untrained)
+            }
+        }
         Command::Run(args) => run::run(args),
         Command::Bench(args) => bench::run(args),
         Command::Ensemble(args) => ensemble::run(args),
         Command::Export(args) => export::run(args),
         Command::Import(args) => import::run(args),
+        Command::Completions { shell } => {
+            use clap::CommandFactory;
+            let mut cmd = Cli::command();
+            clap_complete::generate(shell, &mut cmd, "dmp", &mut std::io::stdout());
+            ExitCode::SUCCESS
+        }
+        Command::Man { out } => man::run(out.as_deref()),
         Command::Model {
             file,
             set,
@@ -167,26 +208,68 @@ fn parse_sets(set: &[String]) -> Result<Vec<(String, String)>, String> {
 
 /// Load a scene and apply `--set`; on failure, print why and give the exit code.
 fn load(file: &std::path::Path, set: &[String]) -> Result<SceneSource, ExitCode> {
-    let sets = parse_sets(set).map_err(|e| {
-        eprintln!("error: {e}");
-        ExitCode::from(2)
-    })?;
-    let mut src = match model::load(file) {
+    match try_load(file, set) {
+        Ok(s) => Ok(s),
+        Err(Unloaded::Usage(why)) => {
+            eprintln!("error: {why}");
+            Err(ExitCode::from(2))
+        }
+        Err(Unloaded::Invalid(src, diags)) => {
+            report(&src, &diags);
+            Err(ExitCode::from(1))
+        }
+    }
+}
+
+/// Why a scene did not load.
+enum Unloaded {
+    /// An argument or a file that cannot be used (exit 2).
+    Usage(String),
+    /// The scene has errors (exit 1).
+    Invalid(Box<SceneSource>, Vec<Diagnostic>),
+}
+
+/// [`load`] without printing anything.
+fn try_load(file: &std::path::Path, set: &[String]) -> Result<SceneSource, Unloaded> {
+    let sets = parse_sets(set).map_err(Unloaded::Usage)?;
+    let loaded = if file == std::path::Path::new("-") {
+        stdin_scene().map_err(Unloaded::Usage)?
+    } else {
+        model::load(file)
+    };
+    let mut src = match loaded {
         Ok(s) => s,
         Err(LoadError::Io(path, e)) => {
-            eprintln!("error: cannot read {}: {e}", path.display());
-            return Err(ExitCode::from(2));
+            return Err(Unloaded::Usage(format!(
+                "cannot read {}: {e}",
+                path.display()
+            )));
         }
-        Err(LoadError::Invalid(src, diags)) => {
-            report(&src, &diags);
-            return Err(ExitCode::from(1));
-        }
+        Err(LoadError::Invalid(src, diags)) => return Err(Unloaded::Invalid(src, diags)),
     };
     if let Err(diags) = src.set_overrides(&sets) {
-        report(&src, &diags);
-        return Err(ExitCode::from(1));
+        return Err(Unloaded::Invalid(Box::new(src), diags));
     }
     Ok(src)
+}
+
+/// A scene read from standard input (`-`), named `<stdin>` in messages;
+/// its imports are found from the working folder. At most
+/// [`crate::limit::MAX_SOURCE_BYTES`], as a file.
+fn stdin_scene() -> Result<Result<SceneSource, LoadError>, String> {
+    use std::io::Read;
+    let mut text = String::new();
+    let limit = crate::limit::MAX_SOURCE_BYTES;
+    match std::io::stdin().take(limit + 1).read_to_string(&mut text) {
+        Ok(n) if n as u64 > limit => {
+            return Err(format!(
+                "standard input holds more than {limit} bytes; a scene file is at most that"
+            ));
+        }
+        Ok(_) => {}
+        Err(e) => return Err(format!("cannot read standard input: {e}")),
+    }
+    Ok(model::load_str("<stdin>", &text).map_err(|b| LoadError::Invalid(Box::new(b.0), b.1)))
 }
 
 /// Print diagnostics: fancy on a terminal, plain lines otherwise.
