@@ -15,7 +15,7 @@ use super::super::simulate::model;
 use super::super::EnsembleError;
 use crate::engine::network::{Acting, ActionSource};
 use crate::engine::Simulation;
-use crate::model::{BaselineKind, Learning, SceneSource};
+use crate::model::{BaselineKind, SceneSource};
 use crate::neural::policy::ActionDistribution;
 use crate::neural::rl::Episode;
 use crate::neural::Trained;
@@ -90,8 +90,6 @@ pub struct EpisodeSpec<'a> {
     pub seed: Option<u64>,
     /// The seed in force.
     pub seed_used: u64,
-    /// The experiment.
-    pub learning: &'a Learning,
     /// The policy network (its weights, input normalisation and
     /// distribution) and its hash.
     pub policy: &'a Trained,
@@ -114,6 +112,8 @@ pub fn simulate(
         run,
         message: format!("{e} ({})", e.hint()),
     };
+    // The experiment as built for this run (a baseline's actions may read
+    // parameters drawn per run).
     let l = &m.learning[0];
     let dist = spec
         .policy
