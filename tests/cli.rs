@@ -331,3 +331,29 @@ fn output_into_a_closed_pipe_ends_quietly() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(!err.contains("panicked"), "{err}");
 }
+
+#[test]
+fn run_json_prints_the_summary_it_writes() {
+    let dir = tmp("json-run");
+    let o = dmp(&[
+        "run",
+        "scenes/tether_switch.dmp",
+        "--steps",
+        "200",
+        "--json",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let printed: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON on stdout");
+    let written: serde_json::Value = serde_json::from_slice(&read(&dir, "summary.json")).unwrap();
+    assert_eq!(printed, written);
+    assert_eq!(printed["status"], "ok");
+    assert_eq!(printed["steps_done"], 200);
+    let _ = std::fs::remove_dir_all(&dir);
+}

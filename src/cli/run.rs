@@ -56,6 +56,10 @@ pub struct RunArgs {
     /// (`trained "…"`): the switches that wait for one do not fire.
     #[arg(long, conflicts_with = "network")]
     untrained: bool,
+    /// Print the run's summary (what `OUT/summary.json` holds) as JSON on
+    /// standard output instead of the lines for people.
+    #[arg(long)]
+    json: bool,
     /// No progress bar or summary.
     #[arg(long, short)]
     quiet: bool,
@@ -317,6 +321,18 @@ pub fn run(a: RunArgs) -> ExitCode {
     }
     match result {
         Ok(s) => {
+            if a.json {
+                return match serde_json::to_string_pretty(&s) {
+                    Ok(text) => {
+                        println!("{text}");
+                        ExitCode::SUCCESS
+                    }
+                    Err(e) => {
+                        eprintln!("error: cannot write the summary as JSON: {e}");
+                        ExitCode::from(2)
+                    }
+                };
+            }
             if !a.quiet {
                 println!(
                     "{}: {} steps, {:.1} s simulated in {:.2} s wall ({:.3e} particle-steps/s on {} thread{}); outputs in {}",
