@@ -303,8 +303,17 @@ pub fn run(a: RunArgs) -> ExitCode {
         let b = indicatif::ProgressBar::new(opts.steps.unwrap_or(model.scene.steps));
         b.set_style(
             indicatif::ProgressStyle::with_template(
-                "{spinner} {wide_bar} {pos}/{len} steps  {per_sec}  eta {eta}",
+                "{spinner} {wide_bar} {pos}/{len} steps  {rate}  eta {eta}",
             )
+            .map(|s| {
+                // indicatif's own `per_sec` prints "2,628.5988/s".
+                s.with_key(
+                    "rate",
+                    |st: &indicatif::ProgressState, w: &mut dyn std::fmt::Write| {
+                        let _ = write!(w, "{:.0} steps/s", st.per_sec());
+                    },
+                )
+            })
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
         );
         b
