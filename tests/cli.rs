@@ -357,3 +357,21 @@ fn run_json_prints_the_summary_it_writes() {
     assert_eq!(printed["steps_done"], 200);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn bench_away_from_the_repository_says_which_scene_it_needs() {
+    let dir = tmp("bench-away");
+    std::fs::create_dir_all(&dir).unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_dmp"))
+        .args(["bench", "--sizes", "0", "--sph-sizes", "0"])
+        .current_dir(&dir)
+        .output()
+        .expect("dmp runs");
+    assert_eq!(o.status.code(), Some(2), "an unreadable file is exit 2");
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("scenes/sorter_case1.dmp") && err.contains("--sorter"),
+        "{err}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

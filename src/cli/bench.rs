@@ -71,14 +71,29 @@ fn build(text: &str) -> Result<Model, String> {
 
 /// The dam break with about `n` fluid particles: the column is a × 2a, so
 /// n = 2 (a/dx)².
-fn dam_break(path: &std::path::Path, n: usize) -> Result<Model, String> {
-    let mut src =
-        model::load(path).map_err(|_| format!("error: cannot read {}", path.display()))?;
+fn dam_break(path: &std::path::Path, n: usize) -> Result<Model, (u8, String)> {
+    let mut src = load(path, "--dam-break")?;
     let per_side = (n as f64 / 2.0).sqrt().round().max(1.0);
     src.set_overrides(&[("dx".into(), format!("a / {per_side}"))])
-        .map_err(|d| src.sources.render(&d, false))?;
+        .map_err(|d| (1, src.sources.render(&d, false)))?;
     src.build(&Realization::default())
-        .map_err(|d| src.sources.render(&d, false))
+        .map_err(|d| (1, src.sources.render(&d, false)))
+}
+
+/// A scene the bench times, or why not: exit 2 and where to run from for a
+/// file that cannot be read, 1 for a scene with errors.
+fn load(path: &std::path::Path, option: &str) -> Result<model::SceneSource, (u8, String)> {
+    match model::load(path) {
+        Ok(s) => Ok(s),
+        Err(model::LoadError::Io(p, e)) => Err((
+            2,
+            format!(
+                "error: cannot read {}: {e}\n  help: `dmp bench` times the shipped scenes, by default from the repository's folder: run it there, or name the scene with `{option} FILE`",
+                p.display()
+            ),
+        )),
+        Err(model::LoadError::Invalid(src, d)) => Err((1, src.sources.render(&d, false))),
+    }
 }
 
 #[derive(Debug, serde::Serialize)]
@@ -179,14 +194,15 @@ pub fn run(a: BenchArgs) -> ExitCode {
     }
     let mut cases = Vec::new();
     let mut models = Vec::new();
-    match model::load(&a.sorter)
-        .ok()
-        .map(|s| s.build(&Realization::default()))
-    {
-        Some(Ok(m)) => models.push(("sorter".to_string(), m)),
-        _ => {
-            eprintln!("error: cannot build {}", a.sorter.display());
-            return ExitCode::from(2);
+    let sorter = load(&a.sorter, "--sorter").and_then(|s| {
+        s.build(&Realization::default())
+            .map_err(|d| (1, s.sources.render(&d, false)))
+    });
+    match sorter {
+        Ok(m) => models.push(("sorter".to_string(), m)),
+        Err((code, why)) => {
+            eprintln!("{why}");
+            return ExitCode::from(code);
         }
     }
     for &n in a.sizes.iter().filter(|&&n| n > 0) {
@@ -201,9 +217,9 @@ pub fn run(a: BenchArgs) -> ExitCode {
     for &n in a.sph_sizes.iter().filter(|&&n| n > 0) {
         match dam_break(&a.dam_break, n) {
             Ok(m) => models.push((format!("SPH dam break {n}"), m)),
-            Err(e) => {
-                eprintln!("{e}");
-                return ExitCode::from(1);
+            Err((code, why)) => {
+                eprintln!("{why}");
+                return ExitCode::from(code);
             }
         }
     }
