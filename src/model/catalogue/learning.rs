@@ -126,3 +126,15 @@ pub(in crate::model) fn baseline_kind(span: Span, written: &str) -> Diagnostic {
     .label("not `none` or `random`")
     .help("a baseline is `baseline none` (every action 0), `baseline random`, or a hand-written controller `baseline NAME { action EXPR }` (`i` is the output's index)")
 }
+
+/// A baseline's action that reads a neuron: the baseline acts in the
+/// network's place, so no neuron has a value it could read.
+pub(in crate::model) fn baseline_reads_neurons(span: Span) -> Diagnostic {
+    Diagnostic::new(
+        Code::ValueKind,
+        span,
+        "a baseline's action cannot read a neuron",
+    )
+    .label("reads a neuron")
+    .help("a baseline acts in the network's place: write its action from the time `t`, the sensors and the parameters")
+}

@@ -209,6 +209,11 @@ impl<'a> Builder<'a> {
                     "an action is a network output, a number",
                     &frame,
                 ) {
+                    Some(a) if a.reads_neurons() => {
+                        self.error(catalogue::baseline_reads_neurons(e.span));
+                        ok = false;
+                        break;
+                    }
                     Some(a) => actions.push(a),
                     None => {
                         ok = false;
