@@ -165,6 +165,19 @@ pub(super) struct Log {
 }
 
 impl Log {
+    /// Open `path` to append to, holding `kept` rows of the `total` to come.
+    pub fn open(path: &Path, kept: usize, total: usize) -> Result<Log, EnsembleError> {
+        let file = std::fs::OpenOptions::new()
+            .create(true)
+            .append(true)
+            .open(path)
+            .map_err(|e| crate::io::atomic::at(path, e))?;
+        Ok(Log {
+            file: Mutex::new((file, kept)),
+            total,
+        })
+    }
+
     /// Rows in the log.
     pub fn logged(&self) -> usize {
         self.file.lock().map_or(0, |g| g.1)

@@ -21,7 +21,7 @@ pub mod simulate;
 pub mod stream;
 
 use std::path::PathBuf;
-use std::sync::{mpsc, Mutex};
+use std::sync::mpsc;
 use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
@@ -212,27 +212,47 @@ pub fn run(
     let mut ending = Ending::default();
     let result = run_locked(src, opts, progress, &mut ending);
     if ending.lock.is_some() && ending.started {
-        let summary = EnsembleSummary {
-            status: match &result {
-                Ok(_) => "ok",
-                Err(EnsembleError::Interrupted { .. }) => "interrupted",
-                Err(_) => "failed",
-            },
-            error: result.as_ref().err().map(|e| e.to_string()),
-            provenance: ending.provenance.clone(),
-            runs_needed: ending.needed,
-            runs_logged: ending.logged,
-            resumed: ending.resumed.clone(),
-        };
-        let json = serde_json::to_vec_pretty(&summary).map_err(std::io::Error::other)?;
-        let written = crate::io::atomic::write(&opts.out.join("summary.json"), &json);
-        // The first error is the one to report; a summary that cannot be
-        // written is one only when all else went well.
-        if let (Ok(_), Err(e)) = (&result, written) {
-            return Err(e.into());
-        }
+        write_summary(
+            &opts.out,
+            &result,
+            &ending.provenance,
+            ending.needed,
+            ending.logged,
+            &ending.resumed,
+        )?;
     }
     result
+}
+
+/// Write `OUT/summary.json`: how an experiment ended (`result`), from what,
+/// and its log. The first error is the one to report: a summary that cannot
+/// be written is an error only when all else went well.
+fn write_summary<T>(
+    out: &std::path::Path,
+    result: &Result<T, EnsembleError>,
+    provenance: &Provenance,
+    needed: usize,
+    logged: usize,
+    resumed: &Option<Resumed>,
+) -> Result<(), EnsembleError> {
+    let summary = EnsembleSummary {
+        status: match result {
+            Ok(_) => "ok",
+            Err(EnsembleError::Interrupted { .. }) => "interrupted",
+            Err(_) => "failed",
+        },
+        error: result.as_ref().err().map(|e| e.to_string()),
+        provenance: provenance.clone(),
+        runs_needed: needed,
+        runs_logged: logged,
+        resumed: resumed.clone(),
+    };
+    let json = serde_json::to_vec_pretty(&summary).map_err(std::io::Error::other)?;
+    let written = crate::io::atomic::write(&out.join("summary.json"), &json);
+    if let (Ok(_), Err(e)) = (result, written) {
+        return Err(e.into());
+    }
+    Ok(())
 }
 
 fn run_locked(
@@ -297,15 +317,7 @@ fn run_locked(
     ending.started = true;
     ending.logged = reused;
     ending.resumed = opts.resume.then_some(resumed);
-    let file = std::fs::OpenOptions::new()
-        .create(true)
-        .append(true)
-        .open(&log_path)
-        .map_err(|e| crate::io::atomic::at(&log_path, e))?;
-    let log = Log {
-        file: Mutex::new((file, reused)),
-        total: needed,
-    };
+    let log = Log::open(&log_path, reused, needed)?;
     let pop_of = |i: u64| pops[i as usize % pops.len()].as_str();
     let mut timing = Timing {
         threads: rayon::current_num_threads(),

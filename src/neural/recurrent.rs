@@ -56,21 +56,18 @@ impl Mlp {
     /// of another shape: the first step, a zero state). No allocation once
     /// `acts` has the network's sizes.
     pub fn forward_step(&self, x: &[f64], prev: &[Vec<f64>], acts: &mut Vec<Vec<f64>>) {
-        self.forward_into(x, acts);
         // Feed-forward, or the first step (a zero state): the plain pass is
         // the step.
         if !self.is_recurrent() || prev.len() != self.sizes.len() {
+            self.forward_into(x, acts);
             return;
         }
-        // Recompute the recurrent layers and what follows them, in order.
+        acts.resize_with(self.sizes.len(), Vec::new);
+        acts[0].clear();
+        acts[0].extend_from_slice(x);
         for l in 0..self.weights.len() {
-            let Some(u) = self.recurrent_at(l) else {
-                if (0..l).any(|k| self.recurrent_at(k).is_some()) {
-                    self.layer_into(l, acts, None);
-                }
-                continue;
-            };
-            self.layer_into(l, acts, Some((u, &prev[l + 1])));
+            let memory = self.recurrent_at(l).map(|u| (u, &prev[l + 1]));
+            self.layer_into(l, acts, memory);
         }
     }
 

@@ -20,7 +20,6 @@
 pub mod episode;
 pub mod report;
 
-use std::sync::Mutex;
 use std::time::Instant;
 
 use super::log::{read_log, Log};
@@ -70,23 +69,14 @@ pub fn run(
     // However it ends (but on a lock held by another), `summary.json` says
     // how, and from what, as an ensemble's does.
     if ending.lock.is_some() {
-        let summary = super::EnsembleSummary {
-            status: match &result {
-                Ok(_) => "ok",
-                Err(EnsembleError::Interrupted { .. }) => "interrupted",
-                Err(_) => "failed",
-            },
-            error: result.as_ref().err().map(|e| e.to_string()),
-            provenance: ending.provenance.clone(),
-            runs_needed: ending.needed,
-            runs_logged: ending.logged(),
-            resumed: ending.resumed.clone(),
-        };
-        let json = serde_json::to_vec_pretty(&summary).map_err(std::io::Error::other)?;
-        let written = crate::io::atomic::write(&opts.out.join("summary.json"), &json);
-        if let (Ok(_), Err(e)) = (&result, written) {
-            return Err(e.into());
-        }
+        super::write_summary(
+            &opts.out,
+            &result,
+            &ending.provenance,
+            ending.needed,
+            ending.logged(),
+            &ending.resumed,
+        )?;
     }
     result
 }
@@ -159,15 +149,7 @@ fn run_locked(
         },
         needed,
     )?;
-    let file = std::fs::OpenOptions::new()
-        .create(true)
-        .append(true)
-        .open(&log_path)
-        .map_err(|e| crate::io::atomic::at(&log_path, e))?;
-    let log = std::sync::Arc::new(Log {
-        file: Mutex::new((file, resumed.kept)),
-        total: needed,
-    });
+    let log = std::sync::Arc::new(Log::open(&log_path, resumed.kept, needed)?);
     ending.log = Some(log.clone());
     ending.resumed = opts.resume.then(|| resumed.clone());
     let mut learner = Learner::new(net, &l.training, seed);
