@@ -154,13 +154,7 @@ impl<'a> Builder<'a> {
             self.error(catalogue::runs_exceeded(x.name.span, train, validate, runs));
             return;
         }
-        if let Some(prev) = self
-            .model
-            .experiments
-            .iter()
-            .position(|e| e.name == x.name.name)
-        {
-            let prev = self.experiment_spans[prev];
+        if let Some(prev) = self.experiment_named(&x.name.name) {
             self.error(catalogue::duplicate_name("experiment", &x.name, prev));
             return;
         }

@@ -115,13 +115,7 @@ impl<'a> Builder<'a> {
         else {
             return;
         };
-        if let Some(prev) = self
-            .learning_spans
-            .iter()
-            .zip(&self.model.learning)
-            .find(|(_, l)| l.name == x.name.name)
-        {
-            let prev = *prev.0;
+        if let Some(prev) = self.experiment_named(&x.name.name) {
             self.error(catalogue::duplicate_name("experiment", &x.name, prev));
             return;
         }
@@ -339,6 +333,19 @@ impl<'a> Builder<'a> {
             value_hidden: value_hidden?,
             entropy: entropy?.0,
         })
+    }
+
+    /// Where an experiment of either kind called `name` was declared:
+    /// experiment names are one namespace.
+    pub(in crate::model) fn experiment_named(&self, name: &str) -> Option<crate::syntax::Span> {
+        let supervised = self.model.experiments.iter().map(|e| e.name.as_str());
+        let learning = self.model.learning.iter().map(|l| l.name.as_str());
+        let spans = self.experiment_spans.iter().chain(&self.learning_spans);
+        supervised
+            .chain(learning)
+            .zip(spans)
+            .find(|(n, _)| *n == name)
+            .map(|(_, s)| *s)
     }
 
     /// The network an experiment names (`network NAME`, or the scene's only
