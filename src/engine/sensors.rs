@@ -86,6 +86,9 @@ pub struct Recorder {
     /// For a quantity of the box: its volume, m³ (in 2-D the area times
     /// the sensor's thickness, or the area alone, m²).
     volume: f64,
+    /// For `record FIELD`: the field's value, and the stack it is
+    /// evaluated on (sized once; a cell because reading is `&self`).
+    field: Option<(crate::model::LiveExpr, std::cell::RefCell<Vec<f64>>)>,
 }
 
 impl Recorder {
@@ -157,6 +160,13 @@ impl Recorder {
                 member[i as usize] = true;
             }
         }
+        let field = match &sensor.quantity {
+            SensorQuantity::Field(f) => model.fields.iter().find(|x| &x.name == f).map(|f| {
+                let stack = Vec::with_capacity(f.value.depth);
+                (f.value.clone(), std::cell::RefCell::new(stack))
+            }),
+            _ => None,
+        };
         let area: f64 = model.scene.axes.iter().map(|a| a.hi - a.lo).product();
         let volume = area * sensor.thickness.unwrap_or(1.0);
         Recorder {
@@ -174,6 +184,7 @@ impl Recorder {
             scratch: Vec::with_capacity(2 * sensor.channels),
             member,
             volume,
+            field,
         }
     }
 
@@ -259,7 +270,7 @@ impl Recorder {
                     self.room(n)?;
                     self.signal.times.push(time);
                     let mut out = std::mem::take(&mut self.signal.values);
-                    self.sample(frame, &mut out);
+                    self.sample(frame, time, &mut out);
                     self.signal.values = out;
                 }
             }
@@ -270,7 +281,7 @@ impl Recorder {
                 }
                 let mut scratch = std::mem::take(&mut self.scratch);
                 scratch.clear();
-                self.sample(frame, &mut scratch);
+                self.sample(frame, time, &mut scratch);
                 for (a, v) in self.acc.iter_mut().zip(&scratch) {
                     *a += v;
                 }
@@ -315,8 +326,9 @@ impl Recorder {
         dof
     }
 
-    /// Append one step's values, channel by channel, to `out`.
-    fn sample(&self, frame: &Frame<'_>, out: &mut Vec<f64>) {
+    /// Append one step's values (at `time`, s), channel by channel, to
+    /// `out`.
+    fn sample(&self, frame: &Frame<'_>, time: f64, out: &mut Vec<f64>) {
         let s = &self.sensor;
         let state = frame.state;
         let view = state.particles(frame.geom.periods());
@@ -347,6 +359,16 @@ impl Recorder {
             }
             SensorQuantity::Builtin(q) => {
                 self.fold(&s.of, |i| q.read(&view, i as usize), frame.dim, out);
+            }
+            SensorQuantity::Field(_) => {
+                let Some((value, stack)) = &self.field else {
+                    return;
+                };
+                let read = |i: u32| {
+                    let mut stack = stack.borrow_mut();
+                    Reading::Scalar(value.at(state.pos[i as usize], time, &mut stack))
+                };
+                self.fold(&s.of, read, frame.dim, out);
             }
             SensorQuantity::Property(_) => {
                 let column = self.column.map(|c| &state.props[c]);

@@ -99,6 +99,8 @@ pub(super) struct Builder<'a> {
     pub experiment_spans: Vec<Span>,
     /// The same, of the reinforcement-learning experiments.
     pub learning_spans: Vec<Span>,
+    /// Name spans of the fields built, parallel to the model's list.
+    pub field_spans: Vec<Span>,
     /// Full names of every sensor declared, built or not: a reference to one
     /// that failed to build is no new error.
     pub declared_sensors: std::collections::HashSet<String>,
@@ -107,6 +109,9 @@ pub(super) struct Builder<'a> {
     /// While a reward is compiled: the memory slots its `change(…)`s took
     /// so far; `None` elsewhere, where `change` is refused.
     pub change_slots: Option<u32>,
+    /// While a field is compiled: the coordinates `x`, `y`, `z` are live
+    /// (the position it is read at); elsewhere they are ordinary names.
+    pub coordinates: bool,
     pub model: Model,
 }
 
@@ -134,9 +139,11 @@ impl<'a> Builder<'a> {
             network_spans: vec![],
             experiment_spans: vec![],
             learning_spans: vec![],
+            field_spans: vec![],
             declared_sensors: Default::default(),
             rings: Default::default(),
             change_slots: None,
+            coordinates: false,
             model: Model {
                 scene: Scene {
                     name: String::new(),
@@ -166,6 +173,7 @@ impl<'a> Builder<'a> {
                 pairs: vec![],
                 fixes: vec![],
                 sensors: vec![],
+                fields: vec![],
                 networks: vec![],
                 switches: vec![],
                 drives: vec![],
@@ -240,6 +248,12 @@ impl<'a> Builder<'a> {
         for item in items {
             if let Item::Type(t) = item {
                 self.declare_type(t, &global);
+            }
+        }
+        // Fields before any sensor reads one.
+        for item in items {
+            if let Item::Field(f) = item {
+                self.field(f, &global);
             }
         }
 

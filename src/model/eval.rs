@@ -13,7 +13,7 @@ use super::value::{self, OpError, Value};
 /// Functions that stand in numeric expressions, for suggestions.
 const FUNCTIONS: &[&str] = &[
     "sqrt", "abs", "sin", "cos", "tan", "exp", "ln", "log10", "min", "max", "floor", "ceil",
-    "round", "atan2", "norm", "uniform", "normal",
+    "round", "step", "atan2", "norm", "uniform", "normal",
 ];
 
 /// Constants visible everywhere, with their dimensions.
@@ -239,7 +239,7 @@ impl<'a> Builder<'a> {
         let arity = |n: usize| args.len() == n;
         let expect = match f {
             "sqrt" | "abs" | "sin" | "cos" | "tan" | "exp" | "ln" | "log10" | "floor" | "ceil"
-            | "round" | "norm" => Some(1),
+            | "round" | "step" | "norm" => Some(1),
             "min" | "max" | "atan2" | "uniform" | "normal" => Some(2),
             "type" | "nearest" => {
                 self.error(catalogue::selector_as_value(e.span, f));
@@ -328,6 +328,8 @@ impl<'a> Builder<'a> {
                 }
             }
             "abs" => scalar(x.abs(), dx),
+            // The unit step of a value of any dimension: an indicator.
+            "step" => scalar(f64::from(x >= 0.0), Dimension::NONE),
             "floor" | "ceil" | "round" => {
                 // Rounding depends on the unit a value is written in, so it
                 // takes plain numbers: `floor(w / 2 um)`.

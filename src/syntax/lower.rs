@@ -66,6 +66,7 @@ fn is_keyword(rule: Rule) -> bool {
         kw_import
             | kw_scene
             | kw_param
+            | kw_field
             | kw_type
             | kw_component
             | kw_let
@@ -145,6 +146,7 @@ impl Lower {
             }
             Rule::scene => Item::Scene(self.named(p)),
             Rule::param => Item::Param(self.binding(p)),
+            Rule::field => Item::Field(self.binding(p)),
             Rule::type_decl => {
                 let mut it = inner(p);
                 let name = self.ident(it.next().expect("type has a name"));

@@ -159,3 +159,25 @@ pub(in crate::model) fn change_outside_reward(span: Span) -> Diagnostic {
     .label("no previous value here")
     .help("`change(x)` is x minus its value at the previous control step; elsewhere, read the value itself or record it with a sensor")
 }
+
+/// A field named as a declared property (`record NAME` would be ambiguous).
+pub(in crate::model) fn field_is_property(span: Span, name: &str) -> Diagnostic {
+    Diagnostic::new(
+        Code::NameDuplicate,
+        span,
+        format!("`{name}` is a particle property and a field"),
+    )
+    .label("also a property")
+    .help("a sensor's `record` names either; give the field another name")
+}
+
+/// A field that reads a sensor or a neuron.
+pub(in crate::model) fn field_reads_run(span: Span, name: &str) -> Diagnostic {
+    Diagnostic::new(
+        Code::ValueKind,
+        span,
+        format!("field `{name}` reads a sensor or a neuron"),
+    )
+    .label("a field of the run's state")
+    .help("a field is a function of the coordinates `x`, `y`, `z` and the time `t` only (and of parameters); a value the run decides belongs in a `drive`")
+}

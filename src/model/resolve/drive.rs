@@ -19,7 +19,7 @@ use super::super::types::*;
 
 /// The functions a live expression may call.
 const LIVE_FUNCTIONS: &str =
-    "sqrt, abs, sin, cos, tan, exp, ln, log10, floor, ceil, round, tanh, min, max, atan2";
+    "sqrt, abs, sin, cos, tan, exp, ln, log10, floor, ceil, round, tanh, step, min, max, atan2";
 
 /// Why each kind of interaction outside the registries cannot be driven.
 fn registry_params(kind: InteractionKind, style: &str) -> Result<&'static [Param], &'static str> {
@@ -203,7 +203,9 @@ impl<'a> Builder<'a> {
             ExprKind::Path(p) => match p.as_name() {
                 Some(n) => {
                     !self.bound(&n.name, scope)
-                        && (n.name == "t" || self.sensor_at(&n.name, scope).is_some())
+                        && (n.name == "t"
+                            || (self.coordinates && coordinate(&n.name).is_some())
+                            || self.sensor_at(&n.name, scope).is_some())
                 }
                 None => true,
             },
@@ -294,6 +296,13 @@ impl<'a> Builder<'a> {
                 ops.push(LiveOp::Time);
                 Some(Dimension::TIME)
             }
+            ExprKind::Path(p)
+                if self.coordinates && p.as_name().and_then(|n| coordinate(&n.name)).is_some() =>
+            {
+                let axis = p.as_name().and_then(|n| coordinate(&n.name)).unwrap_or(0);
+                ops.push(LiveOp::Coordinate { axis });
+                Some(Dimension::LENGTH)
+            }
             ExprKind::Path(p) if self.sensor_path(p, scope).is_some() => {
                 let (sensor, channel) = self.sensor_channel(p, scope)?;
                 ops.push(LiveOp::Sensor { sensor, channel });
@@ -341,6 +350,7 @@ impl<'a> Builder<'a> {
                     let d = self.live(&args[0].value, scope, ops)?;
                     let out = match g {
                         Fn1::Sqrt => d.root(2),
+                        Fn1::Step => Some(Dimension::NONE),
                         Fn1::Abs | Fn1::Floor | Fn1::Ceil | Fn1::Round => Some(d),
                         _ if d.is_none() => Some(Dimension::NONE),
                         _ => None,
@@ -488,6 +498,16 @@ impl<'a> Builder<'a> {
     }
 }
 
+/// The axis a coordinate's name stands for in a field.
+fn coordinate(name: &str) -> Option<u8> {
+    match name {
+        "x" => Some(0),
+        "y" => Some(1),
+        "z" => Some(2),
+        _ => None,
+    }
+}
+
 /// The statement keyword of an interaction kind.
 fn kind_word(k: InteractionKind) -> &'static str {
     match k {
@@ -504,9 +524,11 @@ pub(in crate::model) fn depth(ops: &[LiveOp]) -> usize {
     let (mut now, mut most) = (0usize, 0usize);
     for op in ops {
         match op {
-            LiveOp::Const { .. } | LiveOp::Time | LiveOp::Neuron { .. } | LiveOp::Sensor { .. } => {
-                now += 1
-            }
+            LiveOp::Const { .. }
+            | LiveOp::Time
+            | LiveOp::Coordinate { .. }
+            | LiveOp::Neuron { .. }
+            | LiveOp::Sensor { .. } => now += 1,
             LiveOp::Neg | LiveOp::Pow { .. } | LiveOp::Call1 { .. } | LiveOp::Change { .. } => {}
             _ => now = now.saturating_sub(1),
         }

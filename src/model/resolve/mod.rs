@@ -7,6 +7,7 @@ mod collective;
 mod dihedral;
 mod drive;
 mod experiment;
+mod field;
 mod fix;
 mod learning;
 mod methods;

@@ -30,12 +30,16 @@ impl<'a> Builder<'a> {
                 Some(w) if self.particles.properties.iter().any(|c| c.name == w) => {
                     Some(SensorQuantity::Property(w.to_string()))
                 }
+                Some(w) if self.model.fields.iter().any(|f| f.name == w) => {
+                    Some(SensorQuantity::Field(w.to_string()))
+                }
                 _ => {
                     let mut names: Vec<String> = Quantity::names()
                         .chain(Collective::names())
                         .map(String::from)
                         .collect();
                     names.extend(self.particles.properties.iter().map(|c| c.name.clone()));
+                    names.extend(self.model.fields.iter().map(|f| f.name.clone()));
                     let w = word.unwrap_or_default();
                     // What other codes call them (LAMMPS's thermo keywords).
                     let alias = match w.as_str() {
@@ -291,6 +295,12 @@ impl<'a> Builder<'a> {
                 .iter()
                 .find(|c| &c.name == n)
                 .map_or(Dimension::NONE, |c| c.dimension),
+            SensorQuantity::Field(n) => self
+                .model
+                .fields
+                .iter()
+                .find(|f| &f.name == n)
+                .map_or(Dimension::NONE, |f| f.dimension),
         };
         let (name, _) = self.name_of(scope, Some(&s.name), "sensor", s.span);
         if self.model.sensors.iter().any(|x| x.name == name) {

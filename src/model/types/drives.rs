@@ -32,6 +32,9 @@ pub enum Fn1 {
     Round,
     /// tanh x.
     Tanh,
+    /// The unit step: 1 for x ≥ 0, else 0 (an indicator: `step(R - d)` is
+    /// 1 within R).
+    Step,
 }
 
 impl Fn1 {
@@ -50,6 +53,7 @@ impl Fn1 {
             "ceil" => Fn1::Ceil,
             "round" => Fn1::Round,
             "tanh" => Fn1::Tanh,
+            "step" => Fn1::Step,
             _ => return None,
         })
     }
@@ -68,6 +72,7 @@ impl Fn1 {
             Fn1::Ceil => x.ceil(),
             Fn1::Round => x.round(),
             Fn1::Tanh => x.tanh(),
+            Fn1::Step => f64::from(x >= 0.0),
         }
     }
 }
@@ -115,6 +120,11 @@ pub enum LiveOp {
     },
     /// The time of the force evaluation, s.
     Time,
+    /// A coordinate of the point a field is read at, m (only in a field).
+    Coordinate {
+        /// 0, 1, 2: x, y, z.
+        axis: u8,
+    },
     /// The latest value of a neuron: network, layer, index in the layer.
     Neuron {
         /// Network index in the model.
@@ -243,11 +253,38 @@ impl LiveExpr {
         stack: &mut Vec<f64>,
         memory: &mut [f64],
     ) -> Option<f64> {
+        self.run(time, None, neuron, sensor, stack, memory)
+    }
+
+    /// A field's value at `pos` (m) and `time` (s), on `stack` (a field
+    /// reads no neuron or sensor, so it always has one).
+    pub fn at(&self, pos: [f64; 3], time: f64, stack: &mut Vec<f64>) -> f64 {
+        self.run(
+            time,
+            Some(pos),
+            |_, _, _| None,
+            |_, _| None,
+            stack,
+            &mut [],
+        )
+        .unwrap_or(f64::NAN)
+    }
+
+    fn run(
+        &self,
+        time: f64,
+        pos: Option<[f64; 3]>,
+        neuron: impl Fn(u32, u32, u32) -> Option<f64>,
+        sensor: impl Fn(u32, u32) -> Option<f64>,
+        stack: &mut Vec<f64>,
+        memory: &mut [f64],
+    ) -> Option<f64> {
         stack.clear();
         for op in &self.ops {
             let x = match *op {
                 LiveOp::Const { value } => value,
                 LiveOp::Time => time,
+                LiveOp::Coordinate { axis } => pos?[axis as usize],
                 LiveOp::Neuron {
                     network,
                     layer,

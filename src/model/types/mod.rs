@@ -57,6 +57,10 @@ pub struct Model {
     pub fixes: Vec<Fix>,
     /// Recorders of per-particle or per-group quantities.
     pub sensors: Vec<Sensor>,
+    /// Fields over position and time (`field c = …`), which sensors read
+    /// at particles.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub fields: Vec<Field>,
     /// Neural networks.
     pub networks: Vec<Network>,
     /// Rules that switch interactions on or off.

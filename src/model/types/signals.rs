@@ -12,6 +12,8 @@ pub use crate::potentials::quantities::Quantity;
 pub enum SensorQuantity {
     /// A declared per-particle property, in the unit of its declaration.
     Property(String),
+    /// A declared field (`field c = …`), read at each particle's position.
+    Field(String),
     /// A registered quantity ([`Quantity::REGISTRY`]), SI.
     #[serde(untagged)]
     Builtin(Quantity),
@@ -27,7 +29,7 @@ impl SensorQuantity {
         match self {
             SensorQuantity::Builtin(q) => q.name(),
             SensorQuantity::Collective(q) => q.name(),
-            SensorQuantity::Property(p) => p,
+            SensorQuantity::Property(p) | SensorQuantity::Field(p) => p,
         }
     }
 
@@ -37,7 +39,7 @@ impl SensorQuantity {
         match self {
             SensorQuantity::Builtin(q) => q.vector(),
             SensorQuantity::Collective(q) => q.vector(),
-            SensorQuantity::Property(_) => false,
+            SensorQuantity::Property(_) | SensorQuantity::Field(_) => false,
         }
     }
 
@@ -175,4 +177,18 @@ impl Sensor {
             Some(Operands::System) => "the system".into(),
         }
     }
+}
+
+/// A scalar field over the scene's coordinates and the time
+/// (`field c = c0 * exp(-(x^2 + y^2) / L^2)`): what a sensor `record c`
+/// reads at each of its particles' positions.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Field {
+    /// Its name, which `record` names.
+    pub name: String,
+    /// Its dimension.
+    pub dimension: Dimension,
+    /// Its value, SI, of the coordinates (m, as the particles' positions
+    /// are stored) and the time `t` (s).
+    pub value: LiveExpr,
 }

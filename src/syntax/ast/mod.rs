@@ -30,6 +30,8 @@ pub enum Item {
     Scene(Named),
     /// `param name = expr`.
     Param(Binding),
+    /// `field name = expr`: a field over position and time.
+    Field(Binding),
     /// `type name { … }`.
     Type(TypeDecl),
     /// `component name(params) { … }`.
