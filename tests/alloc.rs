@@ -417,7 +417,7 @@ drive push.force = (-F0 * ctl.out, 0 N)
     };
     let acting = Acting::new(ActionDistribution::Bernoulli, 9, true, Some(reward));
     let mut sim = Simulation::new(&m).unwrap();
-    sim.attach_policy(&m, trained, acting).unwrap();
+    sim.attach_policy(&m, trained, vec![(0, acting)]).unwrap();
     for _ in 0..30 {
         sim.step().unwrap();
     }
@@ -486,7 +486,7 @@ drive push.force = (-F0 * ctl.out, 0 N) smooth 1 us
     };
     let acting = Acting::new(ActionDistribution::Bernoulli, 9, true, Some(reward));
     let mut sim = Simulation::new(&m).unwrap();
-    sim.attach_policy(&m, trained, acting).unwrap();
+    sim.attach_policy(&m, trained, vec![(0, acting)]).unwrap();
     for _ in 0..30 {
         sim.step().unwrap();
     }

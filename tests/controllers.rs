@@ -164,7 +164,7 @@ drive push.force = (-F0 * ctl.out[0], F0 * ctl.out[1])
     let mut m = m;
     m.scene.steps = 400;
     let mut s = Simulation::new(&m).unwrap();
-    s.attach_policy(&m, t, acting).unwrap();
+    s.attach_policy(&m, t, vec![(0, acting)]).unwrap();
     s.run(|_| {}).unwrap();
     s.finish_episodes();
     (s, Policy { net, dist })

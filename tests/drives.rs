@@ -1,5 +1,6 @@
 //! Drives against analytic results: a force driven by the time, the same
-//! drive in a rotated component, a bond whose rest length is driven under
+//! drive in a rotated component (and one made from sensor readings, which
+//! stays in the scene's frame), a bond whose rest length is driven under
 //! overdamped dynamics, and the run errors of values out of range.
 //! Run in release (`cargo test --release`); each test states its bound.
 
@@ -114,6 +115,39 @@ place pusher() as a rotate 90 deg
     eprintln!("rotated drive: x {x:e}, y {y:e} against {exact:e}");
     assert!(x.abs() < 1e-12 * exact.abs().max(1.0) + 1e-20, "x = {x:e}");
     assert!((y - exact).abs() < 1e-5 * exact, "y = {y:e}, not {exact:e}");
+}
+
+#[test]
+fn a_drive_made_from_sensor_readings_in_a_rotated_component_stays_in_the_scenes_frame() {
+    // The component's particle lands at (0, 5 um) (the turn moves the
+    // place too); the force F0 (here / here) is F0 along the scene's x
+    // from the first frame on, whatever the turn: a constant force from
+    // rest, x = F0 t² / 2m (one step late).
+    let m = model(&format!(
+        "{PUSH}
+component pusher() {{
+  particle p {{ at (0 um, 0 um); type bead }}
+  sensor here {{ record position; of p; component y; every 0.5 us }}
+  fix force push on p {{ force (0 N, 0 N) }}
+  drive push.force = (F0 * here / here, 0 N)
+}}
+place pusher() as a at (5 um, 0 um) rotate 90 deg
+"
+    ));
+    let mut s = sim(&m);
+    s.run(|_| {}).unwrap();
+    let t = s.time();
+    let exact = 1e-11 * t * t / (2.0 * 1e-11);
+    let [x, y, _] = s.state.pos[0];
+    assert!(
+        (y - 5e-6).abs() < 1e-18,
+        "y = {y:e}: the force was turned with the component"
+    );
+    let moved = x;
+    assert!(
+        (moved - exact).abs() < 2e-3 * exact,
+        "moved {moved:e}, not {exact:e}"
+    );
 }
 
 #[test]

@@ -26,6 +26,9 @@ fn steps_for(name: &str, scene_steps: u64) -> u64 {
         "dam_break" => 500,
         // 0.15 s: the hand-written wave's first squeezes reach the capsule.
         "peristalsis" => 30_000,
+        // 1 s: every agent turns and swims 10 um (its body axis is
+        // recorded every step, 32 channels: a longer run is megabytes).
+        "chemotaxis" => 500,
         _ => scene_steps.min(5_000),
     }
 }
@@ -37,7 +40,8 @@ fn run(path: &std::path::Path) -> Value {
     let steps = steps_for(&name, m.scene.steps);
     let mut sim = Simulation::new(&m).unwrap_or_else(|e| panic!("{name}: {e}"));
     // A scene that learns a policy runs its first hand-written baseline
-    // through the policy network (the network is otherwise untrained).
+    // through the policy network (the network is otherwise untrained), on
+    // every agent of an `each` network.
     if let Some(l) = m.learning.first() {
         attach_baseline(&m, l, &mut sim);
     }
@@ -96,8 +100,18 @@ fn attach_baseline(m: &dmp::model::Model, l: &dmp::model::Learning, sim: &mut Si
         .policy
         .take()
         .expect("a learner's network is a policy");
-    let acting = Acting::with_source(dist, ActionSource::Exprs(actions), 0, None);
-    sim.attach_policy(m, trained, acting)
+    // One acting per agent (one for a network without `each`), each
+    // with the baseline's actions read inside it.
+    let actings = l
+        .agents
+        .iter()
+        .zip(actions)
+        .map(|(&n, a)| {
+            let acting = Acting::with_source(dist.clone(), ActionSource::Exprs(a), 0, None);
+            (n, acting)
+        })
+        .collect();
+    sim.attach_policy(m, trained, actings)
         .unwrap_or_else(|e| panic!("{e}"));
 }
 

@@ -235,6 +235,7 @@ fn shipped_scenes_cross_check_with_lammps() {
         ("sorter_case2", "a rigid bond"),
         ("sorter_case3", "a rigid bond"),
         ("peristalsis", "a rigid bond"),
+        ("chemotaxis", "has no LAMMPS integrator"),
         ("xor", "neuron"),
     ];
     let mut names: Vec<String> = std::fs::read_dir(repo("scenes"))

@@ -154,30 +154,55 @@ fn files(dir: &Path) -> Vec<(String, Vec<u8>)> {
     out
 }
 
-fn tube_source(dir: &Path) -> model::SceneSource {
+/// The same checks on a reduced swarm: 4 agents with a network each, 2 s.
+fn reduced_swarm() -> String {
+    let mut text = std::fs::read_to_string("scenes/chemotaxis.dmp").unwrap();
+    for (from, to) in [
+        ("duration 30 s", "duration 2 s"),
+        ("param n = 16 ", "param n = 4 "),
+        ("episodes 400", "episodes 6"),
+        ("batch 4", "batch 3"),
+        ("evaluate 20", "evaluate 1"),
+    ] {
+        assert!(text.contains(from), "scenes/chemotaxis.dmp has no `{from}`");
+        text = text.replace(from, to);
+    }
+    text
+}
+
+fn scene_source(dir: &Path, text: &str) -> model::SceneSource {
     std::fs::create_dir_all(dir).unwrap();
-    let scene = dir.join("tube.dmp");
-    std::fs::write(&scene, reduced_tube()).unwrap();
+    let scene = dir.join("scene.dmp");
+    std::fs::write(&scene, text).unwrap();
     source(&scene)
 }
 
-#[test]
-fn one_job_and_two_give_the_same_log_policy_and_report() {
-    let dir = out("jobs");
-    let src = tube_source(&dir);
+fn jobs_do_not_matter(name: &str, text: &str) {
+    let dir = out(name);
+    let src = scene_source(&dir, text);
     let one = learn(&src, &dir.join("one"), None, None, 1, false);
     let two = learn(&src, &dir.join("two"), None, None, 2, false);
     assert_eq!(one.report, two.report);
-    assert_eq!(one.simulated, 6 + 6);
+    // 6 training episodes, then one evaluation episode per controller.
+    assert_eq!(one.simulated, 6 + one.report.evaluation.len());
     for ((name, a), (_, b)) in files(&dir.join("one")).iter().zip(files(&dir.join("two"))) {
         assert!(*a == b, "{name} differs between --jobs 1 and --jobs 2");
     }
 }
 
 #[test]
-fn an_interrupted_experiment_resumes_to_the_same_result_and_redoes_nothing() {
-    let dir = out("resume");
-    let src = tube_source(&dir);
+fn one_job_and_two_give_the_same_log_policy_and_report() {
+    jobs_do_not_matter("jobs", &reduced_tube());
+}
+
+#[test]
+fn one_job_and_two_give_the_same_log_policy_and_report_with_agents() {
+    jobs_do_not_matter("jobs-agents", &reduced_swarm());
+}
+
+fn resume_redoes_nothing(name: &str, text: &str) {
+    let dir = out(name);
+    let src = scene_source(&dir, text);
     let whole = learn(&src, &dir.join("whole"), None, None, 2, false);
     // What a kill leaves: the first four episodes and half of a fifth.
     let cut = dir.join("cut");
@@ -207,4 +232,14 @@ fn an_interrupted_experiment_resumes_to_the_same_result_and_redoes_nothing() {
     let again = learn(&src, &cut, None, None, 2, true);
     assert_eq!(again.simulated, 0);
     assert_eq!(again.report, whole.report);
+}
+
+#[test]
+fn an_interrupted_experiment_resumes_to_the_same_result_and_redoes_nothing() {
+    resume_redoes_nothing("resume", &reduced_tube());
+}
+
+#[test]
+fn an_interrupted_experiment_with_agents_resumes_to_the_same_result() {
+    resume_redoes_nothing("resume-agents", &reduced_swarm());
 }

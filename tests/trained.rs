@@ -389,8 +389,15 @@ fn a_network_file_that_cannot_be_used_is_an_error_at_its_clause() {
 }
 
 #[test]
-fn the_shipped_policy_was_learnt_on_its_scene_as_it_is() {
-    let scene = "scenes/peristalsis.dmp";
+fn the_shipped_policies_were_learnt_on_their_scenes_as_they_are() {
+    for name in ["peristalsis", "chemotaxis"] {
+        shipped_policy(name);
+    }
+}
+
+fn shipped_policy(name: &str) {
+    let scene = format!("scenes/{name}.dmp");
+    let scene = scene.as_str();
     let src = load(Path::new(scene));
     let m = src.nominal().expect("the scene builds");
     let file = m.networks[0]
@@ -398,7 +405,7 @@ fn the_shipped_policy_was_learnt_on_its_scene_as_it_is() {
         .as_ref()
         .expect("the scene names its policy");
     let t = dmp::io::network::load(&file.path).expect("the policy loads");
-    let hint = "stale: run scripts/retrain-networks peristalsis and review the diff";
+    let hint = format!("stale: run scripts/retrain-networks {name} and review the diff");
     assert_eq!(t.scene_hash, src.hash(), "{scene}'s policy is {hint}");
     assert!(t.policy.is_some(), "a policy records how it acts");
     let p = t

@@ -260,6 +260,12 @@ pub fn summary(file: &str, m: &Model) -> String {
         count_line(m.fixes.iter().map(|f| f.style.name()))
     );
     for x in &m.sensors {
+        // An agent's sensors are listed once, on its first copy.
+        let each = match agent_of(m, &x.name) {
+            Some((0, k)) => format!(" (and so in each of {k} agents)"),
+            Some(_) => continue,
+            None => String::new(),
+        };
         let frames = match x.frames {
             Some(f) => format!("{f} frames"),
             None => "until the end".into(),
@@ -270,7 +276,7 @@ pub fn summary(file: &str, m: &Model) -> String {
         };
         let _ = writeln!(
             s,
-            "  sensor     {}: {} of {}, {} channels, {frames} every {} from {}{}",
+            "  sensor     {}: {} of {}, {} channels, {frames} every {} from {}{}{each}",
             x.name,
             x.quantity.name(),
             x.reads(),
@@ -280,7 +286,15 @@ pub fn summary(file: &str, m: &Model) -> String {
             x.size().map_or(String::new(), |n| format!(" ({n} values)")),
         );
     }
+    let mut listed: Vec<&str> = Vec::new();
     for n in &m.networks {
+        // The copies of an `each` network are one line.
+        if n.agent.is_some() {
+            if listed.contains(&n.family()) {
+                continue;
+            }
+            listed.push(n.family());
+        }
         let acts = n
             .layers
             .iter()
@@ -298,7 +312,17 @@ pub fn summary(file: &str, m: &Model) -> String {
         let mut input = n.layers[0]
             .from
             .iter()
-            .map(|&i| m.sensors[i as usize].name.clone())
+            .map(|&i| {
+                let name = &m.sensors[i as usize].name;
+                // A copy reads its own agent's sensors: say which, once.
+                match &n.agent {
+                    Some(a) => name
+                        .strip_prefix(a.instance.as_str())
+                        .and_then(|r| r.strip_prefix('.'))
+                        .map_or(name.clone(), |r| format!("its {r}")),
+                    None => name.clone(),
+                }
+            })
             .collect::<Vec<_>>()
             .join(" + ");
         if let Some(e) = n.every {
@@ -312,10 +336,19 @@ pub fn summary(file: &str, m: &Model) -> String {
             .trained
             .as_ref()
             .map_or(String::new(), |t| format!(", trained {}", t.shown));
+        let (name, copies) = match &n.agent {
+            Some(a) => {
+                let k = m.networks.iter().filter(|x| x.family() == a.family).count();
+                (
+                    a.family.as_str(),
+                    format!(", one copy on each of {k} agents"),
+                )
+            }
+            None => (n.name.as_str(), String::new()),
+        };
         let _ = writeln!(
             s,
-            "  network    {}: {} ({acts}), input {input}{trained}",
-            n.name,
+            "  network    {name}: {} ({acts}), input {input}{trained}{copies}",
             n.shape()
         );
     }
@@ -366,13 +399,18 @@ pub fn summary(file: &str, m: &Model) -> String {
             .iter()
             .map(|&t| m.interactions[t as usize].name.as_str())
             .collect();
+        let each = match names.first().and_then(|n| agent_of(m, n)) {
+            Some((0, k)) => format!(" (and so in each of {k} agents)"),
+            Some(_) => continue,
+            None => String::new(),
+        };
         let lag = d
             .smooth
             .map(|tau| format!(", following with a lag of {}", si(tau, Dimension::TIME)))
             .unwrap_or_default();
         let _ = writeln!(
             s,
-            "  drive      `{}` of {}, from {reads}{lag}",
+            "  drive      `{}` of {}, from {reads}{lag}{each}",
             d.key,
             names.join(", ")
         );
@@ -447,7 +485,7 @@ pub fn summary(file: &str, m: &Model) -> String {
             s,
             "  experiment {}: policy {} learns by {method} with {actions}: {} episodes in batches of {}, then {} evaluation episodes each against baselines [{}]; reward in {}",
             l.name,
-            m.networks[l.network as usize].name,
+            m.networks[l.network as usize].family(),
             l.episodes,
             t.batch,
             l.evaluate,
@@ -482,4 +520,18 @@ pub fn summary(file: &str, m: &Model) -> String {
         let _ = writeln!(s, "  param      {} = {value}{dist}", p.name);
     }
     s
+}
+
+/// Which agent of an `each` network the statement `name` stands in (the
+/// agent's index, and how many agents its family has), if any.
+fn agent_of(m: &Model, name: &str) -> Option<(usize, usize)> {
+    let n = m.networks.iter().find(|n| {
+        n.agent.as_ref().is_some_and(|a| {
+            name.strip_prefix(a.instance.as_str())
+                .is_some_and(|rest| rest.starts_with('.'))
+        })
+    })?;
+    let a = n.agent.as_ref()?;
+    let k = m.networks.iter().filter(|x| x.family() == a.family).count();
+    Some((a.index, k))
 }

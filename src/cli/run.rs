@@ -77,10 +77,29 @@ fn decisions(
 ) -> String {
     use std::fmt::Write as _;
     let mut t = String::new();
+    let mut shown: Vec<&str> = Vec::new();
     for (name, fired, output) in &s.network_outputs {
+        // The copies of an `each` network: the first stands for them all.
+        let net = model.networks.iter().find(|n| &n.name == name);
+        let family = net.map_or(name.as_str(), |n| n.family());
+        if net.is_some_and(|n| n.agent.is_some()) {
+            if shown.contains(&family) {
+                continue;
+            }
+            shown.push(family);
+            let copies = model
+                .networks
+                .iter()
+                .filter(|n| n.family() == family)
+                .count();
+            let _ = writeln!(
+                t,
+                "  network {family}: {copies} copies, one on each agent; the first:"
+            );
+        }
         let file = from
             .iter()
-            .find(|(n, _)| n == name)
+            .find(|(n, _)| n == family)
             .map_or(String::new(), |(_, f)| format!(" ({f})"));
         let Some(step) = fired else {
             let _ = writeln!(
@@ -231,7 +250,7 @@ pub fn run(a: RunArgs) -> ExitCode {
                     let file = model
                         .networks
                         .iter()
-                        .find(|n| n.name == t.name)
+                        .find(|n| n.family() == t.name)
                         .and_then(|n| n.trained.as_ref())
                         .map_or(String::new(), |f| f.shown.clone());
                     from.push((t.name.clone(), file));

@@ -379,12 +379,17 @@ impl Simulation {
         // Networks due fire; the switches whose condition holds act.
         let mut changed = false;
         let last = self.step >= self.total_steps;
+        let at = network::Where {
+            pos: &self.state.pos,
+            period: self.geom.periods(),
+            dim: self.dim,
+        };
         for b in &mut self.networks {
             // A policy does not act at the last step: nothing would follow.
             if !b.due(self.step, &self.recorders) || (last && b.acting.is_some()) {
                 continue;
             }
-            b.fire_on(&self.recorders, self.step, t);
+            b.fire_on(&self.recorders, self.step, t, at);
             for (targets, on) in b.held() {
                 for &t in targets {
                     changed |= self.active[t as usize] != on;
@@ -448,13 +453,23 @@ impl Simulation {
         model: &Model,
         trained: crate::neural::Trained,
     ) -> Result<(), EngineError> {
-        let policy = trained.policy.clone();
-        let mut w = WiredNetwork::new(model, trained)?;
-        // A learnt policy acts with its distribution's mode.
-        if let Some(dist) = policy {
-            w.act(network::Acting::new(dist, 0, false, None), self.total_steps)?;
+        let copies: Vec<usize> = network::copies(model, &trained.name).collect();
+        if copies.is_empty() {
+            return Err(error::SetupError::NetworkUnknown {
+                name: trained.name.clone(),
+            }
+            .into());
         }
-        self.networks.push(w);
+        // Every copy of an `each` network with the same weights.
+        for n in copies {
+            let policy = trained.policy.clone();
+            let mut w = WiredNetwork::wire(model, n, trained.clone())?;
+            // A learnt policy acts with its distribution's mode.
+            if let Some(dist) = policy {
+                w.act(network::Acting::new(dist, 0, false, None), self.total_steps)?;
+            }
+            self.networks.push(w);
+        }
         Ok(())
     }
 

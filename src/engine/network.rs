@@ -74,6 +74,13 @@ pub struct Acting {
     /// Stack of the reward's (and a baseline's actions') evaluation.
     pub(super) stack: Vec<f64>,
     action: Vec<f64>,
+    /// The score, read once at the episode's end (`None`: none declared).
+    pub(super) score: Option<LiveExpr>,
+    /// Its value then (NaN before, or when it could not be read).
+    pub score_value: f64,
+    /// For an agent: its centroid at each control step, m (D values per
+    /// step, unwrapped from its first particle across periodic axes).
+    pub track: Vec<f64>,
 }
 
 impl Acting {
@@ -103,6 +110,9 @@ impl Acting {
         };
         let slots = reward.as_ref().map_or(0, |r| r.slots());
         Acting {
+            score: None,
+            score_value: f64::NAN,
+            track: Vec::new(),
             dist,
             source,
             rng: ChaCha8Rng::seed_from_u64(seed),
@@ -112,6 +122,15 @@ impl Acting {
             stack: Vec::with_capacity(depth),
             action: Vec::new(),
         }
+    }
+
+    /// Read `score` at the episode's end.
+    pub fn with_score(mut self, score: Option<LiveExpr>) -> Acting {
+        if let Some(s) = &score {
+            self.stack.reserve(s.depth);
+        }
+        self.score = score;
+        self
     }
 
     /// Choose the actions for the network output `out` at `time`; their
@@ -187,20 +206,29 @@ pub struct WiredNetwork {
     /// A policy acting through it (reinforcement learning); `None`: its
     /// outputs are its neurons' values.
     pub acting: Option<Acting>,
+    /// For a copy of an `each` network: its agent's particles (their
+    /// centroid is tracked while a policy acts).
+    agent: Vec<u32>,
 }
 
 impl WiredNetwork {
-    /// Bind a trained network to the model's network of the same name.
+    /// Bind a trained network to the model's network of the same name (or
+    /// to the first copy of an `each` network of that name).
     pub fn new(model: &Model, trained: Trained) -> Result<WiredNetwork, EngineError> {
-        trained
-            .validate()
-            .map_err(|why| SetupError::NetworkMalformed { why })?;
-        let Some(n) = model.networks.iter().position(|n| n.name == trained.name) else {
+        let Some(n) = copies(model, &trained.name).next() else {
             return Err(SetupError::NetworkUnknown {
                 name: trained.name.clone(),
             }
             .into());
         };
+        WiredNetwork::wire(model, n, trained)
+    }
+
+    /// Bind a trained network to the model's network `n`.
+    pub fn wire(model: &Model, n: usize, trained: Trained) -> Result<WiredNetwork, EngineError> {
+        trained
+            .validate()
+            .map_err(|why| SetupError::NetworkMalformed { why })?;
         let net = &model.networks[n];
         let sizes: Vec<usize> = net.layers.iter().map(|l| l.size).collect();
         if sizes != trained.mlp.sizes {
@@ -271,7 +299,14 @@ impl WiredNetwork {
             fired_switches: Vec::with_capacity(n_switches),
             held: Vec::with_capacity(n_switches),
             acting: None,
+            agent: net.agent.as_ref().map_or(Vec::new(), |a| a.members.clone()),
         })
+    }
+
+    /// The model's name of the network it is wired to (`bots[3].brain`
+    /// for a copy).
+    pub fn name<'m>(&self, model: &'m Model) -> &'m str {
+        &model.networks[self.index].name
     }
 
     /// Let `acting` act through this network, in a run of `total_steps`
@@ -299,6 +334,9 @@ impl WiredNetwork {
         let steps = (total_steps / every) as usize + 1;
         acting.episode = Episode::with_capacity(inputs, outputs, steps);
         acting.action = vec![0.0; outputs];
+        if !self.agent.is_empty() {
+            acting.track = Vec::with_capacity(3 * steps);
+        }
         self.acting = Some(acting);
         Ok(())
     }
@@ -344,8 +382,9 @@ impl WiredNetwork {
     }
 
     /// Fire on the sensors' recordings at `step`; the indices into
-    /// `switches` whose condition holds are left in `held`.
-    pub(super) fn fire_on(&mut self, recorders: &[Recorder], step: u64, time: f64) {
+    /// `switches` whose condition holds are left in `held`. `at` is where
+    /// the particles are (an agent's centroid is tracked from it).
+    pub(super) fn fire_on(&mut self, recorders: &[Recorder], step: u64, time: f64, at: Where) {
         self.gather(recorders);
         self.trained
             .inputs
@@ -370,6 +409,10 @@ impl WiredNetwork {
             e.actions.extend_from_slice(&a.action);
             e.logp.push(logp);
             e.steps.push(step);
+            if !self.agent.is_empty() {
+                let c = centroid(&self.agent, at);
+                a.track.extend_from_slice(&c[..at.dim]);
+            }
             // Switches and drives read the actions.
             self.activations[out].copy_from_slice(&a.action);
         }
@@ -411,6 +454,52 @@ impl WiredNetwork {
         self.fired_at?;
         self.activations.last().map(|v| v.as_slice())
     }
+}
+
+/// Where the particles are, for an agent's track.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Where<'a> {
+    /// Positions, m.
+    pub pos: &'a [[f64; 3]],
+    /// Length of each periodic axis, m (0: not periodic).
+    pub period: [f64; 3],
+    /// Space dimension.
+    pub dim: usize,
+}
+
+/// The centroid of `members`, each taken as the minimum image of the
+/// first across periodic axes (an agent smaller than half the box).
+fn centroid(members: &[u32], at: Where) -> [f64; 3] {
+    let first = at.pos[members[0] as usize];
+    let mut sum = [0.0; 3];
+    for &i in members {
+        let p = at.pos[i as usize];
+        for c in 0..3 {
+            let mut d = p[c] - first[c];
+            let l = at.period[c];
+            if l > 0.0 {
+                d -= l * (d / l).round();
+            }
+            sum[c] += d;
+        }
+    }
+    let n = members.len() as f64;
+    [
+        first[0] + sum[0] / n,
+        first[1] + sum[1] / n,
+        first[2] + sum[2] / n,
+    ]
+}
+
+/// The model's networks a trained network of this name is wired to: the
+/// network of that name, or every copy of the `each` network.
+pub fn copies<'m>(model: &'m Model, name: &'m str) -> impl Iterator<Item = usize> + 'm {
+    model
+        .networks
+        .iter()
+        .enumerate()
+        .filter(move |(_, n)| n.family() == name)
+        .map(|(k, _)| k)
 }
 
 /// Whether a model has switches that wait for a network.

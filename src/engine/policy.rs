@@ -46,7 +46,7 @@ impl Simulation {
     }
 
     /// End the episodes of the policies acting: each is rewarded for its
-    /// last action. Call once, after the last step.
+    /// last action, and its score read. Call once, after the last step.
     pub fn finish_episodes(&mut self) {
         for k in 0..self.networks.len() {
             let w = &self.networks[k];
@@ -57,20 +57,52 @@ impl Simulation {
             if pending {
                 self.reward(k);
             }
+            self.score(k);
         }
     }
 
-    /// Attach a trained network through which `acting` acts (a policy of
-    /// reinforcement learning).
+    /// Read network `k`'s policy's score now (NaN if a sensor or neuron
+    /// it reads has no value).
+    fn score(&mut self, k: usize) {
+        let Some(a) = self.networks[k].acting.as_mut() else {
+            return;
+        };
+        let mut stack = std::mem::take(&mut a.stack);
+        let t = self.time();
+        let (networks, recorders) = (&self.networks, &self.recorders);
+        let neuron = |net: u32, layer: u32, n: u32| {
+            networks
+                .iter()
+                .find(|w| w.index == net as usize)
+                .and_then(|w| w.neuron(layer as usize, n as usize))
+        };
+        let sensor = |s: u32, c: u32| recorders[s as usize].latest(c as usize);
+        let v = networks[k]
+            .acting
+            .as_ref()
+            .and_then(|a| a.score.as_ref())
+            .map(|e| e.eval(t, neuron, sensor, &mut stack).unwrap_or(f64::NAN));
+        if let Some(a) = self.networks[k].acting.as_mut() {
+            a.stack = stack;
+            a.score_value = v.unwrap_or(f64::NAN);
+        }
+    }
+
+    /// Attach a trained network through whose model networks the actings
+    /// act (a policy of reinforcement learning): `(n, acting)` for each
+    /// agent, `n` the network's index in the model (one for a network,
+    /// every copy for an `each` network, all with the same weights).
     pub fn attach_policy(
         &mut self,
         model: &Model,
         trained: crate::neural::Trained,
-        acting: Acting,
+        actings: Vec<(u32, Acting)>,
     ) -> Result<(), EngineError> {
-        let mut w = WiredNetwork::new(model, trained)?;
-        w.act(acting, self.total_steps)?;
-        self.networks.push(w);
+        for (n, acting) in actings {
+            let mut w = WiredNetwork::wire(model, n as usize, trained.clone())?;
+            w.act(acting, self.total_steps)?;
+            self.networks.push(w);
+        }
         Ok(())
     }
 }

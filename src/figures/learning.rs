@@ -60,7 +60,12 @@ pub fn curve(
             .x_desc("training episode")
             .x_label_formatter(&|x| format!("{}", x.round() as i64))
             .y_desc(format!("return ({unit})"))
-            .y_label_formatter(&|y| format_quantity(*y, dimension))
+            // A tick at zero computed as lo + k step is a rounding error
+            // away from it: print it as 0.
+            .y_label_formatter(&|y| {
+                let y = if y.abs() < 1e-9 * (hi - lo) { 0.0 } else { *y };
+                format_quantity(y, dimension)
+            })
             .label_style(("sans-serif", 14))
             .draw()
             .map_err(plot_error)?;
@@ -71,12 +76,15 @@ pub fn curve(
             .map_err(plot_error)?
             .label("training episode")
             .legend(|(x, y)| Circle::new((x + 10, y), 3, BLUE.mix(0.5).filled()));
+        // An update's episodes are its agents' (several per run with
+        // `each`); the points are runs.
+        let agents = training.first().map_or(1, |e| e.agents().count()).max(1);
         let mut mean = Vec::new();
         let mut start = 0usize;
         for u in &r.curve {
-            let mid = start as f64 + u.episodes as f64 / 2.0;
-            mean.push((mid, u.mean_return));
-            start += u.episodes;
+            let runs = u.episodes / agents;
+            mean.push((start as f64 + runs as f64 / 2.0, u.mean_return));
+            start += runs;
         }
         chart
             .draw_series(LineSeries::new(mean, BLUE.stroke_width(2)))

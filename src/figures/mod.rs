@@ -15,6 +15,7 @@ mod fit;
 mod learning;
 mod loss;
 mod passage;
+mod paths;
 
 use std::path::{Path, PathBuf};
 
@@ -149,8 +150,71 @@ pub fn draw_learning(
             csv.push('\n');
         }
         put(&format!("kymograph_{name}.csv"), csv.as_bytes())?;
+        if row.tracks.is_empty() || nominal.scene.dimension != 2 {
+            continue;
+        }
+        let title = format!("{}: the agents of run {}", ev.controller, row.run);
+        let bounds = paths_bounds(&nominal, row);
+        put(
+            &format!("paths_{name}.png"),
+            &paths::paths(row, dt, bounds, sensed_field(&nominal, l), &title)?,
+        )?;
+        let mut csv = String::from("agent,time_s,x_m,y_m\n");
+        for (a, track) in row.tracks.iter().enumerate() {
+            for (k, p) in track.chunks_exact(2).enumerate() {
+                let t = row
+                    .episode
+                    .steps
+                    .get(k)
+                    .map_or(f64::NAN, |&s| s as f64 * dt);
+                let _ = writeln!(csv, "{a},{t:e},{:e},{:e}", p[0], p[1]);
+            }
+        }
+        put(&format!("paths_{name}.csv"), csv.as_bytes())?;
     }
     Ok(written)
+}
+
+/// The box a paths figure shows: the scene's, or where the agents went on
+/// an open axis.
+fn paths_bounds(
+    m: &crate::model::Model,
+    row: &crate::experiment::learning::EpisodeRow,
+) -> [(f64, f64); 2] {
+    let mut out = [(f64::INFINITY, f64::NEG_INFINITY); 2];
+    for track in &row.tracks {
+        for p in track.chunks_exact(2) {
+            for c in 0..2 {
+                out[c].0 = out[c].0.min(p[c]);
+                out[c].1 = out[c].1.max(p[c]);
+            }
+        }
+    }
+    for (c, b) in out.iter_mut().enumerate() {
+        match m.scene.axes.get(c) {
+            Some(a) if a.lo.is_finite() && a.hi.is_finite() && a.hi > a.lo => *b = (a.lo, a.hi),
+            _ => {
+                let pad = 0.05 * (b.1 - b.0).max(1e-9);
+                *b = (b.0 - pad, b.1 + pad);
+            }
+        }
+    }
+    out
+}
+
+/// The field the policy network's inputs record, if one does.
+fn sensed_field<'m>(
+    m: &'m crate::model::Model,
+    _l: &crate::experiment::learning::Learned,
+) -> Option<&'m crate::model::Field> {
+    let net = &m.networks[m.learning.first()?.network as usize];
+    net.layers[0]
+        .from
+        .iter()
+        .find_map(|&k| match &m.sensors[k as usize].quantity {
+            crate::model::SensorQuantity::Field(f) => m.fields.iter().find(|x| &x.name == f),
+            _ => None,
+        })
 }
 
 /// Make sure the bundled font is registered with plotters (once).

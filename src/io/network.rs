@@ -58,19 +58,23 @@ pub fn scene_networks(
 ) -> Result<Vec<Trained>, Vec<Diagnostic>> {
     let mut found = Vec::new();
     let mut errors = Vec::new();
+    let mut seen: Vec<&str> = Vec::new();
     for (i, net) in model.networks.iter().enumerate() {
         let Some(file) = &net.trained else {
             continue;
         };
-        if except.contains(&net.name) {
+        // The copies of an `each` network share one file, read once.
+        let family = net.family();
+        if except.iter().any(|e| e == family) || seen.contains(&family) {
             continue;
         }
+        seen.push(family);
         let cmd = regenerate(src, model, i, file);
         let cmd = cmd.as_deref();
         let t = match load(&file.path) {
             Ok(t) => t,
             Err(e) if e.kind() == std::io::ErrorKind::InvalidData => {
-                errors.push(diag::trained_invalid(file, &net.name, &e.to_string(), cmd));
+                errors.push(diag::trained_invalid(file, family, &e.to_string(), cmd));
                 continue;
             }
             Err(e) => {
@@ -79,12 +83,12 @@ pub fn scene_networks(
                     std::io::ErrorKind::PermissionDenied => "permission denied".to_string(),
                     _ => e.to_string(),
                 };
-                errors.push(diag::trained_unreadable(file, &net.name, &why, cmd));
+                errors.push(diag::trained_unreadable(file, family, &why, cmd));
                 continue;
             }
         };
-        if t.name != net.name {
-            errors.push(diag::trained_other_network(file, &net.name, &t.name, cmd));
+        if t.name != family {
+            errors.push(diag::trained_other_network(file, family, &t.name, cmd));
             continue;
         }
         let hash = src.hash();
@@ -105,7 +109,7 @@ pub fn scene_networks(
                     t.scene_hash
                 ),
             };
-            errors.push(diag::trained_other_scene(file, &net.name, &how, cmd));
+            errors.push(diag::trained_other_scene(file, family, &how, cmd));
             continue;
         }
         let shape = t
@@ -118,7 +122,7 @@ pub fn scene_networks(
         if shape != net.shape() {
             errors.push(diag::trained_other_shape(
                 file,
-                &net.name,
+                family,
                 &shape,
                 &net.shape(),
                 cmd,

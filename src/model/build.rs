@@ -101,6 +101,9 @@ pub(super) struct Builder<'a> {
     pub learning_spans: Vec<Span>,
     /// Name spans of the fields built, parallel to the model's list.
     pub field_spans: Vec<Span>,
+    /// The instance path of each copy of an `each` network, by network
+    /// index: an experiment's reward is read inside it.
+    pub agent_prefixes: HashMap<usize, Vec<Key>>,
     /// Full names of every sensor declared, built or not: a reference to one
     /// that failed to build is no new error.
     pub declared_sensors: std::collections::HashSet<String>,
@@ -140,6 +143,7 @@ impl<'a> Builder<'a> {
             experiment_spans: vec![],
             learning_spans: vec![],
             field_spans: vec![],
+            agent_prefixes: HashMap::new(),
             declared_sensors: Default::default(),
             rings: Default::default(),
             change_slots: None,

@@ -69,7 +69,7 @@ pub(super) mod keys {
         "interactions",
         "thickness",
     ];
-    pub const NETWORK: &[&str] = &["normalize", "every", "layer"];
+    pub const NETWORK: &[&str] = &["normalize", "every", "each", "layer"];
     pub const LAYER: &[&str] = &["from", "size", "activation", "window", "recurrent"];
     pub const EXPERIMENT: &[&str] = &[
         "runs",
@@ -90,6 +90,7 @@ pub(super) mod keys {
     pub const LEARNING: &[&str] = &[
         "network",
         "reward",
+        "score",
         "episodes",
         "evaluate",
         "baseline",

@@ -31,7 +31,8 @@ use crate::model::{Actions, Activation, Network, Normalize, Optimizer, RlMethod,
 pub struct UpdateStats {
     /// The update's index (0 for the first batch's).
     pub update: usize,
-    /// Episodes in the batch.
+    /// Episodes in the batch (each agent's own, for the copies of an
+    /// `each` network).
     pub episodes: usize,
     /// Mean undiscounted return of the batch's episodes (the reward's SI
     /// unit).
@@ -394,6 +395,7 @@ mod tests {
             normalize: Normalize::None,
             every: None,
             trained: None,
+            agent: None,
         }
     }
 

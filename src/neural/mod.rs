@@ -201,6 +201,7 @@ pub(crate) mod fixtures {
             ],
             normalize,
             trained: None,
+            agent: None,
         }
     }
 

@@ -268,7 +268,7 @@ pub fn run(
             .iter()
             .map(|b| {
                 (
-                    b.trained.name.clone(),
+                    b.name(model).to_string(),
                     b.fired_at,
                     b.output().map(<[f64]>::to_vec).unwrap_or_default(),
                 )
@@ -327,7 +327,7 @@ fn switches_fired(model: &Model, sim: &Simulation) -> Vec<SwitchFired> {
                 None => format!("network {network} {} {threshold}", compare.symbol()),
             };
             out.push(SwitchFired {
-                network: w.trained.name.clone(),
+                network: w.name(model).to_string(),
                 step,
                 condition,
                 targets: rule

@@ -59,12 +59,32 @@ pub struct EpisodeRow {
     /// Hash of the policy network that acted (a row made by another policy
     /// is redone on resume); empty for a baseline.
     pub policy: String,
-    /// Σ of its rewards, the reward's SI unit.
+    /// Σ of its rewards, the reward's SI unit (for agents, the mean over
+    /// them of each one's Σ).
     pub total_reward: f64,
+    /// The experiment's `score` at the episode's end (the mean over the
+    /// agents), if it declares one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub score: Option<f64>,
     /// Steps simulated (fewer than the scene's if a `stop when` held).
     pub steps: u64,
-    /// Observations, actions, log-probabilities and rewards.
+    /// Observations, actions, log-probabilities and rewards (of the first
+    /// agent, for an `each` network).
     pub episode: Episode,
+    /// The same, of the other agents, in order.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub others: Vec<Episode>,
+    /// For agents: each one's centroid at each control step, m (D values
+    /// per step).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub tracks: Vec<Vec<f64>>,
+}
+
+impl EpisodeRow {
+    /// Every agent's episode, the first agent's first.
+    pub fn agents(&self) -> impl Iterator<Item = &Episode> {
+        std::iter::once(&self.episode).chain(&self.others)
+    }
 }
 
 impl Row for EpisodeRow {
@@ -76,10 +96,14 @@ impl Row for EpisodeRow {
     }
 }
 
-/// The seed of an episode's action draws.
-fn draw_seed(seed: u64, index: u64) -> u64 {
+/// The seed of agent `agent`'s action draws in row `index`.
+fn draw_seed(seed: u64, index: u64, agent: usize) -> u64 {
     use crate::engine::noise::mix;
-    mix(mix(seed ^ 0x243f_6a88_85a3_08d3) ^ index)
+    let first = mix(mix(seed ^ 0x243f_6a88_85a3_08d3) ^ index);
+    match agent {
+        0 => first,
+        k => mix(first ^ mix(k as u64)),
+    }
 }
 
 /// What one episode needs besides its indices.
@@ -120,29 +144,34 @@ pub fn simulate(
         .policy
         .clone()
         .unwrap_or(ActionDistribution::Bernoulli);
-    let (dist, source) = match who {
-        Controller::Explore => (dist, ActionSource::Policy { explore: true }),
-        Controller::Greedy => (dist, ActionSource::Policy { explore: false }),
-        Controller::Baseline(k, _) => {
-            let source = match &l.baselines[k].kind {
-                BaselineKind::None => ActionSource::Zero,
-                BaselineKind::Random => ActionSource::Random,
-                BaselineKind::Actions { actions } => ActionSource::Exprs(actions.clone()),
-            };
-            (spec.initial.clone(), source)
-        }
-    };
-    let acting = Acting::with_source(
-        dist,
-        source,
-        draw_seed(spec.seed_used, index),
-        Some(l.reward.clone()),
-    );
+    let mut actings = Vec::with_capacity(l.agents.len());
+    for (k, &n) in l.agents.iter().enumerate() {
+        let (dist, source) = match who {
+            Controller::Explore => (dist.clone(), ActionSource::Policy { explore: true }),
+            Controller::Greedy => (dist.clone(), ActionSource::Policy { explore: false }),
+            Controller::Baseline(b, _) => {
+                let source = match &l.baselines[b].kind {
+                    BaselineKind::None => ActionSource::Zero,
+                    BaselineKind::Random => ActionSource::Random,
+                    BaselineKind::Actions { actions } => ActionSource::Exprs(actions[k].clone()),
+                };
+                (spec.initial.clone(), source)
+            }
+        };
+        let acting = Acting::with_source(
+            dist,
+            source,
+            draw_seed(spec.seed_used, index, k),
+            Some(l.rewards[k].clone()),
+        )
+        .with_score(l.scores.get(k).cloned());
+        actings.push((n, acting));
+    }
     let mut sim = Simulation::new(&m).map_err(fail)?;
     let mut policy = spec.policy.clone();
     // The policy network acts through `acting`, not in its learnt mode.
     policy.policy = None;
-    sim.attach_policy(&m, policy, acting).map_err(fail)?;
+    sim.attach_policy(&m, policy, actings).map_err(fail)?;
     while sim.step_index() < m.scene.steps && sim.stopped().is_none() {
         if let Some(signal) = crate::interrupt::requested() {
             return Err(EnsembleError::Interrupted { signal });
@@ -151,11 +180,24 @@ pub fn simulate(
     }
     sim.finish_episodes();
     let steps = sim.step_index();
-    let a = sim.networks[0]
-        .acting
-        .take()
-        .expect("the policy was attached acting");
-    let episode = a.episode;
+    let mut episodes = Vec::with_capacity(l.agents.len());
+    let mut tracks = Vec::new();
+    let mut scores = Vec::new();
+    for w in &mut sim.networks {
+        let a = w.acting.take().expect("the policy was attached acting");
+        if !a.track.is_empty() {
+            tracks.push(a.track);
+        }
+        scores.push(a.score_value);
+        episodes.push(a.episode);
+    }
+    let n = episodes.len() as f64;
+    let total_reward = episodes.iter().map(Episode::total_reward).sum::<f64>() / n;
+    let score = (!l.scores.is_empty()).then(|| scores.iter().sum::<f64>() / n);
+    let mut episodes = episodes.into_iter();
+    let episode = episodes
+        .next()
+        .expect("a policy acts through one network at least");
     Ok(EpisodeRow {
         provenance: Provenance::of(spec.src, spec.seed_used),
         index,
@@ -166,8 +208,11 @@ pub fn simulate(
             Controller::Baseline(..) => String::new(),
             _ => spec.policy_hash.to_string(),
         },
-        total_reward: episode.total_reward(),
+        total_reward,
+        score,
         steps,
         episode,
+        others: episodes.collect(),
+        tracks,
     })
 }

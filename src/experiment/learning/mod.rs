@@ -155,7 +155,7 @@ fn run_locked(
     let mut learner = Learner::new(net, &l.training, seed);
     let initial = learner.policy.dist.clone();
     let hash_of = |learner: &Learner| {
-        let t = learner.trained(&net.name, &nominal.scene.hash);
+        let t = learner.trained(net.family(), &nominal.scene.hash);
         let h = super::network_hash(&t);
         (t, h)
     };
@@ -188,12 +188,13 @@ fn run_locked(
             let k = r.index as usize;
             done[k] = Some(r);
         }
+        // Every agent's episode: the agents share the policy.
         let rows: Vec<&crate::neural::rl::Episode> = done[start..end]
             .iter()
-            .map(|r| {
-                &r.as_ref()
+            .flat_map(|r| {
+                r.as_ref()
                     .expect("every episode of the batch is done")
-                    .episode
+                    .agents()
             })
             .collect();
         curve.push(learner.update(&rows));

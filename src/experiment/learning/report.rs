@@ -24,6 +24,17 @@ pub struct Evaluated {
     pub mean: f64,
     /// Their sample standard deviation.
     pub sd: f64,
+    /// Each episode's score (the mean over its agents), if the experiment
+    /// declares a `score`.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub scores: Vec<f64>,
+    /// Their mean (`None` without a score: a report compares equal to
+    /// itself, as NaN would not).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub score_mean: Option<f64>,
+    /// Their sample standard deviation (`None` without a score).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub score_sd: Option<f64>,
 }
 
 /// What `results.json` holds.
@@ -41,6 +52,9 @@ pub struct LearningReport {
     pub batch: usize,
     /// The reward's unit (SI).
     pub reward_unit: String,
+    /// The score's unit (SI), if the experiment declares a score.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub score_unit: Option<String>,
     /// The reward scale fitted on the first batch (rewards are divided by
     /// it for learning), SI.
     pub reward_scale: f64,
@@ -52,6 +66,8 @@ pub struct LearningReport {
     pub evaluation: Vec<Evaluated>,
     #[serde(skip)]
     dimension: Dimension,
+    #[serde(skip)]
+    score_dimension: Dimension,
 }
 
 /// Judge the rows of an experiment.
@@ -71,11 +87,21 @@ pub fn judge(
         .map(|c| {
             let returns: Vec<f64> = c.iter().map(|r| r.total_reward).collect();
             let (mean, sd) = mean_sd(&returns);
+            let scores: Vec<f64> = c.iter().filter_map(|r| r.score).collect();
+            let (score_mean, score_sd) = if scores.is_empty() {
+                (None, None)
+            } else {
+                let (m, sd) = mean_sd(&scores);
+                (Some(m), Some(sd))
+            };
             Evaluated {
                 controller: c[0].controller.clone(),
                 returns,
                 mean,
                 sd,
+                scores,
+                score_mean,
+                score_sd,
             }
         })
         .collect();
@@ -86,11 +112,13 @@ pub fn judge(
         episodes,
         batch: l.training.batch,
         reward_unit: l.reward_dimension.unit(),
+        score_unit: (!l.scores.is_empty()).then(|| l.score_dimension.unit()),
         reward_scale,
         policy: policy.to_string(),
         curve,
         evaluation,
         dimension: l.reward_dimension,
+        score_dimension: l.score_dimension,
     }
 }
 
@@ -133,20 +161,49 @@ pub fn markdown(r: &LearningReport) -> String {
         "Evaluation: {n} episode{} per controller, the same new-seed runs for each (the policy takes its most likely action).\n",
         if n == 1 { "" } else { "s" }
     );
-    let _ = writeln!(s, "| controller | mean return | sd | policy / controller |");
-    let _ = writeln!(s, "|---|---|---|---|");
-    let policy = r.evaluation.first().map_or(f64::NAN, |e| e.mean);
+    let scored = r.score_unit.is_some();
+    if scored {
+        let _ = writeln!(
+            s,
+            "| controller | mean return | sd | mean score | sd | policy / controller (score) |"
+        );
+        let _ = writeln!(s, "|---|---|---|---|---|---|");
+    } else {
+        let _ = writeln!(s, "| controller | mean return | sd | policy / controller |");
+        let _ = writeln!(s, "|---|---|---|---|");
+    }
+    let first = r.evaluation.first();
+    let nan = f64::NAN;
+    let policy = first.map_or(nan, |e| {
+        if scored {
+            e.score_mean.unwrap_or(nan)
+        } else {
+            e.mean
+        }
+    });
+    let qs = |x: f64| format_quantity(x, r.score_dimension);
     for e in &r.evaluation {
+        let own = if scored {
+            e.score_mean.unwrap_or(nan)
+        } else {
+            e.mean
+        };
         // A mean a billion times smaller than the policy's is no
         // transport at all (rounding): no ratio is meaningful.
-        let ratio = if e.controller == "policy" || e.mean.abs() <= 1e-9 * policy.abs() {
+        let ratio = if e.controller == "policy" || own.abs() <= 1e-9 * policy.abs() {
             "—".to_string()
         } else {
-            format!("{:.2}", policy / e.mean)
+            format!("{:.2}", policy / own)
+        };
+        let score = if scored {
+            let (m, sd) = (e.score_mean.unwrap_or(nan), e.score_sd.unwrap_or(nan));
+            format!(" {} | {} |", qs(m), qs(sd))
+        } else {
+            String::new()
         };
         let _ = writeln!(
             s,
-            "| {} | {} | {} | {ratio} |",
+            "| {} | {} | {} |{score} {ratio} |",
             e.controller,
             q(e.mean),
             q(e.sd)

@@ -160,24 +160,26 @@ pub(in crate::model) fn change_outside_reward(span: Span) -> Diagnostic {
     .help("`change(x)` is x minus its value at the previous control step; elsewhere, read the value itself or record it with a sensor")
 }
 
-/// A field named as a declared property (`record NAME` would be ambiguous).
-pub(in crate::model) fn field_is_property(span: Span, name: &str) -> Diagnostic {
+/// A field named as a declared property or a built-in quantity (`record NAME`
+/// would be ambiguous).
+pub(in crate::model) fn field_is_property(span: Span, name: &str, what: &str) -> Diagnostic {
     Diagnostic::new(
         Code::NameDuplicate,
         span,
-        format!("`{name}` is a particle property and a field"),
+        format!("`{name}` is {what} and a field"),
     )
-    .label("also a property")
+    .label("already taken")
     .help("a sensor's `record` names either; give the field another name")
 }
 
-/// A field that reads a sensor or a neuron.
-pub(in crate::model) fn field_reads_run(span: Span, name: &str) -> Diagnostic {
+/// A field that reads a name other than a coordinate, the time or a
+/// parameter (a sensor, a neuron, or nothing known).
+pub(in crate::model) fn field_reads_run(span: Span, text: &str) -> Diagnostic {
     Diagnostic::new(
-        Code::ValueKind,
+        Code::NameUnknown,
         span,
-        format!("field `{name}` reads a sensor or a neuron"),
+        format!("a field cannot read `{text}`"),
     )
-    .label("a field of the run's state")
-    .help("a field is a function of the coordinates `x`, `y`, `z` and the time `t` only (and of parameters); a value the run decides belongs in a `drive`")
+    .label("not a coordinate, the time or a parameter")
+    .help("a field is a function of the coordinates `x`, `y`, `z`, the time `t` and parameters only; a value the run decides (a sensor, a neuron) belongs in a `drive`")
 }

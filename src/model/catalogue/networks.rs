@@ -394,3 +394,14 @@ pub(in crate::model) fn recurrent_misplaced(span: Span, edge: bool) -> Diagnosti
         .label("no memory here")
         .help(help)
 }
+
+/// `each` naming something other than component instances.
+pub(in crate::model) fn each_not_instances(span: Span, text: &str) -> Diagnostic {
+    Diagnostic::new(
+        Code::NameUnknown,
+        span,
+        format!("`each {text}` names no component instance"),
+    )
+    .label("no agents here")
+    .help("`each` names the instances a component was placed as (`place bot() as bots[i]`, then `each bots`); an agent of one particle is a component of one particle")
+}

@@ -121,7 +121,14 @@ impl<'a> Builder<'a> {
                     return;
                 };
                 comps.resize(3, LiveExpr::constant(0.0));
-                turned(&comps, &scope.transform)
+                // Sensors record in the scene's frame, so a vector made
+                // from their readings is already in it: turning it with the
+                // component would turn it twice.
+                if comps.iter().any(|e| e.reads_sensors()) {
+                    comps
+                } else {
+                    turned(&comps, &scope.transform)
+                }
             }
             (_, true) => {
                 self.error(catalogue::drive_shape(d.value.span, &key.name, true, dim));
@@ -204,7 +211,9 @@ impl<'a> Builder<'a> {
                 Some(n) => {
                     !self.bound(&n.name, scope)
                         && (n.name == "t"
-                            || (self.coordinates && coordinate(&n.name).is_some())
+                            // In a field every other name is refused
+                            // by `live` (coordinates, or the run's state).
+                            || self.coordinates
                             || self.sensor_at(&n.name, scope).is_some())
                 }
                 None => true,
@@ -307,6 +316,13 @@ impl<'a> Builder<'a> {
                 let (sensor, channel) = self.sensor_channel(p, scope)?;
                 ops.push(LiveOp::Sensor { sensor, channel });
                 Some(self.model.sensors[sensor as usize].dimension)
+            }
+            // A field is resolved before sensors and networks exist: what
+            // remains is the run's state, which a field may not read.
+            ExprKind::Path(p) if self.coordinates => {
+                let text = super::super::params::source_text(self.sources, p.span);
+                self.error(catalogue::field_reads_run(p.span, &text));
+                None
             }
             ExprKind::Path(_) => {
                 let (network, layer, neuron) = self.neuron_ref(e, scope)?;

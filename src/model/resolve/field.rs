@@ -16,8 +16,29 @@ impl<'a> Builder<'a> {
             self.error(catalogue::duplicate_name("field", name, prev));
             return;
         }
-        if self.particles.properties.iter().any(|c| c.name == name.name) {
-            self.error(catalogue::field_is_property(name.span, &name.name));
+        if self
+            .particles
+            .properties
+            .iter()
+            .any(|c| c.name == name.name)
+        {
+            self.error(catalogue::field_is_property(
+                name.span,
+                &name.name,
+                "a particle property",
+            ));
+            return;
+        }
+        // A sensor's `record` looks the quantities up first.
+        if Quantity::names()
+            .chain(Collective::names())
+            .any(|q| q == name.name)
+        {
+            self.error(catalogue::field_is_property(
+                name.span,
+                &name.name,
+                "a quantity sensors record",
+            ));
             return;
         }
         self.coordinates = true;
@@ -27,13 +48,6 @@ impl<'a> Builder<'a> {
         let Some(dimension) = dimension else {
             return;
         };
-        if ops
-            .iter()
-            .any(|o| matches!(o, LiveOp::Sensor { .. } | LiveOp::Neuron { .. }))
-        {
-            self.error(catalogue::field_reads_run(f.value.span, &name.name));
-            return;
-        }
         self.field_spans.push(name.span);
         self.model.fields.push(Field {
             name: name.name.clone(),

@@ -42,23 +42,53 @@ impl<'a> Builder<'a> {
             }
             Some(k)
         });
+        // The agents that act: the network, or every copy of an `each`
+        // one; the reward, score and baselines are read inside each.
+        let agents: Vec<(u32, Scope)> = match network {
+            Some(k) => {
+                let family = self.model.networks[k as usize].family().to_string();
+                (0..self.model.networks.len())
+                    .filter(|&j| self.model.networks[j].family() == family)
+                    .map(|j| (j as u32, self.agent_scope(j, scope)))
+                    .collect()
+            }
+            None => vec![],
+        };
         let reward = p
             .require(self, "reward", "change(position_sensor)")
             .and_then(|r| {
                 let e = self.one_arg(r)?;
-                self.change_slots = Some(0);
-                let mut ops = Vec::new();
-                let d = self.live(e, scope, &mut ops);
-                self.change_slots = None;
-                let d = d?;
-                Some((
-                    LiveExpr {
+                let mut out = Vec::with_capacity(agents.len());
+                let mut dim = None;
+                for (_, here) in &agents {
+                    self.change_slots = Some(0);
+                    let mut ops = Vec::new();
+                    let d = self.live(e, here, &mut ops);
+                    self.change_slots = None;
+                    dim = Some(d?);
+                    out.push(LiveExpr {
                         depth: super::drive::depth(&ops),
                         ops,
-                    },
-                    d,
-                ))
+                    });
+                }
+                Some((out, dim.unwrap_or(Dimension::NONE)))
             });
+        let score = match p.get(self, "score") {
+            None => Some((Vec::new(), Dimension::NONE)),
+            Some(q) => self.one_arg(q).and_then(|e| {
+                let mut out = Vec::with_capacity(agents.len());
+                let mut dim = Dimension::NONE;
+                for (_, here) in &agents {
+                    let mut ops = Vec::new();
+                    dim = self.live(e, here, &mut ops)?;
+                    out.push(LiveExpr {
+                        depth: super::drive::depth(&ops),
+                        ops,
+                    });
+                }
+                Some((out, dim))
+            }),
+        };
         let episodes = p
             .require(self, "episodes", "200")
             .and_then(|r| self.prop_count(r, 1, crate::limit::MAX_RUNS as i64, scope));
@@ -102,16 +132,19 @@ impl<'a> Builder<'a> {
             let net = &self.model.networks[k as usize];
             net.layers.last().map_or(0, |l| l.size)
         });
-        let baselines = self.baselines(&mut p, outputs, scope);
+        let baselines = self.baselines(&mut p, outputs, &agents);
         p.finish(self);
         let (
             Some(network),
-            Some((reward, reward_dimension)),
+            Some((rewards, reward_dimension)),
+            Some((scores, score_dimension)),
             Some(episodes),
             Some(evaluate),
             Some(training),
             Some(baselines),
-        ) = (network, reward, episodes, evaluate, training, baselines)
+        ) = (
+            network, reward, score, episodes, evaluate, training, baselines,
+        )
         else {
             return;
         };
@@ -123,8 +156,11 @@ impl<'a> Builder<'a> {
         self.model.learning.push(Learning {
             name: x.name.name.clone(),
             network,
-            reward,
+            agents: agents.iter().map(|(k, _)| *k).collect(),
+            rewards,
             reward_dimension,
+            scores,
+            score_dimension,
             episodes: episodes as usize,
             evaluate: evaluate as usize,
             baselines,
@@ -138,7 +174,7 @@ impl<'a> Builder<'a> {
         &mut self,
         p: &mut Props<'a>,
         outputs: Option<usize>,
-        scope: &Scope,
+        agents: &[(u32, Scope)],
     ) -> Option<Vec<Baseline>> {
         let mut out: Vec<(Baseline, crate::syntax::Span)> = Vec::new();
         let mut ok = true;
@@ -186,36 +222,40 @@ impl<'a> Builder<'a> {
                 ok = false;
                 continue;
             };
-            let mut actions = Vec::with_capacity(n);
-            for i in 0..n {
-                let mut vars = HashMap::new();
-                vars.insert("i".to_string(), Value::number(i as f64));
-                let frame: Scope = Rc::new(Frame {
-                    vars,
-                    parent: Some(scope.clone()),
-                    prefix: scope.prefix.clone(),
-                    transform: scope.transform,
-                    placing: scope.placing.clone(),
-                });
-                match self.live_of(
-                    e,
-                    Dimension::NONE,
-                    "an action is a network output, a number",
-                    &frame,
-                ) {
-                    Some(a) if a.reads_neurons() => {
-                        self.error(catalogue::baseline_reads_neurons(e.span));
-                        ok = false;
-                        break;
-                    }
-                    Some(a) => actions.push(a),
-                    None => {
-                        ok = false;
-                        break;
+            let mut actions = Vec::with_capacity(agents.len());
+            'agents: for (_, scope) in agents {
+                let mut own = Vec::with_capacity(n);
+                for i in 0..n {
+                    let mut vars = HashMap::new();
+                    vars.insert("i".to_string(), Value::number(i as f64));
+                    let frame: Scope = Rc::new(Frame {
+                        vars,
+                        parent: Some(scope.clone()),
+                        prefix: scope.prefix.clone(),
+                        transform: scope.transform,
+                        placing: scope.placing.clone(),
+                    });
+                    match self.live_of(
+                        e,
+                        Dimension::NONE,
+                        "an action is a network output, a number",
+                        &frame,
+                    ) {
+                        Some(a) if a.reads_neurons() => {
+                            self.error(catalogue::baseline_reads_neurons(e.span));
+                            ok = false;
+                            break 'agents;
+                        }
+                        Some(a) => own.push(a),
+                        None => {
+                            ok = false;
+                            break 'agents;
+                        }
                     }
                 }
+                actions.push(own);
             }
-            if actions.len() == n {
+            if actions.len() == agents.len() {
                 out.push((
                     Baseline {
                         name: name.name.clone(),
@@ -335,6 +375,21 @@ impl<'a> Builder<'a> {
         })
     }
 
+    /// The scope an agent's reward is read in: inside its instance (the
+    /// experiment's own scope for a network that is not an `each` copy).
+    fn agent_scope(&self, network: usize, scope: &Scope) -> Scope {
+        match self.agent_prefixes.get(&network) {
+            Some(prefix) => Rc::new(Frame {
+                vars: HashMap::new(),
+                parent: Some(scope.clone()),
+                prefix: prefix.clone(),
+                transform: scope.transform,
+                placing: scope.placing.clone(),
+            }),
+            None => scope.clone(),
+        }
+    }
+
     /// Where an experiment of either kind called `name` was declared:
     /// experiment names are one namespace.
     pub(in crate::model) fn experiment_named(&self, name: &str) -> Option<crate::syntax::Span> {
@@ -359,7 +414,10 @@ impl<'a> Builder<'a> {
             Some(n) => {
                 let e = self.one_arg(n)?;
                 let text = super::super::params::source_text(self.sources, e.span);
-                match self.model.networks.iter().position(|n| n.name == text) {
+                let named = |n: &Network| {
+                    n.name == text || n.agent.as_ref().is_some_and(|a| a.family == text)
+                };
+                match self.model.networks.iter().position(named) {
                     Some(i) => Some(i as u32),
                     None => {
                         let names: Vec<&str> = self
@@ -378,6 +436,15 @@ impl<'a> Builder<'a> {
                 }
             }
             None if self.model.networks.len() == 1 => Some(0),
+            // The copies of one `each` network are one network (and no
+            // network is none: `all` of nothing holds).
+            None if !self.model.networks.is_empty()
+                && self.model.networks.iter().all(|n| {
+                    n.agent.is_some() && n.family() == self.model.networks[0].family()
+                }) =>
+            {
+                Some(0)
+            }
             None => {
                 self.error(catalogue::experiment_without_network(x.name.span));
                 None

@@ -1,9 +1,10 @@
 //! `network`: layers of neurons.
 
-use crate::syntax::ast::{self};
+use crate::syntax::ast::{self, ExprKind};
 
-use super::super::build::{Builder, Scope};
+use super::super::build::{Builder, Frame, Scope};
 use super::super::catalogue;
+use super::super::groups::{Key, PatKey, PathDisplay};
 use super::super::props::{keys, Props};
 use super::super::types::*;
 
@@ -33,12 +34,105 @@ impl<'a> Builder<'a> {
             }
             None => None,
         };
+        let each = p.get(self, "each");
         let blocks = p.blocks("layer");
         p.finish(self);
         if blocks.is_empty() {
             self.error(catalogue::network_without_layers(&n.name));
             return;
         }
+        let Some(each) = each else {
+            let Some(layers) = self.layers(&blocks, every, scope) else {
+                return;
+            };
+            self.push_network(n, scope, layers, normalize, every, None);
+            return;
+        };
+        // One copy per agent, its sensors and name inside the agent.
+        let Some(agents) = self.agents(each, scope) else {
+            return;
+        };
+        let (family, _) = self.name_of(scope, Some(&n.name), "network", n.span);
+        for (k, (path, members)) in agents.into_iter().enumerate() {
+            let here: Scope = std::rc::Rc::new(Frame {
+                vars: Default::default(),
+                parent: Some(scope.clone()),
+                prefix: path.clone(),
+                transform: scope.transform,
+                placing: scope.placing.clone(),
+            });
+            let before = self.sink.pushed();
+            let Some(layers) = self.layers(&blocks, every, &here) else {
+                return;
+            };
+            let agent = Agent {
+                family: family.clone(),
+                instance: PathDisplay(&path).to_string(),
+                index: k,
+                members,
+            };
+            if !self.push_network(n, &here, layers, normalize, every, Some(agent)) {
+                return;
+            }
+            self.agent_prefixes
+                .insert(self.model.networks.len() - 1, path);
+            // One copy's problems are every copy's.
+            if self.sink.pushed() > before {
+                return;
+            }
+        }
+    }
+
+    /// The agents `each PATH` names: the component instances at PATH
+    /// (`bots` is every `bots[i]`), each with its particles.
+    fn agents(&mut self, each: &ast::Property, scope: &Scope) -> Option<Vec<(Vec<Key>, Vec<u32>)>> {
+        let e = self.one_arg(each)?;
+        let ExprKind::Path(path) = &e.kind else {
+            self.error(catalogue::each_not_instances(e.span, "a path"));
+            return None;
+        };
+        let mut pat: Vec<PatKey> = scope
+            .prefix
+            .iter()
+            .map(|k| match k {
+                Key::Name(n) => PatKey::Name(n.clone()),
+                Key::Index(i) => PatKey::Index(*i),
+            })
+            .collect();
+        pat.push(PatKey::Name(path.head.name.clone()));
+        for seg in &path.segments {
+            pat.push(match seg {
+                ast::Segment::Field(n) => PatKey::Name(n.name.clone()),
+                ast::Segment::AnyField(_) => PatKey::AnyName,
+                ast::Segment::Index(x) => PatKey::Index(self.eval_integer(x, scope)?),
+                ast::Segment::AnyIndex(_) => PatKey::AnyIndex,
+            });
+        }
+        if !matches!(pat.last(), Some(PatKey::Index(_) | PatKey::AnyIndex)) {
+            pat.push(PatKey::AnyIndex);
+        }
+        let found: Vec<(Vec<Key>, Vec<u32>)> = self
+            .groups
+            .select(&pat)
+            .into_iter()
+            .filter(|node| !node.leaf && !node.members.is_empty())
+            .map(|node| (node.path.clone(), node.members.clone()))
+            .collect();
+        if found.is_empty() {
+            let text = super::super::params::source_text(self.sources, e.span);
+            self.error(catalogue::each_not_instances(e.span, &text));
+            return None;
+        }
+        Some(found)
+    }
+
+    /// The layers of a network whose statement stands in `scope`.
+    fn layers(
+        &mut self,
+        blocks: &[&'a ast::Block],
+        every: Option<Every>,
+        scope: &Scope,
+    ) -> Option<Vec<Layer>> {
         let mut layers: Vec<Layer> = Vec::new();
         let mut ok = true;
         for (idx, b) in blocks.iter().enumerate() {
@@ -180,9 +274,19 @@ impl<'a> Builder<'a> {
                 recurrent,
             });
         }
-        if !ok {
-            return;
-        }
+        ok.then_some(layers)
+    }
+
+    /// Add the network built; false if its name is taken.
+    fn push_network(
+        &mut self,
+        n: &'a ast::Network,
+        scope: &Scope,
+        layers: Vec<Layer>,
+        normalize: Normalize,
+        every: Option<Every>,
+        agent: Option<Agent>,
+    ) -> bool {
         let (name, _) = self.name_of(scope, Some(&n.name), "network", n.span);
         if self.model.networks.iter().any(|x| x.name == name) {
             let prev = self.network_spans[self
@@ -192,7 +296,7 @@ impl<'a> Builder<'a> {
                 .position(|x| x.name == name)
                 .expect("found above")];
             self.error(catalogue::duplicate_name("network", &n.name, prev));
-            return;
+            return false;
         }
         self.network_spans.push(n.name.span);
         let trained = self.trained_file(&n.trained);
@@ -202,6 +306,8 @@ impl<'a> Builder<'a> {
             normalize,
             every,
             trained,
+            agent,
         });
+        true
     }
 }

@@ -259,15 +259,8 @@ impl LiveExpr {
     /// A field's value at `pos` (m) and `time` (s), on `stack` (a field
     /// reads no neuron or sensor, so it always has one).
     pub fn at(&self, pos: [f64; 3], time: f64, stack: &mut Vec<f64>) -> f64 {
-        self.run(
-            time,
-            Some(pos),
-            |_, _, _| None,
-            |_, _| None,
-            stack,
-            &mut [],
-        )
-        .unwrap_or(f64::NAN)
+        self.run(time, Some(pos), |_, _, _| None, |_, _| None, stack, &mut [])
+            .unwrap_or(f64::NAN)
     }
 
     fn run(

@@ -14,13 +14,27 @@ use super::*;
 pub struct Learning {
     /// Name.
     pub name: String,
-    /// The policy network: it fires `every` interval.
+    /// The policy network: it fires `every` interval (for an `each`
+    /// network, its first copy).
     pub network: u32,
-    /// The reward of an action, read at the next control step (or at the
-    /// episode's end), SI.
-    pub reward: LiveExpr,
+    /// The networks that act, each an agent with its own reward: the
+    /// policy network alone, or every copy of an `each` network (they
+    /// share the policy's weights).
+    pub agents: Vec<u32>,
+    /// Each agent's reward of an action, read at the next control step
+    /// (or at the episode's end), SI: the `reward` expression read inside
+    /// the agent (its sensors).
+    pub rewards: Vec<LiveExpr>,
     /// The reward's dimension, for the reports.
     pub reward_dimension: crate::units::Dimension,
+    /// Each agent's `score`, read at the episode's end: what the report
+    /// judges the controllers by besides their return (the mean over the
+    /// agents). Empty without a `score`.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub scores: Vec<LiveExpr>,
+    /// The score's dimension.
+    #[serde(default)]
+    pub score_dimension: crate::units::Dimension,
     /// Training episodes (run indices 0 … episodes − 1).
     pub episodes: usize,
     /// Evaluation episodes per policy and baseline (run indices episodes …).
@@ -99,10 +113,10 @@ pub enum BaselineKind {
     /// or normal about 0 with the initial spread (Gaussian).
     Random,
     /// Each output's action an expression of the time and the sensors
-    /// (`action …`, with `i` the output's index).
+    /// (`action …`, with `i` the output's index, read inside each agent).
     Actions {
-        /// One per output.
-        actions: Vec<LiveExpr>,
+        /// For each agent, one per output.
+        actions: Vec<Vec<LiveExpr>>,
     },
 }
 

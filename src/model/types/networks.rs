@@ -80,6 +80,25 @@ pub struct Network {
     /// (`trained "…"`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub trained: Option<TrainedFile>,
+    /// For a copy of a network declared `each PATH`: the agent it sits on.
+    /// The copies share their weights (one trained file, one policy).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub agent: Option<Agent>,
+}
+
+/// The agent a copy of an `each` network sits on: a component instance,
+/// whose sensors it reads and whose interactions its drives act on.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Agent {
+    /// The name the copies share (`brain`; the copy is `bots[3].brain`):
+    /// their weights', the trained file's, the experiment's `network`.
+    pub family: String,
+    /// The instance (`bots[3]`).
+    pub instance: String,
+    /// Its index among the copies, in instance order.
+    pub index: usize,
+    /// The instance's particles.
+    pub members: Vec<u32>,
 }
 
 /// The file a scene names for a network's trained weights: `trained "…"`,
@@ -105,6 +124,12 @@ pub struct TrainedFile {
 }
 
 impl Network {
+    /// The name its weights go by: its own, or for a copy of an `each`
+    /// network the name the copies share.
+    pub fn family(&self) -> &str {
+        self.agent.as_ref().map_or(&self.name, |a| &a.family)
+    }
+
     /// `165-3-1`.
     pub fn shape(&self) -> String {
         self.layers
