@@ -305,7 +305,8 @@ fn shipped_scenes_cross_check_with_lammps() {
 /// (`hybrid/overlay`), per-type masses, reflecting walls, a frozen type,
 /// gravity, a Stokes drag with a flow; a 3-D helix with harmonic bonds at
 /// their initial lengths, floored harmonic angles, a CHARMM dihedral,
-/// `exclude bonded, angles`, a tether and a drag.
+/// `exclude bonded, angles`, a tether and a drag; tethers to an `anchor`
+/// (LAMMPS's `fix spring tether` of one atom) in both.
 #[test]
 fn every_mapping_cross_checks_with_lammps() {
     let gas = "scene mix {
@@ -328,7 +329,8 @@ fn every_mapping_cross_checks_with_lammps() {
     pair yukawa between type(w), type(a) + type(b) { A 1e-26 J*m; kappa 1 um^-1; rc 3 um }
     fix accel g on ga + gb { accel (0 m/s^2, -50 m/s^2) }
     fix stokes s on gb { mu 1 mPa*s; diameter 20 um; flow (0.5 mm/s, 0 mm/s) }
-    fix force push on ga[0] { force (1 pN, 0 pN) }";
+    fix force push on ga[0] { force (1 pN, 0 pN) }
+    fix tether pin on gb[0] { k 1e-4 N/m; anchor (25 um, 20 um) }";
     let helix = "scene helix {
       dimension 3
       x -20 um .. 20 um, periodic
@@ -345,7 +347,8 @@ fn every_mapping_cross_checks_with_lammps() {
     dihedral cosine along c[*].p { k 1e-19 J; n 2; phi0 180 deg }
     pair soft between all { A 1e-17 J; rc 2.5 um; exclude bonded, angles }
     fix drag on all { gamma 1e-9 kg/s }
-    fix tether on c[0].p { k 0.01 N/m }";
+    fix tether on c[0].p { k 0.01 N/m }
+    fix tether pin on c[29].p { k 1e-6 N/m; anchor (0 um, 0 um, 16 um) }";
     for (name, text) in [("mix", gas), ("helix", helix)] {
         let (src, m) = load_text(&format!("{name}.dmp"), text);
         let e = export::export(&src, &m, Some(10)).expect("exports");
@@ -820,6 +823,7 @@ fn export_then_import_gives_the_scene_back() {
     pair soft between all { A 1e-17 J; rc 2.5 um; exclude bonded, angles }
     fix drag on all { gamma 1e-9 kg/s }
     fix tether on c[0].p { k 0.01 N/m }
+    fix tether pin on c[29].p { k 1e-6 N/m; anchor (0 um, 0 um, 16 um) }
     fix force on c[5].p { force (1 pN, 0 pN, 0 pN) }";
     let polymer = std::fs::read_to_string(repo("scenes/polymer.dmp")).expect("polymer");
     for (name, text) in [("helix", helix.to_string()), ("polymer", polymer)] {

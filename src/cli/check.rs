@@ -150,6 +150,8 @@ fn params(params: &[Param], values: &[f64], dimension: usize) -> String {
         at += n;
         let shown = match (p.range, p.default) {
             (_, Default::Slab) if dimension != 2 => continue,
+            // An optional vector left out (a tether's `anchor`): NaN.
+            _ if p.vector && v.iter().all(|x| x.is_nan()) => continue,
             (Range::Keyword(words), _) => {
                 words.get(v[0] as usize).copied().unwrap_or("?").to_string()
             }

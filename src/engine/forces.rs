@@ -554,11 +554,12 @@ impl Forces {
                 continue;
             }
             let (anchored, recorded) = (body.anchored(), body.recorded());
+            let anchor = body.anchor();
             let mut own = 0.0;
             for &i in &fx.on {
                 let i = i as usize;
                 let offset = if anchored {
-                    geom.delta(pos[i], pos0[i])
+                    geom.delta(pos[i], anchor.unwrap_or(pos0[i]))
                 } else {
                     [0.0; 3]
                 };

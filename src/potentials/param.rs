@@ -267,6 +267,13 @@ impl<'a> Values<'a> {
         self.get(key).unwrap_or(f64::NAN)
     }
 
+    /// The value of a vector `key` with no fixed default, SI, when it was
+    /// given; `None` when absent (or NaN, as `values()` writes an absent
+    /// one).
+    pub fn given_vector(&self, key: &str) -> Option<[f64; 3]> {
+        self.slot(key).filter(|v| v.iter().all(|x| !x.is_nan()))
+    }
+
     /// The value of a vector `key`, SI (zero when absent).
     pub fn vector(&self, key: &str) -> [f64; 3] {
         self.slot(key).unwrap_or([0.0; 3])

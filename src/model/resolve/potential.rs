@@ -3,6 +3,7 @@
 
 use crate::potentials::{Default, Param, Range, Values};
 use crate::syntax::ast;
+use crate::units::Dimension;
 
 use super::super::build::{Builder, Scope};
 use super::super::catalogue;
@@ -57,10 +58,17 @@ impl<'a> Builder<'a> {
             let value = match given {
                 None => None,
                 Some(g) if param.vector => {
-                    // Directions turn with the component that places them.
-                    let v = self
-                        .prop_vector(g, param.dimension, scope)
-                        .map(|v| scope.transform.direction(v));
+                    // Directions turn with the component that places them;
+                    // a point (a length vector, a tether's anchor) is
+                    // placed with it.
+                    let point = param.dimension == Dimension::LENGTH;
+                    let v = self.prop_vector(g, param.dimension, scope).map(|v| {
+                        if point {
+                            scope.transform.point(v)
+                        } else {
+                            scope.transform.direction(v)
+                        }
+                    });
                     ok &= v.is_some();
                     v
                 }

@@ -13,13 +13,18 @@ use super::{family, Potential};
 /// A one-body force.
 pub trait OneBody: Potential {
     /// Energy (J) and force (N) on a particle displaced by `offset` (m,
-    /// the minimum image of x − x0, x0 its start) moving at `velocity`
+    /// the minimum image of x − x0, x0 its start or [`Self::anchor`]) moving at `velocity`
     /// (m/s), of mass `mass` (kg).
     fn force(&self, offset: V3, velocity: V3, mass: f64) -> (f64, V3);
     /// Whether [`Self::force`] reads `offset` (the engine computes it only
     /// then).
     fn anchored(&self) -> bool {
         false
+    }
+    /// For an anchored fix: the point `offset` is measured from (m), the
+    /// same for every particle; `None`: each particle's start x0.
+    fn anchor(&self) -> Option<V3> {
+        None
     }
     /// For a linear drag F = −γ (v − u): γ (kg/s) and u (m/s). The
     /// overdamped integrator moves particles at v = F/γ + u instead of
@@ -46,6 +51,7 @@ family! {
     forward {
         fn force(&self, offset: V3, velocity: V3, mass: f64) -> (f64, V3);
         fn anchored(&self) -> bool;
+        fn anchor(&self) -> Option<V3>;
         fn drag(&self) -> Option<(f64, V3)>;
         fn recorded(&self) -> bool;
     }

@@ -137,12 +137,13 @@ impl Exporter<'_> {
             }
             FixStyle::Body(body) => match body {
                 Fix::Tether(t) => {
-                    if (!it.active && self.switched.contains(&f.interaction))
-                        || self
+                    if t.anchor.is_none()
+                        && ((!it.active && self.switched.contains(&f.interaction))
+                            || self
                             .events
                             .values()
                             .flatten()
-                            .any(|&(x, on)| x == f.interaction && on)
+                            .any(|&(x, on)| x == f.interaction && on))
                     {
                         self.errors.push(refuse(
                             it.span,
@@ -151,11 +152,28 @@ impl Exporter<'_> {
                         ));
                         return None;
                     }
-                    cmds.push((
-                        state.ids.take(&base, ""),
-                        on.clone(),
-                        format!("spring/self {}", num(t.k)),
-                    ));
+                    let args = match t.anchor {
+                        None => format!("spring/self {}", num(t.k)),
+                        // LAMMPS's `spring tether` pulls the group's centre
+                        // of mass: the same force only for one particle.
+                        Some(a) if on.len() <= 1 => {
+                            let z = if model.scene.dimension == 3 {
+                                num(a[2])
+                            } else {
+                                "NULL".into()
+                            };
+                            format!("spring tether {} {} {} {z} 0.0", num(t.k), num(a[0]), num(a[1]))
+                        }
+                        Some(_) => {
+                            self.errors.push(refuse(
+                                it.span,
+                                "a tether of several particles to one `anchor`",
+                                "LAMMPS's `fix spring tether` pulls a group's centre of mass: give each particle its own `fix tether { anchor … }`",
+                            ));
+                            return None;
+                        }
+                    };
+                    cmds.push((state.ids.take(&base, ""), on.clone(), args));
                 }
                 Fix::Force(x) => cmds.push((
                     state.ids.take(&base, ""),

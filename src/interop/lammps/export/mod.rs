@@ -13,7 +13,7 @@
 //! | `bond harmonic` / `fene` | `harmonic` (K = k/2) / `fene` |
 //! | `angle harmonic` / `cosine` at θ0 = 180° | `harmonic` (K = k/2, θ0 in degrees) / `cosine` |
 //! | `dihedral cosine` with φ0 0° or 180° | `charmm` K n d 0.0 |
-//! | `fix tether` / `drag`, `stokes` / `force` / `accel` | `spring/self` / `viscous` (+ `addforce` γu for a flow) / `addforce` / `addforce` m·a |
+//! | `fix tether` / `drag`, `stokes` / `force` / `accel` | `spring/self` (with `anchor`, on one particle: `spring tether K x y z 0`) / `viscous` (+ `addforce` γu for a flow) / `addforce` / `addforce` m·a |
 //! | `fix freeze`, `frozen` types | left out of `fix nve` (and frozen pairs excluded) |
 //! | `fix langevin` | `langevin` (another noise and splitting: the same statistics, not the same trajectory) |
 //! | `periodic` / `reflect` / `open` | `p` / `f` with `fix wall/reflect` / `m` |

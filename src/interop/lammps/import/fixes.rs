@@ -1,5 +1,5 @@
 //! The fixes other than the integrators and what holds atoms still:
-//! `spring/self`, `viscous`, `addforce`, `gravity`, `langevin` and
+//! `spring/self`, `spring tether` (of one atom), `viscous`, `addforce`, `gravity`, `langevin` and
 //! `wall/reflect` as dmp's fixes and reflecting axes.
 
 use std::collections::BTreeSet;
@@ -72,6 +72,7 @@ impl SceneWriter {
             };
             match style {
                 "spring/self" => self.spring_self(&mut fixes, &fx),
+                "spring" => self.spring(&mut fixes, &fx),
                 "viscous" => self.viscous(&mut fixes, &fx),
                 "addforce" => self.addforce(&mut fixes, &fx),
                 "gravity" => self.gravity(&mut fixes, &fx),
@@ -131,6 +132,39 @@ impl SceneWriter {
                 "a spring/self on some axes only: dmp's tether pulls on every axis",
             ),
         }
+    }
+
+    /// `fix spring tether K x y z 0` on one moving atom: a tether to the
+    /// point (LAMMPS pulls the group's centre of mass, which for one atom
+    /// is the atom).
+    fn spring(&mut self, fixes: &mut String, fx: &Named) {
+        let (u, dim, fname, on, args) = (self.u, self.dim, &fx.name, &fx.on, fx.args());
+        let word = |k: usize| args.get(k).map(String::as_str);
+        let coord = |k: usize| word(k).and_then(|x| x.parse::<f64>().ok());
+        let z_free = dim == 2 && word(4) == Some("NULL");
+        let why = if word(0) != Some("tether") {
+            Some("`fix spring couple`: dmp has no spring between two groups' centres")
+        } else if fx.mobile.len() != 1 || fx.ids.len() != 1 {
+            Some("a spring tether of a group's centre of mass: dmp's `anchor` pulls each particle, the same only for one atom")
+        } else if coord(5) != Some(0.0) {
+            Some("a spring tether of rest length R0 > 0: dmp's tether has rest length 0")
+        } else if coord(2).is_none() || coord(3).is_none() || !(z_free || coord(4).is_some()) {
+            Some("a spring tether on some axes only (NULL): dmp's tether pulls on every axis")
+        } else {
+            None
+        };
+        let (Some(k), None) = (fx.v(1), why) else {
+            let why = why.unwrap_or("its spring constant is not a number");
+            note(&mut self.unmapped, &fx.f.cmd, why);
+            return;
+        };
+        let at = [coord(2), coord(3), coord(4)].map(|x| u.len(x.unwrap_or(0.0)));
+        let _ = writeln!(
+            fixes,
+            "fix tether {fname} on {on} {{ k {} N/m; anchor {} }}",
+            num(k * u.stiffness()),
+            self.vec3(at, "m")
+        );
     }
 
     /// A drag, split by type where `scale` scales it.

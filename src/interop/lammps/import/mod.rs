@@ -16,7 +16,7 @@
 //! | `angle_style harmonic` / `cosine` / `charmm` without Urey–Bradley | `angle harmonic` with `sin_floor 1e-3` (LAMMPS's convention) / `angle cosine` θ0 = 180° |
 //! | `dihedral_style charmm` / `harmonic` | `dihedral cosine` |
 //! | atoms in no integrating fix, `fix setforce 0 0 0` on atoms at rest, `fix freeze` | `frozen` types, or `fix freeze` |
-//! | `fix spring/self` / `viscous` / `addforce` / `gravity … vector` / `langevin` / `wall/reflect` | `fix tether` / `drag` / `force` / `accel` / `langevin` / `reflect` axes |
+//! | `fix spring/self` / `spring tether K x y z 0` of one atom / `viscous` / `addforce` / `gravity … vector` / `langevin` / `wall/reflect` | `fix tether` / `fix tether { anchor … }` / `drag` / `force` / `accel` / `langevin` / `reflect` axes |
 //! | `units`, `dimension`, `boundary`, `timestep`, `neighbor`, `run`, `mass`, `velocity … set`, `displace_atoms … move`, `group` (type, id, molecule, union, subtract, intersect) | the scene block, types, velocities, positions, groups |
 //!
 //! Everything else that has an effect on the trajectory is listed, with
