@@ -207,7 +207,10 @@ mod tests {
         assert_eq!(values.len(), slots, "{}: values() and PARAMS", e.name);
         let v = Values::from_flat(e.params, &values).on_members(1);
         let built = (e.build)(&v).expect("builds from its own values");
-        assert_eq!(values_of(&built), values, "{}", e.name);
+        // An absent vector parameter (a tether's anchor) is NaN: compared
+        // by its bits, as NaN is equal to nothing.
+        let bits = |v: Vec<f64>| v.into_iter().map(f64::to_bits).collect::<Vec<_>>();
+        assert_eq!(bits(values_of(&built)), bits(values), "{}", e.name);
     }
 
     /// The largest error of the forces against −∇E, relative to `scale` (N).
