@@ -302,7 +302,8 @@ fn shipped_scenes_cross_check_with_lammps() {
 }
 
 /// Scenes that use the other mappings: the pair styles together
-/// (`hybrid/overlay`), per-type masses, reflecting walls, a frozen type,
+/// (`hybrid/overlay`, with pairs of types excluded from some kernels and,
+/// (b, b), from all: `neigh_modify exclude type`), per-type masses, reflecting walls, a frozen type,
 /// gravity, a Stokes drag with a flow; a 3-D helix with harmonic bonds at
 /// their initial lengths, floored harmonic angles, a CHARMM dihedral,
 /// `exclude bonded, angles`, a tether and a drag; tethers to an `anchor`
@@ -324,8 +325,8 @@ fn every_mapping_cross_checks_with_lammps() {
     rect gb { from (21 um, 16 um); to (39 um, 29.6 um); spacing 1.6 um; type b; velocity (-1 mm/s, 5 mm/s) }
     line floor { from (0 um, 0 um); to (39 um, 0 um); spacing 1 um; type w }
     pair lj between type(a) { epsilon 1e-20 J; sigma 1.2 um; rc 3 um }
-    pair morse between type(b), type(a) + type(b) { D0 1e-20 J; alpha 2 um^-1; r0 1.5 um; rc 3 um }
-    pair gauss between all { A 5e-21 J; sigma 0.8 um; rc 2.4 um }
+    pair morse between type(b), type(a) + type(b) { D0 1e-20 J; alpha 2 um^-1; r0 1.5 um; rc 3 um; exclude types (b, b) }
+    pair gauss between all { A 5e-21 J; sigma 0.8 um; rc 2.4 um; exclude types (a, w), (b, b) }
     pair yukawa between type(w), type(a) + type(b) { A 1e-26 J*m; kappa 1 um^-1; rc 3 um }
     fix accel g on ga + gb { accel (0 m/s^2, -50 m/s^2) }
     fix stokes s on gb { mu 1 mPa*s; diameter 20 um; flow (0.5 mm/s, 0 mm/s) }
@@ -354,7 +355,8 @@ fn every_mapping_cross_checks_with_lammps() {
         let e = export::export(&src, &m, Some(10)).expect("exports");
         if name == "mix" {
             assert!(
-                e.input.contains("pair_style      hybrid/overlay lj/cut"),
+                e.input.contains("pair_style      hybrid/overlay lj/cut")
+                    && e.input.contains("neigh_modify    exclude type 2 2"),
                 "{}",
                 e.input
             );
@@ -671,7 +673,9 @@ fn sorter_device_import_matches_lammps() {
         };
         for &a in &types(&p.a) {
             for &b in &types(&p.b) {
-                joined.insert((a.min(b), a.max(b)));
+                if !p.exclude.excludes_types(a, b) {
+                    joined.insert((a.min(b), a.max(b)));
+                }
             }
         }
     }

@@ -245,7 +245,7 @@ pub fn summary(file: &str, m: &Model) -> String {
         };
         let _ = writeln!(
             s,
-            "  kernel     {}: {what}, between {} and {}{}",
+            "  kernel     {}: {what}, between {} and {}{}{}",
             m.interactions[p.interaction as usize].name,
             side(&p.a),
             side(&p.b),
@@ -253,6 +253,20 @@ pub fn summary(file: &str, m: &Model) -> String {
                 ", bonded pairs excluded"
             } else {
                 ""
+            },
+            if p.exclude.types.is_empty() {
+                String::new()
+            } else {
+                let pairs: Vec<String> = p
+                    .exclude
+                    .types
+                    .iter()
+                    .map(|&[a, b]| {
+                        let name = |t: u32| m.types[t as usize].name.as_str();
+                        format!("({}, {})", name(a), name(b))
+                    })
+                    .collect();
+                format!(", types {} excluded", pairs.join(", "))
             }
         );
     }

@@ -172,6 +172,19 @@ impl Forces {
         let mut sides = vec![0u32; n];
         let mut excl_bonded = 0u16;
         let mut excl_angle = 0u16;
+        // The types some kernel excludes pairs of, numbered in order: the
+        // matrix covers those alone (every other type has no exclusions).
+        let mut type_slot = vec![u32::MAX; model.types.len()];
+        let mut nt = 0usize;
+        for p in &model.pairs {
+            for &t in p.exclude.types.iter().flatten() {
+                if type_slot[t as usize] == u32::MAX {
+                    type_slot[t as usize] = nt as u32;
+                    nt += 1;
+                }
+            }
+        }
+        let mut excl_types = vec![0u16; nt * nt];
         let (mut frozen_rows, mut frozen_pairs, mut central) = (0u16, 0u16, 0u16);
         let mut methods = Vec::new();
         let mut pairs = Vec::new();
@@ -187,6 +200,14 @@ impl Forces {
             }
             if p.exclude.angles {
                 excl_angle |= 1 << k;
+            }
+            for &[a, b] in &p.exclude.types {
+                let (a, b) = (
+                    type_slot[a as usize] as usize,
+                    type_slot[b as usize] as usize,
+                );
+                excl_types[a * nt + b] |= 1 << k;
+                excl_types[b * nt + a] |= 1 << k;
             }
             let (rows, both) = methods::frozen_flags(&p.style);
             if rows {
@@ -225,6 +246,9 @@ impl Forces {
             angle13,
             excl_bonded,
             excl_angle,
+            excl_types,
+            type_slot: if nt > 0 { type_slot } else { Vec::new() },
+            types: nt,
             frozen_rows,
             frozen_pairs,
             kernels: pairs.len(),

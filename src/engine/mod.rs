@@ -239,8 +239,13 @@ impl Simulation {
         sim.old.copy_from_slice(&sim.state.pos);
         sim.apply_switches(0)?;
         sim.apply_drives()?;
-        sim.nl
-            .build(&sim.state.pos, &sim.state.frozen, &sim.topo, &sim.geom);
+        sim.nl.build(
+            &sim.state.pos,
+            &sim.state.frozen,
+            &sim.state.kind,
+            &sim.topo,
+            &sim.geom,
+        );
         sim.compute_forces(sim.energy_due(0));
         sim.record()?;
         Ok(sim)
@@ -519,8 +524,13 @@ impl Simulation {
                 .nl
                 .stale(&self.state.pos, &self.state.mobile, &self.geom)
         {
-            self.nl
-                .build(&self.state.pos, &self.state.frozen, &self.topo, &self.geom);
+            self.nl.build(
+                &self.state.pos,
+                &self.state.frozen,
+                &self.state.kind,
+                &self.topo,
+                &self.geom,
+            );
         }
         self.compute_forces(self.energy_due(next));
         // 6. Finish the step: the second half kick and RATTLE. The baths'

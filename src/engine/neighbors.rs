@@ -7,7 +7,9 @@
 //! enter, except for kernels that carry a property frozen particles hold
 //! too (an SPH boundary's density, a wall's temperature).
 //! Each entry carries the bit mask of the pair kernels that apply to it, with
-//! excluded (bonded, 1–3) pairs already removed per kernel.
+//! excluded (bonded, 1–3, type-pair) pairs already removed per kernel: the
+//! exclusions cost the build, not the force loops, and every kernel (the
+//! particle methods too) reads them the same way.
 //!
 //! The list is rebuilt only when some particle has moved more than half the
 //! skin since the last build, so every pair within the cutoff is in it. A
@@ -44,6 +46,15 @@ pub struct PairTopology {
     pub excl_bonded: u16,
     /// Kernels that skip 1–3 pairs (bit mask).
     pub excl_angle: u16,
+    /// Kernels that skip each pair of the types some kernel excludes pairs
+    /// of: entry `a * types + b` (symmetric) for the slots a and b of two
+    /// such types; empty when no kernel excludes types.
+    pub excl_types: Vec<u16>,
+    /// Per particle type: its slot in `excl_types`, `u32::MAX` for a type
+    /// no exclusion names; empty when no kernel excludes types.
+    pub type_slot: Vec<u32>,
+    /// Number of slots (the side of `excl_types`).
+    pub types: usize,
     /// Kernels for which frozen particles get rows too (they carry a
     /// property that evolves: SPH boundary density, temperature).
     pub frozen_rows: u16,
@@ -83,8 +94,17 @@ impl PairTopology {
         m
     }
 
-    fn exclusions(&self, i: usize, j: u32) -> u16 {
+    fn exclusions(&self, i: usize, j: u32, kind: &[u32]) -> u16 {
         let mut drop = 0;
+        if !self.excl_types.is_empty() {
+            let (a, b) = (
+                self.type_slot[kind[i] as usize],
+                self.type_slot[kind[j as usize] as usize],
+            );
+            if a != u32::MAX && b != u32::MAX {
+                drop |= self.excl_types[a as usize * self.types + b as usize];
+            }
+        }
         if self.excl_bonded != 0 && self.bonded[i].binary_search(&j).is_ok() {
             drop |= self.excl_bonded;
         }
@@ -174,7 +194,16 @@ impl NeighborList {
     /// Rebuild from positions. A frozen particle gets a row only for the
     /// kernels in `frozen_rows` (with mobile partners, and frozen ones for
     /// `frozen_pairs`); otherwise pairs of two frozen particles are skipped.
-    pub fn build(&mut self, pos: &[V3], frozen: &[bool], topo: &PairTopology, geom: &Geometry) {
+    /// `kind` is each particle's type, for the kernels that exclude pairs
+    /// of types.
+    pub fn build(
+        &mut self,
+        pos: &[V3],
+        frozen: &[bool],
+        kind: &[u32],
+        topo: &PairTopology,
+        geom: &Geometry,
+    ) {
         let n = pos.len();
         self.builds += 1;
         let first = self.builds == 1;
@@ -240,7 +269,7 @@ impl NeighborList {
                             if r2 >= reach2 {
                                 continue;
                             }
-                            let mut mask = topo.mask(i, ju) & !topo.exclusions(i, j);
+                            let mut mask = topo.mask(i, ju) & !topo.exclusions(i, j, kind);
                             if frozen[i] {
                                 mask &= topo.frozen_rows;
                                 if frozen[ju] {

@@ -11,6 +11,20 @@ use super::geometry::distance;
 use super::groups::{Key, PatKey};
 
 impl<'a> Builder<'a> {
+    /// The index of the type `n` names; an unknown name is reported with
+    /// the declared names it is closest to.
+    pub(super) fn known_type(&mut self, n: &ast::Ident) -> Option<u32> {
+        if let Some(&t) = self.type_index.get(&n.name) {
+            return Some(t);
+        }
+        let names: Vec<&str> = self.type_index.keys().map(|s| s.as_str()).collect();
+        let help = did_you_mean(&n.name, names.iter().copied(), || {
+            "declare it with `type NAME { … }`".into()
+        });
+        self.error(catalogue::unknown_type(n.span, &n.name, help));
+        None
+    }
+
     /// The particles an expression selects, in order, without repeats.
     pub(super) fn select(&mut self, e: &Expr, scope: &Scope) -> Option<Vec<u32>> {
         match &e.kind {
@@ -35,14 +49,7 @@ impl<'a> Builder<'a> {
                     self.error(catalogue::type_selector_not_a_name(arg.value.span));
                     return None;
                 };
-                let Some(&t) = self.type_index.get(&n.name) else {
-                    let names: Vec<&str> = self.type_index.keys().map(|s| s.as_str()).collect();
-                    let help = did_you_mean(&n.name, names.iter().copied(), || {
-                        "declare it with `type NAME { … }`".into()
-                    });
-                    self.error(catalogue::unknown_type(n.span, &n.name, help));
-                    return None;
-                };
+                let t = self.known_type(n)?;
                 Some(
                     self.particles
                         .kind

@@ -500,6 +500,19 @@ impl Lower {
             let a = self.expr(it.next().expect("range has a start"));
             let b = self.expr(it.next().expect("range has an end"));
             Arg::Range(a, b, span)
+        } else if c.as_rule() == Rule::tagged {
+            // `types (a, b)` is the call `types((a, b))` (see dmp.pest).
+            let span = self.span(&c);
+            let mut it = c.into_inner();
+            let name = self.ident(it.next().expect("a tagged value has its word"));
+            let value = self.expr(it.next().expect("a tagged value has its value"));
+            Arg::Expr(Expr {
+                kind: ExprKind::Call {
+                    name,
+                    args: vec![CallArg { name: None, value }],
+                },
+                span,
+            })
         } else {
             Arg::Expr(self.expr(c))
         }

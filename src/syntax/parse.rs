@@ -490,6 +490,48 @@ mod tests {
         }
     }
 
+    /// A word before a value reads as a call of the word on the value; the
+    /// other forms of a property's values keep their meaning.
+    #[test]
+    fn a_word_before_a_value_is_a_call_of_it() {
+        use crate::syntax::ast::{Arg, Entry, ExprKind, Item, Stmt};
+        let text = "fix f { exclude bonded, types (a, b), (c, d); x a -b; y f(1, 2); z q 2 um }";
+        let file = super::parse(text, FileId(0)).expect("parses");
+        let Item::Stmt(Stmt::Interaction(i)) = &file.items[0] else {
+            panic!("{:?}", file.items[0])
+        };
+        let props: Vec<_> = i
+            .body
+            .entries
+            .iter()
+            .map(|e| match e {
+                Entry::Property(p) => p,
+                _ => panic!("{e:?}"),
+            })
+            .collect();
+        let kind = |p: usize, k: usize| match &props[p].args[k] {
+            Arg::Expr(e) => &e.kind,
+            a => panic!("{a:?}"),
+        };
+        assert_eq!(props[0].args.len(), 3);
+        assert!(matches!(kind(0, 0), ExprKind::Path(_)));
+        match kind(0, 1) {
+            ExprKind::Call { name, args } => {
+                assert_eq!(name.name, "types");
+                assert_eq!(args.len(), 1);
+                assert!(matches!(&args[0].value.kind, ExprKind::Vector(v) if v.len() == 2));
+            }
+            k => panic!("{k:?}"),
+        }
+        assert!(matches!(kind(0, 2), ExprKind::Vector(_)));
+        assert!(
+            matches!(kind(1, 0), ExprKind::Binary { .. }),
+            "`a -b` is a difference"
+        );
+        assert!(matches!(kind(2, 0), ExprKind::Call { args, .. } if args.len() == 2));
+        assert!(matches!(kind(3, 0), ExprKind::Call { name, .. } if name.name == "q"));
+    }
+
     #[test]
     fn items_end_at_top_level_separators_only() {
         // Separators inside braces, strings (with an escaped quote) and

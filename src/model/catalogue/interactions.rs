@@ -102,6 +102,18 @@ pub(in crate::model) fn pair_between_arity(span: Span) -> Diagnostic {
     .help("write `between all, all` or `between type(cell), type(wall)`")
 }
 
+/// An `exclude types` entry that is not a pair of type names `(a, b)`, or
+/// a pair of types with no `types` before it.
+pub(in crate::model) fn exclude_type_pair(span: Span, found: &str) -> Diagnostic {
+    Diagnostic::new(
+        Code::ValueKind,
+        span,
+        format!("expected a pair of type names `(a, b)` after `types`, found {found}"),
+    )
+    .label("not a pair of types")
+    .help("write `exclude types (wall, root), (wall, gate)`: each pair of types in parentheses, after the word `types`")
+}
+
 /// A dihedral in a scene of `dim` (< 3) dimensions, where it has no
 /// torsion.
 pub(in crate::model) fn dihedral_not_3d(span: Span, dim: usize) -> Diagnostic {

@@ -204,12 +204,25 @@ impl PairStyle {
 }
 
 /// Which pairs a kernel skips.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize, Default)]
 pub struct Exclusion {
     /// Particles joined by a bond.
     pub bonded: bool,
     /// Outer particles of an angle (1–3 neighbours).
     pub angles: bool,
+    /// Pairs of particle types (indices into `Model::types`), unordered:
+    /// each written `[low, high]`, the list sorted and without repeats. A
+    /// particle's type is read when the neighbour list is built, so a
+    /// particle that changes type follows its new type's exclusions.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub types: Vec<[u32; 2]>,
+}
+
+impl Exclusion {
+    /// Whether the pair of types `a`, `b` (either order) is excluded.
+    pub fn excludes_types(&self, a: u32, b: u32) -> bool {
+        self.types.binary_search(&[a.min(b), a.max(b)]).is_ok()
+    }
 }
 
 /// A one-body fix on a selection.

@@ -10,6 +10,7 @@
 //! |---|---|
 //! | `pair soft` / `lj` / `wca` / `morse` / `yukawa` / `gauss` | `soft` / `lj/cut` / `lj/cut` at 2^(1/6) σ / `morse` / `yukawa` / `gauss` (A → −A, B = 1/2σ²), `pair_modify shift yes`; `hybrid/overlay` when kernels overlap or differ in style |
 //! | `exclude bonded`, `exclude angles` | `special_bonds lj 0/1 0/1 1` (the same on every kernel; the angles' outer pairs must be the bonds' 1–3 pairs) |
+//! | `exclude types (A, B)` | no `pair_coeff` of that kernel between their LAMMPS types; `neigh_modify exclude type I J` when no kernel joins them |
 //! | `bond harmonic` / `fene` | `harmonic` (K = k/2) / `fene` |
 //! | `angle harmonic` / `cosine` at θ0 = 180° | `harmonic` (K = k/2, θ0 in degrees) / `cosine` |
 //! | `dihedral cosine` with φ0 0° or 180° | `charmm` K n d 0.0 |

@@ -1,5 +1,7 @@
 //! The pair kernels: the central ones that act, with the one exclusion
-//! LAMMPS's `special_bonds` can give them all; the LAMMPS atom types
+//! LAMMPS's `special_bonds` can give them all (a kernel's pairs of types
+//! excluded are pairs it writes no coefficients for, `neigh_modify exclude
+//! type` when no kernel joins them); the LAMMPS atom types
 //! (classes of particles the kernels treat alike); the `pair_style` and
 //! `pair_coeff`s between the types.
 
@@ -9,7 +11,7 @@ use std::fmt::Write as _;
 use super::coeffs::{pair_coeffs, zero_coeffs};
 use super::refusals::refuse;
 use super::{members, Class, Exporter};
-use crate::model::PairStyle;
+use crate::model::{Exclusion, PairKernel, PairStyle};
 
 impl Exporter<'_> {
     /// The central kernels that act, and their exclusion (the first's; the
@@ -44,9 +46,16 @@ impl Exporter<'_> {
                 "merge kernels of the same potential",
             ));
         }
-        let exclusion = kernels.first().map(|(p, _)| p.exclude).unwrap_or_default();
+        // What `special_bonds` can say; the pairs of types a kernel
+        // excludes are pairs of LAMMPS types it has no `pair_coeff` for.
+        let special = |p: &PairKernel| Exclusion {
+            bonded: p.exclude.bonded,
+            angles: p.exclude.angles,
+            types: Vec::new(),
+        };
+        let exclusion = kernels.first().map(|(p, _)| special(p)).unwrap_or_default();
         for (p, _) in &kernels {
-            if p.exclude != exclusion {
+            if special(p) != exclusion {
                 self.errors.push(refuse(
                     self.span_of(p.interaction),
                     "this kernel excludes other pairs than the first kernel does",
@@ -97,10 +106,16 @@ impl Exporter<'_> {
         let (kernels, classes, nt) = (&self.kernels, &self.classes, self.classes.len());
         let mut excluded_types: BTreeSet<(usize, usize)> = BTreeSet::new();
         if !kernels.is_empty() {
+            // A class is of one dmp type, so a kernel's excluded pairs of
+            // types are pairs of classes it does not join.
             let joins = |k: usize, i: usize, j: usize| {
                 let (a, b) = (1u32 << (2 * k), 1u32 << (2 * k + 1));
                 let (ci, cj) = (classes[i].sides, classes[j].sides);
-                (ci & a != 0 && cj & b != 0) || (ci & b != 0 && cj & a != 0)
+                ((ci & a != 0 && cj & b != 0) || (ci & b != 0 && cj & a != 0))
+                    && !kernels[k]
+                        .0
+                        .exclude
+                        .excludes_types(classes[i].kind, classes[j].kind)
             };
             let mut per_pair: BTreeMap<(usize, usize), Vec<usize>> = BTreeMap::new();
             let mut overlap = false;

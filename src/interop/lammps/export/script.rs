@@ -84,7 +84,7 @@ impl Exporter<'_> {
     /// `in.lammps`.
     pub(super) fn input(&self, dom: &Domain, data: &DataFile) -> String {
         let (model, classes, total) = (self.model, &self.classes, self.total);
-        let (kernels, exclusion) = (&self.kernels, self.exclusion);
+        let (kernels, exclusion) = (&self.kernels, &self.exclusion);
         let sc = &model.scene;
         let mut s = String::new();
         let _ = writeln!(

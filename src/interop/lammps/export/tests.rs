@@ -62,6 +62,55 @@ fn a_soft_gas_with_a_tether_and_drag() {
 }
 
 #[test]
+fn excluded_pairs_of_types_have_no_coefficients_or_are_neighbour_exclusions() {
+    // Types a, b: the soft kernel skips (a, b), the gauss kernel joins
+    // every pair but (b, b). So (a, b) has gauss alone, (b, b) soft alone,
+    // and a kernel that skipped both would leave them to `neigh_modify`.
+    let e = export_text(
+        "scene s { dimension 2; timestep 1 us; steps 10 }
+             type a { mass 1e-11 kg }
+             type b { mass 1e-11 kg }
+             line la { from (0 um, 0 um); to (8 um, 0 um); count 5; type a }
+             line lb { from (0 um, 2 um); to (8 um, 2 um); count 5; type b }
+             pair soft between all { A 5e-15 J; rc 2.2 um; exclude types (b, a) }
+             pair gauss between all { A 1e-20 J; sigma 1 um; rc 2 um; exclude types (b, b) }",
+    )
+    .expect("exports");
+    let i = &e.input;
+    assert!(i.contains("pair_style      hybrid/overlay soft"), "{i}");
+    let coeffs: Vec<&str> = i.lines().filter(|l| l.starts_with("pair_coeff")).collect();
+    assert_eq!(coeffs.len(), 4, "{coeffs:#?}");
+    assert!(
+        coeffs[0].starts_with("pair_coeff      1 1 soft")
+            && coeffs[1].starts_with("pair_coeff      1 1 gauss")
+    );
+    assert!(
+        coeffs[2].starts_with("pair_coeff      1 2 gauss"),
+        "{coeffs:#?}"
+    );
+    assert!(
+        coeffs[3].starts_with("pair_coeff      2 2 soft"),
+        "{coeffs:#?}"
+    );
+    assert!(!i.contains("exclude type"), "{i}");
+    // Both kernels skipping (a, b): LAMMPS leaves the pair out of its lists.
+    let e = export_text(
+        "scene s { dimension 2; timestep 1 us; steps 10 }
+             type a { mass 1e-11 kg }
+             type b { mass 1e-11 kg }
+             line la { from (0 um, 0 um); to (8 um, 0 um); count 5; type a }
+             line lb { from (0 um, 2 um); to (8 um, 2 um); count 5; type b }
+             pair soft between all { A 5e-15 J; rc 2.2 um; exclude types (a, b) }",
+    )
+    .expect("exports");
+    assert!(
+        e.input.contains("neigh_modify    exclude type 1 2"),
+        "{}",
+        e.input
+    );
+}
+
+#[test]
 fn bonds_angles_and_their_coefficients() {
     let e = export_text(
         "scene s { dimension 2; timestep 1 us; steps 10 }

@@ -116,7 +116,7 @@ impl Exporter<'_> {
     /// LAMMPS's special neighbours come from the bonds, dmp's `exclude
     /// angles` are the outer pairs of the angles: they must agree.
     pub(super) fn exclusions(&mut self) {
-        let (n, exclusion, kernels) = (self.n, self.exclusion, &self.kernels);
+        let (n, exclusion, kernels) = (self.n, &self.exclusion, &self.kernels);
         let (bonds, angles) = (&self.bonds, &self.angles);
         if exclusion.angles && !kernels.is_empty() {
             let mut nb: Vec<BTreeSet<u64>> = vec![BTreeSet::new(); n + 1];

@@ -10,7 +10,7 @@
 //! | LAMMPS | dmp |
 //! |---|---|
 //! | `pair_style soft` / `lj/cut` / `morse` / `yukawa` / `gauss` and their `pair_coeff`s (wildcards, mixing of unset pairs) | `pair soft` / `lj` / `morse` / `yukawa` / `gauss`, one kernel per set of type pairs with equal coefficients |
-//! | `neigh_modify exclude type I J` | the pair left out of every kernel |
+//! | `neigh_modify exclude type I J` | `exclude types (I, J)` on a kernel over a set of types that holds the pair, else the pair left out of every kernel |
 //! | `special_bonds lj 0 · ·` / `· 0 ·` | `exclude bonded` / `exclude angles` |
 //! | `bond_style harmonic` (K = k/2) / `fene` | `bond harmonic` / `bond fene`, `along` chains |
 //! | `angle_style harmonic` / `cosine` / `charmm` without Urey–Bradley | `angle harmonic` with `sin_floor 1e-3` (LAMMPS's convention) / `angle cosine` θ0 = 180° |

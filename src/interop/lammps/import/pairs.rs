@@ -16,8 +16,9 @@ type PairBlock = (&'static str, String, f64);
 /// Pair blocks and the type pairs that carry each.
 type Blocks = BTreeMap<String, (&'static str, BTreeSet<(usize, usize)>)>;
 
-/// A kernel of the scene: its style, its `between …` and its block.
-pub(super) type Kernel = (&'static str, String, String);
+/// A kernel of the scene: its style, its `between …`, its block and the
+/// pairs of types it excludes (`(a, b)`, by the scene's type names).
+pub(super) type Kernel = (&'static str, String, String, Vec<String>);
 
 /// The pair block of type pair (i, j) from its LAMMPS coefficients,
 /// and its cutoff (SI); `None` when the pair has no force.
@@ -267,13 +268,20 @@ impl SceneWriter {
         // Frozen–frozen pairs never interact in dmp: they may be
         // covered or not.
         let dc = |i: usize, j: usize| type_frozen[i] && type_frozen[j];
+        // A pair `neigh_modify exclude type` leaves out may be covered too:
+        // the kernel that covers it excludes it (`exclude types`), so one
+        // kernel over a set of types stands where rows would otherwise
+        // route around the pair.
+        let excluded = |i: usize, j: usize| self.st.excluded.contains(&(i.min(j), i.max(j)));
         for (block, (s, pairs)) in blocks {
             let mut left: BTreeSet<(usize, usize)> =
                 pairs.iter().copied().filter(|&(i, j)| !dc(i, j)).collect();
             if left.is_empty() {
                 continue;
             }
-            let has = |i: usize, j: usize| pairs.contains(&(i.min(j), i.max(j))) || dc(i, j);
+            let has = |i: usize, j: usize| {
+                pairs.contains(&(i.min(j), i.max(j))) || dc(i, j) || excluded(i, j)
+            };
             // The largest set of types all of whose pairs carry this
             // block, greedily: one `between A` kernel.
             let mut clique: Vec<usize> = Vec::new();
@@ -288,7 +296,15 @@ impl SceneWriter {
                     .map(|&t| format!("type({})", names[t]))
                     .collect::<Vec<_>>()
                     .join(" + ");
-                kernels.push((*s, format!("between {sel}"), block.clone()));
+                let mut skip = Vec::new();
+                for (x, &a) in clique.iter().enumerate() {
+                    for &b in &clique[x..] {
+                        if excluded(a, b) && !dc(a, b) {
+                            skip.push(format!("({}, {})", names[a], names[b]));
+                        }
+                    }
+                }
+                kernels.push((*s, format!("between {sel}"), block.clone(), skip));
                 for &a in &clique {
                     for &b in &clique {
                         left.remove(&(a.min(b), a.max(b)));
@@ -314,22 +330,28 @@ impl SceneWriter {
                 } else {
                     format!("between type({}), {sel}", names[i])
                 };
-                kernels.push((*s, between, block.clone()));
+                kernels.push((*s, between, block.clone(), Vec::new()));
             }
         }
         kernels
     }
 }
 
-/// The `pair` statements of the kernels, each with the exclusions.
+/// The `pair` statements of the kernels, each with the exclusions of
+/// every kernel (`exclude`) and its own pairs of types, last (a pair of
+/// types runs to the next word).
 pub(super) fn pair_lines(kernels: &[Kernel], exclude: &[&str]) -> String {
     let mut pairs = String::new();
-    let excl = if exclude.is_empty() {
-        String::new()
-    } else {
-        format!("; exclude {}", exclude.join(", "))
-    };
-    for (k, (s, between, block)) in kernels.iter().enumerate() {
+    for (k, (s, between, block, skip)) in kernels.iter().enumerate() {
+        let mut all: Vec<String> = exclude.iter().map(|x| x.to_string()).collect();
+        if !skip.is_empty() {
+            all.push(format!("types {}", skip.join(", ")));
+        }
+        let excl = if all.is_empty() {
+            String::new()
+        } else {
+            format!("; exclude {}", all.join(", "))
+        };
         let _ = writeln!(
             pairs,
             "pair {s} {s}_{} {between} {{ {block}{excl} }}",

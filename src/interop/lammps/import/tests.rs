@@ -115,7 +115,14 @@ fn units_styles_and_exclusions_come_in() {
         s.contains("timestep 2e-15 s") && s.contains("steps 100"),
         "{s}"
     );
-    // 2-2 excluded; the pair 2-2 appears in no kernel.
+    // 2-2 excluded: the kernel over types 1 and 2 leaves it out, rather
+    // than rows that route around it.
+    let pairs: Vec<&str> = s.lines().filter(|l| l.starts_with("pair ")).collect();
+    assert!(
+        pairs[1].starts_with("pair lj lj_2 between type(heavy) + type(t2) {")
+            && pairs[1].ends_with("; exclude bonded, angles, types (t2, t2) }"),
+        "{pairs:#?}"
+    );
     assert!(!s.contains("between type(t2), type(t2)"), "{s}");
     // Atom 4 is unwrapped by its image flag (x = 39.5 − 40 Å): its bond
     // to atom 3 is then 4.5 Å, not 35.5 Å.
