@@ -251,3 +251,121 @@ fn with_types_excluded_the_forces_are_minus_the_gradient_of_the_pair_energy() {
     // p's force is q's push alone, along −x: r does not act on it.
     assert!(f[0][1] == 0.0 && f[0][0] < 0.0, "{:?}", f[0]);
 }
+
+// ─── velocity thermal T ─────────────────────────────────────────────────
+
+const K_B: f64 = 1.380_649e-23;
+
+/// A 100 × 100 lattice of beads of 1e-15 kg at `t`, with `extra` before it.
+fn gas(t: &str, extra: &str) -> String {
+    format!(
+        "scene s {{ dimension 2; timestep 1 us; steps 1; seed 11 }}\n\
+         type bead {{ mass 1e-15 kg }}\n\
+         type wall {{ mass 1e-15 kg; frozen }}\n\
+         {extra}\n\
+         rect gas {{ from (0 um, 0 um); to (99 um, 99 um); spacing 1 um; type bead; velocity thermal {t} }}"
+    )
+}
+
+/// The velocities of the beads (type 0).
+fn beads(m: &Model) -> Vec<[f64; 3]> {
+    let p = &m.particles;
+    (0..p.len())
+        .filter(|&i| p.kind[i] == 0)
+        .map(|i| p.velocity[i])
+        .collect()
+}
+
+#[test]
+fn thermal_velocities_are_maxwell_boltzmann_at_t_with_no_momentum() {
+    let (t, mass) = (300.0, 1e-15);
+    let v = beads(&model(&gas("300 K", "")));
+    let n = v.len() as f64;
+    assert_eq!(v.len(), 10_000);
+    // The sample temperature, Σ m v² / (d N k_B) in 2-D, within 3% of T.
+    let ke2: f64 = v.iter().map(|v| mass * (v[0] * v[0] + v[1] * v[1])).sum();
+    let ts = ke2 / (2.0 * n * K_B);
+    assert!((ts / t - 1.0).abs() < 0.03, "sample temperature {ts} K");
+    // Each component normal with variance k_B T / m: its variance and its
+    // fourth moment (3σ⁴ for a normal, 1.8σ⁴ for a uniform).
+    let var = K_B * t / mass;
+    for c in 0..2 {
+        let m2 = v.iter().map(|v| v[c] * v[c]).sum::<f64>() / n;
+        let m4 = v.iter().map(|v| v[c].powi(4)).sum::<f64>() / n;
+        assert!(
+            (m2 / var - 1.0).abs() < 0.05,
+            "component {c}: variance {m2:e} against {var:e}"
+        );
+        assert!(
+            (m4 / (m2 * m2) - 3.0).abs() < 0.25,
+            "component {c}: kurtosis {}",
+            m4 / (m2 * m2)
+        );
+    }
+    // No momentum, to rounding; nothing out of the plane.
+    let speed: f64 = v.iter().map(|v| v[0].abs() + v[1].abs()).sum();
+    for c in 0..2 {
+        let p: f64 = v.iter().map(|v| v[c]).sum();
+        assert!(
+            p.abs() < 1e-12 * speed,
+            "momentum {c}: {p:e} against {speed:e}"
+        );
+    }
+    assert!(v.iter().all(|v| v[2] == 0.0));
+    // The engine starts from them.
+    let m = model(&gas("300 K", ""));
+    assert_eq!(sim(&m).state.vel, m.particles.velocity);
+    // At 0 K: at rest.
+    assert!(beads(&model(&gas("0 K", "")))
+        .iter()
+        .all(|v| *v == [0.0; 3]));
+}
+
+#[test]
+fn thermal_velocities_are_a_function_of_the_seed_and_run_index_alone() {
+    let text = gas("300 K", "");
+    let a = beads(&model_of(&text, None, 0));
+    assert_eq!(a, beads(&model_of(&text, None, 0)), "same seed, same run");
+    assert_eq!(
+        a,
+        beads(&model_of(&text, Some(11), 0)),
+        "the scene's seed is 11"
+    );
+    assert_ne!(a, beads(&model_of(&text, Some(12), 0)), "another seed");
+    assert_ne!(a, beads(&model_of(&text, None, 1)), "another run");
+    // Another generator, thermal too, placed before it changes nothing:
+    // each draws from its own stream; a frozen type stays at rest.
+    let more = gas(
+        "300 K",
+        "line hot { from (0 um, -5 um); to (9 um, -5 um); count 10; type bead; velocity thermal 1000 K }\n\
+         line floor { from (0 um, -8 um); to (9 um, -8 um); count 10; type wall; velocity thermal 300 K }",
+    );
+    let m = model_of(&more, None, 0);
+    assert_eq!(beads(&m)[10..], a[..]);
+    assert!(beads(&m)[..10].iter().all(|v| v[0] != 0.0));
+    let p = &m.particles;
+    assert!((0..p.len())
+        .filter(|&i| p.kind[i] == 1)
+        .all(|i| p.velocity[i] == [0.0; 3]));
+}
+
+#[test]
+fn thermal_velocities_in_3d_have_three_components_at_t() {
+    let m = model(
+        "scene s { dimension 3; timestep 1 us; steps 1 }\n\
+         type bead { mass 2e-15 kg }\n\
+         param T = 50 K\n\
+         rect slab { from (0 um, 0 um, 0 um); to (59 um, 59 um, 0 um); spacing 1 um; type bead; velocity thermal 2 * T }",
+    );
+    let v = &m.particles.velocity;
+    let n = v.len() as f64;
+    assert_eq!(v.len(), 3600);
+    let ke2: f64 = v
+        .iter()
+        .map(|v| 2e-15 * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]))
+        .sum();
+    let ts = ke2 / (3.0 * n * K_B);
+    assert!((ts / 100.0 - 1.0).abs() < 0.04, "sample temperature {ts} K");
+    let vz2 = v.iter().map(|v| v[2] * v[2]).sum::<f64>() / n;
+    assert!((vz2 / (K_B * 100.0 / 2e-15) - 1.0).abs() < 0.08, "{vz2:e}");
+}

@@ -2,7 +2,7 @@
 //! `disk` (and `box`, `sphere` in 3-D): particles placed by a rule.
 
 use crate::syntax::ast::{self, Arg};
-use crate::units::Dimension;
+use crate::units::{Dimension, BOLTZMANN};
 
 use super::build::{Builder, Scope};
 use super::catalogue;
@@ -10,6 +10,7 @@ use crate::limit::MAX_PARTICLES;
 
 use super::geometry::{self, Lattice};
 use super::groups::Key;
+use super::params::Stream;
 use super::props::{keys, Props};
 use super::value::Value;
 
@@ -47,14 +48,25 @@ impl<'a> Builder<'a> {
             [ast::Arg::Expr(e)] => Some(e),
             _ => None,
         });
-        let velocity = match velocity_prop {
+        // `velocity thermal T` (the call `thermal(T)`, see dmp.pest): drawn
+        // once the particles are placed.
+        let thermal = p_velocity.and_then(|e| match &e.kind {
+            ast::ExprKind::Call { name, args } if name.name == "thermal" => Some((e, args)),
+            _ => None,
+        });
+        let mut temperature = None;
+        let velocity = match (velocity_prop, thermal) {
+            (Some(_), Some((e, args))) => {
+                temperature = self.thermal_temperature(e, args, scope);
+                temperature.map(|_| [0.0; 3])
+            }
             // A field is checked at the origin here, then evaluated per particle.
-            Some(v) if p_velocity.is_some_and(|e| e.mentions(COORDINATES)) => {
+            (Some(v), None) if p_velocity.is_some_and(|e| e.mentions(COORDINATES)) => {
                 let at = self.at_point(scope, [0.0; 3]);
                 self.prop_vector(v, Dimension::VELOCITY, &at)
             }
-            Some(v) => self.prop_vector(v, Dimension::VELOCITY, scope),
-            None => Some([0.0; 3]),
+            (Some(v), None) => self.prop_vector(v, Dimension::VELOCITY, scope),
+            (None, _) => Some([0.0; 3]),
         };
         let points = match kind {
             "particle" => p
@@ -91,7 +103,7 @@ impl<'a> Builder<'a> {
         let ids = self.add_particles(&path, ty, &world, vel);
         // A velocity that reads x, y, z is a field: evaluated per particle
         // at its position in the generator's own frame.
-        if let Some(v) = p_velocity.filter(|v| v.mentions(COORDINATES)) {
+        if let Some(v) = p_velocity.filter(|v| thermal.is_none() && v.mentions(COORDINATES)) {
             for (k, &q) in points.iter().enumerate() {
                 let at = self.at_point(scope, q);
                 let Some(u) = self.eval_vector(v, Dimension::VELOCITY, &at) else {
@@ -99,6 +111,9 @@ impl<'a> Builder<'a> {
                 };
                 self.particles.velocity[ids[k] as usize] = scope.transform.direction(u);
             }
+        }
+        if let Some(t) = temperature {
+            self.thermal_velocities(&path, ty, &ids, t);
         }
         if kind == "ring" {
             self.rings.insert(path.clone());
@@ -447,6 +462,83 @@ impl<'a> Builder<'a> {
             None => {
                 self.limit_count(f64::INFINITY, p);
                 None
+            }
+        }
+    }
+}
+
+impl Builder<'_> {
+    /// The temperature of `velocity thermal T`: one value, a temperature,
+    /// not negative.
+    fn thermal_temperature(
+        &mut self,
+        e: &ast::Expr,
+        args: &[ast::CallArg],
+        scope: &Scope,
+    ) -> Option<f64> {
+        let [ast::CallArg { name: None, value }] = args else {
+            let found = match args.len() {
+                0 => "nothing".to_string(),
+                1 => "a named argument".to_string(),
+                n => format!("{n} values"),
+            };
+            self.error(catalogue::thermal_form(e.span, &found));
+            return None;
+        };
+        let (t, d) = self.eval_any_scalar(value, scope)?;
+        if d != Dimension::TEMPERATURE {
+            self.error(catalogue::wrong_dimension(
+                value.span,
+                Dimension::TEMPERATURE,
+                d,
+                "`velocity thermal` takes the temperature of the velocities: `velocity thermal 300 K`",
+            ));
+            return None;
+        }
+        if t < 0.0 {
+            let shown = super::readers::show(t, d);
+            self.error(catalogue::not_positive(
+                value.span,
+                "velocity thermal",
+                false,
+                &shown,
+            ));
+            return None;
+        }
+        Some(t)
+    }
+
+    /// Maxwell–Boltzmann velocities at temperature `t` (K) for the
+    /// particles `ids` of type `ty`, just placed at `path`: each component
+    /// normal with variance k_B T / m, then the mass-weighted mean
+    /// subtracted so that they carry no momentum. The draws come from the
+    /// stream of (seed, run index, `velocity thermal PATH`): the same for a
+    /// run whatever else the scene holds; a nominal build draws as run 0,
+    /// as the Langevin noise does. Frozen particles stay at rest.
+    fn thermal_velocities(&mut self, path: &[Key], ty: u32, ids: &[u32], t: f64) {
+        let (mass, frozen) = (self.types[ty as usize].mass, self.types[ty as usize].frozen);
+        if frozen || mass <= 0.0 || ids.is_empty() {
+            return;
+        }
+        let run = self.model.realization.run_index.unwrap_or(0);
+        let name = format!("velocity thermal {}", super::groups::PathDisplay(path));
+        let mut draws = Stream::new(self.params.seed, run, &name);
+        let sd = (BOLTZMANN * t / mass).sqrt();
+        let (mut momentum, mut total) = ([0.0; 3], 0.0);
+        for &i in ids {
+            let mut v = [0.0; 3];
+            for (c, x) in v.iter_mut().enumerate().take(self.dim) {
+                *x = sd * draws.normal();
+                momentum[c] += mass * *x;
+            }
+            total += mass;
+            self.particles.velocity[i as usize] = v;
+        }
+        let mean = momentum.map(|p| p / total);
+        for &i in ids {
+            let v = &mut self.particles.velocity[i as usize];
+            for c in 0..3 {
+                v[c] -= mean[c];
             }
         }
     }

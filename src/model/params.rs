@@ -98,6 +98,26 @@ fn stream_seed(seed: u64, run: u64, name: &str) -> u64 {
     fnv1a(&bytes)
 }
 
+/// A named random stream of a run other than a parameter's (a
+/// generator's thermal velocities): seeded, as a parameter's is, from the
+/// seed, the run index and its name, so its draws depend on nothing else.
+#[derive(Debug)]
+pub(super) struct Stream(ChaCha8Rng);
+
+impl Stream {
+    pub fn new(seed: u64, run: u64, name: &str) -> Stream {
+        Stream(ChaCha8Rng::seed_from_u64(stream_seed(seed, run, name)))
+    }
+
+    /// A standard normal number (Box–Muller, as a parameter's `±` draws).
+    pub fn normal(&mut self) -> f64 {
+        let mut unit = || (self.0.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64);
+        let u1 = 1.0 - unit();
+        let u2 = unit();
+        (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+    }
+}
+
 /// The parameter table.
 #[derive(Debug)]
 pub(super) struct Params<'a> {

@@ -19,6 +19,17 @@ pub(in crate::model) fn generator_empty(name: &Ident) -> Diagnostic {
     .help("check its count, spacing or size")
 }
 
+/// `velocity thermal` with other than one temperature (`found` says what).
+pub(in crate::model) fn thermal_form(span: Span, found: &str) -> Diagnostic {
+    Diagnostic::new(
+        Code::ValueKind,
+        span,
+        format!("`velocity thermal` takes one temperature, found {found}"),
+    )
+    .label("not one temperature")
+    .help("write `velocity thermal 300 K`: Maxwell–Boltzmann velocities at 300 K")
+}
+
 /// Particles beyond [`crate::limit::MAX_PARTICLES`]: the scene would hold
 /// more (`message` says what would), `help` says how to make fewer.
 pub(in crate::model) fn too_many_particles(span: Span, message: String, help: &str) -> Diagnostic {
