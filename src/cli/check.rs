@@ -150,6 +150,8 @@ fn params(params: &[Param], values: &[f64], dimension: usize) -> String {
         at += n;
         let shown = match (p.range, p.default) {
             (_, Default::Slab) if dimension != 2 => continue,
+            // An optional vector left out (a tether's `anchor`): NaN.
+            _ if p.vector && v.iter().all(|x| x.is_nan()) => continue,
             (Range::Keyword(words), _) => {
                 words.get(v[0] as usize).copied().unwrap_or("?").to_string()
             }
@@ -243,7 +245,7 @@ pub fn summary(file: &str, m: &Model) -> String {
         };
         let _ = writeln!(
             s,
-            "  kernel     {}: {what}, between {} and {}{}",
+            "  kernel     {}: {what}, between {} and {}{}{}",
             m.interactions[p.interaction as usize].name,
             side(&p.a),
             side(&p.b),
@@ -251,6 +253,20 @@ pub fn summary(file: &str, m: &Model) -> String {
                 ", bonded pairs excluded"
             } else {
                 ""
+            },
+            if p.exclude.types.is_empty() {
+                String::new()
+            } else {
+                let pairs: Vec<String> = p
+                    .exclude
+                    .types
+                    .iter()
+                    .map(|&[a, b]| {
+                        let name = |t: u32| m.types[t as usize].name.as_str();
+                        format!("({}, {})", name(a), name(b))
+                    })
+                    .collect();
+                format!(", types {} excluded", pairs.join(", "))
             }
         );
     }

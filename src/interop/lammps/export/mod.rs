@@ -10,10 +10,11 @@
 //! |---|---|
 //! | `pair soft` / `lj` / `wca` / `morse` / `yukawa` / `gauss` | `soft` / `lj/cut` / `lj/cut` at 2^(1/6) σ / `morse` / `yukawa` / `gauss` (A → −A, B = 1/2σ²), `pair_modify shift yes`; `hybrid/overlay` when kernels overlap or differ in style |
 //! | `exclude bonded`, `exclude angles` | `special_bonds lj 0/1 0/1 1` (the same on every kernel; the angles' outer pairs must be the bonds' 1–3 pairs) |
+//! | `exclude types (A, B)` | no `pair_coeff` of that kernel between their LAMMPS types; `neigh_modify exclude type I J` when no kernel joins them |
 //! | `bond harmonic` / `fene` | `harmonic` (K = k/2) / `fene` |
 //! | `angle harmonic` / `cosine` at θ0 = 180° | `harmonic` (K = k/2, θ0 in degrees) / `cosine` |
 //! | `dihedral cosine` with φ0 0° or 180° | `charmm` K n d 0.0 |
-//! | `fix tether` / `drag`, `stokes` / `force` / `accel` | `spring/self` / `viscous` (+ `addforce` γu for a flow) / `addforce` / `addforce` m·a |
+//! | `fix tether` / `drag`, `stokes` / `force` / `accel` | `spring/self` (with `anchor`, on one particle: `spring tether K x y z 0`) / `viscous` (+ `addforce` γu for a flow) / `addforce` / `addforce` m·a |
 //! | `fix freeze`, `frozen` types | left out of `fix nve` (and frozen pairs excluded) |
 //! | `fix langevin` | `langevin` (another noise and splitting: the same statistics, not the same trajectory) |
 //! | `periodic` / `reflect` / `open` | `p` / `f` with `fix wall/reflect` / `m` |
