@@ -515,3 +515,33 @@ drive push.force = (-F0 * ctl.out, 0 N) smooth 1 us
     );
     assert_eq!(during, 0, "{during} allocations");
 }
+
+#[test]
+fn a_swarm_of_agents_each_with_its_copy_of_the_policy_does_not_allocate() {
+    // scenes/chemotaxis.dmp with its shipped policy: 16 copies firing
+    // every 0.2 s on field sensors, each tracking its agent, and drives
+    // made from sensor readings and neurons.
+    let path = std::path::Path::new("scenes/chemotaxis.dmp");
+    let Ok(src) = model::load(path) else {
+        panic!("the swarm loads")
+    };
+    let m = src.build(&Realization::default()).unwrap();
+    let file = m.networks[0].trained.as_ref().expect("a shipped policy");
+    let trained = dmp::io::network::load(&file.path).expect("the policy loads");
+    let mut sim = Simulation::new(&m).unwrap();
+    sim.attach(&m, trained).unwrap();
+    assert_eq!(sim.networks.len(), 16);
+    for _ in 0..300 {
+        sim.step().unwrap();
+    }
+    let during = allocations_during(|| {
+        while sim.step_index() < m.scene.steps {
+            sim.step().unwrap();
+        }
+        sim.finish_episodes();
+    });
+    assert_eq!(
+        during, 0,
+        "{during} allocations in the swarm's steps 300 to the end"
+    );
+}

@@ -140,10 +140,10 @@ impl Exporter<'_> {
                     if t.anchor.is_none()
                         && ((!it.active && self.switched.contains(&f.interaction))
                             || self
-                            .events
-                            .values()
-                            .flatten()
-                            .any(|&(x, on)| x == f.interaction && on))
+                                .events
+                                .values()
+                                .flatten()
+                                .any(|&(x, on)| x == f.interaction && on))
                     {
                         self.errors.push(refuse(
                             it.span,
@@ -162,7 +162,12 @@ impl Exporter<'_> {
                             } else {
                                 "NULL".into()
                             };
-                            format!("spring tether {} {} {} {z} 0.0", num(t.k), num(a[0]), num(a[1]))
+                            format!(
+                                "spring tether {} {} {} {z} 0.0",
+                                num(t.k),
+                                num(a[0]),
+                                num(a[1])
+                            )
                         }
                         Some(_) => {
                             self.errors.push(refuse(
