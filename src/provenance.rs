@@ -2,7 +2,9 @@
 //! text, imports included, and the `--set` overrides, hashed), the seed and
 //! the overrides as given. Every `runs.jsonl` row, `results.json`,
 //! `network.json` and `summary.json` carries one, and `--resume` keeps a
-//! logged run only when its provenance is the current one.
+//! logged run only when its provenance is the current one. A report also
+//! says how it was made ([`Invocation`]: the command and the scene's file),
+//! which `--resume` does not compare (`--jobs` may change, a folder move).
 
 use serde::{Deserialize, Serialize};
 
@@ -106,5 +108,81 @@ mod tests {
             .difference(&Provenance::default())
             .unwrap()
             .contains("no provenance"));
+    }
+}
+
+/// How a report was made: the command and the scene's file.
+#[derive(Debug, Clone, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct Invocation {
+    /// The command, `dmp` first, less the options that do not change the
+    /// results (so `--jobs 1` and `--jobs 2` write the same reports); empty
+    /// when a library call made it.
+    pub command: Vec<String>,
+    /// The scene's file, as the command named it.
+    pub scene: String,
+}
+
+impl Invocation {
+    /// A report on `src` asked for by `command`.
+    pub fn now(src: &SceneSource, command: &[String]) -> Invocation {
+        Invocation {
+            command: command.to_vec(),
+            scene: src.root_name().to_string(),
+        }
+    }
+}
+
+/// The command line `args` (the program first) as a report records it:
+/// the program as `dmp`, without the options that change where and how
+/// fast results are made but not what they are (`--jobs`, `--out`,
+/// `--resume`, `--quiet`, `--no-figures`).
+pub fn recorded_command(args: impl IntoIterator<Item = String>) -> Vec<String> {
+    const VALUED: [&str; 2] = ["--jobs", "--out"];
+    const FLAGS: [&str; 4] = ["--resume", "--quiet", "-q", "--no-figures"];
+    let mut out = vec!["dmp".to_string()];
+    let mut args = args.into_iter().skip(1);
+    while let Some(a) = args.next() {
+        if VALUED.contains(&a.as_str()) {
+            args.next();
+        } else if !FLAGS.contains(&a.as_str())
+            && !VALUED.iter().any(|v| a.starts_with(&format!("{v}=")))
+        {
+            out.push(a);
+        }
+    }
+    out
+}
+
+/// One line for a report's reader: what made it and from what.
+pub fn made_line(p: &Provenance, by: &Invocation) -> String {
+    let sets = if p.overrides.is_empty() {
+        String::new()
+    } else {
+        format!(", with --set {}", p.overrides.join(" "))
+    };
+    let command = if by.command.is_empty() {
+        String::new()
+    } else {
+        format!(" by `{}`", by.command.join(" "))
+    };
+    format!(
+        "Made{command} from `{}` (scene hash {}{sets}), seed {}, dmp {}.",
+        by.scene, p.scene_hash, p.seed, p.dmp_version
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::recorded_command;
+
+    #[test]
+    fn the_recorded_command_leaves_out_what_does_not_change_results() {
+        let args = "target/release/dmp ensemble s.dmp --jobs 2 --out=o --runs 10 -q --set k=2 --resume --out x"
+            .split(' ')
+            .map(String::from);
+        assert_eq!(
+            recorded_command(args),
+            ["dmp", "ensemble", "s.dmp", "--runs", "10", "--set", "k=2"]
+        );
     }
 }

@@ -84,6 +84,7 @@ pub fn run(a: EnsembleArgs) -> ExitCode {
         resume: a.resume,
         figures: !a.no_figures,
         evaluate: a.evaluate,
+        command: crate::provenance::recorded_command(std::env::args()),
     };
     if let Err(e) = crate::interrupt::install() {
         eprintln!("error: cannot catch SIGINT and SIGTERM: {e}");

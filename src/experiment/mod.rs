@@ -79,6 +79,9 @@ pub struct EnsembleOptions {
     /// Evaluation episodes per controller of a reinforcement-learning
     /// experiment (the experiment's `evaluate` by default).
     pub evaluate: Option<usize>,
+    /// The command that asked for it, as the reports record it (empty from
+    /// the library).
+    pub command: Vec<String>,
 }
 
 /// Wall-clock times of an ensemble, s (written to `timing.json`, apart
@@ -400,8 +403,9 @@ fn run_locked(
         .collect();
     let (tr, va) = runs.split_at(train);
     let bayes = BayesRule::of(src, opts.seed, &e.target, &pops);
-    let report = report::judge(
+    let mut report = report::judge(
         &e.name,
+        &e.target,
         pops,
         &trained,
         stages.iter().map(|s| s.stage).collect(),
@@ -409,6 +413,7 @@ fn run_locked(
         va,
         bayes.as_ref(),
     );
+    report.made_by = crate::provenance::Invocation::now(src, &opts.command);
     timing.stages = stages;
     let json = serde_json::to_vec_pretty(&report).map_err(std::io::Error::other)?;
     crate::io::atomic::write(&opts.out.join("results.json"), &json)?;

@@ -48,8 +48,12 @@ pub struct Routing {
 pub struct Report {
     /// What the results were made from.
     pub provenance: crate::provenance::Provenance,
+    /// How: the command and the scene's file.
+    pub made_by: crate::provenance::Invocation,
     /// Experiment name.
     pub experiment: String,
+    /// The parameter the network learns (its normalised value is k*).
+    pub target: String,
     /// Runs used for training and validation.
     pub train: usize,
     /// Validation runs.
@@ -91,8 +95,10 @@ pub struct Report {
 }
 
 /// Judge the validation runs against the trained network.
+#[allow(clippy::too_many_arguments)]
 pub fn judge(
     name: &str,
+    target: &str,
     pops: Vec<String>,
     trained: &Trained,
     stages: Vec<Stage>,
@@ -172,7 +178,9 @@ pub fn judge(
     routing.error = routing.wrong as f64 / n;
     Report {
         provenance: trained.provenance.clone().unwrap_or_default(),
+        made_by: crate::provenance::Invocation::default(),
         experiment: name.to_string(),
+        target: target.to_string(),
         train: train.len(),
         validate: judged.len(),
         populations: pops,
@@ -320,7 +328,8 @@ pub fn markdown(r: &Report) -> String {
     );
     let _ = writeln!(
         s,
-        "| validation error against the true k* < 0.5 side | {} ({} of {n}) |",
+        "| validation error against the true side (`{}` normalised < 0.5 or not) | {} ({} of {n}) |",
+        r.target,
         pct(r.error_by_true_target),
         wrong(r.error_by_true_target)
     );
@@ -328,14 +337,14 @@ pub fn markdown(r: &Report) -> String {
         Some(g) => {
             let _ = writeln!(
                 s,
-                "| closed-loop routing error (cells in the wrong region) | {} ({} of {n}) |",
+                "| closed-loop routing error (runs that ended outside their population's region) | {} ({} of {n}) |",
                 pct(g.error),
                 g.wrong
             );
-            let _ = writeln!(s, "| cells in no region | {} |", g.unrouted);
+            let _ = writeln!(s, "| runs that ended in no region | {} |", g.unrouted);
             let _ = writeln!(
                 s,
-                "| cells that ended elsewhere than the network sent them | {} |",
+                "| runs that ended elsewhere than the network sent them | {} |",
                 g.against_decision
             );
         }
@@ -351,7 +360,7 @@ pub fn markdown(r: &Report) -> String {
     if let Some(b) = r.bayes_rule_on_validation {
         let _ = writeln!(
             s,
-            "| that best rule, given the true target, on these validation cells | {} ({} of {n}) |",
+            "| that best rule, given the true target, on these validation runs | {} ({} of {n}) |",
             pct(b),
             wrong(b)
         );
@@ -377,5 +386,10 @@ pub fn markdown(r: &Report) -> String {
             let _ = writeln!(s, "| {} | {} |", p[i], cells.join(" | "));
         }
     }
+    let _ = writeln!(
+        s,
+        "\n{}",
+        crate::provenance::made_line(&r.provenance, &r.made_by)
+    );
     s
 }

@@ -1,6 +1,6 @@
 //! Data against network output (paper Figs. 10 and 11): for each run, in
 //! run order, the true normalised target k* and the network's output, with
-//! the 0.5 line that splits the two classes.
+//! the 0.5 line that splits the two classes; and the same as CSV.
 
 use plotters::prelude::*;
 
@@ -10,13 +10,13 @@ use crate::neural::Trained;
 
 /// Draw the runs `rs`; the output of a closed-loop run is the one the
 /// network gave in its time loop.
-pub fn draw(t: &Trained, rs: &[RunResult], what: &str) -> std::io::Result<Vec<u8>> {
+pub fn draw(t: &Trained, rs: &[RunResult], what: &str, target: &str) -> std::io::Result<Vec<u8>> {
     let mut c = Canvas::new(900, 420);
     {
         let area = c.area();
         let mut chart = ChartBuilder::on(&area)
             .caption(
-                format!("{what}: data (k*) and network output"),
+                format!("{what}: data (k*, `{target}` normalised) and network output"),
                 ("sans-serif", 20),
             )
             .margin(12)
@@ -29,7 +29,7 @@ pub fn draw(t: &Trained, rs: &[RunResult], what: &str) -> std::io::Result<Vec<u8
             .light_line_style(WHITE)
             .x_desc("run (in order)")
             .x_label_formatter(&|x| format!("{}", x.round() as i64))
-            .y_desc("k*")
+            .y_desc(format!("k* (normalised {target})"))
             .label_style(("sans-serif", 14))
             .draw()
             .map_err(plot_error)?;
@@ -47,13 +47,7 @@ pub fn draw(t: &Trained, rs: &[RunResult], what: &str) -> std::io::Result<Vec<u8
         let out: Vec<(f64, f64)> = rs
             .iter()
             .enumerate()
-            .map(|(i, r)| {
-                let y = match &r.closed_loop {
-                    Some(c) => c.output.first().copied().unwrap_or(f64::NAN),
-                    None => t.predict(&r.fingerprint)[0],
-                };
-                (i as f64, y)
-            })
+            .map(|(i, r)| (i as f64, output(t, r)))
             .collect();
         chart
             .draw_series(truth.iter().map(|&p| Circle::new(p, 4, BLUE.filled())))
@@ -79,4 +73,32 @@ pub fn draw(t: &Trained, rs: &[RunResult], what: &str) -> std::io::Result<Vec<u8
         area.present().map_err(plot_error)?;
     }
     c.png()
+}
+
+/// The network's output for run `r`: the one it gave in its time loop, if
+/// the run was in closed loop.
+fn output(t: &Trained, r: &RunResult) -> f64 {
+    match &r.closed_loop {
+        Some(c) => c.output.first().copied().unwrap_or(f64::NAN),
+        None => t.predict(&r.fingerprint)[0],
+    }
+}
+
+/// The figure's data: per run its index, population, target (SI), k* and
+/// the network's output.
+pub fn csv(t: &Trained, rs: &[RunResult], target: &str) -> String {
+    use std::fmt::Write as _;
+    let mut s = format!("run,population,{target},k_star,output\n");
+    for r in rs {
+        let k = t.targets.apply(&[r.target])[0];
+        let _ = writeln!(
+            s,
+            "{},{},{:e},{k:e},{:e}",
+            r.run,
+            r.population,
+            r.target,
+            output(t, r)
+        );
+    }
+    s
 }

@@ -30,7 +30,8 @@ pub fn draw(history: &[f64], stages: &[Stage]) -> std::io::Result<Vec<u8>> {
             .configure_mesh()
             .light_line_style(WHITE)
             .x_desc("epoch")
-            .y_desc("loss")
+            .x_label_formatter(&|x| format!("{}", x.round() as i64))
+            .y_desc("loss (log scale)")
             .y_label_formatter(&|y| format!("{y:.0e}"))
             .label_style(("sans-serif", 14))
             .draw()
@@ -58,4 +59,14 @@ pub fn draw(history: &[f64], stages: &[Stage]) -> std::io::Result<Vec<u8>> {
         area.present().map_err(plot_error)?;
     }
     c.png()
+}
+
+/// The loss history as CSV: epoch (from 1) and loss.
+pub fn csv(history: &[f64]) -> String {
+    use std::fmt::Write as _;
+    let mut s = String::from("epoch,loss\n");
+    for (i, l) in history.iter().enumerate() {
+        let _ = writeln!(s, "{},{l:e}", i + 1);
+    }
+    s
 }

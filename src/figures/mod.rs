@@ -1,4 +1,5 @@
-//! Figures of an ensemble, drawn into `OUT/figures/` as PNG (and two GIFs):
+//! Figures of an ensemble, drawn into `OUT/figures/` as PNG (and two GIFs),
+//! each with its data as CSV beside it where it plots numbers:
 //! the fingerprints of a soft and a rigid cell (paper Fig. 9), data against
 //! network output over the training and validation runs (Figs. 10, 11), the
 //! loss curve, the device with each cell at the gates (Fig. 12) and the
@@ -9,6 +10,7 @@
 //! (`assets/fonts/`), so no system font is needed.
 
 mod canvas;
+mod colour;
 mod device;
 mod fingerprint;
 mod fit;
@@ -57,27 +59,50 @@ pub fn draw(
         .iter()
         .flat_map(|r| r.fingerprint.iter())
         .fold(0.0_f64, |a, &x| a.max(x.abs()));
+    let quantity = format!("{} ({})", sensor.name, sensor.quantity.name());
     for r in &examples {
+        let title = format!("fingerprint of run {} ({})", r.run, r.population);
+        let axes = fingerprint::Axes {
+            title: &title,
+            quantity: &quantity,
+            dimension: sensor.dimension,
+            start: sensor.start,
+            every: sensor.every,
+        };
         put(
             &format!("fingerprint_{}.png", r.population),
-            fingerprint::draw(&r.fingerprint, channels, scale)?,
+            fingerprint::draw(&r.fingerprint, channels, scale, &axes)?,
+        )?;
+        put(
+            &format!("fingerprint_{}.csv", r.population),
+            fingerprint_csv(&r.fingerprint, channels, sensor).into_bytes(),
         )?;
     }
     let (tr, va) = e.runs.split_at(e.report.train);
+    let target = &e.report.target;
     put(
         "fit_training.png",
-        fit::draw(&e.trained, tr, "training runs")?,
+        fit::draw(&e.trained, tr, "training runs", target)?,
+    )?;
+    put(
+        "fit_training.csv",
+        fit::csv(&e.trained, tr, target).into_bytes(),
     )?;
     if !va.is_empty() {
         put(
             "fit_validation.png",
-            fit::draw(&e.trained, va, "validation runs")?,
+            fit::draw(&e.trained, va, "validation runs", target)?,
+        )?;
+        put(
+            "fit_validation.csv",
+            fit::csv(&e.trained, va, target).into_bytes(),
         )?;
     }
     put(
         "loss.png",
         loss::draw(&e.trained.loss_history, &e.report.training_stages)?,
     )?;
+    put("loss.csv", loss::csv(&e.trained.loss_history).into_bytes())?;
     // The device in closed loop: only when the network drives the physics.
     if nominal.experiments[0].outcome.is_some() {
         for r in &examples {
@@ -235,4 +260,27 @@ pub fn folder(out: &Path) -> PathBuf {
 
 fn plot_error(e: impl std::fmt::Display) -> std::io::Error {
     std::io::Error::other(format!("drawing a figure: {e}"))
+}
+
+/// A fingerprint's data: one row per frame, its time and each channel's
+/// value in SI.
+fn fingerprint_csv(values: &[f64], channels: usize, sensor: &crate::model::Sensor) -> String {
+    use std::fmt::Write as _;
+    let unit = match sensor.dimension.unit().replace('/', "_per_") {
+        u if u == "1" => String::new(),
+        u => format!("_{u}"),
+    };
+    let mut csv = String::from("time_s");
+    for c in 0..channels {
+        let _ = write!(csv, ",channel_{c}{unit}");
+    }
+    csv.push('\n');
+    for (f, frame) in values.chunks(channels.max(1)).enumerate() {
+        let _ = write!(csv, "{:e}", sensor.start + sensor.every * f as f64);
+        for v in frame {
+            let _ = write!(csv, ",{v:e}");
+        }
+        csv.push('\n');
+    }
+    csv
 }

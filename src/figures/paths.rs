@@ -10,30 +10,7 @@ use crate::experiment::learning::EpisodeRow;
 use crate::model::Field;
 use crate::units::format_quantity;
 
-/// The time colour map: dark blue (start) through green to yellow (end).
-fn colour(a: f64) -> RGBColor {
-    let a = a.clamp(0.0, 1.0);
-    let stops = [
-        (68.0, 1.0, 84.0),
-        (33.0, 145.0, 140.0),
-        (253.0, 231.0, 37.0),
-    ];
-    let (i, f) = if a < 0.5 {
-        (0, a * 2.0)
-    } else {
-        (1, a * 2.0 - 1.0)
-    };
-    let (r0, g0, b0) = stops[i];
-    let (r1, g1, b1) = stops[i + 1];
-    let mix = |x: f64, y: f64| (x + (y - x) * f).round() as u8;
-    RGBColor(mix(r0, r1), mix(g0, g1), mix(b0, b1))
-}
-
-/// The field's grey: 0 white, its largest value on the plot dark grey.
-fn grey(a: f64) -> RGBColor {
-    let v = (255.0 - 150.0 * a.clamp(0.0, 1.0)).round() as u8;
-    RGBColor(v, v, v)
-}
+use super::colour::{bar, grey, viridis as colour};
 
 /// The figure of `row`'s tracks (D = 2 values per control step) with the
 /// control steps' times from `dt`; `bounds` the plotted box (m), `field`
@@ -118,42 +95,6 @@ pub fn paths(
         }
         // Colour bars: time, then the field.
         let (time_bar, field_bar) = bars.split_horizontally(130);
-        let bar = |area: &DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>,
-                   bottom: f64,
-                   top: f64,
-                   desc: &str,
-                   paint: &dyn Fn(f64) -> RGBColor|
-         -> std::io::Result<()> {
-            let mut legend = ChartBuilder::on(area)
-                .margin_top(44)
-                .margin_bottom(52)
-                .margin_right(25)
-                .y_label_area_size(70)
-                .build_cartesian_2d(0.0..1.0, bottom..top)
-                .map_err(plot_error)?;
-            legend
-                .configure_mesh()
-                .disable_mesh()
-                .disable_x_axis()
-                .y_labels(4)
-                .y_desc(desc)
-                .label_style(("sans-serif", 11))
-                .draw()
-                .map_err(plot_error)?;
-            legend
-                .draw_series((0..50).map(|k| {
-                    let a = k as f64 / 50.0;
-                    Rectangle::new(
-                        [
-                            (0.0, bottom + a * (top - bottom)),
-                            (1.0, bottom + (a + 0.02) * (top - bottom)),
-                        ],
-                        paint(a).filled(),
-                    )
-                }))
-                .map_err(plot_error)?;
-            Ok(())
-        };
         bar(&time_bar, 0.0, end, "time (s)", &colour)?;
         if let Some(f) = field {
             let unit = format_quantity(1.0, f.dimension);

@@ -223,6 +223,15 @@ impl SceneSource {
         }
     }
 
+    /// The name the scene's own file was given by (its path as typed, or
+    /// `<stdin>`).
+    pub fn root_name(&self) -> &str {
+        // Imports come before the files that import them: the root is last.
+        self.order
+            .last()
+            .map_or("", |&id| self.sources.get(id).name.as_str())
+    }
+
     /// The `--set` overrides as given, `NAME=VALUE`.
     pub fn override_texts(&self) -> Vec<String> {
         self.overrides

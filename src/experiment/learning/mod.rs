@@ -235,7 +235,7 @@ fn run_locked(
         .into_iter()
         .map(|r| r.expect("every episode is done"))
         .collect();
-    let report = report::judge(
+    let mut report = report::judge(
         &l,
         provenance.clone(),
         &hash,
@@ -245,6 +245,7 @@ fn run_locked(
         episodes,
         evaluate,
     );
+    report.made_by = crate::provenance::Invocation::now(src, &opts.command);
     let mut trained = policy;
     trained.provenance = Some(provenance);
     crate::io::network::save(&trained, &opts.out.join("policy.json"))?;

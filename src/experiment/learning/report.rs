@@ -42,6 +42,8 @@ pub struct Evaluated {
 pub struct LearningReport {
     /// What it was made from.
     pub provenance: Provenance,
+    /// How: the command and the scene's file.
+    pub made_by: crate::provenance::Invocation,
     /// The experiment.
     pub experiment: String,
     /// The method.
@@ -107,6 +109,7 @@ pub fn judge(
         .collect();
     LearningReport {
         provenance,
+        made_by: crate::provenance::Invocation::default(),
         experiment: l.name.clone(),
         method: l.training.method,
         episodes,
@@ -210,6 +213,11 @@ pub fn markdown(r: &LearningReport) -> String {
         );
     }
     let _ = writeln!(s, "\nPolicy `{}` (policy.json).", r.policy);
+    let _ = writeln!(
+        s,
+        "\n{}",
+        crate::provenance::made_line(&r.provenance, &r.made_by)
+    );
     s
 }
 
