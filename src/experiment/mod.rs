@@ -367,6 +367,7 @@ fn run_locked(
     timing.training_tail = sims_end.elapsed().as_secs_f64();
     timing.training = stages.iter().map(|s| s.seconds).sum();
     crate::io::network::save(&trained, &opts.out.join("network.json"))?;
+    crate::io::safetensors::save(&trained, &opts.out.join("network.safetensors"))?;
 
     // Validation runs: with an outcome, in closed loop with the trained
     // network; rows made with another network are redone.

@@ -11,6 +11,7 @@ pub mod lock;
 pub mod names;
 pub mod network;
 pub mod npy;
+pub mod safetensors;
 pub mod text;
 pub mod trajectory;
 pub mod vtu;

@@ -249,6 +249,7 @@ fn run_locked(
     let mut trained = policy;
     trained.provenance = Some(provenance);
     crate::io::network::save(&trained, &opts.out.join("policy.json"))?;
+    crate::io::safetensors::save(&trained, &opts.out.join("policy.safetensors"))?;
     report::write(&report, &rows[..episodes], &opts.out)?;
     Ok(Learned {
         report,
