@@ -172,7 +172,7 @@ pub fn made_line(p: &Provenance, by: &Invocation) -> String {
 }
 
 #[cfg(test)]
-mod tests {
+mod command_tests {
     use super::recorded_command;
 
     #[test]

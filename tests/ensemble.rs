@@ -138,14 +138,20 @@ fn a_reduced_case_1_separates_soft_from_rigid_cells() {
     );
     // The figures.
     let fig = dir.join("figures");
-    assert_eq!(
-        png_size(&fig.join("fingerprint_soft.png")),
-        (11 * 24, 15 * 24)
-    );
-    assert_eq!(
-        png_size(&fig.join("fingerprint_rigid.png")),
-        (11 * 24, 15 * 24)
-    );
+    for pop in ["soft", "rigid"] {
+        assert_eq!(
+            png_size(&fig.join(format!("fingerprint_{pop}.png"))),
+            (800, 560)
+        );
+        // Its data: the time and 11 roots per frame, 15 frames.
+        let csv = std::fs::read_to_string(fig.join(format!("fingerprint_{pop}.csv"))).unwrap();
+        let rows: Vec<&str> = csv.lines().collect();
+        assert_eq!(rows.len(), 1 + 15, "{pop}");
+        assert!(rows.iter().all(|r| r.split(',').count() == 12), "{pop}");
+    }
+    for f in ["fit_training.csv", "fit_validation.csv", "loss.csv"] {
+        assert!(fig.join(f).is_file(), "{f} beside its figure");
+    }
     for f in [
         "fit_training.png",
         "fit_validation.png",
