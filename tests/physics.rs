@@ -1,7 +1,8 @@
 #![allow(clippy::needless_range_loop)]
 //! The engine against analytic results: energy conservation, momentum,
-//! drag decay, tether oscillation, rigid bonds, switches, determinism and
-//! 3-D chains with angle and dihedral potentials.
+//! drag decay, tether oscillation, rigid bonds, switches, determinism,
+//! 3-D chains with angle and dihedral potentials, and the reaction force
+//! frozen particles read.
 //! Run in release (`cargo test --release`); each test states its bound.
 
 use dmp::engine::Simulation;
@@ -541,4 +542,138 @@ fn engine_setup_errors_are_typed_with_codes_and_hints() {
     };
     assert_eq!(e, EngineError::Setup(SetupError::NoDrag { particle: 0 }));
     assert_eq!(e.code(), "dmp::engine::drag");
+}
+
+/// The signals of a run of `m`, by sensor name.
+fn run_signals(m: &Model) -> std::collections::HashMap<String, dmp::engine::Signal> {
+    let mut s = sim(m);
+    s.run(|_| {}).unwrap();
+    s.signals().map(|g| (g.name.clone(), g.clone())).collect()
+}
+
+#[test]
+fn a_frozen_anchor_reads_the_opposite_of_the_force_on_its_bead() {
+    // A bead on a harmonic bond (rest 2 um) to a frozen anchor, set
+    // swinging: the bond's force on the anchor is the reaction, exactly
+    // −(force on the bead) at every frame. Recording it leaves the bead's
+    // trajectory unchanged bit for bit.
+    let scene = |sensors: &str| {
+        model(&format!(
+            "scene s {{ dimension 2; timestep 0.1 us; steps 3000 }}\n\
+             type bead {{ mass 1e-11 kg }}\n\
+             type post {{ mass 1e-11 kg; frozen }}\n\
+             particle anchor {{ at (0 um, 0 um); type post }}\n\
+             particle bead {{ at (2.5 um, 0.5 um); type bead; velocity (0 mm/s, 20 mm/s) }}\n\
+             bond harmonic spring between anchor, bead {{ k 1e-2 N/m; length 2 um }}\n\
+             sensor x {{ record position; of bead; component all; every 1 us }}\n{sensors}"
+        ))
+    };
+    let with = run_signals(&scene(
+        "sensor f { record force; of anchor, bead; component all; every 1 us }",
+    ));
+    let without = run_signals(&scene(
+        "sensor f { record force; of bead; component all; every 1 us }",
+    ));
+    let f = &with["f"];
+    assert_eq!(f.channels.len(), 4, "anchor x, y, then bead x, y");
+    assert_eq!(f.frames(), 301);
+    let mut largest = 0.0f64;
+    for k in 0..f.frames() {
+        let v = &f.values[4 * k..4 * k + 4];
+        assert_eq!([v[0], v[1]], [-v[2], -v[3]], "frame {k}");
+        assert_eq!(
+            [v[2], v[3]],
+            without["f"].values[2 * k..2 * k + 2],
+            "frame {k}"
+        );
+        largest = largest.max(v[0].hypot(v[1]));
+    }
+    // The bond starts stretched by 0.55 um: 5.5e-9 N.
+    assert!(
+        largest > 3e-9,
+        "the anchor reads the bond's pull: {largest:e} N"
+    );
+    assert_eq!(with["x"].values, without["x"].values);
+}
+
+#[test]
+fn a_bead_pressed_on_a_frozen_wall_by_a_soft_pair_reads_equal_and_opposite() {
+    // A bead thrown at a wall of frozen particles 1 um apart (closer than
+    // the contact's reach, so pairs of two wall particles exist and stay
+    // unevaluated: their force is internal to the wall). The sum of the
+    // wall's forces is −(force on the bead) at every frame, to rounding.
+    let m = model(
+        "scene s { dimension 2; timestep 0.1 us; steps 4000 }\n\
+         type bead { mass 1e-11 kg }\n\
+         type brick { mass 1e-11 kg; frozen }\n\
+         line wall { from (-5 um, 0 um); direction (1, 0); spacing 1 um; count 11; type brick }\n\
+         particle bead { at (0.3 um, 3 um); type bead; velocity (0 mm/s, -10 mm/s) }\n\
+         pair soft contact between wall, bead { A 5e-15 J; rc 2.2 um }\n\
+         sensor wall_force { record force; of wall; component all; reduce sum; every 1 us }\n\
+         sensor bead_force { record force; of bead; component all; every 1 us }\n\
+         sensor brick { record force; of wall[0], wall[1]; component magnitude; reduce max; every 1 us }",
+    );
+    let sig = run_signals(&m);
+    let (w, b) = (&sig["wall_force"], &sig["bead_force"]);
+    let (mut contact, mut worst) = (0, 0.0f64);
+    for k in 0..w.frames() {
+        let (fw, fb) = (&w.values[2 * k..2 * k + 2], &b.values[2 * k..2 * k + 2]);
+        let scale = fb[0].hypot(fb[1]);
+        for c in 0..2 {
+            if scale > 0.0 {
+                worst = worst.max((fw[c] + fb[c]).abs() / scale);
+            }
+            assert!(
+                (fw[c] + fb[c]).abs() <= 1e-12 * scale,
+                "frame {k}: wall {fw:?}, bead {fb:?}"
+            );
+        }
+        if fb[1] > 1e-12 {
+            contact += 1;
+        }
+    }
+    eprintln!("wall + bead: at most {worst:.1e} of the bead's force");
+    assert!(contact > 10, "the bead touched the wall ({contact} frames)");
+    // The far end of the wall never meets the bead: its neighbours in the
+    // wall exert nothing on it.
+    assert!(sig["brick"].values.iter().all(|&f| f == 0.0));
+}
+
+#[test]
+fn forces_sum_to_zero_over_a_closed_system_with_frozen_particles() {
+    // The twisted chain (bonds, angles, both dihedral styles) with a soft
+    // contact, and three of its beads frozen, two of them bonded: the
+    // total force over every particle, frozen ones included, is zero to
+    // rounding at every frame, and the mobile beads move as when only
+    // theirs is recorded.
+    let scene = |of: &str| {
+        model(&format!(
+            "{}\ngroup posts = chain[0] + chain[1] + chain[9]\n\
+             fix freeze hold {{ on posts }}\n\
+             pair soft contact between chain, chain {{ A 1e-16 J; rc 1.5 um; exclude bonded }}\n\
+             sensor total {{ record force; of {of}; component all; reduce sum; every 2 us }}\n\
+             sensor largest {{ record force; of chain; component magnitude; reduce max; every 2 us }}\n\
+             sensor x {{ record position; of chain; component all; every 2 us }}",
+            twisted_chain(2000, 0.05)
+        ))
+    };
+    let with = run_signals(&scene("chain"));
+    let without = run_signals(&scene("chain - posts"));
+    let (total, largest) = (&with["total"], &with["largest"]);
+    assert_eq!(total.frames(), 51);
+    let mut worst = 0.0f64;
+    for k in 0..total.frames() {
+        let scale = largest.values[k];
+        assert!(scale > 0.0);
+        for c in 0..3 {
+            let sum = total.values[3 * k + c];
+            worst = worst.max(sum.abs() / scale);
+            assert!(
+                sum.abs() <= 1e-12 * scale,
+                "frame {k}: Σ F = {sum:e} of {scale:e} N"
+            );
+        }
+    }
+    eprintln!("closed chain: |Σ F| at most {worst:.1e} of the largest force");
+    assert_eq!(with["x"].values, without["x"].values);
 }

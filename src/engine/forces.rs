@@ -136,6 +136,11 @@ pub struct Forces {
     tethered: Vec<u32>,
     /// Pair kernels whose force is central (bit mask), summed in one loop.
     central: u16,
+    /// Whether frozen particles' forces are summed too (the reaction of
+    /// the interactions on them, which only a `force` sensor reads): set
+    /// once, by [`Self::enable_reaction`]. Off, a frozen particle's force
+    /// is never written and stays 0.
+    reaction: bool,
     /// The other pair kernels (SPH, DEM, conduction), each with its own loop.
     pub methods: Vec<MethodKernel>,
 }
@@ -251,6 +256,7 @@ impl Forces {
             types: nt,
             frozen_rows,
             frozen_pairs,
+            reaction: 0,
             kernels: pairs.len(),
             cutoffs: pairs.iter().map(|p| p.style.cutoff()).collect(),
         };
@@ -314,6 +320,7 @@ impl Forces {
                 bend: Vec::new(),
                 tethered,
                 central,
+                reaction: false,
                 methods,
             },
             topo,
@@ -326,6 +333,19 @@ impl Forces {
         if let Err(at) = self.tethered.binary_search(&p) {
             self.tethered.insert(at, p);
         }
+    }
+
+    /// Sum the force on every frozen particle too, from then on: the
+    /// central pair kernels with its mobile partners (pairs of two frozen
+    /// particles stay unevaluated: their mutual force is internal to the
+    /// wall), the bonds, angles, dihedrals and one-body fixes, as a mobile
+    /// particle's is summed; not the particle methods' (SPH, DEM,
+    /// conduction). The mobile particles' forces are unchanged bit for bit:
+    /// a frozen particle's row and accumulator are its own. Called before
+    /// the neighbour list's first build, whose frozen rows it asks for.
+    pub fn enable_reaction(&mut self, topo: &mut PairTopology) {
+        self.reaction = true;
+        topo.reaction = self.central;
     }
 
     /// Whether a kernel turns the particles (a DEM contact with friction).
@@ -389,7 +409,8 @@ impl Forces {
         }
     }
 
-    /// Compute every force on the mobile particles. `active[k]` says whether
+    /// Compute every force on the mobile particles (and on the frozen ones
+    /// after [`Self::enable_reaction`]). `active[k]` says whether
     /// model interaction k acts. Drag uses the velocities in `state.vel`;
     /// `with_drag` = false leaves drag out (the overdamped integrator treats
     /// it implicitly). With `energy`, also returns the potential energies
@@ -413,8 +434,9 @@ impl Forces {
         }
 
         // Pairs: each mobile particle sums its own row, in order, into a
-        // buffer over the mobile particles. Frozen particles need no force:
-        // theirs is never written and stays 0.
+        // buffer over the mobile particles. Frozen particles need no force
+        // to move: theirs is never written and stays 0, unless a sensor
+        // reads it (`reaction`).
         let pairs = &self.pairs;
         let mut pair_mask = 0u16;
         let State {
@@ -472,6 +494,31 @@ impl Forces {
         for (&i, f) in mobile.iter().zip(&self.mobile_force) {
             force[i as usize] = *f;
         }
+        if self.reaction {
+            // Each frozen particle sums its own row (its mobile partners,
+            // `PairTopology::reaction`) as a mobile one does: each pair's
+            // force on it is the exact opposite of the one its partner
+            // sums, d and r² being the same numbers negated and repeated.
+            // The pair energies and virial are already whole in the
+            // partners' rows, so nothing is tallied here.
+            let row = Row {
+                pairs,
+                mask: pair_mask,
+                pos,
+                frozen,
+                geom,
+            };
+            let mut unused = PairTally::default();
+            for (i, f) in force.iter_mut().enumerate() {
+                if frozen[i] {
+                    *f = if pair_mask == 0 {
+                        [0.0; 3]
+                    } else {
+                        row.sum::<false>(i, nl.row(i), &mut unused)
+                    };
+                }
+            }
+        }
         if energy {
             // Fixed-order sums, chunk by chunk: the same on any number of
             // threads.
@@ -500,9 +547,10 @@ impl Forces {
             ..
         } = state;
         let (pos, frozen) = (&*pos, &*frozen);
+        let reaction = self.reaction;
 
         let add = |force: &mut [V3], i: usize, f: V3| {
-            if !frozen[i] {
+            if reaction || !frozen[i] {
                 let t = &mut force[i];
                 t[0] += f[0];
                 t[1] += f[1];
@@ -560,7 +608,8 @@ impl Forces {
             add(force, l, f[2]);
         }
         let tally = energy.then_some((&mut self.energy_of[..], &mut self.virial));
-        e.dihedral = dihedrals::apply(&self.dihedrals, pos, force, frozen, geom, active, tally);
+        let receives = dihedrals::Receives { frozen, reaction };
+        e.dihedral = dihedrals::apply(&self.dihedrals, pos, force, receives, geom, active, tally);
 
         for &i in &self.tethered {
             tether_force[i as usize] = [0.0; 3];

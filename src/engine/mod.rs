@@ -35,7 +35,8 @@ pub mod transitions;
 
 use rayon::prelude::*;
 
-use crate::model::{Model, SwitchTrigger};
+use crate::model::{Model, SensorQuantity, SwitchTrigger};
+use crate::potentials::quantities::Quantity;
 
 pub use error::{EngineError, SetupError};
 pub use forces::Energies;
@@ -235,6 +236,17 @@ impl Simulation {
                 sim.geom.confine(&mut pos[i], &mut vel[i]);
                 pos0[i] = pos[i];
             }
+        }
+        // The reaction on frozen particles costs rows and a loop of their
+        // own: summed only when a `force` sensor reads a particle that is
+        // frozen, or may become so by a transition.
+        let freezes = sim.transitions.freezes();
+        let reads_frozen = model.sensors.iter().any(|s| {
+            matches!(s.quantity, SensorQuantity::Builtin(Quantity::Force))
+                && (freezes || s.of.iter().any(|&i| sim.state.frozen[i as usize]))
+        });
+        if reads_frozen {
+            sim.forces.enable_reaction(&mut sim.topo);
         }
         sim.old.copy_from_slice(&sim.state.pos);
         sim.apply_switches(0)?;

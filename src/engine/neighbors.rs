@@ -3,9 +3,11 @@
 //! The list is a full list (each mobile particle holds all its neighbours),
 //! so that every particle sums its own pair forces in a fixed order: the
 //! result does not depend on the number of threads. Frozen particles have
-//! no row (they need no force) and pairs of two frozen particles never
-//! enter, except for kernels that carry a property frozen particles hold
-//! too (an SPH boundary's density, a wall's temperature).
+//! no row (they need no force to move) and pairs of two frozen particles
+//! never enter, except for kernels that carry a property frozen particles
+//! hold too (an SPH boundary's density, a wall's temperature); and when a
+//! sensor reads a frozen particle's force, it gets a row of its mobile
+//! partners for the central kernels ([`PairTopology::reaction`]).
 //! Each entry carries the bit mask of the pair kernels that apply to it, with
 //! excluded (bonded, 1–3, type-pair) pairs already removed per kernel: the
 //! exclusions cost the build, not the force loops, and every kernel (the
@@ -60,6 +62,12 @@ pub struct PairTopology {
     pub frozen_rows: u16,
     /// Kernels that act between two frozen particles (conduction).
     pub frozen_pairs: u16,
+    /// Kernels for which frozen particles get rows with their mobile
+    /// partners, to sum the reaction on them: the central kernels when a
+    /// sensor reads a frozen particle's force
+    /// ([`super::forces::Forces::enable_reaction`]), else none. Pairs of
+    /// two frozen particles still never enter for them.
+    pub reaction: u16,
     /// Number of kernels (≤ 16).
     pub kernels: usize,
     /// Cutoff of each kernel, m.
@@ -192,8 +200,8 @@ impl NeighborList {
     }
 
     /// Rebuild from positions. A frozen particle gets a row only for the
-    /// kernels in `frozen_rows` (with mobile partners, and frozen ones for
-    /// `frozen_pairs`); otherwise pairs of two frozen particles are skipped.
+    /// kernels in `frozen_rows` and `reaction` (with mobile partners, and
+    /// frozen ones for `frozen_pairs`); otherwise pairs of two frozen particles are skipped.
     /// `kind` is each particle's type, for the kernels that exclude pairs
     /// of types.
     pub fn build(
@@ -252,7 +260,7 @@ impl NeighborList {
                 let i = chunk * CHUNK + k;
                 let before = row.len();
                 let has_row = if frozen[i] {
-                    topo.member_of(i) & topo.frozen_rows != 0
+                    topo.member_of(i) & (topo.frozen_rows | topo.reaction) != 0
                 } else {
                     topo.sides[i] != 0
                 };
@@ -271,7 +279,7 @@ impl NeighborList {
                             }
                             let mut mask = topo.mask(i, ju) & !topo.exclusions(i, j, kind);
                             if frozen[i] {
-                                mask &= topo.frozen_rows;
+                                mask &= topo.frozen_rows | topo.reaction;
                                 if frozen[ju] {
                                     mask &= topo.frozen_pairs;
                                 }

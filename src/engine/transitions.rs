@@ -65,6 +65,11 @@ pub fn follow(on: &mut Vec<u32>, types: Option<&[u32]>, p: u32, from: u32, to: u
 }
 
 impl Transitions {
+    /// Whether some transition may freeze a particle (its type is frozen).
+    pub fn freezes(&self) -> bool {
+        self.rules.iter().any(|r| self.types[r.to as usize].frozen)
+    }
+
     /// Compile the model's transitions.
     pub fn new(model: &Model) -> Transitions {
         // A `fix freeze` written as types freezes the particles that take

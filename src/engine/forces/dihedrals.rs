@@ -36,15 +36,23 @@ pub(super) fn compile(model: &Model) -> Vec<DihedralTerm> {
         .collect()
 }
 
-/// Add the forces (N) of the active dihedrals to the mobile particles
-/// (`frozen` ones receive none); returns their energy, J. With `tally`,
+/// Which particles receive forces: the mobile ones, and the `frozen` ones
+/// too with `reaction` ([`super::Forces::enable_reaction`]).
+#[derive(Clone, Copy)]
+pub(super) struct Receives<'a> {
+    pub frozen: &'a [bool],
+    pub reaction: bool,
+}
+
+/// Add the forces (N) of the active dihedrals to the particles that
+/// receive them; returns their energy, J. With `tally`,
 /// also adds each torsion's energy to its interaction's slot and its
 /// virial Σ_a (x_a − x_i) · f_a (J) to the second.
 pub(super) fn apply(
     terms: &[DihedralTerm],
     pos: &[V3],
     force: &mut [V3],
-    frozen: &[bool],
+    receives: Receives,
     geom: &Geometry,
     active: &[bool],
     mut tally: Option<(&mut [f64], &mut f64)>,
@@ -73,7 +81,7 @@ pub(super) fn apply(
             **virial += dot(b1, forces[1]) + dot(xk, forces[2]) + dot(xl, forces[3]);
         }
         for (p, f) in [i, j, k, l].into_iter().zip(forces) {
-            if !frozen[p] {
+            if receives.reaction || !receives.frozen[p] {
                 let a = &mut force[p];
                 a[0] += f[0];
                 a[1] += f[1];
