@@ -359,18 +359,40 @@ fn run_json_prints_the_summary_it_writes() {
 }
 
 #[test]
-fn bench_away_from_the_repository_says_which_scene_it_needs() {
+fn bench_runs_from_any_folder_on_its_built_in_scenes() {
+    // Away from the repository (current dir /tmp), the built-in sorter
+    // and dam break are timed (its import resolved to the built-in
+    // include), at their smallest: no soft disks, a 200-particle dam
+    // break, one repetition.
     let dir = tmp("bench-away");
     std::fs::create_dir_all(&dir).unwrap();
-    let o = Command::new(env!("CARGO_BIN_EXE_dmp"))
-        .args(["bench", "--sizes", "0", "--sph-sizes", "0"])
-        .current_dir(&dir)
-        .output()
-        .expect("dmp runs");
+    let bench = |args: &[&str]| {
+        Command::new(env!("CARGO_BIN_EXE_dmp"))
+            .args(["bench", "--sizes", "0", "--repeats", "1"])
+            .args(args)
+            .current_dir(&dir)
+            .output()
+            .expect("dmp runs")
+    };
+    let o = bench(&["--sph-sizes", "200"]);
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(
+        out.contains("sorter") && out.contains("SPH dam break 200"),
+        "{out}"
+    );
+    // Another scene is still named by its option; one that cannot be read
+    // is exit 2 and says which.
+    let o = bench(&["--sph-sizes", "0", "--sorter", "no/such.dmp"]);
     assert_eq!(o.status.code(), Some(2), "an unreadable file is exit 2");
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(
-        err.contains("scenes/sorter_case1.dmp") && err.contains("--sorter"),
+        err.contains("no/such.dmp") && err.contains("--sorter"),
         "{err}"
     );
     let _ = std::fs::remove_dir_all(&dir);

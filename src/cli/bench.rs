@@ -2,6 +2,10 @@
 //! soft-disk gases of growing size and on the SPH dam break at two
 //! resolutions, on one thread and on all, as medians of repeated timings
 //! (this machine is shared and noisy).
+//!
+//! The scenes it times are built into the binary (with the files they
+//! import), so `dmp bench` gives the same numbers from any folder;
+//! `--sorter` and `--dam-break` time a scene file instead.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -20,20 +24,44 @@ pub struct BenchArgs {
     /// Timed repetitions per case; the median is reported.
     #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u16).range(1..))]
     repeats: u16,
-    /// The sorter scene to time.
-    #[arg(long, default_value = "scenes/sorter_case1.dmp")]
-    sorter: PathBuf,
+    /// The sorter scene to time [default: the built-in
+    /// scenes/sorter_case1.dmp].
+    #[arg(long)]
+    sorter: Option<PathBuf>,
     /// SPH dam-break sizes (fluid particles); 0 or none skips them.
     #[arg(long, value_delimiter = ',', default_values_t = [10_000usize, 100_000],
           value_parser = super::count(0, crate::limit::MAX_PARTICLES))]
     sph_sizes: Vec<usize>,
-    /// The SPH dam break to time (its `dx` is set for each size).
-    #[arg(long, default_value = "scenes/dam_break.dmp")]
-    dam_break: PathBuf,
+    /// The SPH dam break to time (its `dx` is set for each size) [default:
+    /// the built-in scenes/dam_break.dmp].
+    #[arg(long)]
+    dam_break: Option<PathBuf>,
     /// Write the results as JSON here too.
     #[arg(long)]
     json: Option<PathBuf>,
 }
+
+/// The shipped scenes `dmp bench` times by default, and the files they
+/// import, by their paths in the repository: built in, so that the bench
+/// runs the same scenes from any folder.
+const BUILT_IN: [(&str, &str); 3] = [
+    (
+        "scenes/sorter_case1.dmp",
+        include_str!("../../scenes/sorter_case1.dmp"),
+    ),
+    (
+        "scenes/include/sorter_device.dmp",
+        include_str!("../../scenes/include/sorter_device.dmp"),
+    ),
+    (
+        "scenes/dam_break.dmp",
+        include_str!("../../scenes/dam_break.dmp"),
+    ),
+];
+
+/// The default sorter and dam break, (path, text) of [`BUILT_IN`].
+const SORTER: (&str, &str) = BUILT_IN[0];
+const DAM_BREAK: (&str, &str) = BUILT_IN[2];
 
 /// A soft-disk gas of about `n` particles on a square lattice in a periodic
 /// box, with random velocities.
@@ -71,8 +99,8 @@ fn build(text: &str) -> Result<Model, String> {
 
 /// The dam break with about `n` fluid particles: the column is a × 2a, so
 /// n = 2 (a/dx)².
-fn dam_break(path: &std::path::Path, n: usize) -> Result<Model, (u8, String)> {
-    let mut src = load(path, "--dam-break")?;
+fn dam_break(path: Option<&std::path::Path>, n: usize) -> Result<Model, (u8, String)> {
+    let mut src = load(path, DAM_BREAK, "--dam-break")?;
     let per_side = (n as f64 / 2.0).sqrt().round().max(1.0);
     src.set_overrides(&[("dx".into(), format!("a / {per_side}"))])
         .map_err(|d| (1, src.sources.render(&d, false)))?;
@@ -80,15 +108,24 @@ fn dam_break(path: &std::path::Path, n: usize) -> Result<Model, (u8, String)> {
         .map_err(|d| (1, src.sources.render(&d, false)))
 }
 
-/// A scene the bench times, or why not: exit 2 and where to run from for a
-/// file that cannot be read, 1 for a scene with errors.
-fn load(path: &std::path::Path, option: &str) -> Result<model::SceneSource, (u8, String)> {
+/// A scene the bench times: the file `path`, or without one the built-in
+/// scene `builtin`; or why not: exit 2 for a file that cannot be read, 1
+/// for a scene with errors.
+fn load(
+    path: Option<&std::path::Path>,
+    (builtin, text): (&str, &str),
+    option: &str,
+) -> Result<model::SceneSource, (u8, String)> {
+    let Some(path) = path else {
+        return model::load_builtin(builtin, text, &BUILT_IN)
+            .map_err(|e| (1, e.0.sources.render(&e.1, false)));
+    };
     match model::load(path) {
         Ok(s) => Ok(s),
         Err(model::LoadError::Io(p, e)) => Err((
             2,
             format!(
-                "error: cannot read {}: {e}\n  help: `dmp bench` times the shipped scenes, by default from the repository's folder: run it there, or name the scene with `{option} FILE`",
+                "error: cannot read {}: {e}\n  help: `{option} FILE` names a scene file; without it `dmp bench` times its built-in copy of {builtin}",
                 p.display()
             ),
         )),
@@ -194,7 +231,7 @@ pub fn run(a: BenchArgs) -> ExitCode {
     }
     let mut cases = Vec::new();
     let mut models = Vec::new();
-    let sorter = load(&a.sorter, "--sorter").and_then(|s| {
+    let sorter = load(a.sorter.as_deref(), SORTER, "--sorter").and_then(|s| {
         s.build(&Realization::default())
             .map_err(|d| (1, s.sources.render(&d, false)))
     });
@@ -215,7 +252,7 @@ pub fn run(a: BenchArgs) -> ExitCode {
         }
     }
     for &n in a.sph_sizes.iter().filter(|&&n| n > 0) {
-        match dam_break(&a.dam_break, n) {
+        match dam_break(a.dam_break.as_deref(), n) {
             Ok(m) => models.push((format!("SPH dam break {n}"), m)),
             Err((code, why)) => {
                 eprintln!("{why}");
@@ -277,4 +314,42 @@ pub fn run(a: BenchArgs) -> ExitCode {
         }
     }
     ExitCode::SUCCESS
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The built-in scenes are the shipped files byte for byte (the same
+    /// hash, so the same models and numbers as from the repository, where
+    /// the tests run).
+    #[test]
+    fn built_in_scenes_are_the_shipped_files() {
+        for (path, text) in [SORTER, DAM_BREAK] {
+            let built_in = model::load_builtin(path, text, &BUILT_IN)
+                .unwrap_or_else(|e| panic!("{}", e.0.sources.render(&e.1, false)));
+            let shipped =
+                model::load(std::path::Path::new(path)).unwrap_or_else(|e| panic!("{path}: {e:?}"));
+            assert_eq!(built_in.hash(), shipped.hash(), "{path}");
+            let build = |s: &model::SceneSource| {
+                s.build(&Realization::default())
+                    .map(|m| m.particles.len())
+                    .unwrap_or_else(|d| panic!("{}", s.sources.render(&d, false)))
+            };
+            assert_eq!(build(&built_in), build(&shipped), "{path}");
+        }
+    }
+
+    /// A built-in scene's import of a file that is not built in is an
+    /// error at the import, whatever is on disk.
+    #[test]
+    fn a_built_in_scene_imports_only_built_in_files() {
+        let text = "import \"include/sorter_device.dmp\"\nimport \"soft_disks.dmp\"\n";
+        let Err(e) = model::load_builtin("scenes/x.dmp", text, &BUILT_IN) else {
+            panic!("scenes/soft_disks.dmp is not built in");
+        };
+        assert_eq!(e.1.len(), 1);
+        let shown = e.0.sources.render(&e.1, false);
+        assert!(shown.contains("not a file built into dmp"), "{shown}");
+    }
 }

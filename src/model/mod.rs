@@ -130,8 +130,68 @@ pub fn load_str(
     }
 }
 
+/// A scene whose files are built into the binary (`include_str!`), as
+/// `dmp bench` carries the scenes it times: `path` is the top file's path
+/// as in the repository (`scenes/sorter_case1.dmp`), and `files` every
+/// file it may import, by the same kind of path. An import resolves as on
+/// disk (against the folder of the file that imports it) but to the text
+/// in `files`, never to a file of the working directory, so the scene is
+/// the same text wherever the command runs; an import not in `files` is
+/// `dmp::import::missing`.
+pub fn load_builtin(
+    path: &str,
+    text: &str,
+    files: &[(&str, &str)],
+) -> Result<SceneSource, Box<(SceneSource, Vec<Diagnostic>)>> {
+    let mut src = SceneSource {
+        sources: Sources::new(),
+        files: vec![],
+        order: vec![],
+        overrides: vec![],
+    };
+    let id = src.sources.add(PathBuf::from(path), path.to_string(), text);
+    src.files.push(None);
+    let mut errors = Vec::new();
+    src.read_from(id, &mut vec![id], &mut errors, Some(files));
+    if errors.is_empty() {
+        Ok(src)
+    } else {
+        Err(Box::new((src, errors)))
+    }
+}
+
+/// A relative path with its `.` and `dir/..` steps taken out
+/// (`scenes/./include/../x.dmp` is `scenes/x.dmp`), to compare the paths of
+/// built-in files, which have no file system to canonicalize them.
+fn normalize(path: &Path) -> PathBuf {
+    use std::path::Component;
+    let mut out = PathBuf::new();
+    for c in path.components() {
+        match c {
+            Component::CurDir => {}
+            Component::ParentDir if out.file_name().is_some() => {
+                out.pop();
+            }
+            c => out.push(c),
+        }
+    }
+    out
+}
+
 impl SceneSource {
     fn read(&mut self, id: FileId, stack: &mut Vec<FileId>, errors: &mut Vec<Diagnostic>) {
+        self.read_from(id, stack, errors, None);
+    }
+
+    /// Read file `id`'s imports, recursively: from disk, or with `builtin`
+    /// from those texts alone ([`load_builtin`]).
+    fn read_from(
+        &mut self,
+        id: FileId,
+        stack: &mut Vec<FileId>,
+        errors: &mut Vec<Diagnostic>,
+        builtin: Option<&[(&str, &str)]>,
+    ) {
         let text = self.sources.get(id).text.clone();
         let file = match syntax::parse(&text, id) {
             Ok(f) => f,
@@ -152,7 +212,13 @@ impl SceneSource {
                 continue;
             };
             let target = dir.join(&imp.path);
-            let canonical = target.canonicalize().unwrap_or_else(|_| target.clone());
+            // A built-in file is known by its path alone: a file of the same
+            // path on disk must not stand in for it.
+            let canonical = if builtin.is_some() {
+                normalize(&target)
+            } else {
+                target.canonicalize().unwrap_or_else(|_| target.clone())
+            };
             if let Some(existing) = self.sources.find(&canonical) {
                 if stack.contains(&existing) {
                     let chain: Vec<String> = stack
@@ -165,7 +231,15 @@ impl SceneSource {
                 // Already read: its items are taken once.
                 continue;
             }
-            let text = match read_source(&target) {
+            let read = match builtin {
+                Some(files) => files
+                    .iter()
+                    .find(|(p, _)| normalize(Path::new(p)) == canonical)
+                    .map(|(_, t)| t.to_string())
+                    .ok_or_else(|| std::io::Error::other("it is not a file built into dmp")),
+                None => read_source(&target),
+            };
+            let text = match read {
                 Ok(t) => t,
                 Err(e) => {
                     let why = match e.kind() {
@@ -187,7 +261,7 @@ impl SceneSource {
             let child = self.sources.add(canonical, shown, text);
             self.files.push(None);
             stack.push(child);
-            self.read(child, stack, errors);
+            self.read_from(child, stack, errors, builtin);
             stack.pop();
         }
         self.files[id.0 as usize] = Some(file);
