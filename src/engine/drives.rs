@@ -49,6 +49,14 @@ struct Compiled {
     now: [f64; 3],
 }
 
+/// What a checkpoint keeps of the drives, per drive: the value last
+/// written and the smoothed one, as bit patterns (NaN before the first).
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+pub struct Saved {
+    last: Vec<[u64; 3]>,
+    now: Vec<[u64; 3]>,
+}
+
 /// The scene's drives.
 #[derive(Debug, Clone, Default)]
 pub struct Drives {
@@ -81,6 +89,43 @@ impl Drives {
     /// Whether there are none.
     pub fn is_empty(&self) -> bool {
         self.list.is_empty()
+    }
+
+    /// What a checkpoint keeps: each drive's value last written and, under
+    /// `smooth`, where its parameter is (NaN before the first).
+    pub fn save(&self) -> Saved {
+        Saved {
+            last: self.list.iter().map(|d| d.last.map(f64::to_bits)).collect(),
+            now: self.list.iter().map(|d| d.now.map(f64::to_bits)).collect(),
+        }
+    }
+
+    /// Put back saved values and write each into its terms again, so that
+    /// the forces are those the drives had set at the snapshot's step.
+    pub fn restore(
+        &mut self,
+        s: Saved,
+        step: u64,
+        forces: &mut Forces,
+    ) -> Result<(), super::checkpoint::CheckpointError> {
+        for l in [s.last.len(), s.now.len()] {
+            if l != self.list.len() {
+                return Err(super::checkpoint::CheckpointError::Shape {
+                    what: "drives",
+                    saved: l,
+                    now: self.list.len(),
+                });
+            }
+        }
+        for ((d, last), now) in self.list.iter_mut().zip(s.last).zip(s.now) {
+            d.now = now.map(f64::from_bits);
+            let last = last.map(f64::from_bits);
+            if last.iter().all(|v| v.is_nan()) {
+                continue;
+            }
+            write(d, last, self.cutoff, step, forces)?;
+        }
+        Ok(())
     }
 
     /// Write every drive's value at `time` (s) into its terms.
@@ -149,58 +194,7 @@ impl Drives {
                     });
                 }
             }
-            d.last = x;
-            for s in &mut d.slots {
-                s.values.set(d.param, x);
-                let refused = |why: String| EngineError::DriveRange {
-                    step,
-                    drive: d.text.clone(),
-                    key: d.key.clone(),
-                    value: x[0],
-                    must: format!("accepted by the potential ({why})"),
-                };
-                match s.term {
-                    Term::Pair(k) => {
-                        let PairStyle::Central(p) = forces.pairs[k].style else {
-                            continue;
-                        };
-                        let p = (p.entry().build)(&s.values).map_err(refused)?;
-                        if p.cutoff() > self.cutoff {
-                            return Err(EngineError::DriveRange {
-                                step,
-                                drive: d.text.clone(),
-                                key: d.key.clone(),
-                                value: x[0],
-                                must: format!(
-                                    "such that the cutoff stays within the {:e} m the neighbour list was built for",
-                                    self.cutoff
-                                ),
-                            });
-                        }
-                        forces.pairs[k].style = PairStyle::Central(p);
-                    }
-                    Term::Bond(k) => {
-                        let b = &mut forces.bonds[k];
-                        b.potential = (b.potential.entry().build)(&s.values).map_err(refused)?;
-                    }
-                    Term::Angle(k) => {
-                        let a = &mut forces.angles[k];
-                        a.potential = (a.potential.entry().build)(&s.values).map_err(refused)?;
-                    }
-                    Term::Dihedral(k) => {
-                        let a = &mut forces.dihedrals[k];
-                        a.potential = (a.potential.entry().build)(&s.values).map_err(refused)?;
-                    }
-                    Term::Fix(k) => {
-                        let f = &mut forces.fixes[k];
-                        let n = f.on.len();
-                        if let crate::model::FixStyle::Body(body) = &mut f.style {
-                            s.values.set_members(n);
-                            *body = (body.entry().build)(&s.values).map_err(refused)?;
-                        }
-                    }
-                }
-            }
+            write(d, x, self.cutoff, step, forces)?;
         }
         Ok(())
     }
@@ -321,4 +315,69 @@ fn compile(
         slots,
         last: [f64::NAN; 3],
     })
+}
+
+/// Write `x` into every term of drive `d` (rebuilding their potentials
+/// through their registry entries); a driven pair potential may not reach
+/// beyond `cutoff`, the neighbour list's reach, m.
+fn write(
+    d: &mut Compiled,
+    x: [f64; 3],
+    cutoff: f64,
+    step: u64,
+    forces: &mut Forces,
+) -> Result<(), EngineError> {
+    d.last = x;
+    for s in &mut d.slots {
+        s.values.set(d.param, x);
+        let refused = |why: String| EngineError::DriveRange {
+            step,
+            drive: d.text.clone(),
+            key: d.key.clone(),
+            value: x[0],
+            must: format!("accepted by the potential ({why})"),
+        };
+        match s.term {
+            Term::Pair(k) => {
+                let PairStyle::Central(p) = forces.pairs[k].style else {
+                    continue;
+                };
+                let p = (p.entry().build)(&s.values).map_err(refused)?;
+                if p.cutoff() > cutoff {
+                    return Err(EngineError::DriveRange {
+                            step,
+                            drive: d.text.clone(),
+                            key: d.key.clone(),
+                            value: x[0],
+                            must: format!(
+                                "such that the cutoff stays within the {:e} m the neighbour list was built for",
+                                cutoff
+                            ),
+                        });
+                }
+                forces.pairs[k].style = PairStyle::Central(p);
+            }
+            Term::Bond(k) => {
+                let b = &mut forces.bonds[k];
+                b.potential = (b.potential.entry().build)(&s.values).map_err(refused)?;
+            }
+            Term::Angle(k) => {
+                let a = &mut forces.angles[k];
+                a.potential = (a.potential.entry().build)(&s.values).map_err(refused)?;
+            }
+            Term::Dihedral(k) => {
+                let a = &mut forces.dihedrals[k];
+                a.potential = (a.potential.entry().build)(&s.values).map_err(refused)?;
+            }
+            Term::Fix(k) => {
+                let f = &mut forces.fixes[k];
+                let n = f.on.len();
+                if let crate::model::FixStyle::Body(body) = &mut f.style {
+                    s.values.set_members(n);
+                    *body = (body.entry().build)(&s.values).map_err(refused)?;
+                }
+            }
+        }
+    }
+    Ok(())
 }

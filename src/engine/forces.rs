@@ -74,7 +74,7 @@ pub struct FixTerm {
 }
 
 /// Potential energies by kind, J.
-#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Energies {
     /// Kinetic energy of the mobile particles.
     pub kinetic: f64,

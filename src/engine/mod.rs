@@ -12,6 +12,7 @@
 //! neighbour list, every other sum runs in a fixed order, and parallel work
 //! is split in fixed chunks.
 
+pub mod checkpoint;
 mod constraints;
 pub mod drives;
 pub mod error;
@@ -55,7 +56,7 @@ use state::State;
 use transitions::Transitions;
 
 /// Counters a run reports.
-#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Stats {
     /// Neighbour-list builds.
     pub neighbor_builds: u64,

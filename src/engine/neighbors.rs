@@ -24,7 +24,7 @@ use super::geometry::Geometry;
 use crate::potentials::vector::V3;
 
 /// One neighbour of a particle.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct Neighbor {
     /// The other particle.
     pub j: u32,
@@ -334,5 +334,43 @@ impl NeighborList {
     #[inline]
     pub fn row(&self, i: usize) -> &[Neighbor] {
         &self.entries[self.start[i]..self.start[i + 1]]
+    }
+}
+
+/// What a checkpoint keeps of the list: the list itself and the positions
+/// it was built at, so that a restarted run rebuilds it at the same steps
+/// as an uninterrupted one and sums the pair forces in the same order.
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+pub struct Saved {
+    start: Vec<usize>,
+    entries: Vec<Neighbor>,
+    reference: Vec<V3>,
+    builds: u64,
+}
+
+impl Saved {
+    /// Particles the list has rows for.
+    pub fn rows(&self) -> usize {
+        self.reference.len()
+    }
+}
+
+impl NeighborList {
+    /// The list and its reference positions.
+    pub fn save(&self) -> Saved {
+        Saved {
+            start: self.start.clone(),
+            entries: self.entries.clone(),
+            reference: self.reference.clone(),
+            builds: self.builds,
+        }
+    }
+
+    /// Put back a saved list (of as many particles, checked by the caller).
+    pub fn restore(&mut self, s: Saved) {
+        self.start = s.start;
+        self.entries = s.entries;
+        self.reference = s.reference;
+        self.builds = s.builds;
     }
 }

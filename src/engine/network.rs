@@ -168,6 +168,39 @@ impl Acting {
     }
 }
 
+/// What a checkpoint keeps of a wired network: its activations at its last
+/// fire and the fire before (recurrent layers read them), its fires and the
+/// switches held, and of a policy acting through it what it drew and did.
+/// Floats as bit patterns.
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+pub struct Saved {
+    #[serde(with = "super::checkpoint::bits::columns")]
+    activations: Vec<Vec<f64>>,
+    #[serde(with = "super::checkpoint::bits::columns")]
+    previous: Vec<Vec<f64>>,
+    fired_at: Option<u64>,
+    fires: u64,
+    fired_switches: Vec<usize>,
+    held: Vec<usize>,
+    acting: Option<ActingSaved>,
+}
+
+/// The state of an acting policy between two steps.
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+struct ActingSaved {
+    /// Words of the episode's random stream used so far (the stream itself
+    /// is made again from the seed when the policy is attached).
+    word_pos: u128,
+    #[serde(with = "super::checkpoint::bits")]
+    memory: Vec<f64>,
+    episode: Episode,
+    #[serde(with = "super::checkpoint::bits")]
+    action: Vec<f64>,
+    score_value: u64,
+    #[serde(with = "super::checkpoint::bits")]
+    track: Vec<f64>,
+}
+
 /// A trained network (`neural::Trained`) of a scene's `network`, wired into a
 /// run: its input sensor and the switches its outputs drive.
 #[derive(Debug, Clone)]
@@ -212,6 +245,63 @@ pub struct WiredNetwork {
 }
 
 impl WiredNetwork {
+    /// Its state between two steps, for a checkpoint.
+    pub fn save(&self) -> Saved {
+        Saved {
+            activations: self.activations.clone(),
+            previous: self.previous.clone(),
+            fired_at: self.fired_at,
+            fires: self.fires,
+            fired_switches: self.fired_switches.clone(),
+            held: self.held.clone(),
+            acting: self.acting.as_ref().map(|a| ActingSaved {
+                word_pos: a.rng.get_word_pos(),
+                memory: a.memory.clone(),
+                episode: a.episode.clone(),
+                action: a.action.clone(),
+                score_value: a.score_value.to_bits(),
+                track: a.track.clone(),
+            }),
+        }
+    }
+
+    /// Put back a saved state (of the same network, acting as it did).
+    pub fn restore(&mut self, s: Saved) -> Result<(), super::checkpoint::CheckpointError> {
+        let shape = |saved: usize, now: usize| super::checkpoint::CheckpointError::Shape {
+            what: "acting policies on a network",
+            saved,
+            now,
+        };
+        if s.acting.is_some() != self.acting.is_some() {
+            return Err(shape(
+                usize::from(s.acting.is_some()),
+                usize::from(self.acting.is_some()),
+            ));
+        }
+        if s.held.iter().any(|&k| k >= self.switches.len()) {
+            return Err(super::checkpoint::CheckpointError::Shape {
+                what: "switches on a network (at least)",
+                saved: s.held.iter().max().map_or(0, |&k| k + 1),
+                now: self.switches.len(),
+            });
+        }
+        self.activations = s.activations;
+        self.previous = s.previous;
+        self.fired_at = s.fired_at;
+        self.fires = s.fires;
+        self.fired_switches = s.fired_switches;
+        self.held = s.held;
+        if let (Some(a), Some(saved)) = (self.acting.as_mut(), s.acting) {
+            a.rng.set_word_pos(saved.word_pos);
+            a.memory = saved.memory;
+            a.episode = saved.episode;
+            a.action = saved.action;
+            a.score_value = f64::from_bits(saved.score_value);
+            a.track = saved.track;
+        }
+        Ok(())
+    }
+
     /// Bind a trained network to the model's network of the same name (or
     /// to the first copy of an `each` network of that name).
     pub fn new(model: &Model, trained: Trained) -> Result<WiredNetwork, EngineError> {

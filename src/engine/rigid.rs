@@ -81,6 +81,15 @@ enum Shape {
     Wide,
 }
 
+/// What a checkpoint keeps of the rigid bonds' solver: its warm start
+/// (multipliers are finite; a SHAKE that does not converge ends the run).
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+pub struct Saved {
+    warm: Vec<f64>,
+    prev: [Vec<f64>; 2],
+    history: usize,
+}
+
 /// The rigid bonds of a run, with the structure and scratch of the solver.
 #[derive(Debug, Clone, Default)]
 pub struct RigidBonds {
@@ -247,6 +256,37 @@ impl RigidBonds {
     /// Whether there are any.
     pub fn is_empty(&self) -> bool {
         self.rods.is_empty()
+    }
+
+    /// The SHAKE warm start, for a checkpoint: the multipliers of the
+    /// last three steps and how many of them count.
+    pub fn save(&self) -> Saved {
+        Saved {
+            warm: self.warm.clone(),
+            prev: self.prev.clone(),
+            history: self.history,
+        }
+    }
+
+    /// Put back a saved warm start. The factor is not saved: the next
+    /// SHAKE builds it from its old positions, which is what the cached
+    /// one would have been.
+    pub fn restore(&mut self, s: Saved) -> Result<(), super::checkpoint::CheckpointError> {
+        let m = self.rods.len();
+        for l in [s.warm.len(), s.prev[0].len(), s.prev[1].len()] {
+            if l != m {
+                return Err(super::checkpoint::CheckpointError::Shape {
+                    what: "rigid bonds",
+                    saved: l,
+                    now: m,
+                });
+            }
+        }
+        self.warm = s.warm;
+        self.prev = s.prev;
+        self.history = s.history;
+        self.cached = false;
+        Ok(())
     }
 
     /// Forget the cached factorisation (the set of acting rods changed).

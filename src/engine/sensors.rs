@@ -62,6 +62,21 @@ impl Signal {
     }
 }
 
+/// What a checkpoint keeps of a recorder: the frames so far and, for
+/// `sample mean`, the running sum of the frame being made, as bit
+/// patterns (a field may read NaN).
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+pub struct Saved {
+    channels: usize,
+    #[serde(with = "super::checkpoint::bits")]
+    times: Vec<f64>,
+    #[serde(with = "super::checkpoint::bits")]
+    values: Vec<f64>,
+    #[serde(with = "super::checkpoint::bits")]
+    acc: Vec<f64>,
+    count: u64,
+}
+
 /// A sensor and its recording.
 #[derive(Debug, Clone)]
 pub struct Recorder {
@@ -92,6 +107,38 @@ pub struct Recorder {
 }
 
 impl Recorder {
+    /// The recording so far, for a checkpoint.
+    pub fn save(&self) -> Saved {
+        Saved {
+            channels: self.signal.channels.len(),
+            times: self.signal.times.clone(),
+            values: self.signal.values.clone(),
+            acc: self.acc.clone(),
+            count: self.count,
+        }
+    }
+
+    /// Put back a saved recording (of a sensor with as many channels).
+    pub fn restore(&mut self, s: Saved) -> Result<(), super::checkpoint::CheckpointError> {
+        let now = self.signal.channels.len();
+        if s.channels != now || s.acc.len() != self.acc.len() {
+            return Err(super::checkpoint::CheckpointError::Shape {
+                what: "channels in a sensor",
+                saved: s.channels,
+                now,
+            });
+        }
+        // Appended to in place: the buffers keep the capacity sized for the
+        // whole run, so the time loop still does not allocate.
+        self.signal.times.clear();
+        self.signal.times.extend_from_slice(&s.times);
+        self.signal.values.clear();
+        self.signal.values.extend_from_slice(&s.values);
+        self.acc.copy_from_slice(&s.acc);
+        self.count = s.count;
+        Ok(())
+    }
+
     /// A recorder for a sensor of a run of `steps` steps of `dt`. It
     /// reserves room for the frames the run can record, up to
     /// [`SENSOR_RESERVE_VALUES`] values, so that recording allocates nothing

@@ -6,8 +6,9 @@ use crate::potentials::quantities::Particles;
 use crate::potentials::vector::V3;
 
 /// Per-particle arrays. Index `i` is the same particle everywhere and the
-/// same as in the model.
-#[derive(Debug, Clone)]
+/// same as in the model. Saved whole in a checkpoint (the property
+/// columns as bit patterns: NaN marks a value not set).
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct State {
     /// Positions, m.
     pub pos: Vec<V3>,
@@ -38,9 +39,11 @@ pub struct State {
     /// Type index into the model's types.
     pub kind: Vec<u32>,
     /// Extra per-particle properties, one column each (model order).
+    #[serde(with = "super::checkpoint::bits::columns")]
     pub props: Vec<Vec<f64>>,
     /// Rate of change of each property, SI per second, accumulated by the
     /// kernels that make it evolve; empty for a column nothing changes.
+    #[serde(with = "super::checkpoint::bits::columns")]
     pub rates: Vec<Vec<f64>>,
     /// Indices of the particles that move, ascending.
     pub mobile: Vec<u32>,

@@ -7,12 +7,20 @@ use super::network::WiredNetwork;
 use super::sensors::Recorder;
 
 /// Why a run ended before its last step.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Stopped {
     /// The condition, as written.
     pub text: String,
     /// The step at which it had held long enough.
     pub step: u64,
+}
+
+/// What a checkpoint keeps of the stop conditions: how long each has held,
+/// and whether one ended the run.
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+pub struct Saved {
+    held: Vec<u64>,
+    stopped: Option<Stopped>,
 }
 
 /// The scene's stop conditions and how long each has held.
@@ -27,6 +35,28 @@ pub struct Stops {
 }
 
 impl Stops {
+    /// The counters, for a checkpoint.
+    pub fn save(&self) -> Saved {
+        Saved {
+            held: self.held.clone(),
+            stopped: self.stopped.clone(),
+        }
+    }
+
+    /// Put back saved counters.
+    pub fn restore(&mut self, s: Saved) -> Result<(), super::checkpoint::CheckpointError> {
+        if s.held.len() != self.held.len() {
+            return Err(super::checkpoint::CheckpointError::Shape {
+                what: "stop conditions",
+                saved: s.held.len(),
+                now: self.held.len(),
+            });
+        }
+        self.held = s.held;
+        self.stopped = s.stopped;
+        Ok(())
+    }
+
     /// The model's conditions.
     pub fn new(model: &Model) -> Stops {
         let depth = model
