@@ -41,6 +41,11 @@ impl AtomicFile {
         &self.target
     }
 
+    /// The temporary file it is written to until committed.
+    pub fn temp(&self) -> &Path {
+        &self.temp
+    }
+
     /// The writer.
     pub fn writer(&mut self) -> &mut BufWriter<File> {
         self.writer.as_mut().expect("present until commit")

@@ -52,6 +52,12 @@ pub struct Dump {
 }
 
 impl Dump {
+    /// Continue a file that already has its first frame (a run restarted
+    /// from a checkpoint): the units line is not written again.
+    pub fn continued(&mut self) {
+        self.started = true;
+    }
+
     /// The writer for runs of `model`.
     pub fn new(model: &Model) -> Dump {
         let scene = &model.scene;

@@ -12,8 +12,9 @@
 use crate::model::{Boundary, Scene};
 use crate::potentials::vector::V3;
 
-/// Image flags of every particle, and the positions of the last step.
-#[derive(Debug, Clone)]
+/// Image flags of every particle, and the positions of the last step
+/// (saved whole in a checkpoint: a restarted trajectory counts on).
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct Images {
     /// Box length of each periodic axis, m; 0 for an axis that does not wrap.
     period: [f64; 3],

@@ -10,7 +10,7 @@
 //! temporary name and renamed; the `.pvd` at the end lists the frames
 //! written. Frames reuse their buffers.
 
-use std::io;
+use std::io::{self, Read, Write};
 use std::path::{Path, PathBuf};
 
 use crate::engine::state::State;
@@ -28,6 +28,9 @@ pub struct Trajectory {
     dump: Option<(Dump, AtomicFile)>,
     vtu: Option<VtuSeries>,
     images: Images,
+    /// Temporary files a killed run left, read by [`Trajectory::resume`]:
+    /// removed once this trajectory's files are in place.
+    stale: Vec<PathBuf>,
 }
 
 struct VtuSeries {
@@ -46,6 +49,27 @@ struct VtuSeries {
     buf: Vec<u8>,
     /// Its path.
     path: PathBuf,
+}
+
+/// Where a trajectory was at a checkpoint, to continue it seamlessly: the
+/// bytes of each streamed file written so far (and the temporary file
+/// holding them, in case the run was killed before it could rename it),
+/// the `.vtu` frames written, and the image flags.
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+pub struct TrajectoryMark {
+    xyz: Option<Streamed>,
+    dump: Option<Streamed>,
+    vtu: Option<Vec<(f64, String)>>,
+    images: Images,
+}
+
+/// A streamed file's length at a checkpoint.
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+struct Streamed {
+    /// Bytes written, flushed to the file.
+    bytes: u64,
+    /// The temporary file they are in.
+    temp: PathBuf,
 }
 
 /// The file names, relative to the output folder.
@@ -99,6 +123,7 @@ impl Trajectory {
             dump,
             vtu,
             images: Images::new(&model.scene, &state.pos),
+            stale: Vec::new(),
         })
     }
 
@@ -130,6 +155,102 @@ impl Trajectory {
         Ok(())
     }
 
+    /// Where the trajectory is now, for a checkpoint: the streamed files
+    /// are flushed so that the bytes counted are in them.
+    pub fn mark(&mut self) -> io::Result<TrajectoryMark> {
+        let streamed = |f: &mut AtomicFile| -> io::Result<Streamed> {
+            let w = f.writer();
+            w.flush()?;
+            let bytes = w.get_ref().metadata()?.len();
+            Ok(Streamed {
+                bytes,
+                temp: f.temp().to_path_buf(),
+            })
+        };
+        let at = |f: &AtomicFile, e: io::Error| atomic::at(f.target(), e);
+        Ok(TrajectoryMark {
+            xyz: match &mut self.xyz {
+                Some((_, f)) => Some(streamed(f).map_err(|e| at(f, e))?),
+                None => None,
+            },
+            dump: match &mut self.dump {
+                Some((_, f)) => Some(streamed(f).map_err(|e| at(f, e))?),
+                None => None,
+            },
+            vtu: self.vtu.as_ref().map(|v| v.frames.clone()),
+            images: self.images.clone(),
+        })
+    }
+
+    /// Continue the trajectory a checkpoint marked: each streamed file
+    /// starts with the bytes it had then, read from the file in place (the
+    /// run that wrote the checkpoint went on and renamed it) or, if that is
+    /// shorter, from the temporary file it left (it was killed).
+    pub fn resume(&mut self, m: &TrajectoryMark) -> io::Result<()> {
+        fn copy(
+            f: &mut AtomicFile,
+            s: Option<&Streamed>,
+            stale: &mut Vec<PathBuf>,
+        ) -> io::Result<u64> {
+            let missing = |why: String| io::Error::new(io::ErrorKind::InvalidData, why);
+            let Some(s) = s else {
+                return Err(missing(format!(
+                    "{}: the checkpoint was written by a run without this file",
+                    f.target().display()
+                )));
+            };
+            let long_enough = |p: &Path| std::fs::metadata(p).is_ok_and(|m| m.len() >= s.bytes);
+            let source = if long_enough(f.target()) {
+                f.target().to_path_buf()
+            } else if long_enough(&s.temp) {
+                stale.push(s.temp.clone());
+                s.temp.clone()
+            } else {
+                return Err(missing(format!(
+                    "{}: neither it nor {} holds the {} bytes written before the checkpoint",
+                    f.target().display(),
+                    s.temp.display(),
+                    s.bytes
+                )));
+            };
+            let file = std::fs::File::open(&source).map_err(|e| atomic::at(&source, e))?;
+            let copied = io::copy(&mut file.take(s.bytes), f.writer())
+                .map_err(|e| atomic::at(&source, e))?;
+            if copied != s.bytes {
+                return Err(missing(format!(
+                    "{}: {copied} bytes read of {}",
+                    source.display(),
+                    s.bytes
+                )));
+            }
+            Ok(copied)
+        }
+        if let Some((_, f)) = &mut self.xyz {
+            copy(f, m.xyz.as_ref(), &mut self.stale)?;
+        }
+        if let Some((w, f)) = &mut self.dump {
+            if copy(f, m.dump.as_ref(), &mut self.stale)? > 0 {
+                w.continued();
+            }
+        }
+        if let Some(v) = &mut self.vtu {
+            match &m.vtu {
+                Some(frames) => v.frames.clone_from(frames),
+                None => {
+                    return Err(io::Error::new(
+                        io::ErrorKind::InvalidData,
+                        format!(
+                            "{}: the checkpoint was written by a run without VTK frames",
+                            v.pvd.display()
+                        ),
+                    ))
+                }
+            }
+        }
+        self.images = m.images.clone();
+        Ok(())
+    }
+
     /// Put every file in place: the streamed ones renamed, the collection
     /// written.
     pub fn finish(self) -> io::Result<()> {
@@ -144,6 +265,11 @@ impl Trajectory {
         if let Some(v) = self.vtu {
             let done = atomic::write(&v.pvd, &vtu::collection(&v.frames));
             first = first.and(done);
+        }
+        if first.is_ok() {
+            for p in &self.stale {
+                let _ = std::fs::remove_file(p);
+            }
         }
         first
     }
