@@ -6,6 +6,7 @@ mod check;
 mod ensemble;
 mod export;
 mod import;
+mod interval;
 mod learn;
 mod man;
 mod run;

@@ -56,6 +56,16 @@ pub struct RunArgs {
     /// (`trained "…"`): the switches that wait for one do not fire.
     #[arg(long, conflicts_with = "network")]
     untrained: bool,
+    /// Write a checkpoint, `OUT/checkpoint.json`, every TIME of simulated
+    /// time (with its unit: `--checkpoint-every 1ms`; rounded to whole
+    /// steps), from which `--restart` continues the run.
+    #[arg(long, value_name = "TIME")]
+    checkpoint_every: Option<String>,
+    /// Continue the run a checkpoint holds (the same scene, `--set`,
+    /// `--seed`, `--run-index`, `--population` and networks), bit for bit as
+    /// if it had not stopped; give `--steps` as the first run did.
+    #[arg(long, value_name = "FILE")]
+    restart: Option<PathBuf>,
     /// Print the run's summary (what `OUT/summary.json` holds) as JSON on
     /// standard output instead of the lines for people.
     #[arg(long)]
@@ -264,6 +274,32 @@ pub fn run(a: RunArgs) -> ExitCode {
         }
     }
     let seed = a.seed.unwrap_or(model.scene.seed);
+    let provenance = crate::provenance::Provenance::of(&src, seed);
+    let checkpoint_every = match &a.checkpoint_every {
+        Some(t) => match super::interval::steps_of(t, model.scene.timestep) {
+            Ok(n) => Some(n),
+            Err(e) => {
+                eprintln!("error: --checkpoint-every {e}");
+                return ExitCode::from(2);
+            }
+        },
+        None => None,
+    };
+    // A checkpoint of another run is refused before anything is written.
+    let restart = match &a.restart {
+        Some(p) => match runner::Checkpoint::read(p).and_then(|c| {
+            c.check(p, &provenance, &model)?;
+            Ok(c)
+        }) {
+            Ok(c) => Some(Box::new(c)),
+            Err(e) => {
+                eprintln!("error: {e}");
+                eprintln!("  help: restart with the scene, --set, --seed, --run-index and --population of the run that wrote it");
+                return ExitCode::from(2);
+            }
+        },
+        None => None,
+    };
     let opts = RunOptions {
         out: out.clone(),
         steps: a.steps,
@@ -299,7 +335,9 @@ pub fn run(a: RunArgs) -> ExitCode {
                 v
             }),
         networks,
-        provenance: Some(crate::provenance::Provenance::of(&src, seed)),
+        provenance: Some(provenance),
+        checkpoint_every,
+        restart,
     };
     if let Err(e) = crate::interrupt::install() {
         eprintln!("error: cannot catch SIGINT and SIGTERM: {e}");
@@ -407,6 +445,7 @@ pub fn run(a: RunArgs) -> ExitCode {
                     s.steps_planned,
                     out.display()
                 ),
+                RunError::Checkpoint(_) => eprintln!("error: {}: {e}", a.file.display()),
                 RunError::Output(_) | RunError::Lock(_) => match &s.error {
                     // The summary says what else went wrong, if anything.
                     Some(all) if s.steps_done > 0 => {

@@ -17,7 +17,9 @@ use crate::io::{atomic, csv, names, npy};
 use crate::model::{Model, SignalFormat, TrajectoryFormat};
 use crate::provenance::Provenance;
 
+pub mod checkpoint;
 mod summary;
+pub use checkpoint::{Checkpoint, CheckpointError, CHECKPOINT_FILE};
 pub use summary::*;
 
 /// Why a run did not end as planned.
@@ -29,6 +31,10 @@ pub enum RunError {
     /// An output could not be written: the path and the OS error.
     #[error("could not write an output: {0}")]
     Output(String),
+    /// A checkpoint cannot be restored into this run (`--restart`), or the
+    /// scene cannot be checkpointed.
+    #[error("{0}")]
+    Checkpoint(String),
     /// SIGINT or SIGTERM.
     #[error("interrupted by {} at step {step}", interrupt::name(*.signal))]
     Interrupted {
@@ -49,7 +55,7 @@ impl RunError {
     pub fn exit_code(&self) -> u8 {
         match self {
             RunError::Engine(_) => 1,
-            RunError::Output(_) | RunError::Lock(_) => 2,
+            RunError::Output(_) | RunError::Lock(_) | RunError::Checkpoint(_) => 2,
             RunError::Interrupted { signal, .. } => (128 + signal).clamp(0, 255) as u8,
         }
     }
@@ -63,6 +69,9 @@ impl RunError {
                 "choose an --out folder that can be written, with room on its disk"
             }
             RunError::Interrupted { .. } => "run it again to compute the rest",
+            RunError::Checkpoint(_) => {
+                "restart with what the run that wrote the checkpoint had (scene, --set, --seed, --run-index, --population, networks, trajectory formats); a scene with `transition`s runs without --checkpoint-every"
+            }
             RunError::Lock(LockError::Held { .. }) => "one dmp at a time writes into a folder",
         }
     }
@@ -92,6 +101,11 @@ pub struct RunOptions {
     /// What the run is made from (for `summary.json`); without it, the
     /// model's hash and seed, and no overrides.
     pub provenance: Option<Provenance>,
+    /// Write `OUT/checkpoint.json` every this many steps (`None`: never).
+    pub checkpoint_every: Option<u64>,
+    /// Continue from this checkpoint (checked against the run by the
+    /// caller, [`Checkpoint::check`]) instead of from step 0.
+    pub restart: Option<Box<Checkpoint>>,
 }
 
 /// Run a model and write its outputs. `progress(step, total)` is called
@@ -117,6 +131,16 @@ pub fn run(
             return stopped_before_start(model, opts, e.into());
         }
     }
+    if opts.checkpoint_every.is_some() || opts.restart.is_some() {
+        if let Err(e) = sim.checkpointable() {
+            return stopped_before_start(model, opts, RunError::Checkpoint(e.to_string()));
+        }
+    }
+    if let Some(c) = &opts.restart {
+        if let Err(e) = sim.restore(c.engine.clone()) {
+            return stopped_before_start(model, opts, RunError::Checkpoint(e.to_string()));
+        }
+    }
     let total = opts.steps.unwrap_or(model.scene.steps);
     let plan = TrajectoryPlan::of(model, opts);
     let mut traj = match &plan {
@@ -131,6 +155,15 @@ pub fn run(
         }
         None => None,
     };
+    if let (Some(t), Some(c)) = (traj.as_mut(), &opts.restart) {
+        let resumed = match &c.trajectory {
+            Some(m) => t.resume(m).map_err(|e| e.to_string()),
+            None => Err("the checkpoint was written by a run without a trajectory".to_string()),
+        };
+        if let Err(e) = resumed {
+            return stopped_before_start(model, opts, RunError::Checkpoint(e));
+        }
+    }
     let traj_every = plan.as_ref().map(|p| p.every);
     let mut io_error: Option<String> = None;
     let write_frame =
@@ -141,8 +174,14 @@ pub fn run(
                 }
             }
         };
-    write_frame(&mut traj, &sim, &mut io_error);
-    let e0 = sim.energies();
+    // A restarted run has its first frames and initial energies already.
+    let e0 = match &opts.restart {
+        Some(c) => c.energy_initial,
+        None => {
+            write_frame(&mut traj, &sim, &mut io_error);
+            sim.energies()
+        }
+    };
     let clock = Instant::now();
     let mut failure = None;
     let mut interrupted = None;
@@ -160,10 +199,20 @@ pub fn run(
         if let Some(t) = traj.as_mut() {
             t.step(&sim.state);
         }
-        if let Some(every) = traj_every {
-            if every.is_some_and(|e| n % e == 0) || n == total {
-                write_frame(&mut traj, &sim, &mut io_error);
+        // The checkpoint marks the trajectory after the step's regular
+        // frame and before the last one of a run that ends here, which a
+        // longer run continued from it would not write.
+        let periodic = traj_every.is_some_and(|every| every.is_some_and(|e| n % e == 0));
+        if periodic {
+            write_frame(&mut traj, &sim, &mut io_error);
+        }
+        if opts.checkpoint_every.is_some_and(|c| n % c == 0) && io_error.is_none() {
+            if let Err(e) = write_checkpoint(model, opts, &sim, e0, traj.as_mut()) {
+                io_error = Some(e);
             }
+        }
+        if traj_every.is_some() && !periodic && n == total {
+            write_frame(&mut traj, &sim, &mut io_error);
         }
         if n % report_every == 0 {
             progress(n, total);
@@ -290,6 +339,30 @@ pub fn run(
         Some(e) => fail(summary, e),
         None => Ok(summary),
     }
+}
+
+/// Write `OUT/checkpoint.json` of the run now.
+fn write_checkpoint(
+    model: &Model,
+    opts: &RunOptions,
+    sim: &Simulation,
+    e0: Energies,
+    traj: Option<&mut Trajectory>,
+) -> Result<(), String> {
+    let trajectory = match traj {
+        Some(t) => Some(t.mark().map_err(|e| e.to_string())?),
+        None => None,
+    };
+    let c = Checkpoint {
+        format: checkpoint::CHECKPOINT_FORMAT,
+        provenance: base_summary(model, opts).provenance,
+        run_index: model.realization.run_index,
+        population: model.realization.population.clone(),
+        energy_initial: e0,
+        trajectory,
+        engine: sim.snapshot().map_err(|e| e.to_string())?,
+    };
+    c.write(&opts.out).map_err(|e| e.to_string())
 }
 
 /// The switches the attached networks turned when they fired.
