@@ -139,7 +139,7 @@ fn compare(name: &str, a: &Path, b: &Path, steps: u64) {
     assert!(sa == sb, "{name}: the summaries differ:\n{sa:#}\n{sb:#}");
 
     // Signals and trajectories, byte for byte.
-    let (fa, fb) = (files(&a), files(&b));
+    let (fa, fb) = (files(a), files(b));
     assert_eq!(fa, fb, "{name}: the same files");
     assert!(!fa.is_empty());
     for f in &fa {
