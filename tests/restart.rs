@@ -75,7 +75,7 @@ fn same_as_uninterrupted(
     steps: u64,
     every: &str,
     extra: &[&str],
-) {
+) -> serde_json::Value {
     let (a, b) = (tmp(&format!("{name}-a")), tmp(&format!("{name}-b")));
     let (a_s, b_s) = (a.to_str().unwrap(), b.to_str().unwrap());
     let (n1, n) = (first.to_string(), steps.to_string());
@@ -101,6 +101,7 @@ fn same_as_uninterrupted(
     compare(name, &a, &b, steps);
     let _ = std::fs::remove_dir_all(&a);
     let _ = std::fs::remove_dir_all(&b);
+    stopped
 }
 
 /// Compare the outputs of the uninterrupted run in `a` with those of the
@@ -199,6 +200,23 @@ fn peristalsis_with_its_policy_restarts_bit_for_bit() {
         "30ms",
         &["--trajectory-every", "2000"],
     );
+}
+
+/// Droplets freezing: particles change type (`transition`), moving into
+/// other kernels and fixes and bonding to their neighbours, before and
+/// after the checkpoint.
+#[test]
+fn freezing_droplet_restarts_bit_for_bit_across_its_transitions() {
+    let stopped = same_as_uninterrupted(
+        "freezing",
+        "scenes/freezing_droplet.dmp",
+        2_000,
+        4_000,
+        "100ms",
+        &["--trajectory-every", "500", "--format", "xyz,dump,vtu"],
+    );
+    let done = stopped["engine"]["stats"]["transitions"].as_u64().unwrap();
+    assert!(done > 0, "particles froze before the checkpoint");
 }
 
 /// A run killed (SIGKILL) after some checkpoints, restarted from the last

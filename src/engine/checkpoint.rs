@@ -21,17 +21,15 @@
 //!   conditions' counters and the blow-up guard's worst move;
 //! - made again: the box (fixed), the compiled forces and pair topology
 //!   (fixed but for drives, rewritten from their saved values, and for
-//!   transitions, refused below), the switch schedule, the integrator's
-//!   mobilities (a function of the acting interactions, recomputed), the
-//!   Langevin baths (their noise is a pure function of the step,
-//!   `noise.rs`), holds, interaction names and particle paths;
+//!   transitions, whose edits are saved as their results: `retyped.rs`),
+//!   the switch schedule, the integrator's mobilities (a function of the
+//!   acting interactions and the baths, recomputed), the Langevin baths
+//!   (their noise is a pure function of the step, `noise.rs`; their
+//!   members follow transitions and are saved), holds (the same),
+//!   interaction names and particle paths;
 //! - scratch, not saved: the cell lists, the force tallies, the SHAKE
 //!   factor (rebuilt from `old`, which is what the cached one is), the
 //!   networks' input buffers, the evaluation stacks.
-//!
-//! A scene with `transition`s is refused: a transition edits the compiled
-//! forces and topology (fix members, kernel sides, new bonds), which a
-//! snapshot does not hold yet.
 //!
 //! Floats that may be NaN or infinite (property columns, sensor values,
 //! drive values before their first) are kept as their bit patterns
@@ -42,12 +40,11 @@ use serde::{Deserialize, Serialize};
 use super::{drives, neighbors, network, rigid, sensors, state::State, stops, Energies, Stats};
 use super::{Simulation, V3};
 
+mod retyped;
+
 /// Why a snapshot cannot be taken or restored.
 #[derive(Debug, thiserror::Error)]
 pub enum CheckpointError {
-    /// The scene changes particle types (`transition`).
-    #[error("checkpoints of a scene with `transition`s are not supported: a transition edits the compiled interactions, which a checkpoint does not hold")]
-    Transitions,
     /// The snapshot was made of another system.
     #[error("the checkpoint holds {saved} {what}, this run has {now}")]
     Shape {
@@ -84,22 +81,14 @@ pub struct Snapshot {
     stops: stops::Saved,
     /// The guard's worst move, bits.
     guard_worst: Option<u64>,
+    /// What transitions changed in the compiled interactions.
+    retyped: retyped::Retyped,
 }
 
 impl Simulation {
-    /// Whether the run can be checkpointed.
-    pub fn checkpointable(&self) -> Result<(), CheckpointError> {
-        if self.transitions.is_empty() {
-            Ok(())
-        } else {
-            Err(CheckpointError::Transitions)
-        }
-    }
-
     /// The state between this step and the next.
-    pub fn snapshot(&self) -> Result<Snapshot, CheckpointError> {
-        self.checkpointable()?;
-        Ok(Snapshot {
+    pub fn snapshot(&self) -> Snapshot {
+        Snapshot {
             step: self.step,
             state: self.state.clone(),
             old: self.old.clone(),
@@ -120,14 +109,14 @@ impl Simulation {
             drives: self.drives.save(),
             stops: self.stops.save(),
             guard_worst: self.step_guard.as_ref().map(|g| g.worst.to_bits()),
-        })
+            retyped: self.save_retyped(),
+        }
     }
 
     /// Continue from `s`, a snapshot of a run of the same model with the
     /// same networks attached: afterwards the run is where the snapshot's
     /// was, and steps as it would have.
     pub fn restore(&mut self, s: Snapshot) -> Result<(), CheckpointError> {
-        self.checkpointable()?;
         let n = self.state.len();
         let same = |what, saved: usize, now: usize| {
             if saved == now {
@@ -151,6 +140,8 @@ impl Simulation {
         self.potential = s.potential;
         self.energy_fresh = s.energy_fresh;
         self.stats = s.stats;
+        // Before the mobilities, which read the baths' and fixes' members.
+        self.restore_retyped(s.retyped)?;
         // The mobilities follow the acting interactions, as after a switch.
         self.integrator.switched(
             &self.state,

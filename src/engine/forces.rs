@@ -320,6 +320,12 @@ impl Forces {
         ))
     }
 
+    /// The particles whose tether force is cleared every evaluation,
+    /// ascending.
+    pub fn tethered(&self) -> &[u32] {
+        &self.tethered
+    }
+
     /// Particle `p` is now under a tether too (a transition moved it into
     /// one): its tether force is cleared every evaluation.
     pub fn add_tethered(&mut self, p: u32) {

@@ -125,6 +125,8 @@ pub struct Simulation {
     drives: drives::Drives,
     /// Conditions that end the run.
     stops: stops::Stops,
+    /// Bonds the model compiles to; transitions append theirs after.
+    model_bonds: usize,
 }
 
 impl Simulation {
@@ -227,7 +229,9 @@ impl Simulation {
             step_guard: guard::StepGuard::new(cutoff),
             drives,
             stops: stops::Stops::new(model),
+            model_bonds: 0,
         };
+        sim.model_bonds = sim.forces.bonds.len();
         // Positions outside a periodic or reflecting box are brought in
         // first: the minimum image assumes every particle is inside.
         if sim.geom.confines() {

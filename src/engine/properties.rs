@@ -27,6 +27,30 @@ pub struct Properties {
 }
 
 impl Properties {
+    /// The members of each hold (transitions move particles in and out),
+    /// for a checkpoint.
+    pub fn hold_members(&self) -> Vec<Vec<u32>> {
+        self.holds.iter().map(|h| h.on.clone()).collect()
+    }
+
+    /// Put back saved members of the holds.
+    pub fn set_hold_members(
+        &mut self,
+        on: Vec<Vec<u32>>,
+    ) -> Result<(), super::checkpoint::CheckpointError> {
+        if on.len() != self.holds.len() {
+            return Err(super::checkpoint::CheckpointError::Shape {
+                what: "holds",
+                saved: on.len(),
+                now: self.holds.len(),
+            });
+        }
+        for (h, on) in self.holds.iter_mut().zip(on) {
+            h.on = on;
+        }
+        Ok(())
+    }
+
     /// What evolves in `model` given its compiled kernels.
     pub fn new(model: &Model, methods: &[MethodKernel]) -> Properties {
         let mut evolving: Vec<usize> = methods

@@ -31,8 +31,7 @@ pub enum RunError {
     /// An output could not be written: the path and the OS error.
     #[error("could not write an output: {0}")]
     Output(String),
-    /// A checkpoint cannot be restored into this run (`--restart`), or the
-    /// scene cannot be checkpointed.
+    /// A checkpoint cannot be restored into this run (`--restart`).
     #[error("{0}")]
     Checkpoint(String),
     /// SIGINT or SIGTERM.
@@ -70,7 +69,7 @@ impl RunError {
             }
             RunError::Interrupted { .. } => "run it again to compute the rest",
             RunError::Checkpoint(_) => {
-                "restart with what the run that wrote the checkpoint had (scene, --set, --seed, --run-index, --population, networks, trajectory formats); a scene with `transition`s runs without --checkpoint-every"
+                "restart with what the run that wrote the checkpoint had (scene, --set, --seed, --run-index, --population, networks, trajectory formats)"
             }
             RunError::Lock(LockError::Held { .. }) => "one dmp at a time writes into a folder",
         }
@@ -129,11 +128,6 @@ pub fn run(
     for t in &opts.networks {
         if let Err(e) = sim.attach(model, t.clone()) {
             return stopped_before_start(model, opts, e.into());
-        }
-    }
-    if opts.checkpoint_every.is_some() || opts.restart.is_some() {
-        if let Err(e) = sim.checkpointable() {
-            return stopped_before_start(model, opts, RunError::Checkpoint(e.to_string()));
         }
     }
     if let Some(c) = &opts.restart {
@@ -360,7 +354,7 @@ fn write_checkpoint(
         population: model.realization.population.clone(),
         energy_initial: e0,
         trajectory,
-        engine: sim.snapshot().map_err(|e| e.to_string())?,
+        engine: sim.snapshot(),
     };
     c.write(&opts.out).map_err(|e| e.to_string())
 }
