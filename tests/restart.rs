@@ -219,6 +219,47 @@ fn freezing_droplet_restarts_bit_for_bit_across_its_transitions() {
     assert!(done > 0, "particles froze before the checkpoint");
 }
 
+/// A run restarted from the checkpoint of its last step runs no step and
+/// writes the same files, the last trajectory frame (off the interval)
+/// included.
+#[test]
+fn a_restart_at_the_last_step_writes_the_same_files() {
+    let dir = tmp("last");
+    let d = dir.to_str().unwrap();
+    let args = [
+        "run",
+        "scenes/tether_switch.dmp",
+        "--quiet",
+        "--out",
+        d,
+        "--steps",
+        "200",
+    ];
+    let more = [
+        "--checkpoint-every",
+        "5us",
+        "--trajectory-every",
+        "30",
+        "--format",
+        "xyz,dump",
+    ];
+    ok(&[&args[..], &more[..]].concat());
+    let before: Vec<Vec<u8>> = ["trajectory.xyz", "trajectory.lammpstrj", "checkpoint.json"]
+        .iter()
+        .map(|f| std::fs::read(dir.join(f)).unwrap())
+        .collect();
+    let ckpt = dir.join("checkpoint.json");
+    let restart = ["--restart", ckpt.to_str().unwrap()];
+    ok(&[&args[..], &more[..], &restart[..]].concat());
+    for (f, b) in ["trajectory.xyz", "trajectory.lammpstrj", "checkpoint.json"]
+        .iter()
+        .zip(&before)
+    {
+        assert!(&std::fs::read(dir.join(f)).unwrap() == b, "{f} differs");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 /// A run killed (SIGKILL) after some checkpoints, restarted from the last
 /// one it wrote: its trajectory goes on from the temporary files the
 /// killed run left, and everything ends as in a run that was never killed.
@@ -372,6 +413,19 @@ fn a_checkpoint_of_another_run_is_refused() {
         assert!(err.contains(why), "{args:?}: {err}");
         assert!(!other.exists(), "{args:?}: nothing is written");
     }
+    // A checkpoint past the steps of the run.
+    let r = dmp(&[
+        "run",
+        "scenes/tether_switch.dmp",
+        "--out",
+        d,
+        "--steps",
+        "100",
+        "--restart",
+        c,
+    ]);
+    assert_eq!(r.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&r.stderr).contains("past the 100 steps"));
     // Not a checkpoint at all.
     let r = dmp(&[
         "run",

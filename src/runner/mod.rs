@@ -136,6 +136,13 @@ pub fn run(
         }
     }
     let total = opts.steps.unwrap_or(model.scene.steps);
+    if sim.step_index() > total {
+        let e = format!(
+            "the checkpoint is at step {}, past the {total} steps of this run: give --steps as the run that wrote it did",
+            sim.step_index()
+        );
+        return stopped_before_start(model, opts, RunError::Checkpoint(e));
+    }
     let plan = TrajectoryPlan::of(model, opts);
     let mut traj = match &plan {
         Some(p) => {
@@ -168,9 +175,17 @@ pub fn run(
                 }
             }
         };
-    // A restarted run has its first frames and initial energies already.
+    let periodic = |n: u64| traj_every.is_some_and(|every| every.is_some_and(|e| n % e == 0));
+    // A restarted run has its first frames and initial energies already;
+    // one restarted at its last step still owes that step's last frame.
     let e0 = match &opts.restart {
-        Some(c) => c.energy_initial,
+        Some(c) => {
+            let n = sim.step_index();
+            if n == total && traj_every.is_some() && !periodic(n) {
+                write_frame(&mut traj, &sim, &mut io_error);
+            }
+            c.energy_initial
+        }
         None => {
             write_frame(&mut traj, &sim, &mut io_error);
             sim.energies()
@@ -196,7 +211,7 @@ pub fn run(
         // The checkpoint marks the trajectory after the step's regular
         // frame and before the last one of a run that ends here, which a
         // longer run continued from it would not write.
-        let periodic = traj_every.is_some_and(|every| every.is_some_and(|e| n % e == 0));
+        let periodic = periodic(n);
         if periodic {
             write_frame(&mut traj, &sim, &mut io_error);
         }
