@@ -175,7 +175,8 @@ pub fn run(
                 }
             }
         };
-    let periodic = |n: u64| traj_every.is_some_and(|every| every.is_some_and(|e| n % e == 0));
+    let periodic =
+        |n: u64| traj_every.is_some_and(|every| every.is_some_and(|e| n.is_multiple_of(e)));
     // A restarted run has its first frames and initial energies already;
     // one restarted at its last step still owes that step's last frame.
     let e0 = match &opts.restart {
