@@ -162,14 +162,16 @@ fn compare(name: &str, a: &Path, b: &Path, steps: u64) {
 /// records; the first run ends between two trajectory frames.
 #[test]
 fn polymer_in_a_bath_restarts_bit_for_bit() {
-    // 130 steps of 1.7 µs between checkpoints; frames every 100 steps.
+    // 130 steps of 1.7 µs between checkpoints; frames every 100 steps (the
+    // first run's last frame, at 1040, is not one of them: its .vtu file is
+    // removed by the restart).
     same_as_uninterrupted(
         "polymer",
         "scenes/polymer.dmp",
-        390,
         1040,
+        2080,
         "221us",
-        &["--format", "xyz,dump,csv,npy"],
+        &["--format", "xyz,dump,vtu,csv,npy"],
     );
 }
 

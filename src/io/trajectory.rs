@@ -28,8 +28,10 @@ pub struct Trajectory {
     dump: Option<(Dump, AtomicFile)>,
     vtu: Option<VtuSeries>,
     images: Images,
-    /// Temporary files a killed run left, read by [`Trajectory::resume`]:
-    /// removed once this trajectory's files are in place.
+    /// Temporary files a killed run left, read by [`Trajectory::resume`],
+    /// and the `.vtu` frames the run that wrote the checkpoint wrote after
+    /// it: removed once this trajectory's files are in place (a frame this
+    /// run wrote again under its name is kept).
     stale: Vec<PathBuf>,
 }
 
@@ -235,7 +237,23 @@ impl Trajectory {
         }
         if let Some(v) = &mut self.vtu {
             match &m.vtu {
-                Some(frames) => v.frames.clone_from(frames),
+                Some(frames) => {
+                    v.frames.clone_from(frames);
+                    // The frames of this scene in the folder that the
+                    // checkpoint does not list came after it.
+                    let prefix = format!("{}_", v.stem);
+                    if let Ok(entries) = std::fs::read_dir(&v.dir) {
+                        for e in entries.flatten() {
+                            let name = e.file_name().to_string_lossy().into_owned();
+                            let listed = frames
+                                .iter()
+                                .any(|(_, f)| *f == format!("{VTU_DIR}/{name}"));
+                            if name.starts_with(&prefix) && name.ends_with(".vtu") && !listed {
+                                self.stale.push(e.path());
+                            }
+                        }
+                    }
+                }
                 None => {
                     return Err(io::Error::new(
                         io::ErrorKind::InvalidData,
@@ -262,12 +280,18 @@ impl Trajectory {
             let done = f.commit();
             first = first.and(done);
         }
+        let mut written = Vec::new();
         if let Some(v) = self.vtu {
             let done = atomic::write(&v.pvd, &vtu::collection(&v.frames));
             first = first.and(done);
+            written = v
+                .frames
+                .into_iter()
+                .map(|(_, f)| v.dir.join(f.trim_start_matches(&format!("{VTU_DIR}/"))))
+                .collect();
         }
         if first.is_ok() {
-            for p in &self.stale {
+            for p in self.stale.iter().filter(|p| !written.contains(p)) {
                 let _ = std::fs::remove_file(p);
             }
         }
