@@ -74,7 +74,7 @@ pub struct FixTerm {
 }
 
 /// Potential energies by kind, J.
-#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Energies {
     /// Kinetic energy of the mobile particles.
     pub kinetic: f64,
@@ -325,6 +325,12 @@ impl Forces {
             },
             topo,
         ))
+    }
+
+    /// The particles whose tether force is cleared every evaluation,
+    /// ascending.
+    pub fn tethered(&self) -> &[u32] {
+        &self.tethered
     }
 
     /// Particle `p` is now under a tether too (a transition moved it into

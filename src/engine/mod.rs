@@ -12,6 +12,7 @@
 //! neighbour list, every other sum runs in a fixed order, and parallel work
 //! is split in fixed chunks.
 
+pub mod checkpoint;
 mod constraints;
 pub mod drives;
 pub mod error;
@@ -56,7 +57,7 @@ use state::State;
 use transitions::Transitions;
 
 /// Counters a run reports.
-#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Stats {
     /// Neighbour-list builds.
     pub neighbor_builds: u64,
@@ -125,6 +126,8 @@ pub struct Simulation {
     drives: drives::Drives,
     /// Conditions that end the run.
     stops: stops::Stops,
+    /// Bonds the model compiles to; transitions append theirs after.
+    model_bonds: usize,
 }
 
 impl Simulation {
@@ -227,7 +230,9 @@ impl Simulation {
             step_guard: guard::StepGuard::new(cutoff),
             drives,
             stops: stops::Stops::new(model),
+            model_bonds: 0,
         };
+        sim.model_bonds = sim.forces.bonds.len();
         // Positions outside a periodic or reflecting box are brought in
         // first: the minimum image assumes every particle is inside.
         if sim.geom.confines() {
