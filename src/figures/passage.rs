@@ -70,7 +70,7 @@ pub fn replay(
 impl Passage {
     fn caption(&self, time: f64) -> String {
         format!(
-            "run {} ({} cell), t = {:.3} s; ends in: {}",
+            "run {} ({}), t = {:.3} s; ends in: {}",
             self.run,
             self.population,
             time,
