@@ -108,6 +108,10 @@ pub fn draw(
         for r in &examples {
             let p = passage::replay(src, opts.seed, r, &e.trained)?;
             put(&format!("device_{}.png", r.population), p.snapshot()?)?;
+            put(
+                &format!("device_{}.csv", r.population),
+                p.snapshot_csv()?.into_bytes(),
+            )?;
             put(&format!("passage_{}.gif", r.population), p.animation()?)?;
         }
     }

@@ -78,15 +78,34 @@ impl Passage {
         )
     }
 
-    /// The device when the cell reaches a region (else at the end), PNG.
-    pub fn snapshot(&self) -> std::io::Result<Vec<u8>> {
-        let f = self
-            .frames
+    /// The frame the snapshot shows: when the outcome point first enters
+    /// a region, else the last.
+    fn shown(&self) -> std::io::Result<&(f64, Vec<[f64; 3]>, bool)> {
+        self.frames
             .iter()
             .find(|f| f.2)
             .or(self.frames.last())
-            .ok_or_else(|| std::io::Error::other("no frame to draw"))?;
+            .ok_or_else(|| std::io::Error::other("no frame to draw"))
+    }
+
+    /// The device when the run's point reaches a region (else at the end),
+    /// PNG.
+    pub fn snapshot(&self) -> std::io::Result<Vec<u8>> {
+        let f = self.shown()?;
         device::draw(&self.model, &f.1, &self.caption(f.0))?.png()
+    }
+
+    /// The snapshot's data: the time it shows (s), and each particle's
+    /// index, type and position (m).
+    pub fn snapshot_csv(&self) -> std::io::Result<String> {
+        use std::fmt::Write as _;
+        let f = self.shown()?;
+        let mut s = String::from("time_s,particle,type,x_m,y_m,z_m\n");
+        for (i, p) in f.1.iter().enumerate() {
+            let t = &self.model.types[self.model.particles.kind[i] as usize].name;
+            let _ = writeln!(s, "{:e},{i},{t},{:e},{:e},{:e}", f.0, p[0], p[1], p[2]);
+        }
+        Ok(s)
     }
 
     /// The whole passage as an animated GIF (0.1 s per frame, looping).
