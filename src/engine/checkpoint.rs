@@ -85,6 +85,15 @@ pub struct Snapshot {
     retyped: retyped::Retyped,
 }
 
+/// That a saved list has the length the run's has.
+pub(super) fn same(what: &'static str, saved: usize, now: usize) -> Result<(), CheckpointError> {
+    if saved == now {
+        Ok(())
+    } else {
+        Err(CheckpointError::Shape { what, saved, now })
+    }
+}
+
 impl Simulation {
     /// The state between this step and the next.
     pub fn snapshot(&self) -> Snapshot {
@@ -118,13 +127,6 @@ impl Simulation {
     /// was, and steps as it would have.
     pub fn restore(&mut self, s: Snapshot) -> Result<(), CheckpointError> {
         let n = self.state.len();
-        let same = |what, saved: usize, now: usize| {
-            if saved == now {
-                Ok(())
-            } else {
-                Err(CheckpointError::Shape { what, saved, now })
-            }
-        };
         same("particles", s.state.len(), n)?;
         same("old positions", s.old.len(), n)?;
         same("interactions", s.active.len(), self.active.len())?;

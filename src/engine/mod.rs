@@ -24,6 +24,7 @@ pub mod langevin;
 pub mod methods;
 pub mod neighbors;
 pub mod network;
+mod track;
 pub use network::network_switches;
 pub mod noise;
 mod policy;
@@ -401,7 +402,7 @@ impl Simulation {
         // Networks due fire; the switches whose condition holds act.
         let mut changed = false;
         let last = self.step >= self.total_steps;
-        let at = network::Where {
+        let at = track::Where {
             pos: &self.state.pos,
             period: self.geom.periods(),
             dim: self.dim,

@@ -1,7 +1,7 @@
 //! Policies acting through networks (reinforcement learning): the reward
 //! each action earns, read before the next and at the episode's end.
 
-use crate::model::Model;
+use crate::model::{LiveExpr, Model};
 
 use super::error::EngineError;
 use super::network::{Acting, WiredNetwork};
@@ -19,23 +19,11 @@ impl Simulation {
         // Moved out for the evaluation, which reads every network.
         let mut stack = std::mem::take(&mut a.stack);
         let mut memory = std::mem::take(&mut a.memory);
-        let t = self.time();
-        let (networks, recorders) = (&self.networks, &self.recorders);
-        let neuron = |net: u32, layer: u32, n: u32| {
-            networks
-                .iter()
-                .find(|w| w.index == net as usize)
-                .and_then(|w| w.neuron(layer as usize, n as usize))
-        };
-        let sensor = |s: u32, c: u32| recorders[s as usize].latest(c as usize);
-        let r = networks[k]
+        let r = self.networks[k]
             .acting
             .as_ref()
             .and_then(|a| a.reward.as_ref())
-            .map(|e| {
-                e.eval_with(t, neuron, sensor, &mut stack, &mut memory)
-                    .unwrap_or(f64::NAN)
-            });
+            .map(|e| self.read(e, &mut stack, &mut memory));
         if let Some(a) = self.networks[k].acting.as_mut() {
             a.stack = stack;
             a.memory = memory;
@@ -68,24 +56,30 @@ impl Simulation {
             return;
         };
         let mut stack = std::mem::take(&mut a.stack);
-        let t = self.time();
-        let (networks, recorders) = (&self.networks, &self.recorders);
-        let neuron = |net: u32, layer: u32, n: u32| {
-            networks
-                .iter()
-                .find(|w| w.index == net as usize)
-                .and_then(|w| w.neuron(layer as usize, n as usize))
-        };
-        let sensor = |s: u32, c: u32| recorders[s as usize].latest(c as usize);
-        let v = networks[k]
+        let v = self.networks[k]
             .acting
             .as_ref()
             .and_then(|a| a.score.as_ref())
-            .map(|e| e.eval(t, neuron, sensor, &mut stack).unwrap_or(f64::NAN));
+            .map(|e| self.read(e, &mut stack, &mut []));
         if let Some(a) = self.networks[k].acting.as_mut() {
             a.stack = stack;
             a.score_value = v.unwrap_or(f64::NAN);
         }
+    }
+
+    /// The value of a policy's live expression now, on `stack` with the
+    /// memory of its `change`s (NaN while a neuron or sensor it reads has
+    /// no value).
+    fn read(&self, e: &LiveExpr, stack: &mut Vec<f64>, memory: &mut [f64]) -> f64 {
+        let neuron = |net: u32, layer: u32, n: u32| {
+            self.networks
+                .iter()
+                .find(|w| w.index == net as usize)
+                .and_then(|w| w.neuron(layer as usize, n as usize))
+        };
+        let sensor = |s: u32, c: u32| self.recorders[s as usize].latest(c as usize);
+        e.eval_with(self.time(), neuron, sensor, stack, memory)
+            .unwrap_or(f64::NAN)
     }
 
     /// Attach a trained network through whose model networks the actings

@@ -33,6 +33,16 @@ pub enum PatKey {
     AnyIndex,
 }
 
+impl PatKey {
+    /// The pattern that matches exactly `k`.
+    pub fn of(k: &Key) -> PatKey {
+        match k {
+            Key::Name(n) => PatKey::Name(n.clone()),
+            Key::Index(i) => PatKey::Index(*i),
+        }
+    }
+}
+
 /// Writes a path as it is written in a scene.
 pub struct PathDisplay<'a>(pub &'a [Key]);
 

@@ -113,21 +113,7 @@ pub fn load_str(
     name: &str,
     text: &str,
 ) -> Result<SceneSource, Box<(SceneSource, Vec<Diagnostic>)>> {
-    let mut src = SceneSource {
-        sources: Sources::new(),
-        files: vec![],
-        order: vec![],
-        overrides: vec![],
-    };
-    let id = src.sources.add(PathBuf::from(name), name.to_string(), text);
-    src.files.push(None);
-    let mut errors = Vec::new();
-    src.read(id, &mut vec![id], &mut errors);
-    if errors.is_empty() {
-        Ok(src)
-    } else {
-        Err(Box::new((src, errors)))
-    }
+    load_text(name, text, None)
 }
 
 /// A scene whose files are built into the binary (`include_str!`), as
@@ -143,16 +129,26 @@ pub fn load_builtin(
     text: &str,
     files: &[(&str, &str)],
 ) -> Result<SceneSource, Box<(SceneSource, Vec<Diagnostic>)>> {
+    load_text(path, text, Some(files))
+}
+
+/// A scene from the text of its top file, named `name`; its imports read
+/// from disk, or from `files` only when given.
+fn load_text(
+    name: &str,
+    text: &str,
+    files: Option<&[(&str, &str)]>,
+) -> Result<SceneSource, Box<(SceneSource, Vec<Diagnostic>)>> {
     let mut src = SceneSource {
         sources: Sources::new(),
         files: vec![],
         order: vec![],
         overrides: vec![],
     };
-    let id = src.sources.add(PathBuf::from(path), path.to_string(), text);
+    let id = src.sources.add(PathBuf::from(name), name.to_string(), text);
     src.files.push(None);
     let mut errors = Vec::new();
-    src.read_from(id, &mut vec![id], &mut errors, Some(files));
+    src.read_from(id, &mut vec![id], &mut errors, files);
     if errors.is_empty() {
         Ok(src)
     } else {

@@ -8,7 +8,7 @@ use crate::units::Dimension;
 use super::build::{Builder, Scope};
 use super::catalogue;
 use super::geometry::distance;
-use super::groups::{Key, PatKey};
+use super::groups::PatKey;
 
 impl<'a> Builder<'a> {
     /// The index of the type `n` names; an unknown name is reported with
@@ -176,7 +176,7 @@ impl<'a> Builder<'a> {
             }
         }
         // A group left empty by an earlier error has reported why already.
-        let mut rel: Vec<PatKey> = scope.prefix.iter().map(key_pattern).collect();
+        let mut rel: Vec<PatKey> = scope.prefix.iter().map(PatKey::of).collect();
         rel.extend_from_slice(&pat);
         self.sync_group_indices();
         let poisoned = &self.lookup.poisoned_paths;
@@ -222,7 +222,7 @@ impl<'a> Builder<'a> {
     fn select_nodes(&mut self, pat: &[PatKey], scope: &Scope) -> Option<Vec<Vec<u32>>> {
         let mut candidates = vec![];
         if !scope.prefix.is_empty() {
-            let mut rel: Vec<PatKey> = scope.prefix.iter().map(key_pattern).collect();
+            let mut rel: Vec<PatKey> = scope.prefix.iter().map(PatKey::of).collect();
             rel.extend_from_slice(pat);
             candidates.push(rel);
         }
@@ -300,13 +300,6 @@ impl Builder<'_> {
         }
         let outer = self.aliases.get(l.first_open).is_some_and(|a| a.state == 1);
         l.nested + usize::from(outer)
-    }
-}
-
-fn key_pattern(k: &Key) -> PatKey {
-    match k {
-        Key::Name(n) => PatKey::Name(n.clone()),
-        Key::Index(i) => PatKey::Index(*i),
     }
 }
 

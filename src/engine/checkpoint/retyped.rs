@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 
 use super::super::forces::BondTerm;
 use super::super::Simulation;
-use super::CheckpointError;
+use super::{same, CheckpointError};
 use crate::potentials::bond::{Bond, Harmonic};
 
 /// A bond a transition made: always harmonic, its rest length the distance
@@ -81,13 +81,6 @@ impl Simulation {
     /// Write saved transition results over a run just compiled.
     pub(super) fn restore_retyped(&mut self, r: Retyped) -> Result<(), CheckpointError> {
         let n = self.state.len();
-        let same = |what, saved: usize, now: usize| {
-            if saved == now {
-                Ok(())
-            } else {
-                Err(CheckpointError::Shape { what, saved, now })
-            }
-        };
         same("kernel sides", r.sides.len(), n)?;
         same("bonded lists", r.bonded.len(), n)?;
         same("fixes", r.fixes.len(), self.forces.fixes.len())?;

@@ -91,14 +91,7 @@ impl<'a> Builder<'a> {
             self.error(catalogue::each_not_instances(e.span, "a path"));
             return None;
         };
-        let mut pat: Vec<PatKey> = scope
-            .prefix
-            .iter()
-            .map(|k| match k {
-                Key::Name(n) => PatKey::Name(n.clone()),
-                Key::Index(i) => PatKey::Index(*i),
-            })
-            .collect();
+        let mut pat: Vec<PatKey> = scope.prefix.iter().map(PatKey::of).collect();
         pat.push(PatKey::Name(path.head.name.clone()));
         for seg in &path.segments {
             pat.push(match seg {

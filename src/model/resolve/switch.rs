@@ -6,7 +6,7 @@ use crate::units::Dimension;
 
 use super::super::build::{Builder, Scope};
 use super::super::catalogue;
-use super::super::groups::{matches, Key, PatKey};
+use super::super::groups::{matches, PatKey};
 use super::super::types::*;
 use super::*;
 
@@ -75,14 +75,7 @@ impl<'a> Builder<'a> {
         }
         let mut candidates = Vec::new();
         if !scope.prefix.is_empty() {
-            let mut rel: Vec<PatKey> = scope
-                .prefix
-                .iter()
-                .map(|k| match k {
-                    Key::Name(n) => PatKey::Name(n.clone()),
-                    Key::Index(i) => PatKey::Index(*i),
-                })
-                .collect();
+            let mut rel: Vec<PatKey> = scope.prefix.iter().map(PatKey::of).collect();
             rel.extend_from_slice(&pat);
             candidates.push(rel);
         }
