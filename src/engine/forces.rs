@@ -16,6 +16,7 @@ use super::error::SetupError;
 use super::geometry::Geometry;
 use super::methods::{self, MethodKernel};
 use super::neighbors::{NeighborList, PairTopology, CHUNK, PAR_MIN};
+use super::spans;
 use super::state::State;
 use crate::limit::MAX_PAIR_KERNELS;
 use crate::potentials::angle::{Angle, Arms};
@@ -24,7 +25,7 @@ use crate::potentials::fixes::Fix;
 use crate::potentials::vector::{dot, V3};
 pub use dihedrals::DihedralTerm;
 pub use pairs::PairTerm;
-use pairs::{PairTally, Row};
+use pairs::{Kernels, PairTally};
 
 /// A bond potential between two particles.
 #[derive(Debug, Clone, Copy)]
@@ -126,8 +127,17 @@ pub struct Forces {
     /// energies, J. Not the particle methods', nor the constraint forces'
     /// of rigid bonds, nor the one-body fixes' (external forces).
     pub virial: f64,
+    /// The relative stretch past which a bond with a rest length stops
+    /// the run (the scene's `max_stretch`).
+    max_stretch: f64,
+    /// The first active bond (index in `bonds`) stretched past
+    /// `max_stretch` in the last evaluation, and its stretch.
+    pub stretched: Option<(usize, f64)>,
     /// Pair force on each mobile particle (scratch), N.
     mobile_force: Vec<V3>,
+    /// The force of each pair on the particle of its lower index, N, one
+    /// per upper entry of the neighbour list (scratch).
+    upper_force: Vec<V3>,
     /// The arms of each angle, and its angle θ (rad), in the last
     /// evaluation (scratch).
     arms: Vec<Arms>,
@@ -256,7 +266,7 @@ impl Forces {
             types: nt,
             frozen_rows,
             frozen_pairs,
-            reaction: 0,
+            central,
             kernels: pairs.len(),
             cutoffs: pairs.iter().map(|p| p.style.cutoff()).collect(),
         };
@@ -315,7 +325,10 @@ impl Forces {
                 pair_tally: Vec::with_capacity(n.div_ceil(CHUNK)),
                 energy_of: vec![0.0; model.interactions.len()],
                 virial: 0.0,
+                max_stretch: model.scene.max_stretch,
+                stretched: None,
                 mobile_force: Vec::new(),
+                upper_force: Vec::new(),
                 arms: Vec::new(),
                 bend: Vec::new(),
                 tethered,
@@ -347,11 +360,9 @@ impl Forces {
     /// wall), the bonds, angles, dihedrals and one-body fixes, as a mobile
     /// particle's is summed; not the particle methods' (SPH, DEM,
     /// conduction). The mobile particles' forces are unchanged bit for bit:
-    /// a frozen particle's row and accumulator are its own. Called before
-    /// the neighbour list's first build, whose frozen rows it asks for.
-    pub fn enable_reaction(&mut self, topo: &mut PairTopology) {
+    /// a frozen particle's accumulator is its own.
+    pub fn enable_reaction(&mut self) {
         self.reaction = true;
-        topo.reaction = self.central;
     }
 
     /// Whether a kernel turns the particles (a DEM contact with friction).
@@ -439,10 +450,12 @@ impl Forces {
             self.virial = 0.0;
         }
 
-        // Pairs: each mobile particle sums its own row, in order, into a
-        // buffer over the mobile particles. Frozen particles need no force
-        // to move: theirs is never written and stays 0, unless a sensor
-        // reads it (`reaction`).
+        // Pairs, in two passes: each pair's force evaluated once, on its
+        // upper entry (in the row of its lower index, frozen or not); then
+        // each mobile particle sums its pairs in the order of its row, into
+        // a buffer over the mobile particles. Frozen particles need no
+        // force to move: theirs is never written and stays 0, unless a
+        // sensor reads it (`reaction`).
         let pairs = &self.pairs;
         let mut pair_mask = 0u16;
         let State {
@@ -458,70 +471,83 @@ impl Forces {
                 pair_mask |= 1 << k;
             }
         }
+        let n = pos.len();
         self.mobile_force.resize(mobile.len(), [0.0; 3]);
         self.pair_tally
-            .resize(mobile.len().div_ceil(CHUNK), PairTally::default());
-        let rows = |((mc, fc), tally): ((&[u32], &mut [V3]), &mut PairTally)| {
-            let row = Row {
-                pairs,
-                mask: pair_mask,
-                pos,
-                frozen,
-                geom,
-            };
-            if energy {
-                *tally = PairTally::default();
-                for (&i, f) in mc.iter().zip(fc) {
-                    *f = row.sum::<true>(i as usize, nl.row(i as usize), tally);
-                }
-            } else {
-                for (&i, f) in mc.iter().zip(fc) {
-                    *f = row.sum::<false>(i as usize, nl.row(i as usize), tally);
-                }
-            }
-        };
+            .resize(n.div_ceil(CHUNK), PairTally::default());
         if pair_mask == 0 {
             // No central kernel acts: nothing to look up in the rows.
             self.mobile_force.iter_mut().for_each(|f| *f = [0.0; 3]);
             self.pair_tally.fill(PairTally::default());
-        } else if mobile.len() < PAR_MIN {
-            mobile
-                .chunks(CHUNK)
-                .zip(self.mobile_force.chunks_mut(CHUNK))
-                .zip(self.pair_tally.iter_mut())
-                .for_each(rows);
         } else {
-            mobile
-                .par_chunks(CHUNK)
-                .zip(self.mobile_force.par_chunks_mut(CHUNK))
-                .zip(self.pair_tally.par_iter_mut())
-                .for_each(rows);
+            let kernels = Kernels {
+                pairs,
+                mask: pair_mask,
+                pos,
+                geom,
+            };
+            self.upper_force.resize(nl.upper_len(), [0.0; 3]);
+            let at = |c: usize| nl.upper_start((c * CHUNK).min(n));
+            let evaluate = |c: usize, out: &mut [V3], tally: &mut PairTally| {
+                let base = at(c);
+                *tally = PairTally::default();
+                for &i in nl.busy(c) {
+                    let i = i as usize;
+                    let (up, first) = nl.upper(i);
+                    let out = &mut out[first - base..first - base + up.len()];
+                    if energy {
+                        kernels.upper::<true>(i, up, out, tally);
+                    } else {
+                        kernels.upper::<false>(i, up, out, tally);
+                    }
+                }
+            };
+            spans::for_each_span(
+                &mut self.upper_force,
+                &mut self.pair_tally,
+                &at,
+                n >= PAR_MIN,
+                &evaluate,
+            );
+            let upper = &self.upper_force;
+            let sum = |i: usize| {
+                let (row, slots) = nl.row_slots(i);
+                pairs::gather(row, slots, nl.lower_len(i), pair_mask, upper)
+            };
+            let rows = |(mc, fc): (&[u32], &mut [V3])| {
+                for (&i, f) in mc.iter().zip(fc) {
+                    *f = sum(i as usize);
+                }
+            };
+            if mobile.len() < PAR_MIN {
+                mobile
+                    .chunks(CHUNK)
+                    .zip(self.mobile_force.chunks_mut(CHUNK))
+                    .for_each(rows);
+            } else {
+                mobile
+                    .par_chunks(CHUNK)
+                    .zip(self.mobile_force.par_chunks_mut(CHUNK))
+                    .for_each(rows);
+            }
+            if self.reaction {
+                // Each frozen particle sums its row (its mobile partners)
+                // as a mobile one does: each pair's force on it is the
+                // exact opposite of the one its partner sums.
+                for (i, f) in force.iter_mut().enumerate() {
+                    if frozen[i] {
+                        *f = sum(i);
+                    }
+                }
+            }
         }
         for (&i, f) in mobile.iter().zip(&self.mobile_force) {
             force[i as usize] = *f;
         }
-        if self.reaction {
-            // Each frozen particle sums its own row (its mobile partners,
-            // `PairTopology::reaction`) as a mobile one does: each pair's
-            // force on it is the exact opposite of the one its partner
-            // sums, d and r² being the same numbers negated and repeated.
-            // The pair energies and virial are already whole in the
-            // partners' rows, so nothing is tallied here.
-            let row = Row {
-                pairs,
-                mask: pair_mask,
-                pos,
-                frozen,
-                geom,
-            };
-            let mut unused = PairTally::default();
-            for (i, f) in force.iter_mut().enumerate() {
-                if frozen[i] {
-                    *f = if pair_mask == 0 {
-                        [0.0; 3]
-                    } else {
-                        row.sum::<false>(i, nl.row(i), &mut unused)
-                    };
+        if self.reaction && pair_mask == 0 {
+            for (f, &fz) in force.iter_mut().zip(frozen) {
+                if fz {
+                    *f = [0.0; 3];
                 }
             }
         }
@@ -564,13 +590,27 @@ impl Forces {
             }
         };
 
-        for b in &self.bonds {
+        self.stretched = None;
+        let grow = 1.0 + self.max_stretch;
+        for (n, b) in self.bonds.iter().enumerate() {
             if !active[b.interaction as usize] {
                 continue;
             }
             let (i, j) = (b.i as usize, b.j as usize);
             let d = geom.delta(pos[i], pos[j]);
             let r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+            // The `max_stretch` guard on the length this loop has: past a
+            // bound a hair below the limit, the stretch as the guard
+            // defines it decides (its rest length may be driven).
+            if let Some(r0) = b.potential.rest_length() {
+                let near = r0 * grow;
+                if r2 > near * near * (1.0 - 1e-9) && self.stretched.is_none() {
+                    let stretch = r2.sqrt() / r0 - 1.0;
+                    if stretch > self.max_stretch {
+                        self.stretched = Some((n, stretch));
+                    }
+                }
+            }
             let (en, f) = b.potential.eval(r2);
             e.bond += en;
             if energy {

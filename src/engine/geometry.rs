@@ -18,6 +18,10 @@ pub struct Geometry {
     pub periodic: [bool; 3],
     /// Axis has reflecting walls.
     pub reflect: [bool; 3],
+    /// Half the length of each periodic axis, m; +∞ on the others.
+    half: V3,
+    /// The length of each periodic axis, m; 0 on the others.
+    period: V3,
 }
 
 impl Geometry {
@@ -29,12 +33,18 @@ impl Geometry {
             hi: [f64::INFINITY; 3],
             periodic: [false; 3],
             reflect: [false; 3],
+            half: [f64::INFINITY; 3],
+            period: [0.0; 3],
         };
         for (a, axis) in scene.axes.iter().enumerate() {
             g.lo[a] = axis.lo;
             g.hi[a] = axis.hi;
             g.periodic[a] = axis.boundary == Boundary::Periodic;
             g.reflect[a] = axis.boundary == Boundary::Reflect;
+            if g.periodic[a] {
+                g.period[a] = g.len(a);
+                g.half[a] = 0.5 * g.len(a);
+            }
         }
         g
     }
@@ -64,10 +74,10 @@ impl Geometry {
         let mut d = [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
         for (k, dk) in d.iter_mut().enumerate() {
             if self.periodic[k] {
-                let l = self.len(k);
-                if *dk > 0.5 * l {
+                let (h, l) = (self.half[k], self.period[k]);
+                if *dk > h {
                     *dk -= l;
-                } else if *dk < -0.5 * l {
+                } else if *dk < -h {
                     *dk += l;
                 }
             }
@@ -86,21 +96,28 @@ impl Geometry {
     pub fn confine(&self, p: &mut V3, v: &mut V3) {
         for k in 0..self.dim {
             if self.periodic[k] {
+                wrap(&mut p[k], self.lo[k], self.hi[k], self.len(k));
+            } else if self.reflect[k] {
+                reflect(&mut p[k], &mut v[k], self.lo[k], self.hi[k]);
+            }
+        }
+    }
+
+    /// [`Self::confine`] for the particles `which`, axis by axis (each
+    /// axis touches its own coordinate only, so the order does not matter):
+    /// the loops hold no test of the axis kind.
+    pub fn confine_all(&self, pos: &mut [V3], vel: &mut [V3], which: &[u32]) {
+        for k in 0..self.dim {
+            let (lo, hi) = (self.lo[k], self.hi[k]);
+            if self.periodic[k] {
                 let l = self.len(k);
-                if p[k] < self.lo[k] || p[k] >= self.hi[k] {
-                    p[k] -= l * ((p[k] - self.lo[k]) / l).floor();
-                    // Rounding can land exactly on hi.
-                    if p[k] >= self.hi[k] {
-                        p[k] = self.lo[k];
-                    }
+                for &i in which {
+                    wrap(&mut pos[i as usize][k], lo, hi, l);
                 }
             } else if self.reflect[k] {
-                if p[k] < self.lo[k] {
-                    p[k] = 2.0 * self.lo[k] - p[k];
-                    v[k] = -v[k];
-                } else if p[k] > self.hi[k] {
-                    p[k] = 2.0 * self.hi[k] - p[k];
-                    v[k] = -v[k];
+                for &i in which {
+                    let i = i as usize;
+                    reflect(&mut pos[i][k], &mut vel[i][k], lo, hi);
                 }
             }
         }
@@ -152,6 +169,30 @@ impl Geometry {
             wrap,
             dim: self.dim,
         }
+    }
+}
+
+/// A coordinate back into [lo, hi) of a periodic axis of length l.
+#[inline(always)]
+fn wrap(p: &mut f64, lo: f64, hi: f64, l: f64) {
+    if *p < lo || *p >= hi {
+        *p -= l * ((*p - lo) / l).floor();
+        // Rounding can land exactly on hi.
+        if *p >= hi {
+            *p = lo;
+        }
+    }
+}
+
+/// A coordinate and its velocity mirrored at the wall it crossed.
+#[inline(always)]
+fn reflect(p: &mut f64, v: &mut f64, lo: f64, hi: f64) {
+    if *p < lo {
+        *p = 2.0 * lo - *p;
+        *v = -*v;
+    } else if *p > hi {
+        *p = 2.0 * hi - *p;
+        *v = -*v;
     }
 }
 

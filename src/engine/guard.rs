@@ -10,8 +10,6 @@
 //! should have stopped it.
 
 use super::error::EngineError;
-use super::forces::BondTerm;
-use super::geometry::Geometry;
 use super::Simulation;
 use crate::potentials::vector::V3;
 
@@ -83,6 +81,17 @@ impl StepGuard {
 /// The first mobile particle whose position or velocity is not finite, and
 /// which of the two.
 pub fn non_finite(mobile: &[u32], pos: &[V3], vel: &[V3]) -> Option<(usize, &'static str)> {
+    // One pass without branches first: a finite number times 0 is 0, an
+    // infinite or NaN one gives NaN (so does a sum that overflows, which
+    // only sends the search below looking).
+    let mut probe = 0.0;
+    for &i in mobile {
+        let (p, v) = (pos[i as usize], vel[i as usize]);
+        probe += ((p[0] + p[1] + p[2]) + (v[0] + v[1] + v[2])) * 0.0;
+    }
+    if probe == 0.0 {
+        return None;
+    }
     let finite = |v: &V3| v.iter().all(|x| x.is_finite());
     let i = mobile
         .iter()
@@ -96,26 +105,6 @@ pub fn non_finite(mobile: &[u32], pos: &[V3], vel: &[V3]) -> Option<(usize, &'st
             "position"
         },
     ))
-}
-
-/// The first active bond with a rest length stretched by more than
-/// `max_stretch` (relative), and its stretch.
-pub fn over_stretched<'b>(
-    bonds: &'b [BondTerm],
-    active: &[bool],
-    pos: &[V3],
-    geom: &Geometry,
-    max_stretch: f64,
-) -> Option<(&'b BondTerm, f64)> {
-    bonds.iter().find_map(|b| {
-        let r0 = b.potential.rest_length()?;
-        if !active[b.interaction as usize] {
-            return None;
-        }
-        let d = geom.delta(pos[b.i as usize], pos[b.j as usize]);
-        let stretch = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt() / r0 - 1.0;
-        (stretch > max_stretch).then_some((b, stretch))
-    })
 }
 
 impl Simulation {
@@ -143,14 +132,10 @@ impl Simulation {
                 what,
             });
         }
-        let stretched = over_stretched(
-            &self.forces.bonds,
-            &self.active,
-            &s.pos,
-            &self.geom,
-            self.max_stretch,
-        );
-        if let Some((b, stretch)) = stretched {
+        // Found by the bond loop of the last force evaluation, at these
+        // positions (the second half of the step changes velocities only).
+        if let Some((n, stretch)) = self.forces.stretched {
+            let b = &self.forces.bonds[n];
             return Err(EngineError::Stretch {
                 step: self.step,
                 i: b.i as usize,

@@ -31,6 +31,7 @@ mod policy;
 pub mod properties;
 pub mod rigid;
 pub mod sensors;
+mod spans;
 pub mod state;
 pub mod stops;
 pub mod transitions;
@@ -252,7 +253,7 @@ impl Simulation {
                 && (freezes || s.of.iter().any(|&i| sim.state.frozen[i as usize]))
         });
         if reads_frozen {
-            sim.forces.enable_reaction(&mut sim.topo);
+            sim.forces.enable_reaction();
         }
         sim.old.copy_from_slice(&sim.state.pos);
         sim.apply_switches(0)?;
@@ -543,10 +544,7 @@ impl Simulation {
             let State {
                 pos, vel, mobile, ..
             } = &mut self.state;
-            for &i in mobile.iter() {
-                let i = i as usize;
-                self.geom.confine(&mut pos[i], &mut vel[i]);
-            }
+            self.geom.confine_all(pos, vel, mobile);
         }
         // 5. Switches due, neighbours, new forces.
         self.step = next;

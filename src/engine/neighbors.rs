@@ -1,13 +1,20 @@
 //! Neighbour search: cell lists with a Verlet skin.
 //!
-//! The list is a full list (each mobile particle holds all its neighbours),
-//! so that every particle sums its own pair forces in a fixed order: the
-//! result does not depend on the number of threads. Frozen particles have
-//! no row (they need no force to move) and pairs of two frozen particles
-//! never enter, except for kernels that carry a property frozen particles
-//! hold too (an SPH boundary's density, a wall's temperature); and when a
-//! sensor reads a frozen particle's force, it gets a row of its mobile
-//! partners for the central kernels ([`PairTopology::reaction`]).
+//! The list is a full list (each particle with a row holds all its
+//! neighbours, sorted), indexed as a half list too: the entries of row i
+//! with j > i are its upper half ([`NeighborList::upper`]), each pair's
+//! upper entry is in the row of its lower index, and every lower entry
+//! knows the slot of its mirror ([`NeighborList::slot`]). The central pair
+//! kernels evaluate each pair once, on its upper entry, and every particle
+//! then sums its pairs' forces over its full row in the order of the row:
+//! the same numbers, in the same order, on any number of threads, as if
+//! each particle had evaluated its own row. The particle methods read the
+//! full rows. Pairs of two frozen particles never enter, except for kernels
+//! that carry a property frozen particles hold too (an SPH boundary's
+//! density, a wall's temperature). A frozen particle has a row of its
+//! mobile partners for the central kernels ([`PairTopology::central`]), so
+//! that a pair of a frozen particle and a later mobile one has its upper
+//! entry; for the other kernels, only where they need it.
 //! Each entry carries the bit mask of the pair kernels that apply to it, with
 //! excluded (bonded, 1–3, type-pair) pairs already removed per kernel: the
 //! exclusions cost the build, not the force loops, and every kernel (the
@@ -63,11 +70,10 @@ pub struct PairTopology {
     /// Kernels that act between two frozen particles (conduction).
     pub frozen_pairs: u16,
     /// Kernels for which frozen particles get rows with their mobile
-    /// partners, to sum the reaction on them: the central kernels when a
-    /// sensor reads a frozen particle's force
-    /// ([`super::forces::Forces::enable_reaction`]), else none. Pairs of
-    /// two frozen particles still never enter for them.
-    pub reaction: u16,
+    /// partners: the central kernels, whose pairs are evaluated on the
+    /// entry in the row of the lower index. Pairs of two frozen particles
+    /// still never enter for them.
+    pub central: u16,
     /// Number of kernels (≤ 16).
     pub kernels: usize,
     /// Cutoff of each kernel, m.
@@ -145,6 +151,20 @@ pub struct NeighborList {
     cell_items: Vec<u32>,
     rows: Vec<Vec<Neighbor>>,
     counts: Vec<usize>,
+    /// Per row: the offset in the row of its first entry with j > i.
+    split: Vec<u32>,
+    /// Per row: the index of its first upper entry among all upper entries
+    /// (length n + 1).
+    upper_start: Vec<usize>,
+    /// Per entry: the index among the upper entries of its own (j > i) or
+    /// of its mirror's (j < i; `u32::MAX` if j has no row holding i, which
+    /// only happens for entries without central kernels).
+    slot: Vec<u32>,
+    /// The rows with a non-empty upper half, ascending.
+    busy: Vec<u32>,
+    /// Per chunk of `CHUNK` rows: the index in `busy` of its first row
+    /// (length chunks + 1).
+    busy_start: Vec<usize>,
 }
 
 /// Particles per chunk of parallel work; fixed so that results never depend
@@ -172,6 +192,11 @@ impl NeighborList {
             cell_items: vec![0; n],
             rows: Vec::new(),
             counts: vec![0; n],
+            split: vec![0; n],
+            upper_start: vec![0; n + 1],
+            slot: Vec::new(),
+            busy: Vec::new(),
+            busy_start: Vec::new(),
         }
     }
 
@@ -219,6 +244,7 @@ impl NeighborList {
         if topo.kernels == 0 || n == 0 {
             self.start.iter_mut().for_each(|s| *s = 0);
             self.entries.clear();
+            self.index();
             return;
         }
         let reach = self.cutoff + self.skin;
@@ -260,16 +286,20 @@ impl NeighborList {
                 let i = chunk * CHUNK + k;
                 let before = row.len();
                 let has_row = if frozen[i] {
-                    topo.member_of(i) & (topo.frozen_rows | topo.reaction) != 0
+                    topo.member_of(i) & (topo.frozen_rows | topo.central) != 0
                 } else {
                     topo.sides[i] != 0
                 };
+                // A frozen particle meets frozen ones only through the
+                // kernels acting between two of them.
+                let frozen_partners =
+                    !frozen[i] || topo.member_of(i) & topo.frozen_pairs != 0;
                 if has_row {
                     let m = grid.neighbors(cell_of[i] as usize, &mut near);
                     for &c in &near[..m] {
                         for &j in &cell_items[cell_start[c] as usize..cell_start[c + 1] as usize] {
                             let ju = j as usize;
-                            if ju == i || topo.sides[ju] == 0 {
+                            if ju == i || topo.sides[ju] == 0 || !frozen_partners && frozen[ju] {
                                 continue;
                             }
                             let d = geom.delta(pos[i], pos[ju]);
@@ -279,7 +309,7 @@ impl NeighborList {
                             }
                             let mut mask = topo.mask(i, ju) & !topo.exclusions(i, j, kind);
                             if frozen[i] {
-                                mask &= topo.frozen_rows | topo.reaction;
+                                mask &= topo.frozen_rows | topo.central;
                                 if frozen[ju] {
                                     mask &= topo.frozen_pairs;
                                 }
@@ -336,6 +366,99 @@ impl NeighborList {
         for row in &self.rows[..chunks] {
             self.entries.extend_from_slice(row);
         }
+        self.index();
+    }
+
+    /// The half-list index of the rows: `split`, `upper_start`, `slot`.
+    fn index(&mut self) {
+        let n = self.start.len() - 1;
+        let (start, entries) = (&self.start, &self.entries);
+        self.upper_start[0] = 0;
+        for i in 0..n {
+            let row = &entries[start[i]..start[i + 1]];
+            let k = row.partition_point(|e| (e.j as usize) < i);
+            self.split[i] = k as u32;
+            self.upper_start[i + 1] = self.upper_start[i] + row.len() - k;
+        }
+        let chunks = n.div_ceil(CHUNK);
+        self.busy.clear();
+        self.busy_start.clear();
+        for i in 0..n {
+            if i % CHUNK == 0 {
+                self.busy_start.push(self.busy.len());
+            }
+            if self.upper_start[i + 1] > self.upper_start[i] {
+                self.busy.push(i as u32);
+            }
+        }
+        self.busy_start.push(self.busy.len());
+        debug_assert_eq!(self.busy_start.len(), chunks + 1);
+        self.slot.resize(entries.len(), 0);
+        let (split, upper_start) = (&self.split, &self.upper_start);
+        let mut each = vec![(); chunks];
+        let at = |c: usize| start[(c * CHUNK).min(n)];
+        super::spans::for_each_span(&mut self.slot, &mut each, &at, n >= PAR_MIN, &|c, slots, _| {
+            let first = start[c * CHUNK];
+            for i in c * CHUNK..((c + 1) * CHUNK).min(n) {
+                let (lo, hi) = (start[i], start[i + 1]);
+                let k = split[i] as usize;
+                for e in lo..hi {
+                    let s = &mut slots[e - first];
+                    if e >= lo + k {
+                        *s = (upper_start[i] + (e - lo - k)) as u32;
+                    } else {
+                        // The mirror is in the upper half of row j.
+                        let j = entries[e].j as usize;
+                        let up = &entries[start[j] + split[j] as usize..start[j + 1]];
+                        *s = match up.binary_search_by_key(&(i as u32), |m| m.j) {
+                            Ok(p) => (upper_start[j] + p) as u32,
+                            Err(_) => u32::MAX,
+                        };
+                    }
+                }
+            }
+        });
+    }
+
+    /// Number of upper entries (pairs held once), all rows.
+    pub fn upper_len(&self) -> usize {
+        self.upper_start[self.upper_start.len() - 1]
+    }
+
+    /// Row i's upper half (its entries with j > i) and the index of its
+    /// first entry among the upper entries.
+    #[inline]
+    pub fn upper(&self, i: usize) -> (&[Neighbor], usize) {
+        let lo = self.start[i] + self.split[i] as usize;
+        (&self.entries[lo..self.start[i + 1]], self.upper_start[i])
+    }
+
+    /// The rows of chunk `c` (rows `c * CHUNK ..`) whose upper half is not
+    /// empty, ascending.
+    #[inline]
+    pub fn busy(&self, c: usize) -> &[u32] {
+        &self.busy[self.busy_start[c]..self.busy_start[c + 1]]
+    }
+
+    /// The index among the upper entries of the first upper entry of each
+    /// row from `i` on (`i ≤ n`).
+    #[inline]
+    pub fn upper_start(&self, i: usize) -> usize {
+        self.upper_start[i]
+    }
+
+    /// Number of entries of row i with j < i.
+    #[inline]
+    pub fn lower_len(&self, i: usize) -> usize {
+        self.split[i] as usize
+    }
+
+    /// Row i, and each entry's slot among the upper entries: its own (for
+    /// j > i) or its mirror's (for j < i).
+    #[inline]
+    pub fn row_slots(&self, i: usize) -> (&[Neighbor], &[u32]) {
+        let r = self.start[i]..self.start[i + 1];
+        (&self.entries[r.clone()], &self.slot[r])
     }
 
     /// Neighbours of particle i.
@@ -354,6 +477,11 @@ pub struct Saved {
     entries: Vec<Neighbor>,
     reference: Vec<V3>,
     builds: u64,
+    /// Whether frozen particles have their rows for the central kernels
+    /// (false in a checkpoint of a dmp before the half-list index, whose
+    /// list is then rebuilt at the next step).
+    #[serde(default)]
+    frozen_rows: bool,
 }
 
 impl Saved {
@@ -371,6 +499,7 @@ impl NeighborList {
             entries: self.entries.clone(),
             reference: self.reference.clone(),
             builds: self.builds,
+            frozen_rows: true,
         }
     }
 
@@ -380,5 +509,10 @@ impl NeighborList {
         self.entries = s.entries;
         self.reference = s.reference;
         self.builds = s.builds;
+        if !s.frozen_rows {
+            // Stale everywhere: rebuilt before the next force evaluation.
+            self.reference.fill([f64::INFINITY; 3]);
+        }
+        self.index();
     }
 }

@@ -1,5 +1,6 @@
-//! The central pair kernels and one particle's sum over its neighbours,
-//! the innermost loop of the engine.
+//! The central pair kernels, evaluated once per pair on the upper half of
+//! the neighbour list, and each particle's sum over its full row: the
+//! innermost loops of the engine.
 
 use crate::engine::geometry::Geometry;
 use crate::engine::neighbors::Neighbor;
@@ -9,8 +10,7 @@ use crate::potentials::vector::V3;
 
 /// What an evaluation with energies sums over a chunk of rows: the pair
 /// energy of each kernel (J) and the pair virial Σ r_ij · f_ij (J), each
-/// pair counted once (half from each row, or whole from the row of a
-/// partner of a frozen particle, which has no row).
+/// pair counted once, on its upper entry.
 #[derive(Debug, Clone, Copy, Default)]
 pub(super) struct PairTally {
     pub energy: [f64; MAX_PAIR_KERNELS],
@@ -50,57 +50,99 @@ impl PairTerm {
     }
 }
 
-/// What one particle's pair sum reads.
-pub(super) struct Row<'a> {
+/// What the evaluation of the pairs reads.
+pub(super) struct Kernels<'a> {
     pub pairs: &'a [PairTerm],
     /// Kernels that act now (bit k: `pairs[k]`).
     pub mask: u16,
     pub pos: &'a [V3],
-    pub frozen: &'a [bool],
     pub geom: &'a Geometry,
 }
 
-impl Row<'_> {
-    /// The pair force on particle i (N) from its neighbours, summed in the
-    /// order of the list; with `ENERGY` its share of each kernel's pair
-    /// energy and of the virial is added to `tally` (the whole of a pair
-    /// with a frozen partner, which has no row). The force is the same
-    /// either way, bit for bit.
+impl Kernels<'_> {
+    /// The force on particle i (N) from each partner of its row's upper
+    /// half (`upper`, all j > i) into `out`, the sum of the acting kernels
+    /// in kernel order; with `ENERGY` each pair's energy per kernel and its
+    /// virial r_ij · f_ij are added to `tally`, whole (each pair has one
+    /// upper entry). The forces are the same either way, bit for bit. An
+    /// entry no acting kernel is on gets 0, which no one reads.
     #[inline(always)]
-    pub(super) fn sum<const ENERGY: bool>(
+    pub(super) fn upper<const ENERGY: bool>(
         &self,
         i: usize,
-        neighbors: &[Neighbor],
+        upper: &[Neighbor],
+        out: &mut [V3],
         tally: &mut PairTally,
-    ) -> V3 {
+    ) {
         let xi = self.pos[i];
-        let mut acc = [0.0; 3];
-        for nb in neighbors {
+        for (nb, f) in upper.iter().zip(out) {
             let mut mask = nb.kernels & self.mask;
             if mask == 0 {
+                *f = [0.0; 3];
                 continue;
             }
-            let j = nb.j as usize;
-            let d = self.geom.delta(xi, self.pos[j]);
+            let d = self.geom.delta(xi, self.pos[nb.j as usize]);
             let r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+            // The first kernel's force as it stands, the others added in
+            // kernel order.
+            let mut sum = [0.0; 3];
+            let mut first = true;
             while mask != 0 {
                 let k = mask.trailing_zeros() as usize;
                 mask &= mask - 1;
-                let fp = if ENERGY {
-                    let (ep, fp) = self.pairs[k].eval(r2);
-                    let share = if self.frozen[j] { 1.0 } else { 0.5 };
-                    tally.energy[k] += share * ep;
-                    // r_ij · f_ij with f_ij = fp d, d = x_i − x_j.
-                    tally.virial += share * fp * r2;
-                    fp
+                let fk = if ENERGY {
+                    let (ep, fk) = self.pairs[k].eval(r2);
+                    tally.energy[k] += ep;
+                    // r_ij · f_ij with f_ij = fk d, d = x_i − x_j.
+                    tally.virial += fk * r2;
+                    fk
                 } else {
                     self.pairs[k].force(r2)
                 };
-                acc[0] += fp * d[0];
-                acc[1] += fp * d[1];
-                acc[2] += fp * d[2];
+                if first {
+                    sum = [fk * d[0], fk * d[1], fk * d[2]];
+                    first = false;
+                } else {
+                    sum[0] += fk * d[0];
+                    sum[1] += fk * d[1];
+                    sum[2] += fk * d[2];
+                }
             }
+            *f = sum;
         }
-        acc
     }
+}
+
+/// The pair force on particle i (N): the forces of its row's entries, each
+/// read from the slot of the pair's upper entry in `upper` (negated for a
+/// partner j < i, whose upper entry holds the force on j), summed in the
+/// order of the row. `split` is the number of entries with j < i.
+#[inline(always)]
+pub(super) fn gather(
+    row: &[Neighbor],
+    slots: &[u32],
+    split: usize,
+    mask: u16,
+    upper: &[V3],
+) -> V3 {
+    let mut acc = [0.0; 3];
+    let (lo, hi) = row.split_at(split);
+    let (slo, shi) = slots.split_at(split);
+    for (nb, &s) in lo.iter().zip(slo) {
+        if nb.kernels & mask != 0 {
+            let f = upper[s as usize];
+            acc[0] -= f[0];
+            acc[1] -= f[1];
+            acc[2] -= f[2];
+        }
+    }
+    for (nb, &s) in hi.iter().zip(shi) {
+        if nb.kernels & mask != 0 {
+            let f = upper[s as usize];
+            acc[0] += f[0];
+            acc[1] += f[1];
+            acc[2] += f[2];
+        }
+    }
+    acc
 }
