@@ -486,6 +486,10 @@ impl Forces {
                 pos,
                 geom,
             };
+            // Room for as many as the list has room for: a rebuild that
+            // finds more pairs does not allocate here.
+            let room = nl.capacity().saturating_sub(self.upper_force.len());
+            self.upper_force.reserve_exact(room);
             self.upper_force.resize(nl.upper_len(), [0.0; 3]);
             let at = |c: usize| nl.upper_start((c * CHUNK).min(n));
             let evaluate = |c: usize, out: &mut [V3], tally: &mut PairTally| {

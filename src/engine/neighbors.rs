@@ -381,8 +381,13 @@ impl NeighborList {
             self.upper_start[i + 1] = self.upper_start[i] + row.len() - k;
         }
         let chunks = n.div_ceil(CHUNK);
+        // Sized once for the most there can be, so rebuilds do not allocate.
         self.busy.clear();
         self.busy_start.clear();
+        self.busy.reserve_exact(n);
+        self.busy_start.reserve_exact(chunks + 1);
+        self.slot
+            .reserve_exact(entries.capacity().saturating_sub(self.slot.len()));
         for i in 0..n {
             if i % CHUNK == 0 {
                 self.busy_start.push(self.busy.len());
@@ -418,6 +423,11 @@ impl NeighborList {
                 }
             }
         });
+    }
+
+    /// How many entries the list has room for without allocating.
+    pub fn capacity(&self) -> usize {
+        self.entries.capacity()
     }
 
     /// Number of upper entries (pairs held once), all rows.
