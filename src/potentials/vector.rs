@@ -129,6 +129,84 @@ fn atan_nonneg(x: f64) -> f64 {
     }
 }
 
+/// sin x and cos x for x in [0, π] (a phase that a pair kernel takes from
+/// r / r_c < 1), within one unit in the last place of `f64::sin_cos`'s.
+///
+/// The range is cut in three at π/4 and 3π/4, each part brought to
+/// [−π/4, π/4] by one subtraction that is exact (Sterbenz) followed by
+/// the low part of π/2 or π, and evaluated as the Taylor polynomials of
+/// sin (to x¹⁹) and cos (to x¹⁸), whose first omitted terms are below
+/// 1e-19 there. glibc's `sin`, which handles any argument, cost the soft
+/// disk gas a quarter of its instructions; this is a few multiply-adds.
+/// Outside [0, π] (or NaN) it falls back to `f64::sin_cos`.
+#[inline(always)]
+pub fn sin_cos_upper(x: f64) -> (f64, f64) {
+    const PI_HI: f64 = std::f64::consts::PI;
+    /// π − fl(π).
+    const PI_LO: f64 = 1.2246467991473532e-16;
+    const PIO2_HI: f64 = std::f64::consts::FRAC_PI_2;
+    /// π/2 − fl(π/2).
+    const PIO2_LO: f64 = 6.123233995736766e-17;
+    const PIO4: f64 = std::f64::consts::FRAC_PI_4;
+    if !(0.0..=PI_HI).contains(&x) {
+        return x.sin_cos();
+    }
+    if x <= PIO4 {
+        (sin_poly(x), cos_poly(x))
+    } else if x <= 3.0 * PIO4 {
+        // x = π/2 + y: sin x = cos y, cos x = −sin y.
+        let y = (x - PIO2_HI) - PIO2_LO;
+        (cos_poly(y), -sin_poly(y))
+    } else {
+        // x = π − y: sin x = sin y, cos x = −cos y.
+        let y = (PI_HI - x) + PI_LO;
+        (sin_poly(y), -cos_poly(y))
+    }
+}
+
+/// sin x for x in [0, π], as [`sin_cos_upper`] gives it.
+#[inline(always)]
+pub fn sin_upper(x: f64) -> f64 {
+    const PIO4: f64 = std::f64::consts::FRAC_PI_4;
+    if x <= PIO4 && x >= 0.0 {
+        sin_poly(x)
+    } else {
+        sin_cos_upper(x).0
+    }
+}
+
+/// The Taylor polynomial of sin to x¹⁹, for |x| ≤ π/4.
+#[inline(always)]
+fn sin_poly(x: f64) -> f64 {
+    let w = x * x;
+    let p = -1.666_666_666_666_666_6e-1
+        + w * (8.333_333_333_333_333e-3
+            + w * (-1.984_126_984_126_984e-4
+                + w * (2.755_731_922_398_589_3e-6
+                    + w * (-2.505_210_838_544_172e-8
+                        + w * (1.605_904_383_682_161_3e-10
+                            + w * (-7.647_163_731_819_816e-13
+                                + w * (2.811_457_254_345_520_6e-15
+                                    + w * -8.220_635_246_624_33e-18)))))));
+    x + x * w * p
+}
+
+/// The Taylor polynomial of cos to x¹⁸, for |x| ≤ π/4.
+#[inline(always)]
+fn cos_poly(x: f64) -> f64 {
+    let w = x * x;
+    let q = 4.166_666_666_666_666_4e-2
+        + w * (-1.388_888_888_888_889e-3
+            + w * (2.480_158_730_158_73e-5
+                + w * (-2.755_731_922_398_589e-7
+                    + w * (2.087_675_698_786_81e-9
+                        + w * (-1.147_074_559_772_972_5e-11
+                            + w * (4.779_477_332_387_385e-14
+                                + w * -1.561_920_696_858_622_5e-16))))));
+    // 1 − w/2 + w² q, the small part formed first.
+    1.0 + (w * w * q - 0.5 * w)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -137,6 +215,36 @@ mod tests {
     /// Distance in units in the last place.
     fn ulps(a: f64, b: f64) -> u64 {
         (a.to_bits() as i64 - b.to_bits() as i64).unsigned_abs()
+    }
+
+    #[test]
+    fn sin_cos_upper_is_within_one_ulp_of_std_on_zero_to_pi() {
+        let mut g = Lcg(5);
+        let (mut ws, mut wc) = (0, 0);
+        let pi = std::f64::consts::PI;
+        let mut check = |x: f64| {
+            let (s, c) = sin_cos_upper(x);
+            let (es, ec) = x.sin_cos();
+            ws = ws.max(ulps(s, es));
+            wc = wc.max(ulps(c, ec));
+            assert_eq!(sin_upper(x).to_bits(), s.to_bits(), "x = {x}");
+        };
+        for _ in 0..2_000_000 {
+            check(g.next() * pi);
+        }
+        // The ends and the joins, and the phases of pairs near contact and
+        // near the cutoff.
+        for x in [0.0, 1e-300, 1e-9, pi / 4.0, 3.0 * pi / 4.0, pi / 2.0, pi, pi - 1e-9] {
+            for k in -3i64..=3 {
+                let y = f64::from_bits((x.to_bits() as i64 + k).max(0) as u64);
+                if y <= pi {
+                    check(y);
+                }
+            }
+        }
+        assert!(ws <= 1 && wc <= 1, "sin {ws} ulps, cos {wc} ulps");
+        assert_eq!(sin_cos_upper(4.0), 4f64.sin_cos());
+        assert!(sin_cos_upper(f64::NAN).0.is_nan());
     }
 
     #[test]

@@ -7,6 +7,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::CentralPair;
+use crate::potentials::vector::{sin_cos_upper, sin_upper};
 use crate::potentials::{Param, Potential, Range, Values};
 use crate::units::Dimension;
 
@@ -84,7 +85,7 @@ impl CentralPair for Soft {
             return (0.0, 0.0);
         }
         let r = r2.sqrt();
-        let (sin, cos) = (self.k * r).sin_cos();
+        let (sin, cos) = sin_cos_upper(self.k * r);
         (self.a * (1.0 + cos), self.factor(r, sin))
     }
 
@@ -95,7 +96,7 @@ impl CentralPair for Soft {
             return 0.0;
         }
         let r = r2.sqrt();
-        self.factor(r, (self.k * r).sin())
+        self.factor(r, sin_upper(self.k * r))
     }
 }
 
