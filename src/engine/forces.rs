@@ -15,7 +15,7 @@ use crate::model::{BondStyle, FixStyle, Model, Selection};
 use super::error::SetupError;
 use super::geometry::Geometry;
 use super::methods::{self, MethodKernel};
-use super::neighbors::{NeighborList, PairTopology, CHUNK, PAR_MIN};
+use super::neighbors::{parallel, NeighborList, PairTopology, CHUNK};
 use super::spans;
 use super::state::State;
 use crate::limit::MAX_PAIR_KERNELS;
@@ -510,7 +510,7 @@ impl Forces {
                 &mut self.upper_force,
                 &mut self.pair_tally,
                 &at,
-                n >= PAR_MIN,
+                parallel(n),
                 &evaluate,
             );
             let upper = &self.upper_force;
@@ -523,7 +523,7 @@ impl Forces {
                     *f = sum(i as usize);
                 }
             };
-            if mobile.len() < PAR_MIN {
+            if !parallel(mobile.len()) {
                 mobile
                     .chunks(CHUNK)
                     .zip(self.mobile_force.chunks_mut(CHUNK))

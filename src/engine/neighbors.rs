@@ -176,6 +176,15 @@ pub const CHUNK: usize = 512;
 /// the same either way.
 pub const PAR_MIN: usize = 4096;
 
+/// Whether work over `n` particles goes to the rayon pool: at least
+/// [`PAR_MIN`] of them, and more than one thread to share them (with one,
+/// the pool's hand-offs cost and bring nothing). The chunks, and so the
+/// results, are the same either way.
+#[inline]
+pub fn parallel(n: usize) -> bool {
+    n >= PAR_MIN && rayon::current_num_threads() > 1
+}
+
 impl NeighborList {
     /// An empty list for `n` particles.
     pub fn new(n: usize, cutoff: f64, skin: f64) -> NeighborList {
@@ -207,7 +216,7 @@ impl NeighborList {
             return true;
         }
         // Frozen particles never move; in small systems look at the others only.
-        if pos.len() < PAR_MIN {
+        if !parallel(pos.len()) {
             return mobile.iter().any(|&i| {
                 let d = geom.delta(pos[i as usize], self.reference[i as usize]);
                 !(d[0] * d[0] + d[1] * d[1] + d[2] * d[2] <= limit)
@@ -341,7 +350,7 @@ impl NeighborList {
                 row.reserve(room - row.len());
             }
         };
-        if n < PAR_MIN {
+        if !parallel(n) {
             self.rows[..chunks]
                 .iter_mut()
                 .zip(self.counts.chunks_mut(CHUNK))
@@ -402,7 +411,7 @@ impl NeighborList {
         let (split, upper_start) = (&self.split, &self.upper_start);
         let mut each = vec![(); chunks];
         let at = |c: usize| start[(c * CHUNK).min(n)];
-        super::spans::for_each_span(&mut self.slot, &mut each, &at, n >= PAR_MIN, &|c, slots, _| {
+        super::spans::for_each_span(&mut self.slot, &mut each, &at, parallel(n), &|c, slots, _| {
             let first = start[c * CHUNK];
             for i in c * CHUNK..((c + 1) * CHUNK).min(n) {
                 let (lo, hi) = (start[i], start[i + 1]);

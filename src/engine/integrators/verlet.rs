@@ -5,7 +5,7 @@
 use rayon::prelude::*;
 
 use super::Phase;
-use crate::engine::neighbors::{CHUNK, PAR_MIN};
+use crate::engine::neighbors::{parallel, CHUNK};
 use crate::engine::state::State;
 use crate::potentials::vector::V3;
 
@@ -39,7 +39,7 @@ impl Verlet {
             mobile,
             ..
         } = state;
-        if pos.len() < PAR_MIN {
+        if !parallel(pos.len()) {
             for &i in mobile.iter() {
                 let i = i as usize;
                 kick_drift(&mut pos[i], &mut vel[i], force[i], inv_mass[i], dt);
@@ -72,7 +72,7 @@ impl Verlet {
                 half_kick(&mut v[k], f[k], w[k], dt);
             }
         };
-        if vel.len() < PAR_MIN {
+        if !parallel(vel.len()) {
             for &i in mobile.iter() {
                 let i = i as usize;
                 half_kick(&mut vel[i], force[i], inv_mass[i], dt);

@@ -20,7 +20,7 @@ use crate::model::{BoundMethod, Model, PairKernel, PairStyle};
 use crate::potentials::methods::{Frozen, Method};
 
 use super::geometry::Geometry;
-use super::neighbors::{NeighborList, CHUNK, PAR_MIN};
+use super::neighbors::{parallel, NeighborList, CHUNK};
 use super::state::State;
 use crate::potentials::vector::V3;
 
@@ -204,7 +204,7 @@ where
             row(c * CHUNK + k, slot);
         }
     };
-    if out.len() < PAR_MIN {
+    if !parallel(out.len()) {
         out.chunks_mut(CHUNK).enumerate().for_each(chunk);
     } else {
         out.par_chunks_mut(CHUNK).enumerate().for_each(chunk);
