@@ -81,17 +81,6 @@ impl StepGuard {
 /// The first mobile particle whose position or velocity is not finite, and
 /// which of the two.
 pub fn non_finite(mobile: &[u32], pos: &[V3], vel: &[V3]) -> Option<(usize, &'static str)> {
-    // One pass without branches first: a finite number times 0 is 0, an
-    // infinite or NaN one gives NaN (so does a sum that overflows, which
-    // only sends the search below looking).
-    let mut probe = 0.0;
-    for &i in mobile {
-        let (p, v) = (pos[i as usize], vel[i as usize]);
-        probe += ((p[0] + p[1] + p[2]) + (v[0] + v[1] + v[2])) * 0.0;
-    }
-    if probe == 0.0 {
-        return None;
-    }
     let finite = |v: &V3| v.iter().all(|x| x.is_finite());
     let i = mobile
         .iter()
