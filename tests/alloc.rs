@@ -234,7 +234,7 @@ fix langevin bath { on pair2; temperature 300 K; gamma 1e-9 kg/s }
 
 #[test]
 fn writing_trajectory_frames_does_not_allocate() {
-    use dmp::io::{dump::Dump, images::Images, vtu::Vtu, xyz::Xyz};
+    use dmp::io::{dump::Dump, frame::Frame, images::Images, vtu::Vtu, xyz::Xyz};
     // A periodic box (image flags), a property column, 3-D.
     let text = r#"
 scene s { dimension 3; x 0 um .. 20 um, periodic; y 0 um .. 20 um, periodic; z 0 um .. 20 um, reflect; timestep 1 us; steps 50 }
@@ -252,20 +252,19 @@ rect gas { from (1 um, 1 um, 1 um); to (19 um, 19 um, 19 um); spacing 3 um; type
     let mut images = Images::new(&m.scene, &sim.state.pos);
     let mut sink = std::io::sink();
     let mut buf = Vec::new();
-    // The first frame sizes the buffer.
-    vtu.frame(&mut buf, &sim.state, &images, 0, 0.0);
-    dump.write_frame(&mut sink, &sim.state, &images, 0, 0.0)
-        .unwrap();
+    // The first frame sizes the buffers.
+    let mut frame = Frame::of(&sim.state, &images, 0, 0.0);
+    vtu.frame(&mut buf, &frame);
+    dump.write_frame(&mut sink, &frame).unwrap();
     let during = allocations_during(|| {
         while sim.step_index() < m.scene.steps {
             sim.step().unwrap();
             images.update(&sim.state.pos);
-            let (n, t) = (sim.step_index(), sim.time());
-            xyz.write_frame(&mut sink, &sim.state, &images, n, t)
-                .unwrap();
-            dump.write_frame(&mut sink, &sim.state, &images, n, t)
-                .unwrap();
-            vtu.frame(&mut buf, &sim.state, &images, n, t);
+            // What the time loop does: copy the frame for the writer thread.
+            frame.copy(&sim.state, &images, sim.step_index(), sim.time());
+            xyz.write_frame(&mut sink, &frame).unwrap();
+            dump.write_frame(&mut sink, &frame).unwrap();
+            vtu.frame(&mut buf, &frame);
         }
     });
     assert_eq!(during, 0, "{during} allocations writing 50 frames");

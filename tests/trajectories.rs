@@ -404,3 +404,44 @@ fn every_shipped_scene_is_read_by_ase_meshio_and_numpy() {
     );
     assert!(stdout.contains("interop: all "), "{stdout}");
 }
+
+/// The writer thread's errors reach the run: a `.vtu` frame that cannot be
+/// written (its folder replaced by a file under the run) is an error naming the file,
+/// not a panic, and the trajectory with lost frames is not put in place.
+#[test]
+fn a_frame_that_cannot_be_written_fails_the_run_with_the_path() {
+    use dmp::engine::Simulation;
+    use dmp::io::trajectory::Trajectory;
+    use dmp::model::{self, Realization, TrajectoryFormat};
+    let text = r#"
+scene s { dimension 2; x 0 um .. 20 um, periodic; y 0 um .. 20 um, reflect; timestep 1 us; steps 200 }
+type bead { mass 1e-11 kg }
+rect gas { from (1 um, 1 um); to (19 um, 19 um); spacing 3 um; type bead; velocity (1 m/s, -0.5 m/s) }
+"#;
+    let src = model::load_str("w.dmp", text).unwrap_or_else(|e| panic!("{:?}", e.1));
+    let m = src
+        .build(&Realization::default())
+        .unwrap_or_else(|d| panic!("{}", src.sources.render(&d, false)));
+    let out = tmp("writer_error");
+    let mut sim = Simulation::new(&m).unwrap();
+    let formats = [TrajectoryFormat::Xyz, TrajectoryFormat::Vtu];
+    let mut t = Trajectory::create(&m, &sim.state, &out, &formats, 200, 201).unwrap();
+    t.frame(&sim.state, 0, 0.0).unwrap();
+    // Every frame handed over so far is on disk once the trajectory is marked.
+    t.mark().unwrap();
+    assert!(out.join("vtu/s_000.vtu").exists());
+    std::fs::remove_dir_all(out.join("vtu")).unwrap();
+    std::fs::write(out.join("vtu"), b"not a folder").unwrap();
+    let mut error = None;
+    while sim.step_index() < 200 && error.is_none() {
+        sim.step().unwrap();
+        t.step(&sim.state);
+        error = t.frame(&sim.state, sim.step_index(), sim.time()).err();
+    }
+    let e = error.map_or_else(|| t.finish().unwrap_err(), |e| e);
+    assert!(e.to_string().contains("vtu"), "{e}");
+    assert!(
+        !out.join("trajectory.xyz").exists(),
+        "a trajectory with lost frames is not put in place"
+    );
+}

@@ -21,10 +21,9 @@
 
 use std::io::{self, Write};
 
-use crate::engine::state::State;
 use crate::model::{Boundary, Model};
 
-use super::images::Images;
+use super::frame::Frame;
 use super::text::num;
 use super::xyz::column_name;
 
@@ -105,7 +104,7 @@ impl Dump {
     }
 
     /// The box of a frame: lower and upper bound per axis, m.
-    fn frame_box(&self, state: &State) -> [(f64, f64); 3] {
+    fn frame_box(&self, state: &Frame) -> [(f64, f64); 3] {
         let mut out = [(0.0, 0.0); 3];
         for (k, b) in self.bounds.iter().enumerate() {
             out[k] = match *b {
@@ -138,16 +137,9 @@ impl Dump {
         out
     }
 
-    /// Write the frame of `state` at `step` (`time` s), with the image
-    /// flags of `images`. Allocates nothing.
-    pub fn write_frame(
-        &mut self,
-        w: &mut impl Write,
-        state: &State,
-        images: &Images,
-        step: u64,
-        time: f64,
-    ) -> io::Result<()> {
+    /// Write `frame`. Allocates nothing.
+    pub fn write_frame(&mut self, w: &mut impl Write, frame: &Frame) -> io::Result<()> {
+        let (state, step, time) = (frame, frame.step, frame.time);
         if !self.started {
             w.write_all(b"ITEM: UNITS\nsi\n")?;
             self.started = true;
@@ -164,7 +156,7 @@ impl Dump {
             w.write_all(b"\n")?;
         }
         w.write_all(self.atoms_line.as_bytes())?;
-        let flags = images.flags();
+        let flags = &frame.image;
         for i in 0..n {
             let t = state.kind[i] as usize;
             write!(w, "{} {} ", i + 1, t + 1)?;

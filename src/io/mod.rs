@@ -6,6 +6,7 @@
 pub mod atomic;
 pub mod csv;
 pub mod dump;
+pub mod frame;
 pub mod images;
 pub mod lock;
 pub mod names;
@@ -15,4 +16,5 @@ pub mod safetensors;
 pub mod text;
 pub mod trajectory;
 pub mod vtu;
+pub mod writer;
 pub mod xyz;

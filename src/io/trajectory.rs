@@ -9,6 +9,11 @@
 //! file is ever in place. Each `.vtu` frame is written whole under a
 //! temporary name and renamed; the `.pvd` at the end lists the frames
 //! written. Frames reuse their buffers.
+//!
+//! The time loop only copies each frame ([`Frame`]); a writer thread
+//! ([`super::writer`]) formats and writes it. [`Trajectory::mark`],
+//! [`Trajectory::resume`] and [`Trajectory::finish`] stop the thread first,
+//! so they see every frame handed over written.
 
 use std::io::{self, Read, Write};
 use std::path::{Path, PathBuf};
@@ -18,16 +23,26 @@ use crate::model::{Model, TrajectoryFormat};
 
 use super::atomic::{self, AtomicFile};
 use super::dump::Dump;
+use super::frame::Frame;
 use super::images::Images;
 use super::vtu::{self, Vtu};
+use super::writer::{Sink, Worker};
 use super::xyz::Xyz;
 
 /// The trajectory files of one run.
 pub struct Trajectory {
+    /// The files, while no writer thread holds them.
+    files: Option<Files>,
+    /// The writer thread, holding the files, once a frame was written.
+    worker: Option<Worker<Files>>,
+    images: Images,
+}
+
+/// The writers and their files: what the writer thread owns.
+struct Files {
     xyz: Option<(Xyz, AtomicFile)>,
     dump: Option<(Dump, AtomicFile)>,
     vtu: Option<VtuSeries>,
-    images: Images,
     /// Temporary files a killed run left, read by [`Trajectory::resume`],
     /// and the `.vtu` frames the run that wrote the checkpoint wrote after
     /// it: removed once this trajectory's files are in place (a frame this
@@ -121,11 +136,14 @@ impl Trajectory {
             false => None,
         };
         Ok(Trajectory {
-            xyz,
-            dump,
-            vtu,
+            files: Some(Files {
+                xyz,
+                dump,
+                vtu,
+                stale: Vec::new(),
+            }),
+            worker: None,
             images: Images::new(&model.scene, &state.pos),
-            stale: Vec::new(),
         })
     }
 
@@ -136,25 +154,40 @@ impl Trajectory {
         self.images.update(&state.pos);
     }
 
-    /// Write the frame of `state` at `step` (`time` s) in every format.
+    /// Write the frame of `state` at `step` (`time` s) in every format: the
+    /// state is copied and handed to the writer thread (started at the
+    /// first frame). An error is a write of an earlier frame that failed.
     pub fn frame(&mut self, state: &State, step: u64, time: f64) -> io::Result<()> {
-        if let Some((w, f)) = &mut self.xyz {
-            w.write_frame(f.writer(), state, &self.images, step, time)
-                .map_err(|e| atomic::at(f.target(), e))?;
+        if self.worker.is_none() {
+            let files = self.files.take().ok_or_else(gone)?;
+            self.worker = Some(Worker::start(files)?);
         }
-        if let Some((w, f)) = &mut self.dump {
-            w.write_frame(f.writer(), state, &self.images, step, time)
-                .map_err(|e| atomic::at(f.target(), e))?;
+        let w = self.worker.as_mut().ok_or_else(gone)?;
+        let sent = !w.failed()
+            && match w.buffer() {
+                Some(mut f) => {
+                    f.copy(state, &self.images, step, time);
+                    w.send(f)
+                }
+                None => false,
+            };
+        if sent {
+            return Ok(());
         }
-        if let Some(v) = &mut self.vtu {
-            v.writer.frame(&mut v.buf, state, &self.images, step, time);
-            let name = format!("{}_{step:0width$}.vtu", v.stem, width = v.digits);
-            v.path.clone_from(&v.dir);
-            v.path.push(&name);
-            atomic::write(&v.path, &v.buf)?;
-            v.frames.push((time, format!("{VTU_DIR}/{name}")));
+        self.files()?;
+        // The thread ended without an error: it panicked, which `files` said.
+        Err(gone())
+    }
+
+    /// The files, the writer thread stopped with every frame written, or
+    /// the error of a write.
+    fn files(&mut self) -> io::Result<&mut Files> {
+        if let Some(w) = self.worker.take() {
+            let (files, result) = w.stop();
+            self.files = files;
+            result?;
         }
-        Ok(())
+        self.files.as_mut().ok_or_else(gone)
     }
 
     /// Where the trajectory is now, for a checkpoint: the streamed files
@@ -170,17 +203,19 @@ impl Trajectory {
             })
         };
         let at = |f: &AtomicFile, e: io::Error| atomic::at(f.target(), e);
+        let images = self.images.clone();
+        let files = self.files()?;
         Ok(TrajectoryMark {
-            xyz: match &mut self.xyz {
+            xyz: match &mut files.xyz {
                 Some((_, f)) => Some(streamed(f).map_err(|e| at(f, e))?),
                 None => None,
             },
-            dump: match &mut self.dump {
+            dump: match &mut files.dump {
                 Some((_, f)) => Some(streamed(f).map_err(|e| at(f, e))?),
                 None => None,
             },
-            vtu: self.vtu.as_ref().map(|v| v.frames.clone()),
-            images: self.images.clone(),
+            vtu: files.vtu.as_ref().map(|v| v.frames.clone()),
+            images,
         })
     }
 
@@ -227,15 +262,16 @@ impl Trajectory {
             }
             Ok(copied)
         }
-        if let Some((_, f)) = &mut self.xyz {
-            copy(f, m.xyz.as_ref(), &mut self.stale)?;
+        let files = self.files()?;
+        if let Some((_, f)) = &mut files.xyz {
+            copy(f, m.xyz.as_ref(), &mut files.stale)?;
         }
-        if let Some((w, f)) = &mut self.dump {
-            if copy(f, m.dump.as_ref(), &mut self.stale)? > 0 {
+        if let Some((w, f)) = &mut files.dump {
+            if copy(f, m.dump.as_ref(), &mut files.stale)? > 0 {
                 w.continued();
             }
         }
-        if let Some(v) = &mut self.vtu {
+        if let Some(v) = &mut files.vtu {
             match &m.vtu {
                 Some(frames) => {
                     v.frames.clone_from(frames);
@@ -249,7 +285,7 @@ impl Trajectory {
                                 .iter()
                                 .any(|(_, f)| *f == format!("{VTU_DIR}/{name}"));
                             if name.starts_with(&prefix) && name.ends_with(".vtu") && !listed {
-                                self.stale.push(e.path());
+                                files.stale.push(e.path());
                             }
                         }
                     }
@@ -269,9 +305,55 @@ impl Trajectory {
         Ok(())
     }
 
-    /// Put every file in place: the streamed ones renamed, the collection
-    /// written.
-    pub fn finish(self) -> io::Result<()> {
+    /// Put every file in place, once the writer thread has written every
+    /// frame: the streamed ones renamed, the collection written. A write
+    /// that failed is the error, and then no file is put in place (frames
+    /// were lost).
+    pub fn finish(mut self) -> io::Result<()> {
+        self.files()?;
+        self.files.take().ok_or_else(gone)?.commit()
+    }
+}
+
+impl Drop for Trajectory {
+    /// A trajectory dropped unfinished (a run whose outputs failed) stops
+    /// its thread; the temporary files are removed with their writers.
+    fn drop(&mut self) {
+        if let Some(w) = self.worker.take() {
+            let _ = w.stop();
+        }
+    }
+}
+
+/// The files are gone: the writer thread panicked with them.
+fn gone() -> io::Error {
+    io::Error::other("the trajectory writer thread panicked; the trajectory is lost")
+}
+
+impl Sink for Files {
+    fn write(&mut self, frame: &Frame) -> io::Result<()> {
+        if let Some((w, f)) = &mut self.xyz {
+            w.write_frame(f.writer(), frame)
+                .map_err(|e| atomic::at(f.target(), e))?;
+        }
+        if let Some((w, f)) = &mut self.dump {
+            w.write_frame(f.writer(), frame)
+                .map_err(|e| atomic::at(f.target(), e))?;
+        }
+        if let Some(v) = &mut self.vtu {
+            v.writer.frame(&mut v.buf, frame);
+            let name = format!("{}_{:0width$}.vtu", v.stem, frame.step, width = v.digits);
+            v.path.clone_from(&v.dir);
+            v.path.push(&name);
+            atomic::write(&v.path, &v.buf)?;
+            v.frames.push((frame.time, format!("{VTU_DIR}/{name}")));
+        }
+        Ok(())
+    }
+}
+
+impl Files {
+    fn commit(self) -> io::Result<()> {
         let mut first: io::Result<()> = Ok(());
         if let Some((_, f)) = self.xyz {
             first = first.and(f.commit());

@@ -14,10 +14,9 @@
 
 use std::io::Write;
 
-use crate::engine::state::State;
 use crate::model::Model;
 
-use super::images::Images;
+use super::frame::Frame;
 use super::text::num;
 use super::xyz::column_name;
 
@@ -166,10 +165,11 @@ impl Vtu {
         }
     }
 
-    /// The frame of `state` at `step` (`time` s) as a whole `.vtu` file in
-    /// `buf` (cleared first; its capacity is reused, so a frame the size of
-    /// the last allocates nothing).
-    pub fn frame(&self, buf: &mut Vec<u8>, state: &State, images: &Images, step: u64, time: f64) {
+    /// `frame` as a whole `.vtu` file in `buf` (cleared first; its
+    /// capacity is reused, so a frame the size of the last allocates
+    /// nothing).
+    pub fn frame(&self, buf: &mut Vec<u8>, frame: &Frame) {
+        let (state, step, time) = (frame, frame.step, frame.time);
         buf.clear();
         let n = state.len();
         buf.extend_from_slice(b"<?xml version=\"1.0\"?>\n");
@@ -190,7 +190,7 @@ impl Vtu {
         f64s(buf, "radius", 1, n, |i| state.radius[i]);
         f64s(buf, "velocity", 3, 3 * n, |j| state.vel[j / 3][j % 3]);
         f64s(buf, "force", 3, 3 * n, |j| state.force[j / 3][j % 3]);
-        let flags = images.flags();
+        let flags = &frame.image;
         i32s(buf, "image", 3, 3 * n, |j| {
             flags.get(j / 3).map_or(0, |f| f[j % 3])
         });

@@ -35,10 +35,9 @@
 
 use std::io::{self, Write};
 
-use crate::engine::state::State;
 use crate::model::{Boundary, Model};
 
-use super::images::Images;
+use super::frame::Frame;
 use super::text::num;
 
 /// Metres per ångström.
@@ -206,16 +205,9 @@ impl Xyz {
         self.period
     }
 
-    /// Write the frame of `state` at `step` (`time` s), with the image
-    /// flags of `images`. Allocates nothing.
-    pub fn write_frame(
-        &self,
-        w: &mut impl Write,
-        state: &State,
-        images: &Images,
-        step: u64,
-        time: f64,
-    ) -> io::Result<()> {
+    /// Write `frame`. Allocates nothing.
+    pub fn write_frame(&self, w: &mut impl Write, frame: &Frame) -> io::Result<()> {
+        let (state, step, time) = (frame, frame.step, frame.time);
         let n = state.len();
         writeln!(w, "{n}")?;
         w.write_all(self.head.as_bytes())?;
@@ -227,7 +219,7 @@ impl Xyz {
         let v_ase = ase_time() / ANGSTROM;
         let v_fs = FS / ANGSTROM;
         let f_unit = ANGSTROM / EV;
-        let flags = images.flags();
+        let flags = &frame.image;
         for i in 0..n {
             // The current type: a transition may have changed it.
             let t = state.kind[i] as usize;
