@@ -57,3 +57,58 @@ fn a_condition_on_the_time_or_one_that_never_holds() {
     assert!(s.stopped().is_none());
     assert_eq!(s.step_index(), 10000);
 }
+
+/// `stop when decided`: the run ends once the outcome's sensor has lain in
+/// one of its regions for the time given, at the step the same comparison
+/// written out by hand ends it; the region is the run's outcome. A region
+/// the sensor never reaches lets the run go to its end.
+#[test]
+fn a_run_stops_when_its_outcome_is_decided() {
+    let experiment = |lo: &str| {
+        format!(
+            r#"
+param speed = 1 mm/s
+sensor seen {{ record position; of p; component x; every 1 us; frames 3 }}
+network guess {{ layer input {{ from seen }}; layer output {{ size 1 }} }}
+experiment drift {{
+  runs 10
+  train 10
+  population slow {{ speed = 1 mm/s }}
+  population fast {{ speed = 2 mm/s }}
+  target speed
+  outcome {{
+    of x
+    region slow {{ value {lo} .. 1 mm }}
+    region fast {{ value -1 mm .. -1 um }}
+  }}
+}}
+"#
+        )
+    };
+    for hold in ["", " for 25 us"] {
+        let by_hand = model(&format!("{FREE}stop when x >= 3.5 um{hold}\n"));
+        let mut s = Simulation::new(&by_hand).unwrap();
+        s.run(|_| {}).unwrap();
+        let expected = s.stopped().expect("stopped").step;
+        let m = model(&format!(
+            "{FREE}{}stop when decided{hold}\n",
+            experiment("3.5 um")
+        ));
+        let mut s = Simulation::new(&m).unwrap();
+        s.run(|_| {}).unwrap();
+        let why = s.stopped().expect("decided");
+        assert_eq!(why.step, expected, "{hold}");
+        assert_eq!(why.text, format!("stop when decided{hold}"));
+        let o = m.experiments[0].outcome.as_ref().unwrap();
+        let last = s.signals().next().unwrap().values.last().copied().unwrap();
+        assert_eq!(o.classify(&[last]).map(|r| r.name.as_str()), Some("slow"));
+    }
+    let m = model(&format!(
+        "{FREE}{}stop when decided drift for 1 us\n",
+        experiment("20 um")
+    ));
+    let mut s = Simulation::new(&m).unwrap();
+    s.run(|_| {}).unwrap();
+    assert!(s.stopped().is_none());
+    assert_eq!(s.step_index(), 10000);
+}

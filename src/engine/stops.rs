@@ -1,7 +1,7 @@
 //! `stop when`: after every step's sensors and networks, each condition is
 //! read; one that has held for its number of steps in a row ends the run.
 
-use crate::model::{Model, StopRule};
+use crate::model::{Model, StopCondition, StopRule};
 
 use super::network::WiredNetwork;
 use super::sensors::Recorder;
@@ -30,6 +30,8 @@ pub struct Stops {
     /// Steps in a row each has held.
     held: Vec<u64>,
     stack: Vec<f64>,
+    /// The latest frame of a `decided` condition's sensor.
+    frame: Vec<f64>,
     /// Set once a condition ends the run.
     pub stopped: Option<Stopped>,
 }
@@ -62,20 +64,32 @@ impl Stops {
         let depth = model
             .stops
             .iter()
-            .map(|s| s.lhs.depth.max(s.rhs.depth))
+            .map(|s| s.condition.depth())
+            .max()
+            .unwrap_or(0);
+        let channels = model
+            .stops
+            .iter()
+            .filter_map(|s| match &s.condition {
+                StopCondition::Decided { sensor, .. } => {
+                    Some(model.sensors[*sensor as usize].channels)
+                }
+                StopCondition::Compare { .. } => None,
+            })
             .max()
             .unwrap_or(0);
         Stops {
             rules: model.stops.clone(),
             held: vec![0; model.stops.len()],
             stack: Vec::with_capacity(depth),
+            frame: Vec::with_capacity(channels),
             stopped: None,
         }
     }
 
     /// Read every condition at `step` (time `time`); a condition whose
     /// sides cannot be read yet (a sensor without frames, a network that
-    /// has not fired) does not hold.
+    /// has not fired) does not hold. Allocates nothing.
     pub fn check(
         &mut self,
         time: f64,
@@ -94,9 +108,28 @@ impl Stops {
         };
         let sensor = |s: u32, c: u32| recorders[s as usize].latest(c as usize);
         for (k, r) in self.rules.iter().enumerate() {
-            let l = r.lhs.eval(time, neuron, sensor, &mut self.stack);
-            let rhs = r.rhs.eval(time, neuron, sensor, &mut self.stack);
-            let holds = matches!((l, rhs), (Some(a), Some(b)) if r.compare.holds(a, b));
+            let holds = match &r.condition {
+                StopCondition::Compare { lhs, compare, rhs } => {
+                    let l = lhs.eval(time, neuron, sensor, &mut self.stack);
+                    let rhs = rhs.eval(time, neuron, sensor, &mut self.stack);
+                    matches!((l, rhs), (Some(a), Some(b)) if compare.holds(a, b))
+                }
+                StopCondition::Decided {
+                    sensor: s, regions, ..
+                } => {
+                    let rec = &recorders[*s as usize];
+                    self.frame.clear();
+                    let mut c = 0;
+                    while let Some(v) = rec.latest(c) {
+                        if self.frame.len() == self.frame.capacity() {
+                            break;
+                        }
+                        self.frame.push(v);
+                        c += 1;
+                    }
+                    regions.iter().any(|g| g.contains(&self.frame))
+                }
+            };
             if !holds {
                 self.held[k] = 0;
                 continue;

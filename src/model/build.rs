@@ -107,6 +107,10 @@ pub(super) struct Builder<'a> {
     /// Full names of every sensor declared, built or not: a reference to one
     /// that failed to build is no new error.
     pub declared_sensors: std::collections::HashSet<String>,
+    /// Names of every experiment declared, built or not, in order, and
+    /// whether it has an `outcome` block (what `stop when decided` reads:
+    /// one that failed to build is no new error).
+    pub declared_experiments: Vec<(String, bool)>,
     /// Groups made by `ring`: `along` them closes the loop.
     pub rings: std::collections::HashSet<Vec<Key>>,
     /// While a reward is compiled: the memory slots its `change(…)`s took
@@ -145,6 +149,7 @@ impl<'a> Builder<'a> {
             field_spans: vec![],
             agent_prefixes: HashMap::new(),
             declared_sensors: Default::default(),
+            declared_experiments: vec![],
             rings: Default::default(),
             change_slots: None,
             coordinates: false,

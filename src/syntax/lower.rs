@@ -78,6 +78,7 @@ fn is_keyword(rule: Rule) -> bool {
             | kw_switch
             | kw_drive
             | kw_stop
+            | kw_decided
             | kw_sensor
             | kw_network
             | kw_trained
@@ -372,22 +373,37 @@ impl Lower {
                 })
             }
             Rule::stop => {
-                let mut it = inner(p);
-                let lhs = self.expr(it.next().expect("stop has a left side"));
-                let cmp = match it.next().expect("stop has an operator").as_str() {
-                    "<" => Compare::Less,
-                    "<=" => Compare::LessEq,
-                    ">" => Compare::Greater,
-                    _ => Compare::GreaterEq,
+                let mut it = inner(p).peekable();
+                let condition = if it.peek().is_some_and(|q| q.as_rule() == Rule::stop_decided) {
+                    let d = it.next().expect("peeked");
+                    // From the keyword to the name, without the space after.
+                    let parts: Vec<Span> = d.clone().into_inner().map(|q| self.span(&q)).collect();
+                    let whole = match (parts.first(), parts.last()) {
+                        (Some(a), Some(b)) => a.to(*b),
+                        _ => self.span(&d),
+                    };
+                    StopCondition::Decided {
+                        span: whole,
+                        experiment: inner(d)
+                            .find(|q| q.as_rule() == Rule::name)
+                            .map(|q| self.ident(q)),
+                    }
+                } else {
+                    let lhs = self.expr(it.next().expect("stop has a left side"));
+                    let cmp = match it.next().expect("stop has an operator").as_str() {
+                        "<" => Compare::Less,
+                        "<=" => Compare::LessEq,
+                        ">" => Compare::Greater,
+                        _ => Compare::GreaterEq,
+                    };
+                    let rhs = self.expr(it.next().expect("stop has a right side"));
+                    StopCondition::Compare { lhs, cmp, rhs }
                 };
-                let rhs = self.expr(it.next().expect("stop has a right side"));
                 let hold = it
                     .next()
                     .map(|f| self.expr(inner(f).next().expect("`for` has a time")));
                 Stmt::Stop(Stop {
-                    lhs,
-                    cmp,
-                    rhs,
+                    condition,
                     hold,
                     span,
                 })

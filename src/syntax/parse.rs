@@ -347,6 +347,7 @@ fn rule_name(rule: Rule) -> Option<&'static str> {
         kw_from => "`from`",
         kw_to => "`to`",
         kw_when => "`when`",
+        stop_decided | kw_decided => "`decided`",
         compare => "a comparison (`<`, `<=`, `>`, `>=`)",
         generator_kind => "a generator (`particle`, `line`, `ring`, …)",
         interaction_kind => "`bond`, `angle`, `dihedral`, `pair` or `fix`",

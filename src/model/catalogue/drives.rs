@@ -183,3 +183,41 @@ pub(in crate::model) fn field_reads_run(span: Span, text: &str) -> Diagnostic {
     .label("not a coordinate, the time or a parameter")
     .help("a field is a function of the coordinates `x`, `y`, `z`, the time `t` and parameters only; a value the run decides (a sensor, a neuron) belongs in a `drive`")
 }
+
+/// `stop when decided` in a scene without exactly one experiment.
+pub(in crate::model) fn decided_which(span: Span, experiments: &[String]) -> Diagnostic {
+    let (message, help) = match experiments {
+        [] => (
+            "`decided` reads an experiment's outcome, and the scene has no `experiment`".to_string(),
+            "add an `experiment` with an `outcome { … }` block, or stop on a comparison (`stop when x > 3 um`)".to_string(),
+        ),
+        _ => (
+            format!(
+                "`decided` of which experiment? The scene has {}",
+                experiments.len()
+            ),
+            format!(
+                "name one: {}",
+                experiments
+                    .iter()
+                    .map(|e| format!("`decided {e}`"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+        ),
+    };
+    Diagnostic::new(Code::NameUnknown, span, message)
+        .label("here")
+        .help(help)
+}
+
+/// `stop when decided` of an experiment without an `outcome`.
+pub(in crate::model) fn decided_without_outcome(span: Span, experiment: &str) -> Diagnostic {
+    Diagnostic::new(
+        Code::NameUnknown,
+        span,
+        format!("experiment `{experiment}` has no `outcome`, so nothing is decided"),
+    )
+    .label("reads the outcome")
+    .help("give the experiment an `outcome { of SENSOR; region NAME { … } }` block")
+}

@@ -32,13 +32,28 @@ impl<'a> Builder<'a> {
     pub(in crate::model) fn resolve_all(&mut self) {
         let deferred = std::mem::take(&mut self.deferred);
         // Named selections first: everything else may use them.
-        let order: [fn(&Stmt) -> bool; 6] = [
+        self.declared_experiments = deferred
+            .iter()
+            .filter_map(|d| match d.stmt {
+                Stmt::Experiment(e) => Some((
+                    e.name.name.clone(),
+                    e.body
+                        .entries
+                        .iter()
+                        .any(|x| matches!(x, ast::Entry::Block(b) if b.kind.name == "outcome")),
+                )),
+                _ => None,
+            })
+            .collect();
+        // Stops after experiments: `stop when decided` reads an outcome.
+        let order: [fn(&Stmt) -> bool; 7] = [
             |s| matches!(s, Stmt::Group(_)),
             |s| matches!(s, Stmt::Interaction(_) | Stmt::Transition(_)),
             |s| matches!(s, Stmt::Sensor(_)),
             |s| matches!(s, Stmt::Network(_)),
-            |s| matches!(s, Stmt::Switch(_) | Stmt::Drive(_) | Stmt::Stop(_)),
+            |s| matches!(s, Stmt::Switch(_) | Stmt::Drive(_)),
             |s| matches!(s, Stmt::Experiment(_)),
+            |s| matches!(s, Stmt::Stop(_)),
         ];
         for (n, wanted) in order.into_iter().enumerate() {
             if n == 1 {

@@ -334,20 +334,52 @@ pub struct Drive {
     pub smooth: Option<f64>,
 }
 
-/// `stop when LHS CMP RHS [for T]`: the run ends once the condition has held
+/// `stop when CONDITION [for T]`: the run ends once the condition has held
 /// for `hold_steps` steps in a row (at the first step it holds with 0).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct StopRule {
     /// The statement as written, for messages and summaries.
     pub text: String,
-    /// Left side.
-    pub lhs: LiveExpr,
-    /// Comparison.
-    pub compare: super::Compare,
-    /// Right side, of the left side's dimension.
-    pub rhs: LiveExpr,
+    /// What must hold.
+    pub condition: StopCondition,
     /// How long it must hold, s.
     pub hold: f64,
     /// The same in steps.
     pub hold_steps: u64,
+}
+
+/// The condition of a [`StopRule`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum StopCondition {
+    /// `LHS CMP RHS`.
+    Compare {
+        /// Left side.
+        lhs: LiveExpr,
+        /// Comparison.
+        compare: super::Compare,
+        /// Right side, of the left side's dimension.
+        rhs: LiveExpr,
+    },
+    /// `decided`: the latest frame of an experiment's outcome sensor lies
+    /// in one of its regions (the outcome the run would have if it ended
+    /// there).
+    Decided {
+        /// The experiment, by name.
+        experiment: String,
+        /// Its outcome's sensor.
+        sensor: u32,
+        /// Its outcome's regions.
+        regions: Vec<super::Region>,
+    },
+}
+
+impl StopCondition {
+    /// The largest stack its expressions need.
+    pub fn depth(&self) -> usize {
+        match self {
+            StopCondition::Compare { lhs, rhs, .. } => lhs.depth.max(rhs.depth),
+            StopCondition::Decided { .. } => 0,
+        }
+    }
 }

@@ -322,20 +322,38 @@ pub struct Drive {
     pub span: Span,
 }
 
-/// `stop when lhs cmp rhs [for T]`: the run ends when the condition has
+/// `stop when CONDITION [for T]`: the run ends when the condition has
 /// held for T.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Stop {
-    /// Left side.
-    pub lhs: Expr,
-    /// Comparison.
-    pub cmp: Compare,
-    /// Right side.
-    pub rhs: Expr,
+    /// What must hold.
+    pub condition: StopCondition,
     /// How long it must hold.
     pub hold: Option<Expr>,
     /// The whole statement.
     pub span: Span,
+}
+
+/// The condition of a `stop when`.
+#[derive(Debug, Clone, PartialEq)]
+pub enum StopCondition {
+    /// `lhs cmp rhs`.
+    Compare {
+        /// Left side.
+        lhs: Expr,
+        /// Comparison.
+        cmp: Compare,
+        /// Right side.
+        rhs: Expr,
+    },
+    /// `decided [EXPERIMENT]`: the experiment's outcome sensor lies in one
+    /// of its regions.
+    Decided {
+        /// The `decided` keyword (and the name, if any).
+        span: Span,
+        /// The experiment named, if any.
+        experiment: Option<Ident>,
+    },
 }
 
 /// `transition NAME from A to B when lhs cmp rhs { bond harmonic { … } }`.
