@@ -6,8 +6,7 @@
 //! out, so the files are byte for byte what they were. Where two shortest
 //! forms are equally close (the number is exactly halfway, as
 //! 3676116640988.78125 between …7812 and …7813) `zmij` takes the even
-//! digit and `std` the larger magnitude: those numbers, and those of 1e15
-//! and more, go through `std`.
+//! digit and `std` the larger magnitude: those numbers go through `std`.
 
 use std::io::{self, Write};
 
@@ -45,7 +44,7 @@ pub fn format(out: &mut [u8; MAX_LEN], x: f64) -> usize {
     let mut zb = zmij::Buffer::new();
     let (digits, n, exp) = shortest(zb.format_finite(x).as_bytes());
     let digits = &digits[..n];
-    if x.abs() >= 1e15 || halfway(x, digits, exp) {
+    if halfway(x, digits, exp) {
         return with_std(out, x);
     }
     let mut k = 0;
@@ -115,21 +114,17 @@ fn with_std(out: &mut [u8; MAX_LEN], x: f64) -> usize {
     room - w.len()
 }
 
-/// Whether `x` (finite, nonzero, below 1e15 in magnitude) lies exactly
-/// halfway between the decimal `digits` × 10^(`exp` − count + 1) and its
-/// neighbour in the last digit: `2|x| = (2D + 1) · 10^k` with D the digits
-/// as a whole number. As |x| = m · 2^q and 2D + 1 is odd, that needs k < 0
-/// (below 2^53 a halfway point has a digit more than the shortest form and
-/// is itself shorter), the powers of two to cancel, and m's odd part times
-/// 5^−k to be 2D + 1.
+/// Whether `x` (finite, nonzero) lies exactly halfway between the decimal
+/// `digits` × 10^k (k = `exp` − count + 1) and its neighbour in the last
+/// digit: `2|x| = (2D + 1) · 10^k` with D the digits as a whole number.
+/// With 2|x| = m′ · 2^s (m′ odd) and 10^k = 5^k · 2^k, as 2D + 1 is odd
+/// the powers of two must cancel, s = k, and then m′ · 5^−k = 2D + 1 for
+/// k < 0, m′ = (2D + 1) · 5^k for k ≥ 0.
 fn halfway(x: f64, digits: &[u8], exp: i32) -> bool {
     let k = exp - (digits.len() as i32 - 1);
-    if k >= 0 {
-        return false;
-    }
-    let j = -k;
-    // 2D + 1 < 2e17 < 5^26: a larger power of five cannot divide it.
-    if j > 25 {
+    // 2D + 1 < 2e17 < 5^26, and m′ < 2^53 < 5^23: a larger power of five
+    // cannot divide either.
+    if !(-25..=22).contains(&k) {
         return false;
     }
     let bits = x.to_bits();
@@ -140,13 +135,17 @@ fn halfway(x: f64, digits: &[u8], exp: i32) -> bool {
         _ => (frac | (1 << 52), biased - 1075),
     };
     let t = m.trailing_zeros() as i32;
-    if q + t + 1 + j != 0 {
-        return false;
-    }
+    let odd = u128::from(m >> t);
+    let s = q + t + 1;
     let d = digits
         .iter()
         .fold(0u128, |a, &c| a * 10 + u128::from(c - b'0'));
-    u128::from(m >> t) * 5u128.pow(j as u32) == 2 * d + 1
+    let five = 5u128.pow(k.unsigned_abs());
+    if k < 0 {
+        s == k && odd * five == 2 * d + 1
+    } else {
+        s == k && odd == (2 * d + 1) * five
+    }
 }
 
 /// The significant digits of a number as `zmij` writes it (`-0.00123`,
@@ -279,6 +278,11 @@ mod tests {
             3_676_116_640_988.781_25,
             233_115_890_514_796.125,
             1_658_206_780_088_562.25,
+            // A halfway point of whole numbers: 2^54 + 2 = 18014398509481986,
+            // 17 digits ending in 6 (not halfway) and 2^55 + 4.
+            18_014_398_509_481_986.0,
+            36_028_797_018_963_972.0,
+            6.022_140_857e16,
             -1_010_791_494_722.406_25,
             0.5,
             2.5,
@@ -305,7 +309,10 @@ mod tests {
             // Numbers of a simulation: short decimals and their neighbours.
             let y = (s % 2_000_001) as f64 / 1000.0 - 1000.0;
             assert_eq!(text(y), std_text(y), "{y:?}");
-            assert_eq!(text(y * 1e-9), std_text(y * 1e-9), "{:?}", y * 1e-9);
+            // Masses in amu, momenta, positions in Å: large magnitudes.
+            for z in [y * 1e-9, y * 1e12, y * 1e13 + 0.25, y * 6.02e13, y * 1e20] {
+                assert_eq!(text(z), std_text(z), "{z:?}");
+            }
         }
     }
 }
