@@ -13,6 +13,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
 
 pub mod cli;
+pub mod cluster;
 pub mod diagnostics;
 pub mod engine;
 pub mod experiment;

@@ -15,7 +15,7 @@ const LAYERS: &[&[&str]] = &[
     &["provenance"],
     &["neural"],
     &["engine"],
-    &["io"],
+    &["io", "cluster"],
     &["experiment"],
     &["figures", "runner", "interop"],
     &["cli"],

@@ -44,8 +44,22 @@ pub struct EnsembleArgs {
     quiet: bool,
 }
 
-/// Run `dmp ensemble`.
+/// Run `dmp ensemble`: alone, or as one rank of an MPI job (rank 0 runs
+/// the experiment, the others serve it).
 pub fn run(a: EnsembleArgs) -> ExitCode {
+    let job = match super::launch::Job::join() {
+        Ok(j) => j,
+        Err(why) => {
+            eprintln!("error: {why}");
+            return ExitCode::from(2);
+        }
+    };
+    let link = job.link();
+    if let Some(l) = link.as_ref().filter(|l| l.rank() != 0) {
+        return serve(&a, l.as_ref());
+    }
+    // However rank 0 ends, the other ranks are told to.
+    let release = super::launch::Release(link.clone());
     let src = match super::load(&a.file, &a.set) {
         Ok(s) => s,
         Err(code) => return code,
@@ -85,6 +99,7 @@ pub fn run(a: EnsembleArgs) -> ExitCode {
         figures: !a.no_figures,
         evaluate: a.evaluate,
         command: crate::provenance::recorded_command(std::env::args()),
+        ranks: link,
     };
     if let Err(e) = crate::interrupt::install() {
         eprintln!("error: cannot catch SIGINT and SIGTERM: {e}");
@@ -123,6 +138,7 @@ pub fn run(a: EnsembleArgs) -> ExitCode {
                 }
             })
         });
+        drop(release);
         if let Some(b) = bar {
             b.finish_and_clear();
         }
@@ -142,6 +158,7 @@ pub fn run(a: EnsembleArgs) -> ExitCode {
             }
         })
     });
+    drop(release);
     if let Some(b) = bar {
         b.finish_and_clear();
     }
@@ -207,4 +224,23 @@ pub fn run(a: EnsembleArgs) -> ExitCode {
             ExitCode::from(e.exit_code())
         }
     }
+}
+
+/// A rank other than 0: serve rank 0 until it says the job is over, with
+/// `--jobs` threads (all cores by default). Nothing is printed or written
+/// here: rank 0 reports every error, this rank's included.
+fn serve(a: &EnsembleArgs, link: &dyn crate::cluster::Link) -> ExitCode {
+    // A signal ends the runs in hand as interrupted (rank 0 hears of it);
+    // the rank itself ends when rank 0 says so, so that rank 0 can still
+    // write its summary.
+    let _ = crate::interrupt::install();
+    let threads = a.jobs.unwrap_or_else(|| {
+        std::thread::available_parallelism().map_or(1, |n| n.get())
+    });
+    let src = super::try_load(&a.file, &a.set).map_err(|u| match u {
+        super::Unloaded::Usage(why) => why,
+        super::Unloaded::Invalid(src, diags) => src.sources.render(&diags, false),
+    });
+    experiment::ranks::serve(src.as_ref().map_err(String::clone), link, threads);
+    ExitCode::SUCCESS
 }

@@ -7,6 +7,7 @@ mod ensemble;
 mod export;
 mod import;
 mod interval;
+mod launch;
 mod learn;
 mod man;
 mod run;

@@ -15,6 +15,7 @@
 
 pub mod learning;
 mod log;
+pub mod ranks;
 pub mod report;
 mod schedule;
 pub mod simulate;
@@ -35,8 +36,9 @@ use crate::provenance::Provenance;
 pub use log::Resumed;
 use log::{read_log, Log};
 pub use report::{bayes_floor, markdown, BayesRule, Judged, Report, Routing};
-use schedule::in_order;
-pub use simulate::{network_hash, simulate, ClosedLoop};
+use ranks::{run_at, Work};
+use schedule::{longest_first, spread};
+pub use simulate::{declared_steps, network_hash, simulate, ClosedLoop};
 pub use stream::StageTiming;
 
 /// What one run leaves: its fingerprint for the trainer and, for a
@@ -82,6 +84,10 @@ pub struct EnsembleOptions {
     /// The command that asked for it, as the reports record it (empty from
     /// the library).
     pub command: Vec<String>,
+    /// The other ranks of the job, when this is rank 0 of several: they
+    /// take runs from the same queue as this process's threads (see
+    /// [`ranks`]). The results are the same with any number of ranks.
+    pub ranks: Option<std::sync::Arc<dyn crate::cluster::Link>>,
 }
 
 /// Wall-clock times of an ensemble, s (written to `timing.json`, apart
@@ -102,8 +108,10 @@ pub struct Timing {
     pub figures: f64,
     /// Runs simulated now (not taken from a resumed log).
     pub simulated: usize,
-    /// Worker threads.
+    /// Worker threads (of this process).
     pub threads: usize,
+    /// Processes of the job (1 without MPI).
+    pub ranks: usize,
     /// Each training stage.
     pub stages: Vec<StageTiming>,
 }
@@ -324,13 +332,31 @@ fn run_locked(
     let pop_of = |i: u64| pops[i as usize % pops.len()].as_str();
     let mut timing = Timing {
         threads: rayon::current_num_threads(),
+        ranks: opts.ranks.as_ref().map_or(1, |l| l.size()),
         ..Timing::default()
     };
+    let ranks = opts.ranks.as_deref();
 
-    // Training runs, streamed to the trainer as they finish.
-    let todo: Vec<u64> = (0..train as u64)
+    // Training runs, streamed to the trainer as they finish: the longest
+    // first within each stage's share of the runs, so every stage starts
+    // as soon as it would in index order.
+    let mut todo: Vec<u64> = (0..train as u64)
         .filter(|&i| done[i as usize].is_none())
         .collect();
+    let stage_ends: Vec<usize> = crate::neural::schedule(train, e.training.batch, e.training.epochs)
+        .iter()
+        .map(|s| s.samples)
+        .collect();
+    longest_first(
+        &mut todo,
+        |i| declared_steps(src, opts.seed, i, Some(pop_of(i)), true),
+        |i| stage_ends.partition_point(|&end| end <= i as usize),
+    );
+    let work = Work::Runs {
+        provenance: provenance.clone(),
+        seed: opts.seed,
+        network: None,
+    };
     timing.simulated += todo.len();
     let (tx, rx) = mpsc::channel::<RunResult>();
     let (fresh, trained) = std::thread::scope(|s| {
@@ -339,12 +365,17 @@ fn run_locked(
         for r in done[..train].iter().flatten() {
             let _ = tx.send(r.clone());
         }
-        let fresh = in_order(&todo, |i| {
-            let r = simulate(src, opts.seed, i, pop_of(i), None, |_, _| {})?;
-            log.append(&r, &progress)?;
-            let _ = tx.send(r.clone());
-            Ok(r)
-        });
+        let fresh = spread(
+            ranks,
+            &work,
+            &todo,
+            |i| run_at(src, opts.seed, &pops, i, None),
+            |r: &RunResult| {
+                log.append(r, &progress)?;
+                let _ = tx.send(r.clone());
+                Ok(())
+            },
+        );
         // The trainer sees the end of the runs.
         drop(tx);
         let sims_end = Instant::now();
@@ -374,7 +405,7 @@ fn run_locked(
     let validation_start = Instant::now();
     let hash = network_hash(&trained);
     let closed = e.outcome.is_some();
-    let todo: Vec<u64> = (train as u64..needed as u64)
+    let mut todo: Vec<u64> = (train as u64..needed as u64)
         .filter(|&i| match &done[i as usize] {
             None => true,
             Some(r) => match (&r.closed_loop, closed) {
@@ -385,12 +416,25 @@ fn run_locked(
         })
         .collect();
     timing.simulated += todo.len();
+    // Nothing waits for part of them: the longest first, all in one block.
+    longest_first(
+        &mut todo,
+        |i| declared_steps(src, opts.seed, i, Some(pop_of(i)), !closed),
+        |_| 0,
+    );
     let network = closed.then_some((&trained, hash.as_str()));
-    let fresh = in_order(&todo, |i| {
-        let r = simulate(src, opts.seed, i, pop_of(i), network, |_, _| {})?;
-        log.append(&r, &progress)?;
-        Ok(r)
-    });
+    let work = Work::Runs {
+        provenance: provenance.clone(),
+        seed: opts.seed,
+        network: network.map(|(t, h)| (t.clone(), h.to_string())),
+    };
+    let fresh = spread(
+        ranks,
+        &work,
+        &todo,
+        |i| run_at(src, opts.seed, &pops, i, network),
+        |r: &RunResult| Ok(log.append(r, &progress)?),
+    );
     ending.logged = log.logged();
     let fresh = fresh?;
     for r in fresh {

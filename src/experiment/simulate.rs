@@ -153,3 +153,40 @@ pub fn simulate(
         closed_loop,
     })
 }
+
+/// The steps run `run` is declared to take, the estimate by which the
+/// longest runs are handed out first: the scene's steps as built for this
+/// run (its population's overrides and its drawn parameters), or for an
+/// open-loop run (`open`) the step its fingerprint is complete at, if
+/// sooner. A `stop when` may end a run earlier; that is not known before.
+/// A run whose model cannot be built counts 0 (its error comes when it
+/// runs).
+pub fn declared_steps(
+    src: &SceneSource,
+    seed: Option<u64>,
+    run: u64,
+    population: Option<&str>,
+    open: bool,
+) -> u64 {
+    let Ok(m) = model(src, seed, run, population) else {
+        return 0;
+    };
+    let steps = m.scene.steps;
+    if !open {
+        return steps;
+    }
+    let sensor = m
+        .experiments
+        .first()
+        .and_then(|e| m.networks.get(e.network as usize))
+        .and_then(|n| n.layers.first())
+        .and_then(|l| l.from.first())
+        .and_then(|&s| m.sensors.get(s as usize));
+    match sensor.and_then(|s| s.frames.map(|f| (s, f))) {
+        Some((s, frames)) => {
+            let first = (s.start / m.scene.timestep).ceil().max(0.0) as u64;
+            steps.min(first + frames.saturating_sub(1) * s.every_steps)
+        }
+        None => steps,
+    }
+}

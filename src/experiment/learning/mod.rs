@@ -23,7 +23,8 @@ pub mod report;
 use std::time::Instant;
 
 use super::log::{read_log, Log};
-use super::schedule::in_order;
+use super::ranks::Work;
+use super::schedule::{longest_first, spread};
 use super::{EnsembleError, EnsembleOptions, Resumed};
 use crate::io::lock::FolderLock;
 use crate::model::SceneSource;
@@ -161,6 +162,23 @@ fn run_locked(
     };
     let mut simulated = 0;
     let mut curve: Vec<UpdateStats> = Vec::new();
+    let ranks = opts.ranks.as_deref();
+    // What the other ranks need for the episodes acted by `policy`.
+    let work = |policy: &crate::neural::Trained, hash: &str| Work::Episodes {
+        provenance: provenance.clone(),
+        seed: opts.seed,
+        policy: policy.clone(),
+        hash: hash.to_string(),
+        initial: initial.clone(),
+        episodes,
+        evaluate,
+    };
+    // An episode's declared length: its run's steps (a `stop when` may end
+    // it sooner).
+    let length = |i: u64| {
+        let run = run_of(episodes, evaluate, i);
+        super::declared_steps(src, opts.seed, run, None, false)
+    };
 
     // Training: batch b acts with the policy of update b.
     let mut start = 0;
@@ -175,15 +193,19 @@ fn run_locked(
             policy_hash: &hash,
             initial: &initial,
         };
-        let todo: Vec<u64> = (start as u64..end as u64)
+        let mut todo: Vec<u64> = (start as u64..end as u64)
             .filter(|&i| done[i as usize].as_ref().is_none_or(|r| r.policy != hash))
             .collect();
         simulated += todo.len();
-        let fresh = in_order(&todo, |i| {
-            let r = episode::simulate(&spec, i, i, Controller::Explore)?;
-            log.append(&r, &progress)?;
-            Ok(r)
-        })?;
+        // The update waits for the whole batch: the longest first.
+        longest_first(&mut todo, |i| length(i), |_| 0);
+        let fresh = spread(
+            ranks,
+            &work(&policy, &hash),
+            &todo,
+            |i| episode_at(&spec, &l, episodes, evaluate, i),
+            |r: &EpisodeRow| Ok(log.append(r, &progress)?),
+        )?;
         for r in fresh {
             let k = r.index as usize;
             done[k] = Some(r);
@@ -213,20 +235,21 @@ fn run_locked(
         policy_hash: &hash,
         initial: &initial,
     };
-    let todo: Vec<u64> = (episodes as u64..needed as u64)
+    let mut todo: Vec<u64> = (episodes as u64..needed as u64)
         .filter(|&i| match &done[i as usize] {
             None => true,
             Some(r) => r.controller == "policy" && r.policy != hash,
         })
         .collect();
     simulated += todo.len();
-    let fresh = in_order(&todo, |i| {
-        let who = controller_at(&l, episodes, evaluate, i);
-        let run = episodes as u64 + (i - episodes as u64) % evaluate.max(1) as u64;
-        let r = episode::simulate(&spec, i, run, who)?;
-        log.append(&r, &progress)?;
-        Ok(r)
-    })?;
+    longest_first(&mut todo, |i| length(i), |_| 0);
+    let fresh = spread(
+        ranks,
+        &work(&policy, &hash),
+        &todo,
+        |i| episode_at(&spec, &l, episodes, evaluate, i),
+        |r: &EpisodeRow| Ok(log.append(r, &progress)?),
+    )?;
     for r in fresh {
         let k = r.index as usize;
         done[k] = Some(r);
@@ -262,6 +285,31 @@ fn run_locked(
         resumed: opts.resume.then_some(resumed),
         figures: vec![],
     })
+}
+
+/// The run index row `index` is built from: its own for a training
+/// episode; the evaluation rows of every controller share the runs
+/// `episodes … episodes + evaluate − 1`.
+pub fn run_of(episodes: usize, evaluate: usize, index: u64) -> u64 {
+    let e = episodes as u64;
+    if index < e {
+        index
+    } else {
+        e + (index - e) % evaluate.max(1) as u64
+    }
+}
+
+/// Row `index` of the experiment `l` (of `episodes` training episodes and
+/// `evaluate` evaluation episodes per controller): the same on every rank.
+pub fn episode_at(
+    spec: &EpisodeSpec,
+    l: &crate::model::Learning,
+    episodes: usize,
+    evaluate: usize,
+    index: u64,
+) -> Result<EpisodeRow, EnsembleError> {
+    let who = controller_at(l, episodes, evaluate, index);
+    episode::simulate(spec, index, run_of(episodes, evaluate, index), who)
 }
 
 /// Who acts in row `index`: the policy exploring (training), then, for
