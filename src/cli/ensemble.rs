@@ -42,7 +42,16 @@ pub struct EnsembleArgs {
     /// No progress bar.
     #[arg(long, short)]
     quiet: bool,
+    /// Measure the scale model across MPI ranks instead of running the
+    /// ensemble: this many runs (or episodes) of each kind, one at a time,
+    /// and rank 0's own work per record; the table goes to stdout and to
+    /// OUT/scaling.md, the numbers to OUT/scaling.json.
+    #[arg(long, value_name = "RUNS", value_parser = super::count(1, 1000))]
+    measure_scaling: Option<usize>,
 }
+
+/// The network between ranks the scale model assumes, bytes/s (10 GbE).
+const BANDWIDTH: f64 = 1.25e9;
 
 /// Run `dmp ensemble`: alone, or as one rank of an MPI job (rank 0 runs
 /// the experiment, the others serve it).
@@ -104,6 +113,9 @@ pub fn run(a: EnsembleArgs) -> ExitCode {
     if let Err(e) = crate::interrupt::install() {
         eprintln!("error: cannot catch SIGINT and SIGTERM: {e}");
         return ExitCode::from(2);
+    }
+    if let Some(sample) = a.measure_scaling {
+        return measure_scaling(&src, &opts, sample);
     }
     let pool = match rayon::ThreadPoolBuilder::new()
         .num_threads(a.jobs.unwrap_or(0))
@@ -243,4 +255,25 @@ fn serve(a: &EnsembleArgs, link: &dyn crate::cluster::Link) -> ExitCode {
     });
     experiment::ranks::serve(src.as_ref().map_err(String::clone), link, threads);
     ExitCode::SUCCESS
+}
+
+/// `dmp ensemble FILE --measure-scaling K`: the scale model's numbers.
+fn measure_scaling(src: &crate::model::SceneSource, opts: &EnsembleOptions, sample: usize) -> ExitCode {
+    let measured = experiment::scaling::measure(src, opts, sample).and_then(|s| {
+        let md = experiment::scaling::markdown(&s, &[1, 10, 100, 1000], BANDWIDTH);
+        let json = serde_json::to_vec_pretty(&s).map_err(std::io::Error::other)?;
+        crate::io::atomic::write(&opts.out.join("scaling.json"), &json)?;
+        crate::io::atomic::write(&opts.out.join("scaling.md"), md.as_bytes())?;
+        Ok(md)
+    });
+    match measured {
+        Ok(md) => {
+            print!("{md}");
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(e.exit_code())
+        }
+    }
 }

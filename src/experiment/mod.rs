@@ -17,6 +17,7 @@ pub mod learning;
 mod log;
 pub mod ranks;
 pub mod report;
+pub mod scaling;
 mod schedule;
 pub mod simulate;
 pub mod stream;
