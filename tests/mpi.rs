@@ -44,7 +44,10 @@ fn reduced_tube() -> String {
         ("batch 8", "batch 3"),
         ("evaluate 20", "evaluate 1"),
     ] {
-        assert!(text.contains(from), "scenes/peristalsis.dmp has no `{from}`");
+        assert!(
+            text.contains(from),
+            "scenes/peristalsis.dmp has no `{from}`"
+        );
         text = text.replace(from, to);
     }
     text
@@ -60,7 +63,8 @@ fn files(dir: &Path) -> Vec<(String, Vec<u8>)> {
     };
     let mut out = Vec::new();
     for f in ["results.json", net] {
-        let bytes = std::fs::read(dir.join(f)).unwrap_or_else(|e| panic!("{}: {e}", dir.join(f).display()));
+        let bytes =
+            std::fs::read(dir.join(f)).unwrap_or_else(|e| panic!("{}: {e}", dir.join(f).display()));
         out.push((f.to_string(), bytes));
     }
     let text = std::fs::read_to_string(dir.join(log)).unwrap();
@@ -81,14 +85,20 @@ fn same(a: &Path, b: &Path, what: &str) {
 fn on_threads(src: &model::SceneSource, dir: &Path, runs: usize, ranks: usize, jobs: usize) {
     let mut mesh = Mesh::new(ranks).into_iter();
     let root: Arc<dyn Link> = Arc::new(mesh.next().expect("rank 0"));
-    let learns = src.nominal().map(|m| m.experiments.is_empty()).unwrap_or(false);
+    let learns = src
+        .nominal()
+        .map(|m| m.experiments.is_empty())
+        .unwrap_or(false);
     let opts = EnsembleOptions {
         runs: Some(runs),
         out: dir.to_path_buf(),
         ranks: (ranks > 1).then(|| root.clone()),
         ..EnsembleOptions::default()
     };
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs).build().unwrap();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs)
+        .build()
+        .unwrap();
     std::thread::scope(|s| {
         for w in mesh {
             s.spawn(move || experiment::ranks::serve(Ok(src), &w, 1));
@@ -122,7 +132,11 @@ fn an_ensemble_on_three_ranks_as_threads_is_the_ensemble_of_one_process() {
     let src = sorter();
     on_threads(&src, &dir.join("one"), 8, 1, 2);
     on_threads(&src, &dir.join("three"), 8, 3, 1);
-    same(&dir.join("one"), &dir.join("three"), "3 ranks against --jobs 2");
+    same(
+        &dir.join("one"),
+        &dir.join("three"),
+        "3 ranks against --jobs 2",
+    );
 }
 
 #[test]
@@ -131,14 +145,21 @@ fn a_training_on_three_ranks_as_threads_is_the_training_of_one_process() {
     let (_, src) = tube(&dir);
     on_threads(&src, &dir.join("one"), 6, 1, 2);
     on_threads(&src, &dir.join("three"), 6, 3, 1);
-    same(&dir.join("one"), &dir.join("three"), "3 ranks against --jobs 2");
+    same(
+        &dir.join("one"),
+        &dir.join("three"),
+        "3 ranks against --jobs 2",
+    );
 }
 
 /// `mpirun` and the dmp built with `--features mpi`, if this test was; a
 /// skip (or with `DMP_REQUIRE_MPI=1`, a failure) otherwise.
 fn mpirun() -> Option<PathBuf> {
     let required = std::env::var_os("DMP_REQUIRE_MPI").is_some();
-    let found = Command::new("mpirun").arg("--version").output().is_ok_and(|o| o.status.success());
+    let found = Command::new("mpirun")
+        .arg("--version")
+        .output()
+        .is_ok_and(|o| o.status.success());
     if cfg!(feature = "mpi") && found {
         return Some(PathBuf::from(env!("CARGO_BIN_EXE_dmp")));
     }
@@ -159,8 +180,13 @@ fn launch(dmp: &Path, ranks: usize, scene: &Path, out: &Path, args: &[&str]) -> 
         Command::new(dmp)
     } else {
         let mut c = Command::new("mpirun");
-        c.args(["--allow-run-as-root", "--oversubscribe", "-np", &ranks.to_string()])
-            .arg(dmp);
+        c.args([
+            "--allow-run-as-root",
+            "--oversubscribe",
+            "-np",
+            &ranks.to_string(),
+        ])
+        .arg(dmp);
         c
     };
     c.arg("ensemble")
@@ -169,8 +195,8 @@ fn launch(dmp: &Path, ranks: usize, scene: &Path, out: &Path, args: &[&str]) -> 
         .arg(out)
         .args(["--no-figures", "--quiet"])
         .args(args)
-        // A marker by which this test finds its own ranks.
-        .env("DMP_MPI_TEST", std::process::id().to_string());
+        // A marker by which a test finds the ranks of this job.
+        .env("DMP_MPI_TEST", out);
     c
 }
 
@@ -189,19 +215,51 @@ fn mpirun_on_three_ranks_gives_the_outputs_of_one_process() {
     let Some(dmp) = mpirun() else { return };
     let dir = out("mpirun");
     let sorter = Path::new("scenes/sorter_case1.dmp");
-    ok(launch(&dmp, 0, sorter, &dir.join("sorter-one"), &["--runs", "12", "--jobs", "2"]));
-    ok(launch(&dmp, 3, sorter, &dir.join("sorter-three"), &["--runs", "12", "--jobs", "1"]));
-    same(&dir.join("sorter-one"), &dir.join("sorter-three"), "mpirun -np 3 against --jobs 2");
+    ok(launch(
+        &dmp,
+        0,
+        sorter,
+        &dir.join("sorter-one"),
+        &["--runs", "12", "--jobs", "2"],
+    ));
+    ok(launch(
+        &dmp,
+        3,
+        sorter,
+        &dir.join("sorter-three"),
+        &["--runs", "12", "--jobs", "1"],
+    ));
+    same(
+        &dir.join("sorter-one"),
+        &dir.join("sorter-three"),
+        "mpirun -np 3 against --jobs 2",
+    );
     let (scene, _) = tube(&dir);
-    ok(launch(&dmp, 0, &scene, &dir.join("tube-one"), &["--jobs", "2"]));
-    ok(launch(&dmp, 3, &scene, &dir.join("tube-three"), &["--jobs", "1"]));
-    same(&dir.join("tube-one"), &dir.join("tube-three"), "mpirun -np 3 against --jobs 2");
+    ok(launch(
+        &dmp,
+        0,
+        &scene,
+        &dir.join("tube-one"),
+        &["--jobs", "2"],
+    ));
+    ok(launch(
+        &dmp,
+        3,
+        &scene,
+        &dir.join("tube-three"),
+        &["--jobs", "1"],
+    ));
+    same(
+        &dir.join("tube-one"),
+        &dir.join("tube-three"),
+        "mpirun -np 3 against --jobs 2",
+    );
 }
 
-/// The pid of rank `rank` of this test's job, from the processes'
-/// environments.
-fn rank_pid(rank: usize) -> Option<u32> {
-    let marker = format!("DMP_MPI_TEST={}", std::process::id());
+/// The pid of rank `rank` of the job writing into `out`, from the
+/// processes' environments.
+fn rank_pid(out: &Path, rank: usize) -> Option<u32> {
+    let marker = format!("DMP_MPI_TEST={}", out.display());
     let want = format!("OMPI_COMM_WORLD_RANK={rank}");
     std::fs::read_dir("/proc").ok()?.flatten().find_map(|e| {
         let pid: u32 = e.file_name().to_str()?.parse().ok()?;
@@ -212,37 +270,94 @@ fn rank_pid(rank: usize) -> Option<u32> {
     })
 }
 
-#[test]
-fn a_rank_killed_mid_ensemble_ends_the_job_and_resume_on_two_ranks_ends_as_one_process() {
+/// Kill rank `victim` of a 2-rank ensemble once a few runs are logged,
+/// then `--resume` on `ranks` ranks: the outputs of one process.
+fn kill_then_resume(victim: usize, ranks: usize) {
     let Some(dmp) = mpirun() else { return };
-    let dir = out("kill");
+    let dir = out(&format!("kill-{victim}"));
     let sorter = Path::new("scenes/sorter_case1.dmp");
-    ok(launch(&dmp, 0, sorter, &dir.join("one"), &["--runs", "12", "--jobs", "2"]));
+    ok(launch(
+        &dmp,
+        0,
+        sorter,
+        &dir.join("one"),
+        &["--runs", "12", "--jobs", "2"],
+    ));
     let cut = dir.join("cut");
     let mut job = launch(&dmp, 2, sorter, &cut, &["--runs", "12", "--jobs", "1"])
         .stdout(std::process::Stdio::null())
         .stderr(std::process::Stdio::null())
         .spawn()
         .expect("mpirun starts");
-    // Kill rank 1 once a few runs are logged.
-    let logged = || {
-        std::fs::read_to_string(cut.join("runs.jsonl")).map_or(0, |t| t.lines().count())
-    };
+    let logged =
+        || std::fs::read_to_string(cut.join("runs.jsonl")).map_or(0, |t| t.lines().count());
     let start = std::time::Instant::now();
     while logged() < 3 {
         assert!(start.elapsed().as_secs() < 300, "no runs were logged");
-        assert!(job.try_wait().unwrap().is_none(), "the job ended before it was killed");
+        assert!(
+            job.try_wait().unwrap().is_none(),
+            "the job ended before it was killed"
+        );
         std::thread::sleep(std::time::Duration::from_millis(100));
     }
-    let pid = rank_pid(1).expect("rank 1 is running");
-    let killed = Command::new("kill").args(["-KILL", &pid.to_string()]).status().unwrap();
+    let pid = rank_pid(&cut, victim).expect("the rank is running");
+    let killed = Command::new("kill")
+        .args(["-KILL", &pid.to_string()])
+        .status()
+        .unwrap();
     assert!(killed.success());
     let status = job.wait().unwrap();
     assert!(!status.success(), "a dead rank ends the job with an error");
     let kept = logged();
-    assert!((3..12).contains(&kept), "{kept} runs were logged before the kill");
-    ok(launch(&dmp, 2, sorter, &cut, &["--runs", "12", "--jobs", "1", "--resume"]));
-    same(&dir.join("one"), &cut, "killed, then resumed on 2 ranks, against one process");
+    assert!(
+        (3..12).contains(&kept),
+        "{kept} runs were logged before the kill"
+    );
+    ok(launch(
+        &dmp,
+        ranks,
+        sorter,
+        &cut,
+        &["--runs", "12", "--jobs", "1", "--resume"],
+    ));
+    same(
+        &dir.join("one"),
+        &cut,
+        &format!("killed, then resumed on {ranks} ranks, against one process"),
+    );
     let summary = std::fs::read_to_string(cut.join("summary.json")).unwrap();
     assert!(summary.contains("\"status\": \"ok\""), "{summary}");
+}
+
+#[test]
+fn a_rank_killed_mid_ensemble_ends_the_job_and_resume_on_two_ranks_ends_as_one_process() {
+    kill_then_resume(1, 2);
+}
+
+#[test]
+fn rank_0_killed_ends_the_job_and_resume_on_three_ranks_ends_as_one_process() {
+    // Its lock is left behind and taken over: its process is gone.
+    kill_then_resume(0, 3);
+}
+
+#[test]
+fn a_dmp_without_mpi_launched_on_several_ranks_refuses_to_start() {
+    if cfg!(feature = "mpi") {
+        return;
+    }
+    let dir = out("refused");
+    let o = Command::new(env!("CARGO_BIN_EXE_dmp"))
+        .args(["ensemble", "scenes/sorter_case1.dmp", "--quiet", "--out"])
+        .arg(dir.join("e"))
+        .env("OMPI_COMM_WORLD_SIZE", "3")
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("one of 3 ranks") && err.contains("--features mpi"),
+        "{err}"
+    );
+    // Nothing was written: every rank would have run the whole ensemble.
+    assert!(!dir.join("e").exists());
 }

@@ -246,9 +246,9 @@ fn serve(a: &EnsembleArgs, link: &dyn crate::cluster::Link) -> ExitCode {
     // the rank itself ends when rank 0 says so, so that rank 0 can still
     // write its summary.
     let _ = crate::interrupt::install();
-    let threads = a.jobs.unwrap_or_else(|| {
-        std::thread::available_parallelism().map_or(1, |n| n.get())
-    });
+    let threads = a
+        .jobs
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     let src = super::try_load(&a.file, &a.set).map_err(|u| match u {
         super::Unloaded::Usage(why) => why,
         super::Unloaded::Invalid(src, diags) => src.sources.render(&diags, false),
@@ -258,7 +258,11 @@ fn serve(a: &EnsembleArgs, link: &dyn crate::cluster::Link) -> ExitCode {
 }
 
 /// `dmp ensemble FILE --measure-scaling K`: the scale model's numbers.
-fn measure_scaling(src: &crate::model::SceneSource, opts: &EnsembleOptions, sample: usize) -> ExitCode {
+fn measure_scaling(
+    src: &crate::model::SceneSource,
+    opts: &EnsembleOptions,
+    sample: usize,
+) -> ExitCode {
     let measured = experiment::scaling::measure(src, opts, sample).and_then(|s| {
         let md = experiment::scaling::markdown(&s, &[1, 10, 100, 1000], BANDWIDTH);
         let json = serde_json::to_vec_pretty(&s).map_err(std::io::Error::other)?;

@@ -54,8 +54,12 @@ impl Job {
         }
         #[cfg(not(feature = "mpi"))]
         Err(format!(
-            "launched as one of {} ranks, but this dmp was built without MPI; build it with `cargo build --release --features mpi` (needs an MPI library and libclang), or run one process",
-            _ranks
+            "launched {}, but this dmp was built without MPI; build it with `cargo build --release --features mpi` (needs an MPI library and libclang), or run one process",
+            if _ranks > 1 {
+                format!("as one of {_ranks} ranks")
+            } else {
+                "with DMP_MPI=1".to_string()
+            }
         ))
     }
 

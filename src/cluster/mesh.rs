@@ -60,7 +60,12 @@ mod tests {
 
     /// Rank 0 hands out `n` tasks (no threads of its own) to `size − 1`
     /// workers of `threads` threads each, over `phases` phases.
-    fn job(size: usize, threads: usize, n: u64, fail: Option<u64>) -> Vec<BTreeMap<u64, Result<Vec<u8>, String>>> {
+    fn job(
+        size: usize,
+        threads: usize,
+        n: u64,
+        fail: Option<u64>,
+    ) -> Vec<BTreeMap<u64, Result<Vec<u8>, String>>> {
         let mut ranks = Mesh::new(size).into_iter();
         let root = ranks.next().expect("rank 0");
         std::thread::scope(|s| {
@@ -96,7 +101,11 @@ mod tests {
                         if f.outcome.is_err() {
                             failed.store(true, Ordering::Relaxed);
                         }
-                        assert!(got.insert(f.index, f.outcome).is_none(), "task {} came twice", f.index);
+                        assert!(
+                            got.insert(f.index, f.outcome).is_none(),
+                            "task {} came twice",
+                            f.index
+                        );
                     },
                 );
                 phases.push(got);
@@ -133,6 +142,11 @@ mod tests {
     #[test]
     fn one_rank_alone_serves_nothing() {
         let root = Mesh::new(1).remove(0);
-        serve(&root, b"", || panic!("no worker asks"), |_| panic!("nothing finishes"));
+        serve(
+            &root,
+            b"",
+            || panic!("no worker asks"),
+            |_| panic!("nothing finishes"),
+        );
     }
 }

@@ -22,8 +22,8 @@
 //! library, whose blocking calls spin a core: on a node where every core
 //! simulates, a waiting rank must not take one.
 
-mod message;
 mod mesh;
+mod message;
 #[cfg(feature = "mpi")]
 pub mod mpi;
 mod root;

@@ -64,17 +64,18 @@ fn phase(link: &dyn Link, threads: usize, stack: usize, task: &Task<'_>) {
         for _ in 0..threads {
             let done_tx = done_tx.clone();
             let task_rx = &task_rx;
-            let spawned = std::thread::Builder::new()
-                .stack_size(stack)
-                .spawn_scoped(s, move || loop {
-                    let Ok(Ok(i)) = task_rx.lock().map(|rx| rx.recv()) else {
-                        return;
-                    };
-                    let outcome = task(i);
-                    if done_tx.send(Finished { index: i, outcome }).is_err() {
-                        return;
-                    }
-                });
+            let spawned =
+                std::thread::Builder::new()
+                    .stack_size(stack)
+                    .spawn_scoped(s, move || loop {
+                        let Ok(Ok(i)) = task_rx.lock().map(|rx| rx.recv()) else {
+                            return;
+                        };
+                        let outcome = task(i);
+                        if done_tx.send(Finished { index: i, outcome }).is_err() {
+                            return;
+                        }
+                    });
             // Fewer threads than asked if the system refuses some.
             started += usize::from(spawned.is_ok());
         }

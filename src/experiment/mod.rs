@@ -36,8 +36,8 @@ use crate::provenance::Provenance;
 
 pub use log::Resumed;
 use log::{read_log, Log};
-pub use report::{bayes_floor, markdown, BayesRule, Judged, Report, Routing};
 use ranks::{run_at, Work};
+pub use report::{bayes_floor, markdown, BayesRule, Judged, Report, Routing};
 use schedule::{longest_first, spread};
 pub use simulate::{declared_steps, network_hash, simulate, ClosedLoop};
 pub use stream::StageTiming;
@@ -344,10 +344,11 @@ fn run_locked(
     let mut todo: Vec<u64> = (0..train as u64)
         .filter(|&i| done[i as usize].is_none())
         .collect();
-    let stage_ends: Vec<usize> = crate::neural::schedule(train, e.training.batch, e.training.epochs)
-        .iter()
-        .map(|s| s.samples)
-        .collect();
+    let stage_ends: Vec<usize> =
+        crate::neural::schedule(train, e.training.batch, e.training.epochs)
+            .iter()
+            .map(|s| s.samples)
+            .collect();
     longest_first(
         &mut todo,
         |i| declared_steps(src, opts.seed, i, Some(pop_of(i)), true),

@@ -90,7 +90,14 @@ pub(super) fn run_at(
     i: u64,
     network: Option<(&Trained, &str)>,
 ) -> Result<RunResult, EnsembleError> {
-    simulate(src, seed, i, &pops[i as usize % pops.len()], network, |_, _| {})
+    simulate(
+        src,
+        seed,
+        i,
+        &pops[i as usize % pops.len()],
+        network,
+        |_, _| {},
+    )
 }
 
 /// Serve rank 0 (on a rank other than 0) until the job ends, with
@@ -98,30 +105,50 @@ pub(super) fn run_at(
 /// fails every task with it, so rank 0 reports it).
 pub fn serve(src: Result<&SceneSource, String>, link: &dyn Link, threads: usize) {
     let rank = link.rank();
-    cluster::work(link, threads, crate::limit::WORKER_STACK, |ctx| {
-        match prepare(src.clone(), ctx, rank) {
-            Ok(t) => t,
+    // The engine's own parallel loops (large systems) run in a pool of the
+    // rank's `threads`, as rank 0's do in its `--jobs` pool, not in one of
+    // every core per thread.
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.max(1))
+        .stack_size(crate::limit::WORKER_STACK)
+        .build()
+        .ok();
+    let pool = pool.as_ref();
+    cluster::work(
+        link,
+        threads,
+        crate::limit::WORKER_STACK,
+        |ctx| match prepare(src.clone(), ctx, rank) {
+            Ok(t) => match pool {
+                Some(p) => Box::new(move |i| p.install(|| t(i))),
+                None => t,
+            },
             Err(why) => {
                 let why = Failure::encode(EnsembleError::Setup(why), rank);
                 Box::new(move |_| Err(why.clone()))
             }
-        }
-    })
+        },
+    )
 }
 
 /// The task function of a phase, from its context.
-fn prepare<'a>(src: Result<&'a SceneSource, String>, ctx: &[u8], rank: usize) -> Result<Task<'a>, String> {
+fn prepare<'a>(
+    src: Result<&'a SceneSource, String>,
+    ctx: &[u8],
+    rank: usize,
+) -> Result<Task<'a>, String> {
     let src = src?;
-    let work: Work = serde_json::from_slice(ctx)
-        .map_err(|e| format!("the phase sent by rank 0 cannot be read ({e}): is every rank the same dmp?"))?;
-    let nominal = src
-        .nominal()
-        .map_err(|d| src.sources.render(&d, false))?;
-    let same = |p: &Provenance| match Provenance::of(src, p.seed).difference(p) {
+    let work: Work = serde_json::from_slice(ctx).map_err(|e| {
+        format!("the phase sent by rank 0 cannot be read ({e}): is every rank the same dmp?")
+    })?;
+    let nominal = src.nominal().map_err(|d| src.sources.render(&d, false))?;
+    let same = |p: &Provenance| {
+        match Provenance::of(src, p.seed).difference(p) {
         None => Ok(()),
         Some(d) => Err(format!(
             "this rank's scene is not rank 0's: {d}; every rank must read the same files with the same --set"
         )),
+    }
     };
     let bytes = |r: Result<Vec<u8>, serde_json::Error>| r.map_err(|e| e.to_string());
     match work {

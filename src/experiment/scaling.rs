@@ -91,7 +91,11 @@ fn absorb<T: Serialize + serde::de::DeserializeOwned>(
 
 /// Measure the scale model of the scene's experiment: `sample` runs (or
 /// episodes) of each kind, one at a time.
-pub fn measure(src: &SceneSource, opts: &EnsembleOptions, sample: usize) -> Result<Scaling, EnsembleError> {
+pub fn measure(
+    src: &SceneSource,
+    opts: &EnsembleOptions,
+    sample: usize,
+) -> Result<Scaling, EnsembleError> {
     let nominal = src
         .nominal()
         .map_err(|d| EnsembleError::Setup(src.sources.render(&d, false)))?;
@@ -122,8 +126,9 @@ pub fn measure(src: &SceneSource, opts: &EnsembleOptions, sample: usize) -> Resu
         }
         drop(tx);
         let clock = Instant::now();
-        let (trained, stages) = super::stream::train(rx, net, e, train, seed, &nominal.scene.hash, clock)
-            .ok_or_else(|| EnsembleError::Setup("the trainer did not finish".into()))?;
+        let (trained, stages) =
+            super::stream::train(rx, net, e, train, seed, &nominal.scene.hash, clock)
+                .ok_or_else(|| EnsembleError::Setup("the trainer did not finish".into()))?;
         let hash = network_hash(&trained);
         let closed = e.outcome.is_some();
         let mut closed_costs = Vec::new();
@@ -141,7 +146,13 @@ pub fn measure(src: &SceneSource, opts: &EnsembleOptions, sample: usize) -> Resu
         };
         let (_, estimate) = timed(|| {
             for i in 0..sample as u64 {
-                super::declared_steps(src, opts.seed, i, Some(&pops[i as usize % pops.len()]), true);
+                super::declared_steps(
+                    src,
+                    opts.seed,
+                    i,
+                    Some(&pops[i as usize % pops.len()]),
+                    true,
+                );
             }
         });
         return Ok(Scaling {
@@ -152,9 +163,9 @@ pub fn measure(src: &SceneSource, opts: &EnsembleOptions, sample: usize) -> Resu
             closed_loop_seconds: median(closed_costs),
             counts: (train, validate),
             batch: 0,
-            record_bytes: serde_json::to_vec(&record).map_or(0, |b| b.len()).max(
-                serde_json::to_vec(&open[0]).map_or(0, |b| b.len()),
-            ),
+            record_bytes: serde_json::to_vec(&record)
+                .map_or(0, |b| b.len())
+                .max(serde_json::to_vec(&open[0]).map_or(0, |b| b.len())),
             broadcast_bytes: serde_json::to_vec(&work).map_or(0, |b| b.len()),
             absorb_seconds: absorb::<RunResult>(&opts.out, &record, 200)?,
             estimate_seconds: estimate / sample as f64,
@@ -215,7 +226,13 @@ pub fn measure(src: &SceneSource, opts: &EnsembleOptions, sample: usize) -> Resu
     };
     let (_, estimate) = timed(|| {
         for i in 0..sample as u64 {
-            super::declared_steps(src, opts.seed, learning::run_of(episodes, evaluate, i), None, false);
+            super::declared_steps(
+                src,
+                opts.seed,
+                learning::run_of(episodes, evaluate, i),
+                None,
+                false,
+            );
         }
     });
     let controllers = 1 + l.baselines.len();
@@ -243,7 +260,8 @@ impl Scaling {
     /// rank 0, absorbing a record every `absorb_seconds`, is slower: then
     /// m·absorb. Rank 0 first estimates every run's length (longest
     /// first), m·estimate. Supervised: the training runs, then the trainer's
-    /// last stage, then the validation runs. Reinforcement learning: each
+    /// last stage (or, if longer, all its stages: they run one after the
+    /// other), then the validation runs. Reinforcement learning: each
     /// batch, then its update, then the evaluation episodes. Every phase
     /// also sends its context to the n − 1 other ranks (at `bandwidth`
     /// bytes per second).
@@ -251,13 +269,23 @@ impl Scaling {
         let n = n.max(1);
         let phase = |m: usize, c: f64| {
             let sim = m.div_ceil(n) as f64 * c;
-            let root = if n > 1 { m as f64 * self.absorb_seconds } else { 0.0 };
-            sim.max(root) + m as f64 * self.estimate_seconds
+            let root = if n > 1 {
+                m as f64 * self.absorb_seconds
+            } else {
+                0.0
+            };
+            sim.max(root)
+                + m as f64 * self.estimate_seconds
                 + (n - 1) as f64 * self.broadcast_bytes as f64 / bandwidth
         };
         let (train, validate) = self.counts;
         if self.batch == 0 {
-            phase(train, self.run_seconds) + self.train_seconds + phase(validate, self.closed_loop_seconds)
+            // The stages run one after the other as their runs come in: the
+            // trainer ends its last stage after the last run, and no sooner
+            // than all its stages take.
+            let runs = phase(train, self.run_seconds);
+            (runs + self.train_seconds).max(self.train_total_seconds)
+                + phase(validate, self.closed_loop_seconds)
         } else {
             let mut t = 0.0;
             let mut start = 0;
@@ -298,7 +326,10 @@ pub fn markdown(s: &Scaling, ranks: &[usize], bandwidth: f64) -> String {
         s.counts.0, s.counts.1, s.run_seconds, s.closed_loop_seconds
     );
     if s.batch > 0 {
-        out += &format!("| episodes per batch (an update between batches) | {} |\n", s.batch);
+        out += &format!(
+            "| episodes per batch (an update between batches) | {} |\n",
+            s.batch
+        );
     }
     out += &format!(
         "| record (to rank 0) | {} bytes |\n| broadcast (to every rank, per phase) | {} bytes |\n| rank 0 per record: decode, log, sync | {:.3} ms ({:.0} records/s) |\n| rank 0 per run: its length estimate | {:.3} ms |\n| rank 0 training: {} | {:.3} s |\n| rank 0 records/s needed at 1,000 ranks | {:.0} |\n\n",

@@ -51,9 +51,7 @@ pub(super) fn spread<T: Send + DeserializeOwned>(
         if let Some(link) = remote {
             let context = serde_json::to_vec(work).expect("a phase's context serialises");
             let (take, keep) = (&take, &keep);
-            ts.spawn(move || {
-                cluster::serve(link, &context, take, |f: Finished| keep(received(f)))
-            });
+            ts.spawn(move || cluster::serve(link, &context, take, |f: Finished| keep(received(f))));
         }
         rayon::scope(|s| {
             for _ in 0..rayon::current_num_threads().min(todo.len()) {
