@@ -6,12 +6,15 @@ use std::sync::Mutex;
 
 use super::Link;
 
+/// A message as it waits in a rank's inbox: its sender and its bytes.
+type Letter = (usize, Vec<u8>);
+
 /// One rank's end of an in-process mesh: a channel from every rank.
 #[derive(Debug)]
 pub struct Mesh {
     rank: usize,
-    to: Vec<Mutex<Sender<(usize, Vec<u8>)>>>,
-    inbox: Mutex<Receiver<(usize, Vec<u8>)>>,
+    to: Vec<Mutex<Sender<Letter>>>,
+    inbox: Mutex<Receiver<Letter>>,
 }
 
 impl Mesh {

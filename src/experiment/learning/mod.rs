@@ -175,7 +175,7 @@ fn run_locked(
     };
     // An episode's declared length: its run's steps (a `stop when` may end
     // it sooner).
-    let length = |i: u64| {
+    let length = &|i: u64| {
         let run = run_of(episodes, evaluate, i);
         super::declared_steps(src, opts.seed, run, None, false)
     };
@@ -198,7 +198,7 @@ fn run_locked(
             .collect();
         simulated += todo.len();
         // The update waits for the whole batch: the longest first.
-        longest_first(&mut todo, |i| length(i), |_| 0);
+        longest_first(&mut todo, length, |_| 0);
         let fresh = spread(
             ranks,
             &work(&policy, &hash),
@@ -242,7 +242,7 @@ fn run_locked(
         })
         .collect();
     simulated += todo.len();
-    longest_first(&mut todo, |i| length(i), |_| 0);
+    longest_first(&mut todo, length, |_| 0);
     let fresh = spread(
         ranks,
         &work(&policy, &hash),
