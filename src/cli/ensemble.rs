@@ -42,10 +42,33 @@ pub struct EnsembleArgs {
     /// No progress bar.
     #[arg(long, short)]
     quiet: bool,
+    /// Measure the scale model across MPI ranks instead of running the
+    /// ensemble: this many runs (or episodes) of each kind, one at a time,
+    /// and rank 0's own work per record; the table goes to stdout and to
+    /// OUT/scaling.md, the numbers to OUT/scaling.json.
+    #[arg(long, value_name = "RUNS", value_parser = super::count(1, 1000))]
+    measure_scaling: Option<usize>,
 }
 
-/// Run `dmp ensemble`.
+/// The network between ranks the scale model assumes, bytes/s (10 GbE).
+const BANDWIDTH: f64 = 1.25e9;
+
+/// Run `dmp ensemble`: alone, or as one rank of an MPI job (rank 0 runs
+/// the experiment, the others serve it).
 pub fn run(a: EnsembleArgs) -> ExitCode {
+    let job = match super::launch::Job::join() {
+        Ok(j) => j,
+        Err(why) => {
+            eprintln!("error: {why}");
+            return ExitCode::from(2);
+        }
+    };
+    let link = job.link();
+    if let Some(l) = link.as_ref().filter(|l| l.rank() != 0) {
+        return serve(&a, l.as_ref());
+    }
+    // However rank 0 ends, the other ranks are told to.
+    let release = super::launch::Release(link.clone());
     let src = match super::load(&a.file, &a.set) {
         Ok(s) => s,
         Err(code) => return code,
@@ -85,10 +108,14 @@ pub fn run(a: EnsembleArgs) -> ExitCode {
         figures: !a.no_figures,
         evaluate: a.evaluate,
         command: crate::provenance::recorded_command(std::env::args()),
+        ranks: link,
     };
     if let Err(e) = crate::interrupt::install() {
         eprintln!("error: cannot catch SIGINT and SIGTERM: {e}");
         return ExitCode::from(2);
+    }
+    if let Some(sample) = a.measure_scaling {
+        return measure_scaling(&src, &opts, sample);
     }
     let pool = match rayon::ThreadPoolBuilder::new()
         .num_threads(a.jobs.unwrap_or(0))
@@ -123,6 +150,7 @@ pub fn run(a: EnsembleArgs) -> ExitCode {
                 }
             })
         });
+        drop(release);
         if let Some(b) = bar {
             b.finish_and_clear();
         }
@@ -142,6 +170,7 @@ pub fn run(a: EnsembleArgs) -> ExitCode {
             }
         })
     });
+    drop(release);
     if let Some(b) = bar {
         b.finish_and_clear();
     }
@@ -204,6 +233,50 @@ pub fn run(a: EnsembleArgs) -> ExitCode {
                 ),
                 _ => {}
             }
+            ExitCode::from(e.exit_code())
+        }
+    }
+}
+
+/// A rank other than 0: serve rank 0 until it says the job is over, with
+/// `--jobs` threads (all cores by default). Nothing is printed or written
+/// here: rank 0 reports every error, this rank's included.
+fn serve(a: &EnsembleArgs, link: &dyn crate::cluster::Link) -> ExitCode {
+    // A signal ends the runs in hand as interrupted (rank 0 hears of it);
+    // the rank itself ends when rank 0 says so, so that rank 0 can still
+    // write its summary.
+    let _ = crate::interrupt::install();
+    let threads = a
+        .jobs
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let src = super::try_load(&a.file, &a.set).map_err(|u| match u {
+        super::Unloaded::Usage(why) => why,
+        super::Unloaded::Invalid(src, diags) => src.sources.render(&diags, false),
+    });
+    experiment::ranks::serve(src.as_ref().map_err(String::clone), link, threads);
+    ExitCode::SUCCESS
+}
+
+/// `dmp ensemble FILE --measure-scaling K`: the scale model's numbers.
+fn measure_scaling(
+    src: &crate::model::SceneSource,
+    opts: &EnsembleOptions,
+    sample: usize,
+) -> ExitCode {
+    let measured = experiment::scaling::measure(src, opts, sample).and_then(|s| {
+        let md = experiment::scaling::markdown(&s, &[1, 10, 100, 1000], BANDWIDTH);
+        let json = serde_json::to_vec_pretty(&s).map_err(std::io::Error::other)?;
+        crate::io::atomic::write(&opts.out.join("scaling.json"), &json)?;
+        crate::io::atomic::write(&opts.out.join("scaling.md"), md.as_bytes())?;
+        Ok(md)
+    });
+    match measured {
+        Ok(md) => {
+            print!("{md}");
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
             ExitCode::from(e.exit_code())
         }
     }
