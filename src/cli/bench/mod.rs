@@ -6,6 +6,15 @@
 //! The scenes it times are built into the binary (with the files they
 //! import), so `dmp bench` gives the same numbers from any folder;
 //! `--sorter` and `--dam-break` time a scene file instead.
+//!
+//! `--vs-lammps` times dmp beside LAMMPS on the same work instead
+//! ([`vs_lammps`]).
+
+mod child;
+mod lammps_log;
+mod report;
+mod vs_lammps;
+mod worker;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -21,9 +30,10 @@ pub struct BenchArgs {
     #[arg(long, value_delimiter = ',', default_values_t = [10_000usize, 100_000, 1_000_000],
           value_parser = super::count(0, crate::limit::MAX_PARTICLES))]
     sizes: Vec<usize>,
-    /// Timed repetitions per case; the median is reported.
-    #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u16).range(1..))]
-    repeats: u16,
+    /// Timed repetitions per case; the median is reported [default: 5; 3
+    /// with --vs-lammps].
+    #[arg(long, value_parser = clap::value_parser!(u16).range(1..))]
+    repeats: Option<u16>,
     /// The sorter scene to time [default: the built-in
     /// scenes/sorter_case1.dmp].
     #[arg(long)]
@@ -39,6 +49,46 @@ pub struct BenchArgs {
     /// Write the results as JSON here too.
     #[arg(long)]
     json: Option<PathBuf>,
+    /// Time LAMMPS (`lmp`) on the same work in the same invocation, each
+    /// engine a child process, interleaved, on one pinned core and then on
+    /// all: the sorter as LAMMPS's model of it and the soft-disk gas at
+    /// `--sizes`; print both, their ratios and the targets. Without `lmp`,
+    /// dmp's side alone. The SPH sizes are not timed.
+    #[arg(long)]
+    vs_lammps: bool,
+    /// With --vs-lammps: a short comparison for CI-like use (the sorter
+    /// 2,000 steps, the gas at 1e4 alone, 200 steps).
+    #[arg(long, requires = "vs_lammps")]
+    quick: bool,
+    /// With --vs-lammps: the steps of every gas [default: about 3e7
+    /// particle-steps, within 100..=1000: 1e4 1000, 1e5 300, 1e6 100].
+    #[arg(long, requires = "vs_lammps", value_parser = clap::value_parser!(u64).range(1..=100_000_000))]
+    steps: Option<u64>,
+    /// With --vs-lammps: the steps of the sorter [default: 20000].
+    #[arg(long, requires = "vs_lammps", value_parser = clap::value_parser!(u64).range(1..=100_000_000))]
+    sorter_steps: Option<u64>,
+    /// With --vs-lammps: LAMMPS's executable [default: `lmp` on the PATH].
+    #[arg(long, requires = "vs_lammps")]
+    lmp: Option<PathBuf>,
+    /// With --vs-lammps: the CPU of the one-core runs [default: the last
+    /// this process may run on].
+    #[arg(long, requires = "vs_lammps")]
+    cpu: Option<usize>,
+    /// With --vs-lammps: dmp's threads on all cores [default: the cores].
+    #[arg(long, requires = "vs_lammps", value_parser = super::count(1, crate::limit::MAX_THREADS))]
+    threads: Option<usize>,
+    /// With --vs-lammps: write the rows as CSV here too.
+    #[arg(long, requires = "vs_lammps")]
+    csv: Option<PathBuf>,
+    /// The worker process of --vs-lammps: time this scene's steps.
+    #[arg(long, hide = true)]
+    worker: Option<PathBuf>,
+    /// The worker's steps.
+    #[arg(long, hide = true, default_value_t = 1000)]
+    worker_steps: u64,
+    /// The worker's threads.
+    #[arg(long, hide = true, default_value_t = 1, value_parser = super::count(1, crate::limit::MAX_THREADS))]
+    worker_threads: usize,
 }
 
 /// The shipped scenes `dmp bench` times by default, and the files they
@@ -47,15 +97,15 @@ pub struct BenchArgs {
 const BUILT_IN: [(&str, &str); 3] = [
     (
         "scenes/sorter_case1.dmp",
-        include_str!("../../scenes/sorter_case1.dmp"),
+        include_str!("../../../scenes/sorter_case1.dmp"),
     ),
     (
         "scenes/include/sorter_device.dmp",
-        include_str!("../../scenes/include/sorter_device.dmp"),
+        include_str!("../../../scenes/include/sorter_device.dmp"),
     ),
     (
         "scenes/dam_break.dmp",
-        include_str!("../../scenes/dam_break.dmp"),
+        include_str!("../../../scenes/dam_break.dmp"),
     ),
 ];
 
@@ -64,10 +114,13 @@ const SORTER: (&str, &str) = BUILT_IN[0];
 const DAM_BREAK: (&str, &str) = BUILT_IN[2];
 
 /// A soft-disk gas of about `n` particles on a square lattice in a periodic
-/// box, with random velocities.
-pub fn soft_disks(n: usize) -> String {
+/// box, with random velocities: ⌈√n⌉² disks 2 µm apart, starting 0.5 µm
+/// from the box's corner (as `benches/lammps/soft-disks/in.soft`), with
+/// the neighbour-list skin `skin` (a length with its unit) or the default.
+pub fn soft_disks(n: usize, skin: Option<&str>) -> String {
     let side = (n as f64).sqrt().ceil() as usize;
     let l = 2.0 * side as f64;
+    let skin = skin.map_or(String::new(), |s| format!("\n  skin {s}"));
     format!(
         r#"
 scene bench {{
@@ -76,7 +129,7 @@ scene bench {{
   y 0 um .. {l} um, periodic
   timestep 0.5 us
   steps 1000
-  seed 1
+  seed 1{skin}
 }}
 param vy = normal(0 mm/s, 1 mm/s)
 type disk {{ mass 1e-11 kg }}
@@ -224,7 +277,26 @@ fn time_forward(sizes: &[usize], repeats: usize) -> f64 {
 
 /// Run `dmp bench`.
 pub fn run(a: BenchArgs) -> ExitCode {
+    if let Some(scene) = &a.worker {
+        return worker::run(scene, a.worker_steps, a.worker_threads);
+    }
     let all = std::thread::available_parallelism().map_or(1, |n| n.get());
+    if a.vs_lammps {
+        return vs_lammps::run(vs_lammps::Options {
+            sizes: if a.quick { vec![10_000] } else { a.sizes },
+            steps: a.steps.or(a.quick.then_some(200)),
+            sorter_steps: a
+                .sorter_steps
+                .unwrap_or(if a.quick { 2000 } else { 20_000 }),
+            repeats: a.repeats.map_or(3, usize::from),
+            lmp: a.lmp,
+            cpu: a.cpu,
+            threads: a.threads.unwrap_or(all),
+            json: a.json,
+            csv: a.csv,
+        });
+    }
+    let repeats = a.repeats.unwrap_or(5);
     let mut threads = vec![1];
     if all > 1 {
         threads.push(all);
@@ -243,7 +315,7 @@ pub fn run(a: BenchArgs) -> ExitCode {
         }
     }
     for &n in a.sizes.iter().filter(|&&n| n > 0) {
-        match build(&soft_disks(n)) {
+        match build(&soft_disks(n, None)) {
             Ok(m) => models.push((format!("soft disks {n}"), m)),
             Err(e) => {
                 eprintln!("{e}");
@@ -266,7 +338,7 @@ pub fn run(a: BenchArgs) -> ExitCode {
     );
     for (name, m) in &models {
         for &t in &threads {
-            match time(m, t, a.repeats as usize, name) {
+            match time(m, t, repeats as usize, name) {
                 Ok(c) => {
                     println!(
                         "{:<20} {:>10} {:>8} {:>14.3e} {:>12.1}",
@@ -299,7 +371,7 @@ pub fn run(a: BenchArgs) -> ExitCode {
         ("classifier 165-3-1", vec![165, 3, 1]),
         ("controller 40-32-32-10", vec![40, 32, 32, 10]),
     ] {
-        let ns = time_forward(&sizes, a.repeats as usize);
+        let ns = time_forward(&sizes, repeats as usize);
         println!("network fire, {name}: {ns:.0} ns (median)");
         fires.push(serde_json::json!({ "network": name, "ns_per_fire": ns }));
     }
