@@ -259,15 +259,22 @@ pub fn targets(rows: &[Row]) -> Vec<Target> {
             Some((s(big)?.rss()? - s(small)?.rss()?) / (big.particles - small.particles) as f64)
         };
         let show = |x: Option<f64>| x.map_or("—".to_string(), |b| format!("{b:.0} B"));
+        let mut measured = format!(
+            "peak resident set / particles: dmp {}, LAMMPS {}",
+            show(per(Some(&big.dmp))),
+            show(per(big.lammps.as_ref())),
+        );
+        let (dm, lm) = (marginal(|r| Some(&r.dmp)), marginal(|r| r.lammps.as_ref()));
+        if dm.is_some() || lm.is_some() {
+            measured.push_str(&format!(
+                "; per particle added from the smallest gas: dmp {}, LAMMPS {}",
+                show(dm),
+                show(lm)
+            ));
+        }
         out.push(Target {
             what: format!("memory per particle beside LAMMPS's ({})", big.case),
-            measured: format!(
-                "peak resident set / particles: dmp {}, LAMMPS {}; per added particle from the smallest gas: dmp {}, LAMMPS {}",
-                show(per(Some(&big.dmp))),
-                show(per(big.lammps.as_ref())),
-                show(marginal(|r| Some(&r.dmp))),
-                show(marginal(|r| r.lammps.as_ref())),
-            ),
+            measured,
             met: None,
         });
     }

@@ -468,6 +468,8 @@ fn progress(total: u64) -> Option<indicatif::ProgressBar> {
             indicatif::ProgressStyle::with_template("{spinner} {wide_bar} {pos}/{len} runs  {msg}")
                 .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
         );
+        // A run at 1e6 particles takes half a minute: the spinner shows it is alive.
+        b.enable_steady_tick(std::time::Duration::from_millis(250));
         b
     })
 }
