@@ -80,6 +80,8 @@ fn quick_comparison_with_lammps() {
             let rss = s["max_rss_bytes"][0].as_u64().expect("rss");
             assert!(rss > 1 << 20 && rss < 1 << 30, "{engine}: {rss}");
         }
+        let sections = r["lammps"]["breakdown"][0].as_array().expect("breakdown");
+        assert!(sections.iter().any(|s| s[0] == "Pair"), "{sections:?}");
     }
     for want in [
         "sorter (LAMMPS model)",
@@ -90,6 +92,10 @@ fn quick_comparison_with_lammps() {
         "dmp ≥ 5× LAMMPS per step, one core",
         "dmp ≥ 2× LAMMPS per particle-step, one core",
         "memory per particle beside LAMMPS's",
+        // LAMMPS's own breakdown of its loop: the sorter spends in bonds
+        // and angles too.
+        "LAMMPS's loop, sorter (LAMMPS model), one core: Pair ",
+        "Bond ",
     ] {
         assert!(out.contains(want), "{want}:\n{out}");
     }

@@ -37,6 +37,10 @@ pub struct Samples {
     /// CPU time over loop time of each repeat (under 1 on one thread when
     /// the core was shared); LAMMPS's rounded to its 0.1 %.
     pub cpu_use: Vec<f64>,
+    /// LAMMPS's breakdown of each repeat's loop: (section, s); empty for
+    /// dmp.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub breakdown: Vec<Vec<(String, f64)>>,
 }
 
 impl Samples {
@@ -323,6 +327,29 @@ pub fn header() -> String {
     )
 }
 
+/// LAMMPS's breakdown of a row's loop, each section's share of the loop
+/// time averaged over the repeats: `Pair 9.9 %, Bond 50.8 %, …`.
+pub fn breakdown(r: &Row) -> Option<String> {
+    let l = r.lammps.as_ref()?;
+    let first = l.breakdown.first()?;
+    let shares: Vec<String> = first
+        .iter()
+        .map(|(name, _)| {
+            let v: Vec<f64> = l
+                .breakdown
+                .iter()
+                .zip(&l.loop_seconds)
+                .filter_map(|(b, &t)| Some(b.iter().find(|s| &s.0 == name)?.1 / t))
+                .collect();
+            format!(
+                "{name} {:.1} %",
+                100.0 * v.iter().sum::<f64>() / v.len().max(1) as f64
+            )
+        })
+        .collect();
+    Some(shares.join(", "))
+}
+
 /// A row of the table.
 pub fn line(r: &Row) -> String {
     let dash = || "—".to_string();
@@ -408,6 +435,7 @@ mod tests {
             loop_seconds: secs.to_vec(),
             max_rss_bytes: rss.to_vec(),
             cpu_use: vec![1.0; secs.len()],
+            breakdown: Vec::new(),
         }
     }
 
@@ -457,6 +485,20 @@ mod tests {
         let none = row(Work::SoftDisks, 10_000, 1000, Cores::One, None, 0.8);
         assert_eq!(none.speedup(), None);
         assert!(line(&none).contains('—'));
+    }
+
+    #[test]
+    fn lammps_breakdown_as_shares_of_the_loop() {
+        let mut r = row(Work::Sorter, 1018, 20_000, Cores::One, Some(1.0), 0.5);
+        assert_eq!(breakdown(&r), None);
+        if let Some(l) = r.lammps.as_mut() {
+            l.loop_seconds = vec![1.0, 2.0];
+            l.breakdown = vec![
+                vec![("Pair".into(), 0.25), ("Bond".into(), 0.75)],
+                vec![("Pair".into(), 0.5), ("Bond".into(), 1.5)],
+            ];
+        }
+        assert_eq!(breakdown(&r).as_deref(), Some("Pair 25.0 %, Bond 75.0 %"));
     }
 
     #[test]

@@ -218,7 +218,7 @@ fn lammps_once(
     dir: &Path,
     case: &Case,
     pin: Option<usize>,
-) -> Result<(f64, u64, f64, Option<String>), String> {
+) -> Result<(lammps_log::LoopReport, u64, Option<String>), String> {
     let mut cmd = Command::new(lmp);
     cmd.current_dir(dir).args(&case.lammps_args);
     let f = child::run(cmd, pin).map_err(|e| format!("cannot run {}: {e}", lmp.display()))?;
@@ -233,12 +233,7 @@ fn lammps_once(
             r.steps, r.atoms, case.steps, case.particles
         ));
     }
-    Ok((
-        r.seconds,
-        f.max_rss_bytes,
-        r.cpu_use.unwrap_or(f64::NAN),
-        lammps_log::version(&f.stdout),
-    ))
+    Ok((r, f.max_rss_bytes, lammps_log::version(&f.stdout)))
 }
 
 /// One dmp run of `case` in a worker process on `threads` threads.
@@ -359,10 +354,11 @@ pub fn run(o: Options) -> ExitCode {
                         b.set_message(format!("LAMMPS: {at}"));
                     }
                     match lammps_once(lmp, &scratch.0, case, pin) {
-                        Ok((s, rss, cpu, v)) => {
-                            l.loop_seconds.push(s);
+                        Ok((report, rss, v)) => {
+                            l.loop_seconds.push(report.seconds);
                             l.max_rss_bytes.push(rss);
-                            l.cpu_use.push(cpu);
+                            l.cpu_use.push(report.cpu_use.unwrap_or(f64::NAN));
+                            l.breakdown.push(report.sections);
                             version = version.or(v);
                         }
                         Err(e) => return fail(&bar, &e),
@@ -404,6 +400,12 @@ pub fn run(o: Options) -> ExitCode {
         b.finish_and_clear();
     }
     let targets = report::targets(&rows);
+    println!();
+    for r in rows.iter().filter(|r| r.cores == Cores::One) {
+        if let Some(b) = report::breakdown(r) {
+            println!("LAMMPS's loop, {}, one core: {b}", r.case);
+        }
+    }
     println!();
     for t in &targets {
         println!("{}", report::target_line(t));
