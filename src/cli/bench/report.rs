@@ -238,6 +238,16 @@ pub fn targets(rows: &[Row]) -> Vec<Target> {
         let hi = costs.iter().map(|c| c.1).fold(0.0, f64::max);
         let spread = hi / lo - 1.0;
         let (first, last) = (costs[0], costs[costs.len() - 1]);
+        // On CPU time too: a busy machine stretches one size's wall time
+        // and not another's.
+        let cpu: Vec<f64> = gas
+            .iter()
+            .filter_map(|r| Some(r.cost(r.dmp.cpu_seconds()?)))
+            .collect();
+        let cpu_spread = (cpu.len() == costs.len()).then(|| {
+            let lo = cpu.iter().copied().fold(f64::INFINITY, f64::min);
+            cpu.iter().copied().fold(0.0, f64::max) / lo - 1.0
+        });
         out.push(Target {
             what: format!(
                 "soft disks: dmp's cost per particle-step flat within 15 % from {} to {}, one core",
@@ -245,10 +255,11 @@ pub fn targets(rows: &[Row]) -> Vec<Target> {
                 sci(last.0)
             ),
             measured: format!(
-                "{:.0} % (largest over smallest: {} → {} ns)",
+                "{:.0} % (largest over smallest: {} → {} ns); on CPU time {}",
                 spread * 100.0,
                 sig3(lo),
-                sig3(hi)
+                sig3(hi),
+                cpu_spread.map_or_else(|| "—".to_string(), |c| format!("{:.0} %", c * 100.0))
             ),
             met: Some(spread <= 0.15),
         });
@@ -580,7 +591,7 @@ mod tests {
         assert_eq!(flat.met, Some(false), "{flat:?}");
         assert_eq!(
             flat.measured,
-            "20 % (largest over smallest: 30.0 → 36.0 ns)"
+            "20 % (largest over smallest: 30.0 → 36.0 ns); on CPU time 20 %"
         );
         let two = t
             .iter()
