@@ -9,7 +9,10 @@
 //! [`MAX_STEP_FRACTION`] of it in a single step jumps over the forces that
 //! should have stopped it.
 
+use rayon::prelude::*;
+
 use super::error::EngineError;
+use super::neighbors::{parallel, CHUNK};
 use super::Simulation;
 use crate::potentials::vector::V3;
 
@@ -57,12 +60,18 @@ impl StepGuard {
     /// both huge.
     pub fn check(&mut self, vel: &[V3], mobile: &[u32], dt: f64) -> Option<Jump> {
         let limit2 = self.limit * self.limit / (dt * dt);
-        let mut worst2: f64 = 0.0;
-        for &i in mobile {
-            let v = vel[i as usize];
-            let v2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
-            worst2 = worst2.max(v2);
-        }
+        let speed2 = |c: &[u32]| {
+            c.iter().fold(0.0f64, |w, &i| {
+                let v = vel[i as usize];
+                w.max(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
+            })
+        };
+        // The largest is the same whichever way the chunks are combined.
+        let worst2 = if parallel(mobile.len()) {
+            mobile.par_chunks(CHUNK).map(speed2).reduce(|| 0.0, f64::max)
+        } else {
+            speed2(mobile)
+        };
         if worst2 > limit2 {
             let i = mobile.iter().map(|&i| i as usize).find(|&i| {
                 let v = vel[i];

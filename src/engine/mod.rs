@@ -502,8 +502,16 @@ impl Simulation {
         let next = self.step + 1;
         // Frozen particles never move: their old positions stay those of
         // the start.
-        for &i in &self.state.mobile {
-            self.old[i as usize] = self.state.pos[i as usize];
+        if neighbors::parallel(self.old.len()) {
+            // Every particle: a frozen one's position is the one it has.
+            self.old
+                .par_chunks_mut(CHUNK)
+                .zip(self.state.pos.par_chunks(CHUNK))
+                .for_each(|(o, p)| o.copy_from_slice(p));
+        } else {
+            for &i in &self.state.mobile {
+                self.old[i as usize] = self.state.pos[i as usize];
+            }
         }
         // 1. Move the particles from the last forces.
         let phase = Phase {
@@ -544,7 +552,20 @@ impl Simulation {
             let State {
                 pos, vel, mobile, ..
             } = &mut self.state;
-            self.geom.confine_all(pos, vel, mobile);
+            if neighbors::parallel(pos.len()) {
+                // Every particle: a frozen one was confined at the start
+                // and has not moved, so confining it does nothing.
+                let geom = &self.geom;
+                pos.par_chunks_mut(CHUNK)
+                    .zip(vel.par_chunks_mut(CHUNK))
+                    .for_each(|(p, v)| {
+                        for (p, v) in p.iter_mut().zip(v) {
+                            geom.confine(p, v);
+                        }
+                    });
+            } else {
+                self.geom.confine_all(pos, vel, mobile);
+            }
         }
         // 5. Switches due, neighbours, new forces.
         self.step = next;
