@@ -68,7 +68,10 @@ impl StepGuard {
         };
         // The largest is the same whichever way the chunks are combined.
         let worst2 = if parallel(mobile.len()) {
-            mobile.par_chunks(CHUNK).map(speed2).reduce(|| 0.0, f64::max)
+            mobile
+                .par_chunks(CHUNK)
+                .map(speed2)
+                .reduce(|| 0.0, f64::max)
         } else {
             speed2(mobile)
         };

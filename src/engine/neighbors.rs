@@ -301,8 +301,7 @@ impl NeighborList {
                 };
                 // A frozen particle meets frozen ones only through the
                 // kernels acting between two of them.
-                let frozen_partners =
-                    !frozen[i] || topo.member_of(i) & topo.frozen_pairs != 0;
+                let frozen_partners = !frozen[i] || topo.member_of(i) & topo.frozen_pairs != 0;
                 if has_row {
                     let m = grid.neighbors(cell_of[i] as usize, &mut near);
                     for &c in &near[..m] {
@@ -411,27 +410,33 @@ impl NeighborList {
         let (split, upper_start) = (&self.split, &self.upper_start);
         let mut each = vec![(); chunks];
         let at = |c: usize| start[(c * CHUNK).min(n)];
-        super::spans::for_each_span(&mut self.slot, &mut each, &at, parallel(n), &|c, slots, _| {
-            let first = start[c * CHUNK];
-            for i in c * CHUNK..((c + 1) * CHUNK).min(n) {
-                let (lo, hi) = (start[i], start[i + 1]);
-                let k = split[i] as usize;
-                for e in lo..hi {
-                    let s = &mut slots[e - first];
-                    if e >= lo + k {
-                        *s = (upper_start[i] + (e - lo - k)) as u32;
-                    } else {
-                        // The mirror is in the upper half of row j.
-                        let j = entries[e].j as usize;
-                        let up = &entries[start[j] + split[j] as usize..start[j + 1]];
-                        *s = match up.binary_search_by_key(&(i as u32), |m| m.j) {
-                            Ok(p) => (upper_start[j] + p) as u32,
-                            Err(_) => u32::MAX,
-                        };
+        super::spans::for_each_span(
+            &mut self.slot,
+            &mut each,
+            &at,
+            parallel(n),
+            &|c, slots, _| {
+                let first = start[c * CHUNK];
+                for i in c * CHUNK..((c + 1) * CHUNK).min(n) {
+                    let (lo, hi) = (start[i], start[i + 1]);
+                    let k = split[i] as usize;
+                    for e in lo..hi {
+                        let s = &mut slots[e - first];
+                        if e >= lo + k {
+                            *s = (upper_start[i] + (e - lo - k)) as u32;
+                        } else {
+                            // The mirror is in the upper half of row j.
+                            let j = entries[e].j as usize;
+                            let up = &entries[start[j] + split[j] as usize..start[j + 1]];
+                            *s = match up.binary_search_by_key(&(i as u32), |m| m.j) {
+                                Ok(p) => (upper_start[j] + p) as u32,
+                                Err(_) => u32::MAX,
+                            };
+                        }
                     }
                 }
-            }
-        });
+            },
+        );
     }
 
     /// How many entries the list has room for without allocating.

@@ -69,11 +69,17 @@ mod tests {
             let mut data: Vec<usize> = (0..9).collect();
             let seen = Mutex::new(Vec::new());
             let mut sums = [0usize; 4];
-            for_each_span(&mut data, &mut sums, &|c| bounds[c], parallel, &|c, span, sum| {
-                seen.lock().unwrap().push((c, span.to_vec()));
-                span.iter_mut().for_each(|x| *x += 100 * (c + 1));
-                *sum = span.len();
-            });
+            for_each_span(
+                &mut data,
+                &mut sums,
+                &|c| bounds[c],
+                parallel,
+                &|c, span, sum| {
+                    seen.lock().unwrap().push((c, span.to_vec()));
+                    span.iter_mut().for_each(|x| *x += 100 * (c + 1));
+                    *sum = span.len();
+                },
+            );
             assert_eq!(sums, [3, 0, 5, 1]);
             let mut seen = seen.into_inner().unwrap();
             seen.sort();

@@ -234,7 +234,16 @@ mod tests {
         }
         // The ends and the joins, and the phases of pairs near contact and
         // near the cutoff.
-        for x in [0.0, 1e-300, 1e-9, pi / 4.0, 3.0 * pi / 4.0, pi / 2.0, pi, pi - 1e-9] {
+        for x in [
+            0.0,
+            1e-300,
+            1e-9,
+            pi / 4.0,
+            3.0 * pi / 4.0,
+            pi / 2.0,
+            pi,
+            pi - 1e-9,
+        ] {
             for k in -3i64..=3 {
                 let y = f64::from_bits((x.to_bits() as i64 + k).max(0) as u64);
                 if y <= pi {

@@ -118,13 +118,7 @@ impl Kernels<'_> {
 /// partner j < i, whose upper entry holds the force on j), summed in the
 /// order of the row. `split` is the number of entries with j < i.
 #[inline(always)]
-pub(super) fn gather(
-    row: &[Neighbor],
-    slots: &[u32],
-    split: usize,
-    mask: u16,
-    upper: &[V3],
-) -> V3 {
+pub(super) fn gather(row: &[Neighbor], slots: &[u32], split: usize, mask: u16, upper: &[V3]) -> V3 {
     let mut acc = [0.0; 3];
     let (lo, hi) = row.split_at(split);
     let (slo, shi) = slots.split_at(split);
