@@ -8,15 +8,12 @@
 mod dihedrals;
 mod pairs;
 
-use rayon::prelude::*;
-
 use crate::model::{BondStyle, FixStyle, Model, Selection};
 
 use super::error::SetupError;
 use super::geometry::Geometry;
 use super::methods::{self, MethodKernel};
-use super::neighbors::{parallel, NeighborList, PairTopology, CHUNK};
-use super::spans;
+use super::neighbors::{NeighborList, PairTopology, CHUNK};
 use super::state::State;
 use crate::limit::MAX_PAIR_KERNELS;
 use crate::potentials::angle::{Angle, Arms};
@@ -24,8 +21,8 @@ use crate::potentials::bond::Bond;
 use crate::potentials::fixes::Fix;
 use crate::potentials::vector::{dot, V3};
 pub use dihedrals::DihedralTerm;
+use pairs::PairTally;
 pub use pairs::PairTerm;
-use pairs::{Kernels, PairTally};
 
 /// A bond potential between two particles.
 #[derive(Debug, Clone, Copy)]
@@ -450,122 +447,7 @@ impl Forces {
             self.virial = 0.0;
         }
 
-        // Pairs, in two passes: each pair's force evaluated once, on its
-        // upper entry (in the row of its lower index, frozen or not); then
-        // each mobile particle sums its pairs in the order of its row, into
-        // a buffer over the mobile particles. Frozen particles need no
-        // force to move: theirs is never written and stays 0, unless a
-        // sensor reads it (`reaction`).
-        let pairs = &self.pairs;
-        let mut pair_mask = 0u16;
-        let State {
-            pos,
-            force,
-            frozen,
-            mobile,
-            ..
-        } = &mut *state;
-        let (pos, frozen, mobile) = (&*pos, &*frozen, &*mobile);
-        for (k, p) in pairs.iter().enumerate() {
-            if active[p.interaction as usize] && self.central & (1 << k) != 0 {
-                pair_mask |= 1 << k;
-            }
-        }
-        let n = pos.len();
-        self.mobile_force.resize(mobile.len(), [0.0; 3]);
-        self.pair_tally
-            .resize(n.div_ceil(CHUNK), PairTally::default());
-        if pair_mask == 0 {
-            // No central kernel acts: nothing to look up in the rows.
-            self.mobile_force.iter_mut().for_each(|f| *f = [0.0; 3]);
-            self.pair_tally.fill(PairTally::default());
-        } else {
-            let kernels = Kernels {
-                pairs,
-                mask: pair_mask,
-                pos,
-                geom,
-            };
-            // Room for as many as the list has room for: a rebuild that
-            // finds more pairs does not allocate here.
-            let room = nl.capacity().saturating_sub(self.upper_force.len());
-            self.upper_force.reserve_exact(room);
-            self.upper_force.resize(nl.upper_len(), [0.0; 3]);
-            let at = |c: usize| nl.upper_start((c * CHUNK).min(n));
-            let evaluate = |c: usize, out: &mut [V3], tally: &mut PairTally| {
-                let base = at(c);
-                *tally = PairTally::default();
-                for &i in nl.busy(c) {
-                    let i = i as usize;
-                    let (up, first) = nl.upper(i);
-                    let out = &mut out[first - base..first - base + up.len()];
-                    if energy {
-                        kernels.upper::<true>(i, up, out, tally);
-                    } else {
-                        kernels.upper::<false>(i, up, out, tally);
-                    }
-                }
-            };
-            spans::for_each_span(
-                &mut self.upper_force,
-                &mut self.pair_tally,
-                &at,
-                parallel(n),
-                &evaluate,
-            );
-            let upper = &self.upper_force;
-            let sum = |i: usize| {
-                let (row, slots) = nl.row_slots(i);
-                pairs::gather(row, slots, nl.lower_len(i), pair_mask, upper)
-            };
-            let rows = |(mc, fc): (&[u32], &mut [V3])| {
-                for (&i, f) in mc.iter().zip(fc) {
-                    *f = sum(i as usize);
-                }
-            };
-            if !parallel(mobile.len()) {
-                mobile
-                    .chunks(CHUNK)
-                    .zip(self.mobile_force.chunks_mut(CHUNK))
-                    .for_each(rows);
-            } else {
-                mobile
-                    .par_chunks(CHUNK)
-                    .zip(self.mobile_force.par_chunks_mut(CHUNK))
-                    .for_each(rows);
-            }
-            if self.reaction {
-                // Each frozen particle sums its row (its mobile partners)
-                // as a mobile one does: each pair's force on it is the
-                // exact opposite of the one its partner sums.
-                for (i, f) in force.iter_mut().enumerate() {
-                    if frozen[i] {
-                        *f = sum(i);
-                    }
-                }
-            }
-        }
-        for (&i, f) in mobile.iter().zip(&self.mobile_force) {
-            force[i as usize] = *f;
-        }
-        if self.reaction && pair_mask == 0 {
-            for (f, &fz) in force.iter_mut().zip(frozen) {
-                if fz {
-                    *f = [0.0; 3];
-                }
-            }
-        }
-        if energy {
-            // Fixed-order sums, chunk by chunk: the same on any number of
-            // threads.
-            for t in &self.pair_tally {
-                for (p, &en) in pairs.iter().zip(&t.energy) {
-                    e.pair += en;
-                    self.energy_of[p.interaction as usize] += en;
-                }
-                self.virial += t.virial;
-            }
-        }
+        e.pair = self.central_pairs(state, nl, geom, active, energy);
 
         for m in &mut self.methods {
             if active[m.interaction as usize] {
